@@ -1,0 +1,48 @@
+// flatcut: the command-line tool over the core library.
+#include <iostream>
+#include <span>
+#include <string_view>
+
+#include "cli/exit_codes.h"
+#include "cli/info_command.h"
+#include "cli/mesh_arguments.h"
+
+namespace {
+
+constexpr const char* usage =
+    "usage: flatcut COMMAND [arguments]\n"
+    "commands:\n"
+    "  info MESH     counts, pieces, defects and repairs of a mesh (OBJ, OFF, PLY, STL)\n"
+    "Run 'flatcut COMMAND --help' for a command's options.\n"
+    "Exit codes: 0 ok, 2 usage error, 3 bad input.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace flatcut::cli;
+  std::span<char*> args(argv + 1, static_cast<std::size_t>(argc > 0 ? argc - 1 : 0));
+  if (args.empty()) {
+    std::cerr << usage;
+    return exit_usage;
+  }
+  const std::string_view command = args[0];
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::cout << usage;
+    return exit_ok;
+  }
+  auto rest = args.subspan(1);
+  const bool wants_help = !rest.empty() && (std::string_view(rest[0]) == "--help" || std::string_view(rest[0]) == "-h");
+  try {
+    if (command == "info") {
+      if (wants_help) {
+        std::cout << info_help << mesh_options_help;
+        return exit_ok;
+      }
+      return run_info(rest);
+    }
+    throw UsageError("unknown command '" + std::string(command) + "'");
+  } catch (const UsageError& error) {
+    std::cerr << "flatcut: " << error.what() << "\n" << usage;
+    return exit_usage;
+  }
+}

@@ -1,0 +1,34 @@
+// The options every subcommand that reads a mesh accepts, and their parsing.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "core/io/read_limits.h"
+#include "core/mesh/intake.h"
+#include "core/mesh/polygon_soup.h"
+
+namespace flatcut::cli {
+
+// Thrown for a malformed command line; main() prints it with the usage and exits 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct MeshArguments {
+  std::string path;
+  std::optional<MeshFormat> format;  // --format obj|off|ply|stl; else from the extension or the bytes
+  IntakeOptions intake;              // --strict, --max-faces N, --max-vertices N, --max-bytes N
+  ReadLimits& limits() { return intake.limits; }
+};
+
+// Help text for the options above, one per line.
+extern const char* const mesh_options_help;
+
+// Consumes argument i (and its value) if it is a mesh option; returns whether it did.
+bool parse_mesh_option(std::span<char*> args, std::size_t& i, MeshArguments& out);
+
+}  // namespace flatcut::cli

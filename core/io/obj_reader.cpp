@@ -1,0 +1,78 @@
+#include "core/io/obj_reader.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+
+#include "core/io/text_scanner.h"
+
+namespace flatcut {
+namespace {
+
+// Statements of the OBJ specification (and ARCSim's `nl`) that carry nothing flatcut uses.
+constexpr std::array<std::string_view, 31> skipped_statements = {
+    "vt", "vn", "vp", "mtllib", "usemtl", "o", "g", "s", "l", "p", "mg", "nl",
+    "cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim", "hole",
+    "scrv", "sp", "end", "con", "bevel", "c_interp", "d_interp", "lod", "maplib"};
+
+bool is_skipped(std::string_view keyword) {
+  return std::find(skipped_statements.begin(), skipped_statements.end(), keyword) !=
+         skipped_statements.end();
+}
+
+// The vertex part of a face corner "v", "v/t", "v//n" or "v/t/n", resolved to a 0-based index.
+std::int64_t corner_vertex(const TextScanner& scanner, std::string_view corner,
+                           std::size_t vertices_so_far) {
+  std::string_view vertex = corner.substr(0, corner.find('/'));
+  std::int64_t index = scanner.parse_int(vertex, "a vertex index");
+  if (index == 0) scanner.fail("vertex index 0 in face: OBJ indices start at 1");
+  if (index > 0) return index - 1;
+  // Relative index: -1 is the latest vertex defined above this line.
+  std::int64_t resolved = static_cast<std::int64_t>(vertices_so_far) + index;
+  if (resolved < 0) {
+    scanner.fail("relative vertex index " + std::to_string(index) + " reaches before the first vertex (" +
+                 std::to_string(vertices_so_far) + " defined so far)");
+  }
+  return resolved;
+}
+
+}  // namespace
+
+PolygonSoup read_obj(std::string_view text, const ReadLimits& limits) {
+  check_byte_limit(text.size(), limits);
+  PolygonSoup soup;
+  soup.format = MeshFormat::obj;
+  TextScanner scanner(text, {.hash_comments = true, .line_continuations = true});
+  while (scanner.next_line()) {
+    std::string_view keyword = scanner.next_token();
+    if (keyword == "v") {
+      check_vertex_limit(soup.positions.size() + 1, limits, "the OBJ file");
+      Vec3 position{};
+      for (double& coordinate : position) coordinate = scanner.expect_double("a vertex coordinate");
+      // Optional w, or r g b vertex colours (a common extension): numbers, at most four more.
+      for (int extra = 0; !scanner.at_line_end(); ++extra) {
+        if (extra == 4) scanner.fail("too many numbers in a vertex statement (at most 7)");
+        scanner.expect_double("a vertex weight or colour");
+      }
+      soup.positions.push_back(position);
+      soup.vertex_lines.push_back(static_cast<std::uint32_t>(scanner.line_number()));
+    } else if (keyword == "f") {
+      check_face_limit(soup.polygon_count() + 1, limits, "the OBJ file");
+      std::size_t corners = 0;
+      while (!scanner.at_line_end()) {
+        check_face_size_limit(++corners, limits, "a face");
+        soup.add_polygon_corner(corner_vertex(scanner, scanner.next_token(), soup.positions.size()));
+      }
+      if (corners < 3) {
+        scanner.fail("face with " + std::to_string(corners) + " vertices: a face needs at least 3");
+      }
+      soup.close_polygon();
+      soup.polygon_lines.push_back(static_cast<std::uint32_t>(scanner.line_number()));
+    } else if (!is_skipped(keyword)) {
+      scanner.fail("unknown statement '" + printable(keyword) + "'");
+    }
+  }
+  return soup;
+}
+
+}  // namespace flatcut

@@ -1,0 +1,195 @@
+#include "core/io/off_reader.h"
+
+#include <bit>
+
+#include "core/io/byte_reader.h"
+#include "core/io/text_scanner.h"
+
+namespace flatcut {
+namespace {
+
+// What the header keyword ([ST][C][N][4]OFF) says each vertex record carries beyond x y z.
+struct OffLayout {
+  bool texture = false;      // ST: u v
+  bool colour = false;       // C: r g b [a]
+  bool normal = false;       // N: nx ny nz
+  bool homogeneous = false;  // 4: w
+};
+
+OffLayout parse_keyword(TextScanner& scanner) {
+  std::string_view keyword = scanner.next_token();
+  OffLayout layout;
+  std::string_view rest = keyword;
+  if (rest.starts_with("ST")) layout.texture = true, rest.remove_prefix(2);
+  if (rest.starts_with("C")) layout.colour = true, rest.remove_prefix(1);
+  if (rest.starts_with("N")) layout.normal = true, rest.remove_prefix(1);
+  if (rest.starts_with("4")) layout.homogeneous = true, rest.remove_prefix(1);
+  if (rest.starts_with("n")) {
+    throw ParseError("unsupported-format", "line " + std::to_string(scanner.line_number()) +
+                                               ": n-dimensional OFF ('" + printable(keyword) +
+                                               "') is not supported; flatcut reads 3D meshes");
+  }
+  if (rest != "OFF") {
+    throw ParseError("parse-error", "line " + std::to_string(scanner.line_number()) +
+                                        ": not an OFF file: expected the keyword OFF, found '" +
+                                        printable(keyword) + "'");
+  }
+  return layout;
+}
+
+int extra_vertex_numbers(const OffLayout& layout) {
+  return (layout.homogeneous ? 1 : 0) + (layout.normal ? 3 : 0) + (layout.texture ? 2 : 0);
+}
+
+Vec3 dehomogenised(Vec3 position, double w) {
+  if (w != 0.0) {
+    for (double& c : position) c /= w;
+  }
+  return position;
+}
+
+void check_declared(std::uint64_t vertices, std::uint64_t faces, std::uint64_t remaining,
+                    std::uint64_t vertex_bytes, std::uint64_t face_bytes, const ReadLimits& limits) {
+  check_vertex_limit(vertices, limits, "the OFF header");
+  check_face_limit(faces, limits, "the OFF header");
+  // The caps keep both products far below 2^64.
+  std::uint64_t needed = vertices * vertex_bytes + faces * face_bytes;
+  if (needed > remaining) {
+    throw ParseError("truncated-file", "the OFF header declares " + std::to_string(vertices) +
+                                           " vertices and " + std::to_string(faces) +
+                                           " faces, which need at least " + std::to_string(needed) +
+                                           " bytes, but only " + std::to_string(remaining) +
+                                           " follow the header");
+  }
+}
+
+// `first_count` is the vertex count when a writer put the counts on the keyword line, else empty.
+PolygonSoup read_ascii_body(TextScanner& scanner, const OffLayout& layout, std::string_view first_count,
+                            std::size_t total_bytes, const ReadLimits& limits) {
+  if (first_count.empty()) {
+    if (!scanner.next_line()) {
+      throw ParseError("truncated-file", "the OFF file ends before its vertex and face counts");
+    }
+    first_count = scanner.next_token();
+  }
+  std::int64_t vertices = scanner.parse_int(first_count, "the vertex count");
+  std::int64_t faces = scanner.expect_int("the face count");
+  if (!scanner.at_line_end()) scanner.expect_int("the edge count");
+  scanner.expect_line_end("the counts");
+  if (vertices < 0 || faces < 0) scanner.fail("negative vertex or face count");
+  // Smallest records: "0 0 0\n" per vertex and "3 0 0 0\n" per face.
+  check_declared(static_cast<std::uint64_t>(vertices), static_cast<std::uint64_t>(faces),
+                 total_bytes - scanner.offset(), 6, 8, limits);
+
+  PolygonSoup soup;
+  soup.format = MeshFormat::off;
+  soup.positions.reserve(static_cast<std::size_t>(vertices));
+  soup.vertex_lines.reserve(static_cast<std::size_t>(vertices));
+  soup.polygon_offsets.reserve(static_cast<std::size_t>(faces) + 1);
+  soup.polygon_lines.reserve(static_cast<std::size_t>(faces));
+  soup.polygon_vertices.reserve(static_cast<std::size_t>(faces) * 3);
+  const int extras = extra_vertex_numbers(layout);
+
+  for (std::int64_t v = 0; v < vertices; ++v) {
+    if (!scanner.next_line()) {
+      throw ParseError("truncated-file", "the OFF file ends after " + std::to_string(v) + " of " +
+                                             std::to_string(vertices) + " vertices");
+    }
+    Vec3 position{};
+    for (double& c : position) c = scanner.expect_double("a vertex coordinate");
+    double w = layout.homogeneous ? scanner.expect_double("the homogeneous coordinate w") : 1.0;
+    for (int i = layout.homogeneous ? 1 : 0; i < extras; ++i) {
+      scanner.expect_double("a vertex normal or texture coordinate");
+    }
+    if (layout.colour) {
+      for (int i = 0; i < 4 && !scanner.at_line_end(); ++i) scanner.expect_double("a colour component");
+    }
+    scanner.expect_line_end("a vertex");
+    soup.positions.push_back(dehomogenised(position, w));
+    soup.vertex_lines.push_back(static_cast<std::uint32_t>(scanner.line_number()));
+  }
+  for (std::int64_t f = 0; f < faces; ++f) {
+    if (!scanner.next_line()) {
+      throw ParseError("truncated-file", "the OFF file ends after " + std::to_string(f) + " of " +
+                                             std::to_string(faces) + " faces");
+    }
+    std::int64_t corners = scanner.expect_int("the face's vertex count");
+    if (corners < 3) scanner.fail("face with " + std::to_string(corners) + " vertices: a face needs at least 3");
+    check_face_size_limit(static_cast<std::uint64_t>(corners), limits, "a face");
+    for (std::int64_t i = 0; i < corners; ++i) soup.add_polygon_corner(scanner.expect_int("a vertex index"));
+    // An optional colour follows the indices: up to four numbers.
+    for (int i = 0; i < 4 && !scanner.at_line_end(); ++i) scanner.expect_double("a face colour component");
+    scanner.expect_line_end("a face");
+    soup.close_polygon();
+    soup.polygon_lines.push_back(static_cast<std::uint32_t>(scanner.line_number()));
+  }
+  if (scanner.next_line()) scanner.fail("unexpected content after the last declared face");
+  return soup;
+}
+
+PolygonSoup read_binary_body(std::string_view bytes, std::size_t start, const OffLayout& layout,
+                             const ReadLimits& limits) {
+  ByteReader reader(bytes, start, std::endian::big);
+  const auto vertices = reader.read<std::int32_t>("the vertex count");
+  const auto faces = reader.read<std::int32_t>("the face count");
+  reader.read<std::int32_t>("the edge count");
+  if (vertices < 0 || faces < 0) {
+    throw ParseError("parse-error", "binary OFF declares a negative vertex or face count");
+  }
+  const int floats_per_vertex = 3 + extra_vertex_numbers(layout) + (layout.colour ? 4 : 0);
+  check_declared(static_cast<std::uint64_t>(vertices), static_cast<std::uint64_t>(faces),
+                 reader.remaining(), 4u * static_cast<std::uint64_t>(floats_per_vertex), 20, limits);
+
+  PolygonSoup soup;
+  soup.format = MeshFormat::off;
+  soup.positions.reserve(static_cast<std::size_t>(vertices));
+  soup.polygon_offsets.reserve(static_cast<std::size_t>(faces) + 1);
+  soup.polygon_vertices.reserve(static_cast<std::size_t>(faces) * 3);
+  for (std::int32_t v = 0; v < vertices; ++v) {
+    reader.require(4u * static_cast<std::uint64_t>(floats_per_vertex), "a vertex record");
+    Vec3 position{};
+    for (double& c : position) c = reader.read_unchecked<float>();
+    double w = layout.homogeneous ? static_cast<double>(reader.read_unchecked<float>()) : 1.0;
+    for (int i = layout.homogeneous ? 4 : 3; i < floats_per_vertex; ++i) reader.read_unchecked<float>();
+    soup.positions.push_back(dehomogenised(position, w));
+  }
+  for (std::int32_t f = 0; f < faces; ++f) {
+    const auto corners = reader.read<std::int32_t>("a face's vertex count");
+    if (corners < 3) {
+      throw ParseError("parse-error", "binary OFF face " + std::to_string(f) + " has " +
+                                          std::to_string(corners) + " vertices: a face needs at least 3");
+    }
+    check_face_size_limit(static_cast<std::uint64_t>(corners), limits, "a face");
+    reader.require(4u * static_cast<std::uint64_t>(corners) + 4u, "a face record");
+    for (std::int32_t i = 0; i < corners; ++i) soup.add_polygon_corner(reader.read_unchecked<std::int32_t>());
+    const auto colour_count = reader.read_unchecked<std::int32_t>();
+    if (colour_count < 0 || colour_count > 4) {
+      throw ParseError("parse-error", "binary OFF face " + std::to_string(f) + " declares " +
+                                          std::to_string(colour_count) + " colour components (0 to 4 allowed)");
+    }
+    reader.skip(4u * static_cast<std::uint64_t>(colour_count), "a face colour");
+    soup.close_polygon();
+  }
+  if (reader.remaining() != 0) {
+    throw ParseError("parse-error", std::to_string(reader.remaining()) +
+                                        " unexpected bytes after the last declared face of the binary OFF");
+  }
+  return soup;
+}
+
+}  // namespace
+
+PolygonSoup read_off(std::string_view bytes, const ReadLimits& limits) {
+  check_byte_limit(bytes.size(), limits);
+  TextScanner scanner(bytes, {.hash_comments = true, .line_continuations = false});
+  if (!scanner.next_line()) throw ParseError("parse-error", "empty file: expected the keyword OFF");
+  OffLayout layout = parse_keyword(scanner);
+  std::string_view next = scanner.next_token();
+  if (next == "BINARY") {
+    scanner.expect_line_end("OFF BINARY");
+    return read_binary_body(bytes, scanner.offset(), layout, limits);
+  }
+  return read_ascii_body(scanner, layout, next, bytes.size(), limits);
+}
+
+}  // namespace flatcut

@@ -1,0 +1,58 @@
+// Intake: polygon soup in, cleaned SurfaceMesh out. Validates, repairs what can safely be repaired,
+// builds the OpenMesh topology and labels the connected pieces. Every finding names the elements in the
+// user's numbering; every change is reported.
+#pragma once
+
+#include <vector>
+
+#include "core/errors.h"
+#include "core/io/read_limits.h"
+#include "core/mesh/defect.h"
+#include "core/mesh/polygon_soup.h"
+#include "core/mesh/surface_mesh.h"
+
+namespace flatcut {
+
+enum class IntakeMode {
+  strict,  // any defect refuses the mesh, with the full list
+  repair,  // fix what can be fixed safely, report each repair; refuse only what cannot be fixed
+};
+
+struct IntakeOptions {
+  IntakeMode mode = IntakeMode::repair;
+  // A triangle whose doubled area is at most this times the squared bounding-box diagonal counts as zero
+  // area: it is rounding noise on collinear corners, not a real (if thin) triangle.
+  double zero_area_tolerance = 1e-14;
+  // Caps on the cleaned mesh (after triangulation and splitting); a reader's caps bound the file.
+  ReadLimits limits = {};
+};
+
+struct IntakeReport {
+  std::uint64_t input_vertices = 0;  // as in the file
+  std::uint64_t input_faces = 0;     // polygons as in the file
+  std::vector<Defect> defects;       // every defect found, repaired or not
+  std::vector<Repair> repairs;       // every change made (empty in strict mode)
+};
+
+struct IntakeResult {
+  SurfaceMesh mesh;
+  IntakeReport report;
+};
+
+// Thrown when the mesh is refused: unrepairable defects, or any defect in strict mode. Code
+// "invalid-mesh" ("empty-mesh" when there is no face); defects() lists everything found.
+class InvalidMeshError : public MeshError {
+ public:
+  InvalidMeshError(const std::string& code, const std::string& message, std::vector<Defect> defects)
+      : MeshError(code, message), defects_(std::move(defects)) {}
+  const std::vector<Defect>& defects() const noexcept { return defects_; }
+
+ private:
+  std::vector<Defect> defects_;
+};
+
+// Validates and cleans `soup`, then builds the mesh. Throws InvalidMeshError as described above, and
+// LimitError when the cleaned mesh exceeds options.limits.
+IntakeResult build_mesh(const PolygonSoup& soup, const IntakeOptions& options = {});
+
+}  // namespace flatcut

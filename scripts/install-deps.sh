@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages flatcut needs to build, test, fuzz and benchmark.
+# Used by README's first command, by .ci/run and by docker/Dockerfile's build stage.
+# Run as root (or through sudo). Idempotent: packages already present are left alone.
+set -euo pipefail
+
+packages=(
+  build-essential cmake git pkg-config
+  libopenmesh-dev           # halfedge topology of the cleaned mesh
+  libeigen3-dev             # sparse solvers for flattening
+  libcpprest-dev libssl-dev # the HTTP service
+  nlohmann-json3-dev        # JSON documents at the edges (CLI, server)
+  libprotobuf-dev protobuf-compiler
+  libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev # libFuzzer targets and the sanitizer build
+  python3
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -qq
+  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
