@@ -1,1 +1,30 @@
-add_subdirectory(unit)
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real meshes of the team's set live beside the checkout; tests over them skip where it is absent.
+set(FLATCUT_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "The developer mesh set")
+
+function(flatcut_test name)
+  add_executable(${name} unit/${name}.cpp)
+  target_link_libraries(${name} PRIVATE flatcut_core flatcut_codec GTest::gtest_main GTest::gmock flatcut_warnings)
+  target_compile_definitions(${name} PRIVATE
+    FLATCUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}"
+    FLATCUT_CLI="$<TARGET_FILE:flatcut>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+flatcut_test(text_scanner_test)
+flatcut_test(obj_reader_test)
+flatcut_test(off_reader_test)
+flatcut_test(ply_reader_test)
+flatcut_test(stl_reader_test)
+flatcut_test(mesh_reader_test)
+flatcut_test(intake_test)
+flatcut_test(real_meshes_test)
+flatcut_test(cli_info_test)
+add_dependencies(cli_info_test flatcut)
+
+if(FLATCUT_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,292 @@
+#include "core/mesh/intake.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <algorithm>
+
+#include "core/io/obj_reader.h"
+#include "core/io/stl_reader.h"
+#include "expect_error.h"
+
+namespace flatcut {
+namespace {
+
+IntakeResult intake_obj(const std::string& obj, IntakeMode mode = IntakeMode::repair) {
+  IntakeOptions options;
+  options.mode = mode;
+  return build_mesh(read_obj(obj), options);
+}
+
+const Defect* find_defect(const IntakeReport& report, DefectKind kind) {
+  auto it = std::find_if(report.defects.begin(), report.defects.end(), [&](const Defect& d) { return d.kind == kind; });
+  return it == report.defects.end() ? nullptr : &*it;
+}
+
+const Repair* find_repair(const IntakeReport& report, RepairKind kind) {
+  auto it = std::find_if(report.repairs.begin(), report.repairs.end(), [&](const Repair& r) { return r.kind == kind; });
+  return it == report.repairs.end() ? nullptr : &*it;
+}
+
+// Refused with `kind` among the defects; returns the defect for closer checks.
+Defect expect_refused(const std::string& obj, DefectKind kind, IntakeMode mode = IntakeMode::repair) {
+  try {
+    intake_obj(obj, mode);
+  } catch (const InvalidMeshError& error) {
+    for (const Defect& d : error.defects()) {
+      if (d.kind == kind) {
+        EXPECT_NE(std::string(error.what()).find(d.detail), std::string::npos) << error.what();
+        return d;
+      }
+    }
+    ADD_FAILURE() << "refused, but without " << to_string(kind) << ": " << error.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected the mesh to be refused with " << to_string(kind);
+  return {};
+}
+
+// Two triangles forming a unit square: a clean disk.
+const std::string square = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n";
+// A closed tetrahedron.
+const std::string tetrahedron = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+
+TEST(Intake, CleanMeshPassesStrictModeUnchanged) {
+  const IntakeResult result = intake_obj(square, IntakeMode::strict);
+  EXPECT_TRUE(result.report.defects.empty());
+  EXPECT_TRUE(result.report.repairs.empty());
+  ASSERT_EQ(result.mesh.components.size(), 1u);
+  const ComponentInfo& disk = result.mesh.components[0];
+  EXPECT_EQ(disk.vertices, 4u);
+  EXPECT_EQ(disk.edges, 5u);
+  EXPECT_EQ(disk.boundary_loops, 1u);
+  EXPECT_EQ(disk.euler_characteristic, 1);
+  EXPECT_EQ(disk.genus, 0);
+  EXPECT_EQ(result.mesh.source_face, (std::vector<std::uint32_t>{0, 1}));
+  EXPECT_EQ(result.mesh.source_vertex, (std::vector<std::uint32_t>{0, 1, 2, 3}));
+}
+
+TEST(Intake, ClosedSurfaceHasEulerCharacteristicTwo) {
+  const IntakeResult result = intake_obj(tetrahedron, IntakeMode::strict);
+  ASSERT_EQ(result.mesh.components.size(), 1u);
+  EXPECT_EQ(result.mesh.components[0].boundary_loops, 0u);
+  EXPECT_EQ(result.mesh.components[0].euler_characteristic, 2);
+  EXPECT_EQ(result.mesh.components[0].genus, 0);
+}
+
+TEST(Intake, RefusesAMeshWithoutFaces) {
+  testing::expect_error([] { intake_obj("v 0 0 0\nv 1 0 0\n"); }, "empty-mesh", "no faces (2 vertices)");
+}
+
+TEST(Intake, RefusesOutOfRangeIndicesNamingFaceLineAndIndexAsWritten) {
+  const Defect d = expect_refused("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n", DefectKind::index_out_of_range);
+  EXPECT_EQ(d.elements.faces, (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(d.detail, "face 1 (line 5): vertex index 9 is out of range; the mesh has 3 vertices (1 to 3)");
+  // Past 2^32: kept as 64 bits, so it cannot wrap onto a real vertex.
+  expect_refused("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4294967297\n", DefectKind::index_out_of_range);
+  const PolygonSoup arrays = soup_from_arrays(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+                                              std::vector<std::vector<std::int64_t>>{{0, 1, -1}});
+  testing::expect_error([&] { build_mesh(arrays); }, "invalid-mesh", "face 0: vertex index -1 is out of range");
+}
+
+TEST(Intake, RefusesNonFiniteAndOverflowingCoordinatesNamingTheVertex) {
+  Defect d = expect_refused("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", DefectKind::non_finite_coordinate);
+  EXPECT_EQ(d.elements.vertices, (std::vector<std::uint32_t>{1}));
+  EXPECT_NE(d.detail.find("vertex 1 (line 2)"), std::string::npos);
+  expect_refused("v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n", DefectKind::non_finite_coordinate);
+  d = expect_refused("v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n", DefectKind::coordinate_out_of_range);
+  EXPECT_EQ(d.elements.vertices, (std::vector<std::uint32_t>{2}));
+}
+
+TEST(Intake, DropsFacesWithARepeatedVertex) {
+  const std::string obj = square + "f 1 1 2\n";
+  const Defect d = expect_refused(obj, DefectKind::repeated_vertex, IntakeMode::strict);
+  EXPECT_EQ(d.detail, "face 2 (line 7) uses vertex 0 twice");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(repaired.mesh.topology.n_faces(), 2u);
+  const Repair* drop = find_repair(repaired.report, RepairKind::dropped_degenerate);
+  ASSERT_NE(drop, nullptr);
+  EXPECT_EQ(drop->elements.faces, (std::vector<std::uint32_t>{2}));
+}
+
+TEST(Intake, DropsZeroAreaFaces) {
+  const std::string obj = square + "v 2 0 0\nf 1 2 5\n";  // corners 0, 1, 4 are collinear
+  const Defect d = expect_refused(obj, DefectKind::zero_area_face, IntakeMode::strict);
+  EXPECT_EQ(d.elements.faces, (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(d.detail, "face 2 (line 8) has zero area");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(repaired.mesh.topology.n_faces(), 2u);
+  // Vertex 4 is no longer used by any face: removed, not reported as unreferenced in the input.
+  EXPECT_EQ(find_defect(repaired.report, DefectKind::unreferenced_vertex), nullptr);
+  EXPECT_EQ(find_repair(repaired.report, RepairKind::removed_unreferenced)->elements.vertices,
+            (std::vector<std::uint32_t>{4}));
+}
+
+TEST(Intake, DropsDuplicateFacesInEitherOrientation) {
+  const std::string obj = square + "f 3 2 1\nf 1 3 4\n";
+  const Defect d = expect_refused(obj, DefectKind::duplicate_face, IntakeMode::strict);
+  EXPECT_EQ(d.count, 2u);
+  EXPECT_EQ(d.elements.faces, (std::vector<std::uint32_t>{2, 3}));
+  EXPECT_EQ(d.detail, "face 2 (line 7) repeats the vertices of an earlier face");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(repaired.mesh.source_face, (std::vector<std::uint32_t>{0, 1}));
+  EXPECT_EQ(find_repair(repaired.report, RepairKind::dropped_duplicate_faces)->count, 2u);
+}
+
+TEST(Intake, WeldsDuplicatePositions) {
+  // The square's second triangle uses its own copies of two corners.
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 0\nv 1 1 0\nf 1 2 3\nf 5 6 4\n";
+  const Defect d = expect_refused(obj, DefectKind::duplicate_vertex_position, IntakeMode::strict);
+  EXPECT_EQ(d.elements.vertices, (std::vector<std::uint32_t>{4, 5}));
+  EXPECT_EQ(d.detail, "vertex 4 (line 5) has the same position as vertex 0 (line 1)");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(repaired.mesh.topology.n_vertices(), 4u);
+  EXPECT_EQ(repaired.mesh.components.size(), 1u);
+  EXPECT_EQ(repaired.mesh.components[0].boundary_loops, 1u);
+}
+
+TEST(Intake, WeldingAnStlIsNotADefectEvenInStrictMode) {
+  const std::string facet_a = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n";
+  const std::string facet_b = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  IntakeOptions strict;
+  strict.mode = IntakeMode::strict;
+  const IntakeResult result = build_mesh(read_stl("solid s\n" + facet_a + facet_b + "endsolid s\n"), strict);
+  EXPECT_TRUE(result.report.defects.empty());
+  EXPECT_EQ(result.mesh.topology.n_vertices(), 4u);
+  EXPECT_EQ(build_mesh(read_stl("solid s\n" + facet_a + facet_b + "endsolid s\n")).report.repairs[0].count, 2u);
+}
+
+TEST(Intake, RemovesUnreferencedVerticesKeepingTheUsersNumbering) {
+  const std::string obj = "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 2 3 4\nf 2 4 5\n";
+  const Defect d = expect_refused(obj, DefectKind::unreferenced_vertex, IntakeMode::strict);
+  EXPECT_EQ(d.elements.vertices, (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(d.detail, "vertex 0 (line 1) is used by no face");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(repaired.mesh.source_vertex, (std::vector<std::uint32_t>{1, 2, 3, 4}));
+  EXPECT_EQ(repaired.mesh.topology.n_faces(), 2u);
+}
+
+TEST(Intake, SplitsNonManifoldEdges) {
+  // Three triangles on the edge 1-2 (a "book" with three pages).
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
+  const Defect d = expect_refused(obj, DefectKind::non_manifold_edge, IntakeMode::strict);
+  EXPECT_EQ(d.elements.edges, (std::vector<std::array<std::uint32_t, 2>>{{0, 1}}));
+  EXPECT_EQ(d.detail, "edge 0-1 is shared by 3 faces");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(repaired.mesh.topology.n_faces(), 3u);
+  EXPECT_EQ(repaired.mesh.components.size(), 3u);
+  EXPECT_EQ(find_defect(repaired.report, DefectKind::non_manifold_vertex), nullptr);
+  for (auto v : repaired.mesh.topology.vertices()) EXPECT_TRUE(repaired.mesh.topology.is_manifold(v));
+}
+
+TEST(Intake, SplitsBowtieVertices) {
+  // Two triangles meeting only at vertex 0.
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n";
+  const Defect d = expect_refused(obj, DefectKind::non_manifold_vertex, IntakeMode::strict);
+  EXPECT_EQ(d.elements.vertices, (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(d.detail, "vertex 0 (line 1) joins 2 separate fans of faces (a bowtie or pinch)");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(repaired.mesh.topology.n_vertices(), 6u);
+  EXPECT_EQ(repaired.mesh.source_vertex, (std::vector<std::uint32_t>{0, 0, 1, 2, 3, 4}));
+  EXPECT_EQ(repaired.mesh.components.size(), 2u);
+}
+
+TEST(Intake, ReorientsTheMinorityOfFaces) {
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 4 3 1\nf 2 5 3\n";
+  const Defect d = expect_refused(obj, DefectKind::inconsistent_orientation, IntakeMode::strict);
+  EXPECT_EQ(d.detail, "face 0 (line 6) and face 1 (line 7) run over their shared edge in the same direction");
+  const IntakeResult repaired = intake_obj(obj);
+  EXPECT_EQ(find_repair(repaired.report, RepairKind::reoriented_faces)->elements.faces,
+            (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(repaired.mesh.components.size(), 1u);
+  EXPECT_EQ(repaired.mesh.components[0].boundary_loops, 1u);
+}
+
+// A Moebius band of 5 quads (10 triangles): the strip 0..9 closes with a half twist.
+std::string moebius_obj() {
+  std::string obj;
+  const int n = 5;
+  for (int i = 0; i < n; ++i) {
+    const double angle = 2.0 * 3.14159265358979 * i / n;
+    for (int side : {-1, 1}) {
+      const double w = 0.3 * side * std::cos(angle / 2), h = 0.3 * side * std::sin(angle / 2);
+      obj += "v " + std::to_string((1 + w) * std::cos(angle)) + " " + std::to_string((1 + w) * std::sin(angle)) +
+             " " + std::to_string(h) + "\n";
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    int a = 2 * i + 1, b = 2 * i + 2, c = 2 * ((i + 1) % n) + 1, d = 2 * ((i + 1) % n) + 2;
+    if (i == n - 1) std::swap(c, d);  // the half twist
+    obj += "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(b) + "\n";
+    obj += "f " + std::to_string(b) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
+  }
+  return obj;
+}
+
+TEST(Intake, RefusesNonOrientablePieces) {
+  const Defect d = expect_refused(moebius_obj(), DefectKind::non_orientable);
+  EXPECT_NE(d.detail.find("non-orientable"), std::string::npos);
+  EXPECT_EQ(d.elements.faces.size(), 1u);
+}
+
+TEST(Intake, TriangulatesPolygonsAndMapsTrianglesBackToThem) {
+  // A convex quad and a pentagon; the quad is split along its shorter diagonal 1-3.
+  const std::string obj = "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 0 1 0\nv -1 0.5 0\nf 1 2 3 4\nf 1 4 5\n";
+  const IntakeResult result = intake_obj(obj, IntakeMode::strict);
+  EXPECT_EQ(result.mesh.source_face, (std::vector<std::uint32_t>{0, 0, 1}));
+  const std::string pentagon = "v 0 0 0\nv 1 0 0\nv 1.5 1 0\nv 0.5 1.5 0\nv -0.5 1 0\nf 1 2 3 4 5\n";
+  const IntakeResult fan = intake_obj(pentagon);
+  EXPECT_EQ(fan.mesh.topology.n_faces(), 3u);
+  EXPECT_EQ(find_repair(fan.report, RepairKind::triangulated_polygons)->elements.faces, (std::vector<std::uint32_t>{0}));
+}
+
+TEST(Intake, SplitsAConcaveQuadAlongItsInnerDiagonal) {
+  // Dart: vertex 3 (0-based) is reflex; only the diagonal 1-3 lies inside.
+  const std::string obj = "v 0 0 0\nv 4 0 0\nv 2 4 0\nv 2 1 0\nf 1 2 3 4\n";
+  const IntakeResult result = intake_obj(obj);
+  ASSERT_EQ(result.mesh.topology.n_faces(), 2u);
+  for (auto f : result.mesh.topology.faces()) {
+    EXPECT_GT(result.mesh.topology.calc_face_normal(f)[2], 0.0);
+  }
+}
+
+TEST(Intake, LabelsSeveralComponents) {
+  const std::string obj = square + "v 5 0 0\nv 6 0 0\nv 5 1 0\nf 5 6 7\n";
+  const IntakeResult result = intake_obj(obj, IntakeMode::strict);
+  ASSERT_EQ(result.mesh.components.size(), 2u);
+  EXPECT_EQ(result.mesh.face_component, (std::vector<std::uint32_t>{0, 0, 1}));
+  EXPECT_EQ(result.mesh.components[1].faces, 1u);
+}
+
+TEST(Intake, ReportsGenusOfATorus) {
+  std::string obj;
+  const int rings = 8, sides = 6;
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < sides; ++j) {
+      const double u = 2 * 3.14159265358979 * i / rings, v = 2 * 3.14159265358979 * j / sides;
+      obj += "v " + std::to_string((2 + std::cos(v)) * std::cos(u)) + " " +
+             std::to_string((2 + std::cos(v)) * std::sin(u)) + " " + std::to_string(std::sin(v)) + "\n";
+    }
+  }
+  auto id = [&](int i, int j) { return std::to_string((i % rings) * sides + (j % sides) + 1); };
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < sides; ++j) obj += "f " + id(i, j) + " " + id(i + 1, j) + " " + id(i + 1, j + 1) + " " + id(i, j + 1) + "\n";
+  }
+  const IntakeResult result = intake_obj(obj, IntakeMode::strict);
+  ASSERT_EQ(result.mesh.components.size(), 1u);
+  EXPECT_EQ(result.mesh.components[0].euler_characteristic, 0);
+  EXPECT_EQ(result.mesh.components[0].genus, 1);
+}
+
+TEST(Intake, RefusesACleanedMeshOverTheFaceCap) {
+  IntakeOptions options;
+  options.limits.max_faces = 2;
+  // One quad and one triangle: 2 polygons in the file, 3 triangles once split.
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n";
+  testing::expect_error([&] { build_mesh(read_obj(obj), options); }, "mesh-too-large",
+                        "the triangulated mesh has 3 faces, over the limit of 2");
+}
+
+}  // namespace
+}  // namespace flatcut

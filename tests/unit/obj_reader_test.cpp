@@ -1,0 +1,81 @@
+#include "core/io/obj_reader.h"
+
+#include <gtest/gtest.h>
+
+#include "expect_error.h"
+
+namespace flatcut {
+namespace {
+
+using testing::expect_error;
+
+TEST(ObjReader, ReadsVerticesFacesAndSourceLines) {
+  const PolygonSoup soup = read_obj("# cube corner\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1/1 3/2/1 4//3\n");
+  ASSERT_EQ(soup.vertex_count(), 4u);
+  ASSERT_EQ(soup.polygon_count(), 2u);
+  EXPECT_EQ(std::vector<std::int64_t>(soup.polygon(1).begin(), soup.polygon(1).end()),
+            (std::vector<std::int64_t>{0, 2, 3}));
+  EXPECT_EQ(soup.vertex_lines[0], 2u);
+  EXPECT_EQ(soup.polygon_lines[1], 7u);
+  EXPECT_EQ(soup.positions[1], (Vec3{1, 0, 0}));
+}
+
+TEST(ObjReader, ResolvesNegativeIndicesAgainstTheVerticesAboveTheFace) {
+  const PolygonSoup soup = read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 1 1 0\nf -3 -2 -1\n");
+  EXPECT_EQ(std::vector<std::int64_t>(soup.polygon(0).begin(), soup.polygon(0).end()),
+            (std::vector<std::int64_t>{0, 1, 2}));
+  EXPECT_EQ(std::vector<std::int64_t>(soup.polygon(1).begin(), soup.polygon(1).end()),
+            (std::vector<std::int64_t>{1, 2, 3}));
+  expect_error([] { read_obj("v 0 0 0\nv 1 0 0\nf -1 -2 -3\n"); }, "parse-error", "line 3: relative vertex index -3");
+}
+
+TEST(ObjReader, RefusesIndexZero) {
+  expect_error([] { read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"); }, "parse-error", "line 4: vertex index 0");
+}
+
+TEST(ObjReader, SkipsAttributesMaterialsAndGroupsAndNeverOpensReferencedFiles) {
+  const PolygonSoup soup = read_obj(
+      "mtllib ../../etc/passwd\nusemtl skin\no body\ng g1\ns 1\nvt 0 0\nvn 0 0 1\nnl 1 2\nl 1 2\n"
+      "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(soup.vertex_count(), 3u);
+  EXPECT_EQ(soup.polygon_count(), 1u);
+}
+
+TEST(ObjReader, AcceptsCrlfBomAndLineContinuations) {
+  const PolygonSoup soup = read_obj("\xEF\xBB\xBFv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 \\\r\n 2 3\r\n");
+  EXPECT_EQ(soup.polygon_count(), 1u);
+  EXPECT_EQ(soup.polygon(0).size(), 3u);
+}
+
+TEST(ObjReader, RefusesMalformedStatementsWithTheirLine) {
+  expect_error([] { read_obj("v 1 2\n"); }, "parse-error", "line 1: expected a vertex coordinate");
+  expect_error([] { read_obj("v 0 0 0\nv 1 zero 0\n"); }, "parse-error", "line 2: expected a vertex coordinate, found 'zero'");
+  expect_error([] { read_obj("v 0 0 0\nv 1 0 0\nf 1 2\n"); }, "parse-error", "line 3: face with 2 vertices");
+  expect_error([] { read_obj("v 0 0 0\nbogus 1 2 3\n"); }, "parse-error", "line 2: unknown statement 'bogus'");
+  expect_error([] { read_obj("v 0 0 0\nf 1 a 3\n"); }, "parse-error", "line 2: expected a vertex index");
+  expect_error([] { read_obj("v 1e400 0 0\n"); }, "parse-error", "line 1: a vertex coordinate '1e400' overflows");
+  expect_error([] { read_obj("v 0 0 0 1 2 3 4 5\n"); }, "parse-error", "too many numbers");
+}
+
+TEST(ObjReader, KeepsHugeIndicesForValidationToName) {
+  const PolygonSoup soup = read_obj("v 0 0 0\nf 1 2 4294967298\n");
+  EXPECT_EQ(soup.polygon(0)[2], 4294967297);
+}
+
+TEST(ObjReader, StopsAtTheCaps) {
+  ReadLimits limits;
+  limits.max_vertices = 2;
+  expect_error([&] { read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\n", limits); }, "mesh-too-large", "over the limit of 2");
+  limits = {};
+  limits.max_faces = 1;
+  expect_error([&] { read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3\n", limits); }, "mesh-too-large", "faces");
+  limits = {};
+  limits.max_face_vertices = 4;
+  expect_error([&] { read_obj("f 1 2 3 4 5\n", limits); }, "mesh-too-large", "corners in one face");
+  limits = {};
+  limits.max_bytes = 8;
+  expect_error([&] { read_obj("v 0 0 0\nv 1 0 0\n", limits); }, "file-too-large", "bytes");
+}
+
+}  // namespace
+}  // namespace flatcut

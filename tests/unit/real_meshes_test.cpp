@@ -1,0 +1,129 @@
+// The developer mesh set (../shared/meshes) and the copies of its defective files in tests/data: every
+// file reads with the counts its README gives and the defective ones are repaired as listed there.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/io/mesh_reader.h"
+#include "core/mesh/intake.h"
+
+namespace flatcut {
+namespace {
+
+struct Expected {
+  const char* file;
+  std::uint64_t file_vertices, file_faces;
+  std::size_t components;
+  std::uint32_t boundary_loops;     // summed over the components
+  std::int64_t euler_characteristic;  // summed
+  std::int64_t genus_of_largest;
+};
+
+// From ../shared/meshes/README.md; STL counts are the welded ones, and the cow's and beetle's χ are
+// those of the repaired mesh (the README's χ=1 for the cow counts the pinched vertex once).
+const Expected shared_meshes[] = {
+    {"cow.obj", 2903, 5804, 1, 0, 2, 0},
+    {"spot.obj", 2930, 5856, 1, 0, 2, 0},
+    {"fertility.off", 4494, 9000, 1, 0, -6, 4},
+    {"cube.obj", 8, 12, 1, 0, 2, 0},
+    {"camelhead.off", 11381, 22704, 1, 1, 1, 0},
+    {"snail.obj", 871, 1653, 1, 1, 1, 0},
+    {"hemisphere.off", 1861, 3600, 1, 1, 1, 0},
+    {"cylinder.obj", 440, 800, 1, 2, 0, 0},
+    {"beetle.off", 19887, 38656, 1, 11, -9, 0},
+    {"nefertiti.off", 4565, 8992, 1, 1, 1, 0},
+    {"tshirt.obj", 2799, 5483, 1, 4, -2, 0},
+    {"turbineblade.ply", 99519, 199034, 1, 0, 2, 0},
+    {"teapot.obj", 3644, 6320, 4, 6, 2, 0},
+    {"Vase.stl", 32730, 10910, 1, 0, 2, 0},
+};
+
+std::filesystem::path shared_dir() { return FLATCUT_SHARED_MESHES; }
+std::filesystem::path data_dir() { return FLATCUT_TEST_DATA; }
+
+const Repair* find_repair(const IntakeReport& report, RepairKind kind) {
+  for (const Repair& r : report.repairs) {
+    if (r.kind == kind) return &r;
+  }
+  return nullptr;
+}
+
+class SharedMesh : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(SharedMesh, ReadsWithTheReadmeCounts) {
+  const Expected& expected = GetParam();
+  const auto path = shared_dir() / expected.file;
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no developer mesh set at " << shared_dir();
+  const IntakeResult result = build_mesh(read_mesh_file(path));
+  EXPECT_EQ(result.report.input_vertices, expected.file_vertices);
+  EXPECT_EQ(result.report.input_faces, expected.file_faces);
+  ASSERT_EQ(result.mesh.components.size(), expected.components);
+  std::uint32_t loops = 0;
+  std::int64_t chi = 0;
+  std::size_t largest = 0;
+  for (std::size_t i = 0; i < result.mesh.components.size(); ++i) {
+    loops += result.mesh.components[i].boundary_loops;
+    chi += result.mesh.components[i].euler_characteristic;
+    if (result.mesh.components[i].faces > result.mesh.components[largest].faces) largest = i;
+  }
+  EXPECT_EQ(loops, expected.boundary_loops);
+  EXPECT_EQ(chi, expected.euler_characteristic);
+  EXPECT_EQ(result.mesh.components[largest].genus, expected.genus_of_largest);
+  for (auto v : result.mesh.topology.vertices()) ASSERT_TRUE(result.mesh.topology.is_manifold(v));
+}
+
+INSTANTIATE_TEST_SUITE_P(Readme, SharedMesh, ::testing::ValuesIn(shared_meshes),
+                         [](const auto& test_info) {
+                           std::string name = test_info.param.file;
+                           std::replace(name.begin(), name.end(), '.', '_');
+                           return name;
+                         });
+
+TEST(DefectiveMeshes, CowsPinchedVertexIsSplit) {
+  const IntakeResult result = build_mesh(read_mesh_file(data_dir() / "cow.obj"));
+  const Repair* split = find_repair(result.report, RepairKind::split_nonmanifold_vertices);
+  ASSERT_NE(split, nullptr);
+  EXPECT_EQ(split->count, 1u);
+  EXPECT_EQ(split->elements.vertices, (std::vector<std::uint32_t>{253}));
+  EXPECT_EQ(result.mesh.topology.n_vertices(), 2904u);
+  EXPECT_EQ(result.mesh.components[0].euler_characteristic, 2);
+}
+
+TEST(DefectiveMeshes, TeapotIsWeldedIntoFourPieces) {
+  const IntakeResult result = build_mesh(read_mesh_file(data_dir() / "teapot.obj"));
+  EXPECT_EQ(find_repair(result.report, RepairKind::merged_vertices)->count, 403u);
+  EXPECT_EQ(result.mesh.components.size(), 4u);
+  EXPECT_NE(find_repair(result.report, RepairKind::split_nonmanifold_vertices), nullptr);
+  EXPECT_EQ(result.mesh.topology.n_faces(), 6320u);
+}
+
+TEST(DefectiveMeshes, LongsleevesNonManifoldEdgesAreSplit) {
+  const IntakeResult result = build_mesh(read_mesh_file(data_dir() / "longsleeve.obj"));
+  const Repair* split = find_repair(result.report, RepairKind::split_nonmanifold_edges);
+  ASSERT_NE(split, nullptr);
+  EXPECT_EQ(split->count, 102u);
+  EXPECT_EQ(result.mesh.topology.n_faces(), 10501u);
+  for (auto v : result.mesh.topology.vertices()) ASSERT_TRUE(result.mesh.topology.is_manifold(v));
+  IntakeOptions strict;
+  strict.mode = IntakeMode::strict;
+  EXPECT_THROW(build_mesh(read_mesh_file(data_dir() / "longsleeve.obj"), strict), InvalidMeshError);
+}
+
+TEST(DefectiveMeshes, VaseSoupIsWeldedIntoAClosedGoblet) {
+  const IntakeResult result = build_mesh(read_mesh_file(data_dir() / "Vase.stl"));
+  EXPECT_EQ(find_repair(result.report, RepairKind::merged_vertices)->count, 27273u);
+  EXPECT_EQ(result.mesh.topology.n_vertices(), 5457u);
+  ASSERT_EQ(result.mesh.components.size(), 1u);
+  EXPECT_EQ(result.mesh.components[0].boundary_loops, 0u);
+  EXPECT_EQ(result.mesh.components[0].genus, 0);
+}
+
+TEST(DefectiveMeshes, BeetlesDuplicatePositionsAreReportedAndLeaveItsElevenLoops) {
+  const IntakeResult result = build_mesh(read_mesh_file(data_dir() / "beetle.off"));
+  EXPECT_EQ(find_repair(result.report, RepairKind::merged_vertices)->elements.vertices,
+            (std::vector<std::uint32_t>{386, 387}));
+  EXPECT_EQ(result.mesh.components[0].boundary_loops, 11u);
+}
+
+}  // namespace
+}  // namespace flatcut
