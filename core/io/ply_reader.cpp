@@ -191,8 +191,9 @@ PlyHeader parse_header(std::string_view bytes, const ReadLimits& limits) {
     if (element.role == ElementRole::faces || element.role == ElementRole::strips) {
       check_face_limit(element.count, limits, "the PLY header");
     }
+    if (element.count == 0) continue;
     const std::uint64_t record = min_record_bytes(element, header.encoding);
-    if (record == 0 && element.count > 0) {
+    if (record == 0) {
       throw ParseError("parse-error", "PLY element '" + printable(element.name) +
                                           "' declares records but no properties");
     }

@@ -104,6 +104,8 @@ TEST(PlyReader, RefusesAMeshBombBeforeAllocating) {
   ReadLimits generous;
   generous.max_vertices = 5'000'000'000ull;
   expect_error([&] { read_ply(bomb, generous); }, "truncated-file", "declares 4000000000 vertex records");
+  // Found by the fuzzer: an element with neither records nor properties once divided by zero.
+  EXPECT_EQ(read_ply("ply\nformat ascii 1.0\nelement junk 0\nend_header\n").vertex_count(), 0u);
   expect_error([] { read_ply("ply\nformat ascii 1.0\nelement junk 99999999999\nend_header\n"); }, "parse-error",
                "declares records but no properties");
 }

@@ -1,0 +1,26 @@
+// libFuzzer entry point for one reader (chosen at build time) followed by the intake: any input must end
+// in a mesh or a flatcut::Error, never a crash, a leak, a hang or an allocation past the caps.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include FLATCUT_FUZZ_HEADER
+#include "core/mesh/intake.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  flatcut::ReadLimits limits;
+  limits.max_bytes = 1 << 20;
+  limits.max_vertices = 100'000;
+  limits.max_faces = 100'000;
+  limits.max_face_vertices = 64;
+  try {
+    const flatcut::PolygonSoup soup =
+        flatcut::FLATCUT_FUZZ_READER(std::string_view(reinterpret_cast<const char*>(data), size), limits);
+    flatcut::IntakeOptions options;
+    options.limits = limits;
+    flatcut::build_mesh(soup, options);
+  } catch (const flatcut::Error&) {
+    // Refusing bad input is the expected outcome.
+  }
+  return 0;
+}
