@@ -596,7 +596,12 @@ class Intake {
 
   void build_topology() {
     TriMesh& topology = mesh_.topology;
-    topology.reserve(mesh_.source_vertex.size(), 3 * triangles_.size() / 2 + 3, triangles_.size());
+    // Exact edge count: every face on a split edge gets an edge of its own there.
+    std::size_t edge_count = 0;
+    for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+      edge_count += edges_.face_count(e) <= 2 ? 1 : edges_.face_count(e);
+    }
+    topology.reserve(mesh_.source_vertex.size(), edge_count, triangles_.size());
     for (std::uint32_t source : mesh_.source_vertex) {
       const Vec3& p = position(source);
       topology.add_vertex(TriMesh::Point(p[0], p[1], p[2]));

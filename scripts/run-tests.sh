@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Every test flatcut has: the GoogleTest suites in a Release build and again under ASan + UBSan, then
+# each reader's libFuzzer target for FLATCUT_FUZZ_SECONDS (default 60) per reader. Exits non-zero on any
+# failure. Expects the packages of scripts/install-deps.sh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== Release build and tests"
+cmake --preset release
+cmake --build --preset release
+ctest --preset release -j2
+
+echo "== ASan + UBSan build and tests"
+cmake --preset asan
+cmake --build --preset asan
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --preset asan -j2
+
+echo "== Fuzzing the readers"
+bash tests/fuzz/run.sh "${FLATCUT_FUZZ_SECONDS:-60}"

@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(intake_benchmark intake_benchmark.cpp)
+target_link_libraries(intake_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
