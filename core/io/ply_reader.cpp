@@ -210,31 +210,21 @@ PlyHeader parse_header(std::string_view bytes, const ReadLimits& limits) {
   return header;
 }
 
-// Reads one value of `type` as a double (binary).
-double read_binary_value(ByteReader& reader, PlyType type) {
+// Reads one binary value stored as `type`, converted to T (double for values, int64 for indices; the
+// header check admits only integer types for index lists).
+template <typename T>
+T read_binary(ByteReader& reader, PlyType type) {
   switch (type) {
-    case PlyType::int8: return reader.read_unchecked<std::int8_t>();
-    case PlyType::uint8: return reader.read_unchecked<std::uint8_t>();
-    case PlyType::int16: return reader.read_unchecked<std::int16_t>();
-    case PlyType::uint16: return reader.read_unchecked<std::uint16_t>();
-    case PlyType::int32: return reader.read_unchecked<std::int32_t>();
-    case PlyType::uint32: return reader.read_unchecked<std::uint32_t>();
-    case PlyType::float32: return reader.read_unchecked<float>();
-    case PlyType::float64: return reader.read_unchecked<double>();
+    case PlyType::int8: return static_cast<T>(reader.read_unchecked<std::int8_t>());
+    case PlyType::uint8: return static_cast<T>(reader.read_unchecked<std::uint8_t>());
+    case PlyType::int16: return static_cast<T>(reader.read_unchecked<std::int16_t>());
+    case PlyType::uint16: return static_cast<T>(reader.read_unchecked<std::uint16_t>());
+    case PlyType::int32: return static_cast<T>(reader.read_unchecked<std::int32_t>());
+    case PlyType::uint32: return static_cast<T>(reader.read_unchecked<std::uint32_t>());
+    case PlyType::float32: return static_cast<T>(reader.read_unchecked<float>());
+    case PlyType::float64: return static_cast<T>(reader.read_unchecked<double>());
   }
-  return 0.0;
-}
-
-std::int64_t read_binary_index(ByteReader& reader, PlyType type) {
-  switch (type) {
-    case PlyType::int8: return reader.read_unchecked<std::int8_t>();
-    case PlyType::uint8: return reader.read_unchecked<std::uint8_t>();
-    case PlyType::int16: return reader.read_unchecked<std::int16_t>();
-    case PlyType::uint16: return reader.read_unchecked<std::uint16_t>();
-    case PlyType::int32: return reader.read_unchecked<std::int32_t>();
-    case PlyType::uint32: return reader.read_unchecked<std::uint32_t>();
-    default: return 0;  // classify() admits only integer index types
-  }
+  return T{};
 }
 
 // Appends the triangles of one strip (items, -1 restarts a strip); the stitching triangles that repeat a
@@ -285,7 +275,7 @@ PolygonSoup read_binary_body(std::string_view bytes, const PlyHeader& header, co
         const PlyProperty& property = element.properties[p];
         if (!property.list_count_type) {
           reader.require(size_of(property.type), "a PLY property");
-          double value = read_binary_value(reader, property.type);
+          double value = read_binary<double>(reader, property.type);
           if (element.role == ElementRole::vertices) {
             for (std::size_t axis = 0; axis < 3; ++axis) {
               if (element.position_property[axis] == p) position[axis] = value;
@@ -294,7 +284,7 @@ PolygonSoup read_binary_body(std::string_view bytes, const PlyHeader& header, co
           continue;
         }
         reader.require(size_of(*property.list_count_type), "a PLY list count");
-        const std::int64_t count = read_binary_index(reader, *property.list_count_type);
+        const std::int64_t count = read_binary<std::int64_t>(reader, *property.list_count_type);
         if (count < 0) {
           throw ParseError("parse-error", "negative list length in PLY element '" + printable(element.name) +
                                               "' record " + std::to_string(r));
@@ -314,7 +304,7 @@ PolygonSoup read_binary_body(std::string_view bytes, const PlyHeader& header, co
         }
         reader.require(length * size_of(property.type), "a PLY index list");
         items.clear();
-        for (std::uint64_t i = 0; i < length; ++i) items.push_back(read_binary_index(reader, property.type));
+        for (std::uint64_t i = 0; i < length; ++i) items.push_back(read_binary<std::int64_t>(reader, property.type));
         if (element.role == ElementRole::faces) {
           for (std::int64_t v : items) soup.add_polygon_corner(v);
           soup.close_polygon();
