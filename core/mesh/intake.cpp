@@ -38,30 +38,24 @@ std::uint32_t halfedge_to(const std::vector<Triangle>& triangles, std::uint32_t 
 
 EdgeTable build_edge_table(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
   const auto halfedge_count = static_cast<std::uint32_t>(3 * triangles.size());
-  // Counting sort of halfedges by their smaller endpoint.
+  auto low = [&](std::uint32_t h) { return std::min(halfedge_from(triangles, h), halfedge_to(triangles, h)); };
+  auto high = [&](std::uint32_t h) { return std::max(halfedge_from(triangles, h), halfedge_to(triangles, h)); };
+  // Counting sort of halfedges by their smaller endpoint, straight into the table's halfedge list.
   std::vector<std::uint32_t> bucket_start(vertex_count + 1, 0);
-  for (std::uint32_t h = 0; h < halfedge_count; ++h) {
-    ++bucket_start[std::min(halfedge_from(triangles, h), halfedge_to(triangles, h)) + 1];
-  }
+  for (std::uint32_t h = 0; h < halfedge_count; ++h) ++bucket_start[low(h) + 1];
   std::partial_sum(bucket_start.begin(), bucket_start.end(), bucket_start.begin());
-  std::vector<std::uint32_t> by_low(halfedge_count);
-  {
-    std::vector<std::uint32_t> fill(bucket_start.begin(), bucket_start.end() - 1);
-    for (std::uint32_t h = 0; h < halfedge_count; ++h) {
-      by_low[fill[std::min(halfedge_from(triangles, h), halfedge_to(triangles, h))]++] = h;
-    }
-  }
   EdgeTable table;
-  table.halfedge_edge.assign(halfedge_count, no_index);
-  table.halfedges.reserve(halfedge_count);
+  table.halfedges.resize(halfedge_count);
+  for (std::uint32_t h = 0; h < halfedge_count; ++h) table.halfedges[bucket_start[low(h)]++] = h;
+  // Each bucket_start[v] now holds the end of bucket v, that is the start of bucket v + 1.
+  table.halfedge_edge.resize(halfedge_count);
   table.offsets.reserve(halfedge_count / 2 + 2);
   table.ends.reserve(halfedge_count / 2 + 1);
-  auto high = [&](std::uint32_t h) {
-    return std::max(halfedge_from(triangles, h), halfedge_to(triangles, h));
-  };
-  for (std::size_t low = 0; low < vertex_count; ++low) {
-    auto first = by_low.begin() + bucket_start[low];
-    auto last = by_low.begin() + bucket_start[low + 1];
+  std::uint32_t bucket_begin = 0;
+  for (std::size_t vertex = 0; vertex < vertex_count; ++vertex) {
+    auto first = table.halfedges.begin() + bucket_begin;
+    auto last = table.halfedges.begin() + bucket_start[vertex];
+    bucket_begin = bucket_start[vertex];
     // Buckets hold a vertex's few edges; sorting keeps a hub vertex of a huge fan at k·log k.
     std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) {
       return high(a) != high(b) ? high(a) < high(b) : a < b;
@@ -69,15 +63,12 @@ EdgeTable build_edge_table(const std::vector<Triangle>& triangles, std::size_t v
     for (auto it = first; it != last;) {
       const std::uint32_t other = high(*it);
       const auto edge = static_cast<std::uint32_t>(table.ends.size());
-      table.ends.push_back({static_cast<std::uint32_t>(low), other});
-      table.offsets.push_back(static_cast<std::uint32_t>(table.halfedges.size()));
-      for (; it != last && high(*it) == other; ++it) {
-        table.halfedge_edge[*it] = edge;
-        table.halfedges.push_back(*it);
-      }
+      table.ends.push_back({static_cast<std::uint32_t>(vertex), other});
+      table.offsets.push_back(static_cast<std::uint32_t>(it - table.halfedges.begin()));
+      for (; it != last && high(*it) == other; ++it) table.halfedge_edge[*it] = edge;
     }
   }
-  table.offsets.push_back(static_cast<std::uint32_t>(table.halfedges.size()));
+  table.offsets.push_back(halfedge_count);
   return table;
 }
 
@@ -93,9 +84,11 @@ std::string join_summary(const std::vector<Defect>& defects) {
 
 class Intake {
  public:
-  Intake(const PolygonSoup& soup, const IntakeOptions& options) : soup_(soup), options_(options) {}
+  // Fills `result` in place: OpenMesh's mesh has no move constructor, so returning one would copy it.
+  Intake(const PolygonSoup& soup, const IntakeOptions& options, IntakeResult& result)
+      : soup_(soup), options_(options), report_(result.report), mesh_(result.mesh) {}
 
-  IntakeResult run() {
+  void run() {
     report_.input_vertices = soup_.vertex_count();
     report_.input_faces = soup_.polygon_count();
     check_indices_and_coordinates();
@@ -111,7 +104,6 @@ class Intake {
     build_topology();
     summarise_components();
     if (options_.mode == IntakeMode::strict) report_.repairs.clear();
-    return {std::move(mesh_), std::move(report_)};
   }
 
  private:
@@ -646,8 +638,8 @@ class Intake {
 
   const PolygonSoup& soup_;
   const IntakeOptions& options_;
-  IntakeReport report_;
-  SurfaceMesh mesh_;
+  IntakeReport& report_;
+  SurfaceMesh& mesh_;
 
   std::vector<bool> referenced_;              // per user vertex: named by some polygon
   std::vector<std::uint32_t> weld_;           // per user vertex: the vertex it was welded into
@@ -664,7 +656,9 @@ class Intake {
 }  // namespace
 
 IntakeResult build_mesh(const PolygonSoup& soup, const IntakeOptions& options) {
-  return Intake(soup, options).run();
+  IntakeResult result;
+  Intake(soup, options, result).run();
+  return result;
 }
 
 }  // namespace flatcut

@@ -1,4 +1,5 @@
-// Disjoint sets over 0..n-1 with path halving and union by size: near-constant time per operation.
+// Disjoint sets over 0..n-1 with path halving, the larger index joining the smaller: near-constant time
+// per operation on mesh-shaped inputs, at one array of memory.
 #pragma once
 
 #include <cstdint>
@@ -10,7 +11,7 @@ namespace flatcut {
 
 class UnionFind {
  public:
-  explicit UnionFind(std::uint32_t count) : parent_(count), size_(count, 1) {
+  explicit UnionFind(std::uint32_t count) : parent_(count) {
     std::iota(parent_.begin(), parent_.end(), 0u);
   }
 
@@ -26,14 +27,12 @@ class UnionFind {
     a = find(a);
     b = find(b);
     if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
+    if (a > b) std::swap(a, b);
     parent_[b] = a;
-    size_[a] += size_[b];
   }
 
  private:
   std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> size_;
 };
 
 }  // namespace flatcut
