@@ -3,6 +3,8 @@
 #include <span>
 #include <string_view>
 
+#include "cli/cut_arguments.h"
+#include "cli/cut_command.h"
 #include "cli/exit_codes.h"
 #include "cli/info_command.h"
 #include "cli/mesh_arguments.h"
@@ -13,6 +15,7 @@ constexpr const char* usage =
     "usage: flatcut COMMAND [arguments]\n"
     "commands:\n"
     "  info MESH     counts, pieces, defects and repairs of a mesh (OBJ, OFF, PLY, STL)\n"
+    "  cut MESH      seams through the high-curvature vertices, and the mesh opened along them\n"
     "Run 'flatcut COMMAND --help' for a command's options.\n"
     "Exit codes: 0 ok, 2 usage error, 3 bad input.\n";
 
@@ -39,6 +42,13 @@ int main(int argc, char** argv) {
         return exit_ok;
       }
       return run_info(rest);
+    }
+    if (command == "cut") {
+      if (wants_help) {
+        std::cout << cut_help << mesh_options_help << cut_options_help;
+        return exit_ok;
+      }
+      return run_cut(rest);
     }
     throw UsageError("unknown command '" + std::string(command) + "'");
   } catch (const UsageError& error) {

@@ -1,6 +1,11 @@
 # The geometry library: no networking, no JSON. Linked by the command-line tool, the server, the tests,
 # the benchmarks and the fuzzers.
 add_library(flatcut_core
+  algorithms/cut_graph.cpp
+  algorithms/distance_map.cpp
+  algorithms/gaussian_curvature.cpp
+  algorithms/open_along_seams.cpp
+  algorithms/seam_path.cpp
   errors.cpp
   io/mesh_reader.cpp
   io/obj_reader.cpp
@@ -9,9 +14,12 @@ add_library(flatcut_core
   io/read_limits.cpp
   io/stl_reader.cpp
   io/text_scanner.cpp
+  mesh/component_summary.cpp
   mesh/defect.cpp
   mesh/intake.cpp
+  mesh/mesh_graph.cpp
   mesh/polygon_soup.cpp
+  pipeline/cut_pipeline.cpp
 )
 target_include_directories(flatcut_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE flatcut_warnings)

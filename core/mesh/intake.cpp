@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/mesh/component_summary.h"
 #include "core/mesh/union_find.h"
 
 namespace flatcut {
@@ -102,7 +103,7 @@ class Intake {
     split_fans_and_compact();
     refuse_if(options_.mode == IntakeMode::strict && !report_.defects.empty());
     build_topology();
-    summarise_components();
+    mesh_.components = summarise_components(mesh_.topology, mesh_.face_component, component_count_);
     if (options_.mode == IntakeMode::strict) report_.repairs.clear();
   }
 
@@ -608,31 +609,6 @@ class Intake {
         // Every earlier step exists to make this impossible.
         throw std::logic_error("internal error: OpenMesh refused cleaned face " + std::to_string(t));
       }
-    }
-  }
-
-  void summarise_components() {
-    const TriMesh& topology = mesh_.topology;
-    std::vector<ComponentInfo>& components = mesh_.components;
-    components.assign(component_count_, {});
-    for (auto f : topology.faces()) ++components[mesh_.face_component[static_cast<std::size_t>(f.idx())]].faces;
-    auto component_of = [&](OpenMesh::SmartHalfedgeHandle h) {
-      auto face = h.face().is_valid() ? h.face() : h.opp().face();
-      return mesh_.face_component[static_cast<std::size_t>(face.idx())];
-    };
-    for (auto v : topology.vertices()) ++components[component_of(v.halfedge())].vertices;
-    for (auto e : topology.edges()) ++components[component_of(e.h0())].edges;
-    std::vector<bool> seen(topology.n_halfedges(), false);
-    for (auto h : topology.halfedges()) {
-      if (!h.is_boundary() || seen[static_cast<std::size_t>(h.idx())]) continue;
-      ++components[component_of(h)].boundary_loops;
-      for (auto walk = h; !seen[static_cast<std::size_t>(walk.idx())]; walk = walk.next()) {
-        seen[static_cast<std::size_t>(walk.idx())] = true;
-      }
-    }
-    for (ComponentInfo& c : components) {
-      c.euler_characteristic = std::int64_t{c.vertices} - std::int64_t{c.edges} + std::int64_t{c.faces};
-      c.genus = (2 - c.euler_characteristic - std::int64_t{c.boundary_loops}) / 2;
     }
   }
 

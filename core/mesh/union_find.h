@@ -23,12 +23,14 @@ class UnionFind {
     return x;
   }
 
-  void unite(std::uint32_t a, std::uint32_t b) {
+  // Joins the sets of a and b; false if they were one set already.
+  bool unite(std::uint32_t a, std::uint32_t b) {
     a = find(a);
     b = find(b);
-    if (a == b) return;
+    if (a == b) return false;
     if (a > b) std::swap(a, b);
     parent_[b] = a;
+    return true;
   }
 
  private:

@@ -1,0 +1,269 @@
+#include "core/algorithms/cut_graph.h"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <stdexcept>
+
+#include "core/algorithms/seam_path.h"
+#include "core/mesh/union_find.h"
+
+namespace flatcut {
+
+const char* to_string(SeamReason reason) {
+  switch (reason) {
+    case SeamReason::curvature: return "curvature";
+    case SeamReason::closed_seed: return "closed_seed";
+    case SeamReason::loop_join: return "loop_join";
+    case SeamReason::handle: return "handle";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::uint32_t edge_between(const MeshGraph& graph, std::uint32_t a, std::uint32_t b) {
+  const auto neighbours = graph.neighbours(a);
+  for (std::size_t i = 0; i < neighbours.size(); ++i) {
+    if (neighbours[i] == b) return graph.neighbour_edges(a)[i];
+  }
+  throw std::logic_error("cut graph: vertices " + std::to_string(a) + " and " + std::to_string(b) + " share no edge");
+}
+
+class CutBuilder {
+ public:
+  CutBuilder(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options)
+      : graph_(graph), kappa_(kappa), options_(options) {
+    result_.seam_edge.assign(graph.edge_count(), false);
+    on_cut_.assign(graph.vertex_count(), false);
+    for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
+      if (graph.boundary_vertex[v]) add_to_cut(v);
+    }
+  }
+
+  CutGraph run() {
+    seed_closed_components();
+    join_boundary_loops();
+    cut_through_candidates();
+    extend_lone_seed_edges();
+    cut_handles();
+    return std::move(result_);
+  }
+
+ private:
+  void add_to_cut(std::uint32_t v) {
+    if (!on_cut_[v]) cut_vertices_.push_back(v);
+    on_cut_[v] = true;
+  }
+
+  void add_seam(Seam seam) {
+    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
+      result_.seam_edge[edge_between(graph_, seam.vertices[i], seam.vertices[i + 1])] = true;
+    }
+    for (std::uint32_t v : seam.vertices) add_to_cut(v);
+    result_.seams.push_back(std::move(seam));
+  }
+
+  // Section 4.4, closed surfaces: the initial cut edge e_init is the shortest edge at the vertex of
+  // largest kappa (after Gu et al.'s geometry images).
+  void seed_closed_components() {
+    const std::size_t components = graph_.component_count();
+    std::vector<bool> has_boundary(components, false);
+    std::vector<std::uint32_t> apex(components, UINT32_MAX);
+    for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
+      const std::uint32_t c = graph_.vertex_component[v];
+      if (graph_.boundary_vertex[v]) has_boundary[c] = true;
+      if (apex[c] == UINT32_MAX || kappa_[v] > kappa_[apex[c]]) apex[c] = v;
+    }
+    for (std::size_t c = 0; c < components; ++c) {
+      if (has_boundary[c] || apex[c] == UINT32_MAX) continue;
+      const std::uint32_t v = apex[c];
+      const auto neighbours = graph_.neighbours(v);
+      const auto edges = graph_.neighbour_edges(v);
+      std::size_t shortest = 0;
+      for (std::size_t i = 1; i < neighbours.size(); ++i) {
+        if (graph_.edge_length[edges[i]] < graph_.edge_length[edges[shortest]]) shortest = i;
+      }
+      add_seam({{v, neighbours[shortest]}, SeamReason::closed_seed, v, kappa_[v]});
+    }
+  }
+
+  // Section 4.4, several boundary loops: the map B' has only the loops joined so far as seeds; the
+  // vertex of another loop with the smallest weight starts the shortest cut to them.
+  void join_boundary_loops() {
+    std::vector<std::int64_t> loop_of(graph_.vertex_count(), -1);
+    std::vector<std::vector<std::uint32_t>> loops;
+    std::vector<std::uint32_t> loop_component;
+    for (std::uint32_t start = 0; start < graph_.vertex_count(); ++start) {
+      if (!graph_.boundary_vertex[start] || loop_of[start] >= 0) continue;
+      const auto id = static_cast<std::int64_t>(loops.size());
+      loops.emplace_back();
+      loop_component.push_back(graph_.vertex_component[start]);
+      // Walk the loop: the intake left every boundary vertex with exactly two boundary edges.
+      for (std::uint32_t at = start; at != UINT32_MAX;) {
+        loop_of[at] = id;
+        loops.back().push_back(at);
+        std::uint32_t next = UINT32_MAX;
+        const auto neighbours = graph_.neighbours(at);
+        const auto edges = graph_.neighbour_edges(at);
+        for (std::size_t i = 0; i < neighbours.size(); ++i) {
+          if (graph_.boundary_edge[edges[i]] && loop_of[neighbours[i]] < 0) {
+            next = neighbours[i];
+            break;
+          }
+        }
+        at = next;
+      }
+    }
+    for (std::size_t c = 0; c < graph_.component_count(); ++c) {
+      std::vector<std::size_t> in_component;
+      for (std::size_t l = 0; l < loops.size(); ++l) {
+        if (loop_component[l] == c) in_component.push_back(l);
+      }
+      if (in_component.size() < 2) continue;
+      std::vector<bool> joined(loops.size(), false);
+      joined[in_component[0]] = true;
+      DistanceMap map(graph_, options_.map);
+      map.reset(loops[in_component[0]]);
+      for (std::size_t round = 1; round < in_component.size(); ++round) {
+        std::uint32_t closest = UINT32_MAX;
+        for (std::size_t l : in_component) {
+          if (joined[l]) continue;
+          for (std::uint32_t v : loops[l]) {
+            if (closest == UINT32_MAX || map[v] < map[closest]) closest = v;
+          }
+        }
+        SeamPath path = descend_to_seeds(graph_, map, closest);
+        result_.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
+        const auto loop = static_cast<std::size_t>(loop_of[closest]);
+        joined[loop] = true;
+        map.add_seeds(path.vertices);
+        map.add_seeds(loops[loop]);
+        add_seam({std::move(path.vertices), SeamReason::loop_join, closest, 0.0});
+      }
+    }
+  }
+
+  // Section 4.2, DetermineCuttingPathReducingStretch: candidates in a min-heap by their weight; each path
+  // joins the cut and the map is updated before the next candidate is taken.
+  void cut_through_candidates() {
+    for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
+      if (!graph_.boundary_vertex[v]) result_.kappa_max = std::max(result_.kappa_max, kappa_[v]);
+    }
+    result_.epsilon = options_.epsilon ? *options_.epsilon : options_.epsilon_ratio * result_.kappa_max;
+    // Only positive curvature is cut: where kappa_max is negative (a saddle) the ratio would otherwise
+    // select the least negative vertices.
+    for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
+      if (!graph_.boundary_vertex[v] && kappa_[v] > result_.epsilon && kappa_[v] > 0.0) {
+        result_.candidates.push_back(v);
+      }
+    }
+    if (result_.candidates.empty()) return;
+    DistanceMap map(graph_, options_.map);
+    map.reset(cut_vertices_);
+    using Entry = std::pair<double, std::uint32_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+    for (std::uint32_t v : result_.candidates) heap.emplace(map[v], v);
+    while (!heap.empty()) {
+      const auto [weight, v] = heap.top();
+      heap.pop();
+      if (map.is_seed(v)) continue;  // an earlier path already passes through it
+      if (weight != map[v]) {       // lowered by an earlier path: re-queue at its current weight
+        heap.emplace(map[v], v);
+        continue;
+      }
+      SeamPath path = descend_to_seeds(graph_, map, v);
+      result_.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
+      map.add_seeds(path.vertices);
+      add_seam({std::move(path.vertices), SeamReason::curvature, v, kappa_[v]});
+    }
+  }
+
+  // A closed piece whose only cut is its initial edge would stay closed: the two sides of one edge share
+  // both ends, and opening needs a vertex between them. The seed grows by the shortest edge at its far
+  // end, so that the cut is a path of two edges and opens to a disk.
+  void extend_lone_seed_edges() {
+    std::vector<std::size_t> cuts_in_component(graph_.component_count(), 0);
+    for (const Seam& seam : result_.seams) ++cuts_in_component[graph_.vertex_component[seam.vertices[0]]];
+    for (Seam& seam : result_.seams) {
+      if (seam.reason != SeamReason::closed_seed || cuts_in_component[graph_.vertex_component[seam.vertex]] != 1) continue;
+      const std::uint32_t far_end = seam.vertices[1];
+      const auto neighbours = graph_.neighbours(far_end);
+      const auto edges = graph_.neighbour_edges(far_end);
+      std::size_t shortest = neighbours.size();
+      for (std::size_t i = 0; i < neighbours.size(); ++i) {
+        if (neighbours[i] == seam.vertices[0]) continue;
+        if (shortest == neighbours.size() || graph_.edge_length[edges[i]] < graph_.edge_length[edges[shortest]]) shortest = i;
+      }
+      seam.vertices.push_back(neighbours[shortest]);
+      result_.seam_edge[edges[shortest]] = true;
+      add_to_cut(neighbours[shortest]);
+    }
+  }
+
+  // Handles, which the paper does not treat: a greedy tree-cotree decomposition (Erickson and
+  // Whittlesey 2005) rooted at the whole cut. T is the shortest-path tree to the cut, T* a maximum
+  // spanning tree of the dual edges that neither cross the cut nor lie in T, weighted by the length of
+  // the loop each edge closes; each edge left over closes one of the 2g shortest loops that, cut open,
+  // leave a disk.
+  void cut_handles() {
+    const bool any_handle = std::any_of(graph_.component_genus.begin(), graph_.component_genus.end(),
+                                        [](std::int64_t genus) { return genus > 0; });
+    if (!any_handle) return;
+    DistanceMap map(graph_, DistanceMapMethod::exact);
+    map.reset(cut_vertices_);
+    const std::size_t vertex_count = graph_.vertex_count();
+    std::vector<std::uint32_t> parent(vertex_count, UINT32_MAX);
+    std::vector<bool> tree_edge(graph_.edge_count(), false);
+    for (std::uint32_t v = 0; v < vertex_count; ++v) {
+      if (map.is_seed(v)) continue;
+      const auto neighbours = graph_.neighbours(v);
+      const auto edges = graph_.neighbour_edges(v);
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < neighbours.size(); ++i) {
+        if (map[neighbours[i]] + graph_.edge_length[edges[i]] < map[neighbours[best]] + graph_.edge_length[edges[best]]) best = i;
+      }
+      parent[v] = neighbours[best];
+      tree_edge[edges[best]] = true;
+    }
+    std::vector<std::uint32_t> dual_edges;
+    for (std::uint32_t e = 0; e < graph_.edge_count(); ++e) {
+      if (!graph_.boundary_edge[e] && !result_.seam_edge[e] && !tree_edge[e]) dual_edges.push_back(e);
+    }
+    auto loop_length = [&](std::uint32_t e) {
+      return map[graph_.edges[e][0]] + map[graph_.edges[e][1]] + graph_.edge_length[e];
+    };
+    std::stable_sort(dual_edges.begin(), dual_edges.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return loop_length(a) > loop_length(b); });
+    UnionFind faces(static_cast<std::uint32_t>(graph_.face_count()));
+    std::vector<std::uint32_t> leftover;
+    for (std::uint32_t e : dual_edges) {
+      if (!faces.unite(graph_.edge_faces[e][0], graph_.edge_faces[e][1])) leftover.push_back(e);
+    }
+    // Shortest loops first, so that a later loop can reuse the seams of an earlier one.
+    std::reverse(leftover.begin(), leftover.end());
+    for (std::uint32_t e : leftover) {
+      std::vector<std::uint32_t> vertices;
+      for (std::uint32_t at = graph_.edges[e][0]; at != UINT32_MAX; at = parent[at]) vertices.push_back(at);
+      std::reverse(vertices.begin(), vertices.end());
+      for (std::uint32_t at = graph_.edges[e][1]; at != UINT32_MAX; at = parent[at]) vertices.push_back(at);
+      add_seam({std::move(vertices), SeamReason::handle, graph_.edges[e][0], 0.0});
+    }
+  }
+
+  const MeshGraph& graph_;
+  std::span<const double> kappa_;
+  const CutOptions& options_;
+  CutGraph result_;
+  std::vector<bool> on_cut_;                 // boundary and seam vertices
+  std::vector<std::uint32_t> cut_vertices_;  // the same, as a list
+};
+
+}  // namespace
+
+CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options) {
+  return CutBuilder(graph, kappa, options).run();
+}
+
+}  // namespace flatcut

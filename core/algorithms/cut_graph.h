@@ -1,0 +1,56 @@
+// The seams (paper sections 4.1, 4.2 and the closed-surface and loop parts of 4.4, plus handles, which
+// the paper leaves out): cuts along mesh edges that pass through every vertex of high Gaussian curvature
+// and leave every piece of the mesh a topological disk once it is opened along them.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "core/algorithms/distance_map.h"
+#include "core/mesh/mesh_graph.h"
+
+namespace flatcut {
+
+enum class SeamReason {
+  curvature,    // from a candidate vertex (kappa > epsilon) to the boundary (section 4.2)
+  closed_seed,  // the initial cut edge of a closed piece, at its vertex of largest kappa (section 4.4);
+                // extended by one more edge when nothing else is cut there, since a cut of one edge
+                // opens nothing
+  loop_join,    // the shortest cut joining two boundary loops, by the map B' of one loop (section 4.4)
+  handle,       // a shortest non-contractible loop through the cuts, one per handle generator
+};
+
+const char* to_string(SeamReason reason);
+
+struct Seam {
+  std::vector<std::uint32_t> vertices;  // mesh vertices along the seam, consecutive ones joined by an edge
+  SeamReason reason = SeamReason::curvature;
+  std::uint32_t vertex = 0;             // curvature and closed_seed: the vertex it was cut for
+  double kappa = 0.0;                   // that vertex's curvature
+};
+
+struct CutOptions {
+  // Candidates are the vertices with kappa > epsilon, epsilon = epsilon_ratio * kappa_max (the paper's
+  // 0.8). A larger ratio gives fewer, shorter cuts.
+  double epsilon_ratio = 0.8;
+  // An absolute epsilon, when set, replaces the ratio.
+  std::optional<double> epsilon;
+  // The boundary distance map that orders the candidates and guides the paths.
+  DistanceMapMethod map = DistanceMapMethod::adaptive;
+};
+
+struct CutGraph {
+  std::vector<Seam> seams;          // in the order they were cut
+  std::vector<bool> seam_edge;      // per mesh edge: cut (boundary edges are not seams)
+  double kappa_max = 0.0;           // largest kappa over interior vertices
+  double epsilon = 0.0;             // the threshold used
+  std::vector<std::uint32_t> candidates;  // vertices with kappa > epsilon, by vertex id
+  std::size_t descent_fallbacks = 0;      // paths the exact shortest path had to finish
+};
+
+// kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.
+CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options = {});
+
+}  // namespace flatcut

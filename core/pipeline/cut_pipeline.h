@@ -1,0 +1,39 @@
+// A cut job end to end: intake, flat arrays, curvature, seams, opening. The command-line tool and the
+// service call this and only turn its result into their own formats.
+#pragma once
+
+#include "core/algorithms/cut_graph.h"
+#include "core/algorithms/gaussian_curvature.h"
+#include "core/algorithms/open_along_seams.h"
+#include "core/mesh/intake.h"
+#include "core/mesh/mesh_graph.h"
+
+namespace flatcut {
+
+struct CutJobOptions {
+  IntakeOptions intake;
+  CurvatureOptions curvature;
+  CutOptions cut;
+};
+
+struct StageTimings {  // milliseconds of wall time
+  double load = 0.0;       // intake (validation, repair, building the mesh and its arrays)
+  double curvature = 0.0;
+  double map = 0.0;        // the first boundary distance map, on its own
+  double cut = 0.0;        // seams and opening, maps included
+  double total = 0.0;
+};
+
+struct CutJobResult {
+  IntakeResult intake;
+  MeshGraph graph;
+  std::vector<double> kappa;  // per mesh vertex
+  CutGraph cut;
+  OpenedMesh opened;
+  StageTimings timings;
+};
+
+// Throws what build_mesh() throws for a refused mesh.
+CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options = {});
+
+}  // namespace flatcut

@@ -1,0 +1,72 @@
+#include "server/codec/result_json.h"
+
+#include <algorithm>
+#include <set>
+
+#include "server/codec/report_json.h"
+
+namespace flatcut {
+
+nlohmann::json cut_result_json(const CutJobResult& result, const CutJobOptions& options) {
+  const std::vector<std::uint32_t>& source = result.intake.mesh.source_vertex;
+  const MeshGraph& graph = result.graph;
+
+  nlohmann::json input = input_summary_json(result.intake);
+
+  nlohmann::json params = {
+      {"mode", options.intake.mode == IntakeMode::strict ? "strict" : "repair"},
+      {"epsilon_ratio", options.cut.epsilon_ratio},
+      {"epsilon", options.cut.epsilon ? nlohmann::json(*options.cut.epsilon) : nlohmann::json(nullptr)},
+      {"map", to_string(options.cut.map)},
+      {"zero_area_tolerance", options.intake.zero_area_tolerance},
+      {"flat_deficit_tolerance", options.curvature.flat_deficit_tolerance},
+      {"max_bytes", options.intake.limits.max_bytes},
+      {"max_vertices", options.intake.limits.max_vertices},
+      {"max_faces", options.intake.limits.max_faces},
+      {"max_face_vertices", options.intake.limits.max_face_vertices}};
+
+  nlohmann::json candidates = nlohmann::json::array();
+  for (std::uint32_t v : result.cut.candidates) candidates.push_back(source[v]);
+  nlohmann::json curvature = {
+      {"kappa_max", result.cut.kappa_max}, {"epsilon", result.cut.epsilon}, {"candidates", candidates}};
+
+  std::set<std::array<std::uint32_t, 2>> edges;
+  double length = 0.0;
+  for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
+    if (!result.cut.seam_edge[e]) continue;
+    length += graph.edge_length[e];
+    const std::uint32_t a = source[graph.edges[e][0]], b = source[graph.edges[e][1]];
+    edges.insert({std::min(a, b), std::max(a, b)});
+  }
+  nlohmann::json paths = nlohmann::json::array();
+  for (const Seam& seam : result.cut.seams) {
+    nlohmann::json vertices = nlohmann::json::array();
+    for (std::uint32_t v : seam.vertices) vertices.push_back(source[v]);
+    nlohmann::json path = {{"vertices", vertices}, {"reason", to_string(seam.reason)}};
+    if (seam.reason == SeamReason::curvature || seam.reason == SeamReason::closed_seed) {
+      path["vertex"] = source[seam.vertex];
+      path["kappa"] = seam.kappa;
+    }
+    paths.push_back(path);
+  }
+  nlohmann::json seams = {{"edges", edges}, {"paths", paths}, {"length", length},
+                          {"descent_fallbacks", result.cut.descent_fallbacks}};
+
+  nlohmann::json source_vertex = nlohmann::json::array();
+  for (std::uint32_t v : result.opened.source_vertex) source_vertex.push_back(source[v]);
+  nlohmann::json pieces = nlohmann::json::array();
+  for (const ComponentInfo& piece : result.opened.pieces) pieces.push_back(to_json(piece));
+  nlohmann::json pattern = {{"faces", result.opened.faces},
+                            {"source_face", result.intake.mesh.source_face},
+                            {"source_vertex", source_vertex},
+                            {"piece", result.opened.piece},
+                            {"pieces", pieces}};
+
+  const StageTimings& t = result.timings;
+  nlohmann::json timings = {{"load", t.load}, {"curvature", t.curvature}, {"map", t.map}, {"cut", t.cut}, {"total", t.total}};
+
+  return {{"format", "flatcut.result/1"}, {"input", input},     {"params", params},   {"curvature", curvature},
+          {"seams", seams},               {"pattern", pattern}, {"timings_ms", timings}};
+}
+
+}  // namespace flatcut

@@ -1,0 +1,13 @@
+// The result document "flatcut.result/1" of a cut job, shared by the command-line tool, the service and
+// the clients. Every vertex and face number in it is the user's own (as in the uploaded file).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "core/pipeline/cut_pipeline.h"
+
+namespace flatcut {
+
+nlohmann::json cut_result_json(const CutJobResult& result, const CutJobOptions& options);
+
+}  // namespace flatcut

@@ -1,0 +1,209 @@
+// Meshes whose answers are known, generated in code, and the invariants every cut must satisfy.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <tuple>
+
+#include "core/algorithms/cut_graph.h"
+#include "core/mesh/intake.h"
+#include "core/mesh/polygon_soup.h"
+#include "core/pipeline/cut_pipeline.h"
+
+namespace flatcut::testing {
+
+struct Soup {
+  std::vector<Vec3> vertices;
+  std::vector<std::vector<std::int64_t>> faces;
+
+  std::int64_t add(Vec3 p) {
+    vertices.push_back(p);
+    return static_cast<std::int64_t>(vertices.size() - 1);
+  }
+  void append(const Soup& other) {
+    const auto base = static_cast<std::int64_t>(vertices.size());
+    vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+    for (auto face : other.faces) {
+      for (auto& v : face) v += base;
+      faces.push_back(face);
+    }
+  }
+  PolygonSoup polygon_soup() const { return soup_from_arrays(vertices, faces); }
+};
+
+// An (n+1) x (n+1) grid over [0, size]^2 lifted by height(x, y), split into triangles along alternating
+// diagonals. x_spacing warps the columns (1 = uniform).
+inline Soup height_field(int n, double size, const std::function<double(double, double)>& height,
+                         const std::function<double(double)>& warp = [](double t) { return t; }) {
+  Soup soup;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double x = size * warp(static_cast<double>(i) / n), y = size * static_cast<double>(j) / n;
+      soup.add({x, y, height(x, y)});
+    }
+  }
+  auto id = [n](int i, int j) { return static_cast<std::int64_t>(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if ((i + j) % 2 == 0) {
+        soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        soup.faces.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
+        soup.faces.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    }
+  }
+  return soup;
+}
+
+// A cone over a disk of `rings` rings and `sectors` sectors: apex at height h above the centre. Every
+// face of a sector lies in one plane, so all curvature sits at the apex.
+inline Soup cone(int rings, int sectors, double radius, double h) {
+  Soup soup;
+  const std::int64_t apex = soup.add({0, 0, h});
+  for (int r = 1; r <= rings; ++r) {
+    for (int s = 0; s < sectors; ++s) {
+      const double t = static_cast<double>(r) / rings, a = 2 * std::numbers::pi * s / sectors;
+      soup.add({radius * t * std::cos(a), radius * t * std::sin(a), h * (1 - t)});
+    }
+  }
+  auto id = [&](int r, int s) { return r == 0 ? apex : 1 + (r - 1) * sectors + (s % sectors); };
+  for (int s = 0; s < sectors; ++s) soup.faces.push_back({apex, id(1, s), id(1, s + 1)});
+  for (int r = 1; r < rings; ++r) {
+    for (int s = 0; s < sectors; ++s) {
+      soup.faces.push_back({id(r, s), id(r + 1, s), id(r + 1, s + 1)});
+      soup.faces.push_back({id(r, s), id(r + 1, s + 1), id(r, s + 1)});
+    }
+  }
+  return soup;
+}
+
+// An open cylinder: `rings` + 1 circles of `sides` vertices, two boundary loops.
+inline Soup open_cylinder(int rings, int sides, double radius, double height) {
+  Soup soup;
+  for (int r = 0; r <= rings; ++r) {
+    for (int s = 0; s < sides; ++s) {
+      const double a = 2 * std::numbers::pi * s / sides;
+      soup.add({radius * std::cos(a), radius * std::sin(a), height * r / rings});
+    }
+  }
+  auto id = [&](int r, int s) { return static_cast<std::int64_t>(r * sides + (s % sides)); };
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < sides; ++s) {
+      soup.faces.push_back({id(r, s), id(r, s + 1), id(r + 1, s + 1)});
+      soup.faces.push_back({id(r, s), id(r + 1, s + 1), id(r + 1, s)});
+    }
+  }
+  return soup;
+}
+
+// A torus of `rings` x `sides` quads, genus 1.
+inline Soup torus(int rings, int sides, double major, double minor) {
+  Soup soup;
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < sides; ++j) {
+      const double u = 2 * std::numbers::pi * i / rings, v = 2 * std::numbers::pi * j / sides;
+      soup.add({(major + minor * std::cos(v)) * std::cos(u), (major + minor * std::cos(v)) * std::sin(u), minor * std::sin(v)});
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<std::int64_t>((i % rings) * sides + (j % sides)); };
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < sides; ++j) soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  }
+  return soup;
+}
+
+// The surface of a set of unit voxels (filled[x][y][z]), as outward quads with shared corners. With no
+// two voxels touching along an edge only, the surface is manifold.
+inline Soup voxel_surface(const std::vector<std::tuple<int, int, int>>& voxels) {
+  std::map<std::tuple<int, int, int>, bool> filled;
+  for (const auto& v : voxels) filled[v] = true;
+  Soup soup;
+  std::map<std::tuple<int, int, int>, std::int64_t> corner;
+  auto vertex = [&](int x, int y, int z) {
+    auto [it, inserted] = corner.try_emplace({x, y, z}, 0);
+    if (inserted) it->second = soup.add({double(x), double(y), double(z)});
+    return it->second;
+  };
+  for (const auto& [x, y, z] : voxels) {
+    // Each face: neighbour offset and its corners in counter-clockwise order seen from outside.
+    const int faces[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    for (const auto& d : faces) {
+      if (filled.count({x + d[0], y + d[1], z + d[2]})) continue;
+      std::vector<std::int64_t> quad;
+      if (d[0] == 1) quad = {vertex(x + 1, y, z), vertex(x + 1, y + 1, z), vertex(x + 1, y + 1, z + 1), vertex(x + 1, y, z + 1)};
+      if (d[0] == -1) quad = {vertex(x, y, z), vertex(x, y, z + 1), vertex(x, y + 1, z + 1), vertex(x, y + 1, z)};
+      if (d[1] == 1) quad = {vertex(x, y + 1, z), vertex(x, y + 1, z + 1), vertex(x + 1, y + 1, z + 1), vertex(x + 1, y + 1, z)};
+      if (d[1] == -1) quad = {vertex(x, y, z), vertex(x + 1, y, z), vertex(x + 1, y, z + 1), vertex(x, y, z + 1)};
+      if (d[2] == 1) quad = {vertex(x, y, z + 1), vertex(x + 1, y, z + 1), vertex(x + 1, y + 1, z + 1), vertex(x, y + 1, z + 1)};
+      if (d[2] == -1) quad = {vertex(x, y, z), vertex(x, y + 1, z), vertex(x + 1, y + 1, z), vertex(x + 1, y, z)};
+      soup.faces.push_back(quad);
+    }
+  }
+  return soup;
+}
+
+// A slab of 5 x 3 voxels with two holes: a closed surface of genus 2.
+inline Soup two_holed_slab() {
+  std::vector<std::tuple<int, int, int>> voxels;
+  for (int x = 0; x < 5; ++x) {
+    for (int y = 0; y < 3; ++y) {
+      if (y == 1 && (x == 1 || x == 3)) continue;
+      voxels.emplace_back(x, y, 0);
+    }
+  }
+  return voxel_surface(voxels);
+}
+
+// A cube whose every side is split into 4 triangles around its centre: all 8 corners alike.
+inline Soup symmetric_cube() {
+  std::vector<std::tuple<int, int, int>> one = {{0, 0, 0}};
+  Soup quads = voxel_surface(one);
+  Soup soup;
+  soup.vertices = quads.vertices;
+  for (const auto& quad : quads.faces) {
+    Vec3 centre{0, 0, 0};
+    for (auto v : quad) {
+      for (int k = 0; k < 3; ++k) centre[static_cast<std::size_t>(k)] += quads.vertices[static_cast<std::size_t>(v)][static_cast<std::size_t>(k)] / 4;
+    }
+    const std::int64_t c = soup.add(centre);
+    for (std::size_t i = 0; i < 4; ++i) soup.faces.push_back({quad[i], quad[(i + 1) % 4], c});
+  }
+  return soup;
+}
+
+// The invariants of every cut: seams run along mesh edges, every candidate lies on a seam or the
+// boundary, and every opened piece is a topological disk (V - E + F = 1, one boundary loop).
+inline void expect_disks_through_candidates(const CutJobResult& result) {
+  const MeshGraph& graph = result.graph;
+  std::vector<bool> on_cut(graph.vertex_count(), false);
+  for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) on_cut[v] = graph.boundary_vertex[v];
+  for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
+    if (result.cut.seam_edge[e]) on_cut[graph.edges[e][0]] = on_cut[graph.edges[e][1]] = true;
+  }
+  for (const Seam& seam : result.cut.seams) {
+    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
+      const auto neighbours = graph.neighbours(seam.vertices[i]);
+      EXPECT_NE(std::find(neighbours.begin(), neighbours.end(), seam.vertices[i + 1]), neighbours.end())
+          << "seam step " << seam.vertices[i] << "-" << seam.vertices[i + 1] << " is not an edge";
+    }
+  }
+  for (std::uint32_t v : result.cut.candidates) EXPECT_TRUE(on_cut[v]) << "candidate " << v << " is not cut";
+  for (std::size_t p = 0; p < result.opened.pieces.size(); ++p) {
+    const ComponentInfo& piece = result.opened.pieces[p];
+    EXPECT_EQ(piece.euler_characteristic, 1) << "piece " << p << " is not a disk";
+    EXPECT_EQ(piece.boundary_loops, 1u) << "piece " << p << " has " << piece.boundary_loops << " boundary loops";
+  }
+  EXPECT_EQ(result.opened.faces.size(), graph.face_count());
+}
+
+inline std::size_t count_seams(const CutGraph& cut, SeamReason reason) {
+  return static_cast<std::size_t>(std::count_if(cut.seams.begin(), cut.seams.end(), [&](const Seam& s) { return s.reason == reason; }));
+}
+
+}  // namespace flatcut::testing
