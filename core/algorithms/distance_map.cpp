@@ -92,69 +92,116 @@ void DistanceMap::compute_basic() {
   }
 }
 
+// Vertices the event list is waiting on: relaxed, not yet passed, each filed under the round whose
+// threshold will pass it. A ring of rounds when T = l_max / l_min is moderate (every pending round lies
+// within T + 1 of the current one), a heap otherwise.
+class WaitingVertices {
+ public:
+  WaitingVertices(double longest_over_shortest) {
+    const double span = std::ceil(longest_over_shortest) + 2.0;
+    if (span <= ring_limit) ring_.resize(static_cast<std::size_t>(span));
+  }
+
+  void add(std::uint32_t v, std::uint64_t round) {
+    if (ring_.empty()) {
+      heap_.emplace(round, v);
+    } else {
+      ring_[round % ring_.size()].push_back(v);
+      ++ring_count_;
+    }
+  }
+
+  // Moves the vertices filed under `round` (and, from the heap, any earlier ones) into `out`.
+  void take(std::uint64_t round, std::vector<std::uint32_t>& out) {
+    if (ring_.empty()) {
+      while (!heap_.empty() && heap_.top().first <= round) {
+        out.push_back(heap_.top().second);
+        heap_.pop();
+      }
+      return;
+    }
+    auto& bucket = ring_[round % ring_.size()];
+    ring_count_ -= bucket.size();
+    out.insert(out.end(), bucket.begin(), bucket.end());
+    bucket.clear();
+  }
+
+  // The first round at or after `round` with a vertex filed, if any.
+  std::optional<std::uint64_t> next_round(std::uint64_t round) const {
+    if (ring_.empty()) return heap_.empty() ? std::nullopt : std::optional(std::max(round, heap_.top().first));
+    if (ring_count_ == 0) return std::nullopt;
+    for (std::uint64_t r = round;; ++r) {
+      if (!ring_[r % ring_.size()].empty()) return r;
+    }
+  }
+
+ private:
+  static constexpr double ring_limit = 1 << 16;
+  std::vector<std::vector<std::uint32_t>> ring_;
+  std::size_t ring_count_ = 0;
+  std::priority_queue<std::pair<std::uint64_t, std::uint32_t>, std::vector<std::pair<std::uint64_t, std::uint32_t>>,
+                      std::greater<>>
+      heap_;
+};
+
 // Algorithm AdaptiveMapGeneration (paper section 3.1). The printed loop ends "while (L_v = phi)", an OCR
 // slip for "while (L_v != phi)": the text says the list moves until it has crossed the whole surface.
 // Line 14's test is read as applying to every neighbour, relaxed or not, so that a vertex left behind
-// because its weight was still over the threshold is passed in a later round (line 18 keeps its
-// neighbour in the list for exactly that).
+// because its weight was still over the threshold lambda is passed in a later round; line 18 keeps its
+// neighbour in the list for exactly that.
 //
-// A round in which no vertex of the list was newly passed relaxes nothing new: it only raises the
-// threshold. Such rounds are skipped in one step, to the first threshold that passes a vertex, so that a
-// needle-short edge (a tiny l_min) cannot make the loop run for billions of empty rounds.
+// Kept in the list, a vertex of final weight relaxes nothing new: in each later round it only re-tests
+// its waiting neighbours against the raised threshold. Here the waiting vertices are filed under the
+// round whose threshold passes them (round r has lambda = r * l_min, and a vertex passes in the first
+// round with weight < lambda) instead of being re-tested every round, and rounds with nothing to do
+// are skipped. Each round therefore passes the same vertices with the same weights as the paper's loop,
+// but a needle-short edge (a tiny l_min) costs no empty rounds and a long wait costs no rescans.
 void DistanceMap::compute_adaptive() {
-  std::vector<bool> passed(seed_);
-  std::vector<bool> in_next(graph_.vertex_count(), false);
-  std::vector<std::uint32_t> list = seed_list_, next;
-  std::vector<bool> fresh(graph_.vertex_count(), false);  // passed in the previous round
-  for (std::uint32_t s : list) fresh[s] = true;
   const double step = shortest_edge_;
-  double round = 1.0;  // the threshold lambda is round * l_min
-  touched_ = list.size();
-  while (!list.empty()) {
-    const bool any_fresh = std::any_of(list.begin(), list.end(), [&](std::uint32_t k) { return fresh[k]; });
-    if (!any_fresh) {
-      // Nothing new to relax: jump to the first threshold above the lightest unpassed neighbour.
-      double lightest = infinity;
-      for (std::uint32_t k : list) {
-        for (std::uint32_t j : graph_.neighbours(k)) {
-          if (!passed[j]) lightest = std::min(lightest, weight_[j]);
-        }
-      }
-      if (lightest == infinity) break;
-      round = std::max(round, std::floor(lightest / step) + 1.0);
-    }
-    const double lambda = round * step;
-    for (std::uint32_t k : list) fresh[k] = false;
-    for (std::uint32_t k : list) {
+  const double longest = graph_.edge_length.empty() ? step : *std::max_element(graph_.edge_length.begin(), graph_.edge_length.end());
+  WaitingVertices waiting(longest / step);
+  std::vector<bool> passed(seed_);
+  std::vector<std::uint32_t> fresh = seed_list_, next, due;
+  auto round_passing = [step](double weight) { return static_cast<std::uint64_t>(std::floor(weight / step)) + 1; };
+  std::uint64_t round = 1;
+  touched_ = fresh.size();
+  while (true) {
+    const double lambda = static_cast<double>(round) * step;
+    // Lines 11-16: the newly passed vertices relax their neighbours.
+    for (std::uint32_t k : fresh) {
       const auto neighbours = graph_.neighbours(k);
       const auto edges = graph_.neighbour_edges(k);
       for (std::size_t i = 0; i < neighbours.size(); ++i) {
         const std::uint32_t j = neighbours[i];
+        if (passed[j]) {
+          weight_[j] = std::min(weight_[j], weight_[k] + graph_.edge_length[edges[i]]);
+          continue;
+        }
         const double through_k = weight_[k] + graph_.edge_length[edges[i]];
-        if (through_k < weight_[j]) weight_[j] = through_k;
-        if (!passed[j] && weight_[j] < lambda) {
-          passed[j] = true;
-          fresh[j] = true;
-          in_next[j] = true;
-          next.push_back(j);
-          ++touched_;
+        if (through_k < weight_[j]) {
+          weight_[j] = through_k;
+          waiting.add(j, std::max(round, round_passing(through_k)));
         }
       }
     }
-    for (std::uint32_t k : list) {
-      if (in_next[k]) continue;
-      for (std::uint32_t j : graph_.neighbours(k)) {
-        if (!passed[j]) {
-          in_next[k] = true;
-          next.push_back(k);
-          break;
-        }
-      }
+    // Lines 14 and 17-18: every waiting vertex whose weight is now under lambda is passed.
+    due.clear();
+    waiting.take(round, due);
+    for (std::uint32_t j : due) {
+      if (passed[j] || !(weight_[j] < lambda)) continue;  // filed again under a later round, or passed
+      passed[j] = true;
+      next.push_back(j);
     }
-    for (std::uint32_t k : next) in_next[k] = false;
-    list.swap(next);
+    touched_ += next.size();
+    fresh.swap(next);
     next.clear();
-    round += 1.0;
+    if (fresh.empty()) {
+      const auto later = waiting.next_round(round + 1);
+      if (!later) break;
+      round = *later;
+    } else {
+      ++round;
+    }
   }
 }
 

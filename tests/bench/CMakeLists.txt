@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(intake_benchmark intake_benchmark.cpp)
 target_link_libraries(intake_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
+add_executable(cut_benchmark cut_benchmark.cpp)
+target_link_libraries(cut_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
+target_compile_definitions(cut_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
