@@ -6,6 +6,7 @@
 #include "cli/cut_arguments.h"
 #include "cli/cut_command.h"
 #include "cli/exit_codes.h"
+#include "cli/flatten_command.h"
 #include "cli/info_command.h"
 #include "cli/mesh_arguments.h"
 
@@ -16,6 +17,7 @@ constexpr const char* usage =
     "commands:\n"
     "  info MESH     counts, pieces, defects and repairs of a mesh (OBJ, OFF, PLY, STL)\n"
     "  cut MESH      seams through the high-curvature vertices, and the mesh opened along them\n"
+    "  flatten MESH  the seams and the flattened 2D pattern with its distortion metrics\n"
     "Run 'flatcut COMMAND --help' for a command's options.\n"
     "Exit codes: 0 ok, 2 usage error, 3 bad input.\n";
 
@@ -49,6 +51,13 @@ int main(int argc, char** argv) {
         return exit_ok;
       }
       return run_cut(rest);
+    }
+    if (command == "flatten") {
+      if (wants_help) {
+        std::cout << flatten_help << mesh_options_help << cut_options_help;
+        return exit_ok;
+      }
+      return run_flatten(rest);
     }
     throw UsageError("unknown command '" + std::string(command) + "'");
   } catch (const UsageError& error) {

@@ -5,7 +5,10 @@ add_library(flatcut_core
   algorithms/distance_map.cpp
   algorithms/gaussian_curvature.cpp
   algorithms/open_along_seams.cpp
+  algorithms/pattern_layout.cpp
+  algorithms/pattern_metrics.cpp
   algorithms/seam_path.cpp
+  algorithms/spring_flattening.cpp
   errors.cpp
   io/mesh_reader.cpp
   io/obj_reader.cpp
@@ -20,6 +23,8 @@ add_library(flatcut_core
   mesh/mesh_graph.cpp
   mesh/polygon_soup.cpp
   pipeline/cut_pipeline.cpp
+  pipeline/flatten_pipeline.cpp
 )
 target_include_directories(flatcut_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE flatcut_warnings)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen flatcut_warnings)

@@ -17,6 +17,7 @@ const char* to_string(SeamReason reason) {
     case SeamReason::closed_seed: return "closed_seed";
     case SeamReason::loop_join: return "loop_join";
     case SeamReason::handle: return "handle";
+    case SeamReason::flip: return "flip";
   }
   return "unknown";
 }
@@ -45,7 +46,11 @@ class CutBuilder {
   CutGraph run() {
     seed_closed_components();
     join_boundary_loops();
-    cut_through_candidates();
+    if (options_.curvature_cuts) {
+      cut_through_candidates();
+    } else {
+      find_candidates();
+    }
     extend_lone_seed_edges();
     cut_handles();
     return std::move(result_);
@@ -147,7 +152,7 @@ class CutBuilder {
 
   // Section 4.2, DetermineCuttingPathReducingStretch: candidates in a min-heap by their weight; each path
   // joins the cut and the map is updated before the next candidate is taken.
-  void cut_through_candidates() {
+  void find_candidates() {
     for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
       if (!graph_.boundary_vertex[v]) result_.kappa_max = std::max(result_.kappa_max, kappa_[v]);
     }
@@ -159,6 +164,10 @@ class CutBuilder {
         result_.candidates.push_back(v);
       }
     }
+  }
+
+  void cut_through_candidates() {
+    find_candidates();
     if (result_.candidates.empty()) return;
     DistanceMap map(graph_, options_.map);
     map.reset(cut_vertices_);
@@ -261,6 +270,34 @@ class CutBuilder {
 };
 
 }  // namespace
+
+bool add_cut_from_nearest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
+                          DistanceMapMethod method) {
+  std::vector<std::uint32_t> seeds;
+  std::vector<bool> on_cut(graph.vertex_count(), false);
+  for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) on_cut[v] = graph.boundary_vertex[v];
+  for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
+    if (cut.seam_edge[e]) on_cut[graph.edges[e][0]] = on_cut[graph.edges[e][1]] = true;
+  }
+  for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
+    if (on_cut[v]) seeds.push_back(v);
+  }
+  DistanceMap map(graph, method);
+  map.reset(seeds);
+  std::uint32_t nearest = UINT32_MAX;
+  for (std::uint32_t v : vertices) {
+    if (on_cut[v]) continue;
+    if (nearest == UINT32_MAX || map[v] < map[nearest] || (map[v] == map[nearest] && v < nearest)) nearest = v;
+  }
+  if (nearest == UINT32_MAX) return false;
+  SeamPath path = descend_to_seeds(graph, map, nearest);
+  cut.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
+  for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) {
+    cut.seam_edge[edge_between(graph, path.vertices[i], path.vertices[i + 1])] = true;
+  }
+  cut.seams.push_back({std::move(path.vertices), SeamReason::flip, nearest, 0.0});
+  return true;
+}
 
 CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options) {
   return CutBuilder(graph, kappa, options).run();

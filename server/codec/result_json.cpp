@@ -1,6 +1,7 @@
 #include "server/codec/result_json.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "server/codec/report_json.h"
@@ -67,6 +68,42 @@ nlohmann::json cut_result_json(const CutJobResult& result, const CutJobOptions& 
 
   return {{"format", "flatcut.result/1"}, {"input", input},     {"params", params},   {"curvature", curvature},
           {"seams", seams},               {"pattern", pattern}, {"timings_ms", timings}};
+}
+
+nlohmann::json flatten_result_json(const FlattenJobResult& result, const FlattenJobOptions& options,
+                                   const std::string& units) {
+  nlohmann::json document = cut_result_json(result.cut, options.cut);
+  document["params"]["strategy"] = to_string(options.strategy);
+  document["params"]["max_flip_cuts"] = options.max_flip_cuts;
+  document["params"]["hinge_springs"] = options.flattening.hinge_springs;
+  document["params"]["max_iterations"] = options.flattening.max_iterations;
+  document["params"]["relative_tolerance"] = options.flattening.relative_tolerance;
+  document["params"]["units"] = units;
+  document["pattern"]["vertices"] = result.flattening.uv;
+  document["pattern"]["units"] = units;
+  const PatternMetrics& m = result.metrics;
+  nlohmann::json seam_sides = nlohmann::json::array();
+  for (const SeamSides& sides : m.seam_sides) {
+    seam_sides.push_back({{"left", sides.left}, {"right", sides.right}, {"difference", sides.difference}});
+  }
+  document["metrics"] = {{"area_distortion", m.area_distortion},
+                         {"edge_length_distortion", m.edge_length_distortion},
+                         {"max_edge_strain", m.max_edge_strain},
+                         {"flipped_triangles", m.flipped_triangles},
+                         {"stretch_l2", m.stretch_l2},
+                         {"stretch_linf", std::isfinite(m.stretch_linf) ? nlohmann::json(m.stretch_linf) : nlohmann::json(nullptr)},
+                         {"face_area_ratio", m.face_area_ratio},
+                         {"face_max_strain", m.face_max_strain},
+                         {"seam_sides", seam_sides}};
+  nlohmann::json pieces = nlohmann::json::array();
+  for (const PieceFlattening& piece : result.flattening.pieces) {
+    pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
+                      {"iterations", piece.iterations}, {"converged", piece.converged}});
+  }
+  document["flattening"] = {{"pieces", pieces}, {"flip_cuts", result.flip_cuts}};
+  document["timings_ms"]["flatten"] = result.flatten_ms;
+  document["timings_ms"]["total"] = result.cut.timings.total;
+  return document;
 }
 
 }  // namespace flatcut

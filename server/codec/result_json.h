@@ -5,9 +5,15 @@
 #include <nlohmann/json.hpp>
 
 #include "core/pipeline/cut_pipeline.h"
+#include "core/pipeline/flatten_pipeline.h"
 
 namespace flatcut {
 
 nlohmann::json cut_result_json(const CutJobResult& result, const CutJobOptions& options);
+
+// The cut document plus pattern.vertices ([u, v] per opened vertex, in `units`), metrics and the
+// flattening's own report.
+nlohmann::json flatten_result_json(const FlattenJobResult& result, const FlattenJobOptions& options,
+                                   const std::string& units);
 
 }  // namespace flatcut

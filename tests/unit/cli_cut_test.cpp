@@ -20,10 +20,16 @@ int run(const std::string& arguments) {
 std::string data(const char* file) { return std::string(FLATCUT_TEST_DATA) + "/" + file; }
 
 nlohmann::json cut_document(const std::string& mesh, const std::string& options = "") {
-  const auto out = std::filesystem::temp_directory_path() / "flatcut_cli_cut.json";
+  // ctest runs tests in parallel: each call writes a file of its own.
+  static int calls = 0;
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("flatcut_cli_cut_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                    "_" + std::to_string(++calls) + ".json");
   EXPECT_EQ(run("cut " + mesh + " -o " + out.string() + " " + options), 0);
   std::ifstream file(out);
-  return nlohmann::json::parse(file);
+  nlohmann::json document = nlohmann::json::parse(file);
+  std::filesystem::remove(out);
+  return document;
 }
 
 // Undirected edges of an OBJ file's triangles, in its 0-based numbering.
@@ -89,7 +95,7 @@ TEST(CliCut, ExitCodes) {
   EXPECT_EQ(run("cut " + data("cow.obj") + " -o /dev/null --map fast"), 2);
   EXPECT_EQ(run("cut " + data("cow.obj") + " -o /dev/null --epsilon-ratio 2"), 2);
   EXPECT_EQ(run("cut --help"), 0);
-  const auto bad = std::filesystem::temp_directory_path() / "flatcut_cli_cut_bad.off";
+  const auto bad = std::filesystem::temp_directory_path() / "flatcut_cli_cut_exit_codes.off";
   std::ofstream(bad) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
   EXPECT_EQ(run("cut " + bad.string() + " -o /dev/null"), 3);
   std::filesystem::remove(bad);

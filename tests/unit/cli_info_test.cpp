@@ -51,7 +51,7 @@ TEST(CliInfo, JsonOutputParsesAndCarriesTheRepairs) {
 }
 
 TEST(CliInfo, ExitsThreeOnBadInputNamingTheLine) {
-  const auto path = std::filesystem::temp_directory_path() / "flatcut_cli_bad.obj";
+  const auto path = std::filesystem::temp_directory_path() / "flatcut_cli_info_bad.obj";
   std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n";
   CliRun result = run("info " + path.string());
   EXPECT_EQ(result.exit_code, 3);

@@ -1,0 +1,109 @@
+#include "cli/flatten_command.h"
+
+#include <charconv>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <string_view>
+
+#include "cli/cut_arguments.h"
+#include "cli/exit_codes.h"
+#include "cli/mesh_arguments.h"
+#include "core/io/mesh_reader.h"
+#include "core/pipeline/flatten_pipeline.h"
+#include "server/codec/result_json.h"
+
+namespace flatcut::cli {
+
+const char* const flatten_help =
+    "usage: flatcut flatten MESH -o RESULT.json [options]\n"
+    "Cuts MESH (as 'flatcut cut' does), flattens every piece by the spring-mass energy model, adds cuts\n"
+    "from flipped triangles while any remain (strategy auto or flips), lays the pieces out side by side\n"
+    "at true scale and writes the result document with pattern.vertices and metrics.\n"
+    "options:\n"
+    "  -o, --output FILE   where to write the result document ('-' for standard output; required)\n"
+    "  --strategy S        curvature (section 4.2 cuts only), flips (disk cuts, then cuts from flipped\n"
+    "                      triangles), or auto (default: curvature cuts, then flip cuts while any flip remains)\n"
+    "  --max-flip-cuts N   flip cuts added at most (default 64)\n"
+    "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n";
+
+namespace {
+
+int count_of(std::span<char*> args, std::size_t& i) {
+  const std::string option = args[i];
+  if (i + 1 >= args.size()) throw UsageError(option + " needs a value");
+  const std::string_view text = args[++i];
+  int value = 0;
+  auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < 0) {
+    throw UsageError(option + " needs a whole number >= 0, not '" + std::string(text) + "'");
+  }
+  return value;
+}
+
+}  // namespace
+
+int run_flatten(std::span<char*> args) {
+  MeshArguments mesh;
+  FlattenJobOptions options;
+  std::string output, units = "mm";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view arg = args[i];
+    if (arg == "-o" || arg == "--output") {
+      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a file");
+      output = args[++i];
+    } else if (arg == "--strategy") {
+      if (i + 1 >= args.size()) throw UsageError("--strategy needs a value");
+      const std::string_view name = args[++i];
+      const auto strategy = parse_cut_strategy(name);
+      if (!strategy) throw UsageError("--strategy takes curvature, flips or auto, not '" + std::string(name) + "'");
+      options.strategy = *strategy;
+    } else if (arg == "--max-flip-cuts") {
+      options.max_flip_cuts = count_of(args, i);
+    } else if (arg == "--units") {
+      if (i + 1 >= args.size()) throw UsageError("--units needs a value");
+      units = args[++i];
+    } else if (parse_mesh_option(args, i, mesh) || parse_cut_option(args, i, options.cut.cut)) {
+    } else if (arg.starts_with("-")) {
+      throw UsageError("unknown option " + std::string(arg));
+    } else if (mesh.path.empty()) {
+      mesh.path = arg;
+    } else {
+      throw UsageError("flatten takes one MESH, got a second: " + std::string(arg));
+    }
+  }
+  if (mesh.path.empty()) throw UsageError("flatten needs a MESH file");
+  if (output.empty()) throw UsageError("flatten needs -o RESULT.json");
+  options.cut.intake = mesh.intake;
+
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const PolygonSoup soup = read_mesh_file(mesh.path, mesh.format, mesh.limits());
+    const double read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    FlattenJobResult result = run_flatten_job(soup, options);
+    result.cut.timings.load += read_ms;
+    result.cut.timings.total += read_ms;
+    const nlohmann::json document = flatten_result_json(result, options, units);
+    if (output == "-") {
+      std::cout << document.dump() << '\n';
+    } else {
+      std::ofstream file(output);
+      file << document.dump() << '\n';
+      if (!file) {
+        std::cerr << "flatcut: cannot write " << output << '\n';
+        return exit_bad_input;
+      }
+    }
+    const PatternMetrics& m = result.metrics;
+    std::cerr << mesh.path << ": " << result.cut.cut.seams.size() << " seams (" << result.flip_cuts << " from flips), "
+              << result.cut.opened.pieces.size() << " pieces; area distortion " << m.area_distortion
+              << ", edge-length distortion " << m.edge_length_distortion << ", " << m.flipped_triangles
+              << " flipped triangles; " << result.cut.timings.total << " ms\n";
+    return exit_ok;
+  } catch (const Error& error) {
+    std::cerr << "flatcut: " << mesh.path << ": " << error.what() << '\n';
+    return exit_bad_input;
+  }
+}
+
+}  // namespace flatcut::cli

@@ -1,0 +1,103 @@
+#include "core/algorithms/pattern_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flatcut {
+namespace {
+
+double length3(const Vec3& p, const Vec3& q) { return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]); }
+double length2(const Vec2& p, const Vec2& q) { return std::hypot(p[0] - q[0], p[1] - q[1]); }
+
+}  // namespace
+
+PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
+                               std::span<const Vec3> positions, std::span<const Vec2> uv) {
+  PatternMetrics metrics;
+  const std::size_t face_count = opened.faces.size();
+  metrics.face_area_ratio.resize(face_count);
+  metrics.face_max_strain.assign(face_count, 0.0);
+  metrics.face_flipped.assign(face_count, false);
+  double area_3d_total = 0.0, area_error = 0.0, l2_sum = 0.0;
+  for (std::size_t f = 0; f < face_count; ++f) {
+    const auto& c = opened.faces[f];
+    const Vec3 &p0 = positions[c[0]], &p1 = positions[c[1]], &p2 = positions[c[2]];
+    const Vec3 e1{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]}, e2{p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    const double area_3d = 0.5 * std::hypot(e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]);
+    const Vec2 &q0 = uv[c[0]], &q1 = uv[c[1]], &q2 = uv[c[2]];
+    const double signed_area_2d = 0.5 * ((q1[0] - q0[0]) * (q2[1] - q0[1]) - (q1[1] - q0[1]) * (q2[0] - q0[0]));
+    metrics.face_flipped[f] = signed_area_2d <= 0.0;
+    metrics.flipped_triangles += metrics.face_flipped[f] ? 1 : 0;
+    const double area_2d = std::abs(signed_area_2d);
+    area_3d_total += area_3d;
+    area_error += std::abs(area_2d - area_3d);
+    metrics.face_area_ratio[f] = area_3d > 0 ? area_2d / area_3d : 0.0;
+    // Sander's stretch: the Jacobian of pattern -> surface, S_s and S_t (columns), from the 2D corners.
+    if (signed_area_2d != 0.0) {
+      const double a2 = 2 * signed_area_2d;
+      Vec3 ss{}, st{};
+      for (int k = 0; k < 3; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        ss[kk] = (e1[kk] * (q2[1] - q0[1]) - e2[kk] * (q1[1] - q0[1])) / a2;
+        st[kk] = (e2[kk] * (q1[0] - q0[0]) - e1[kk] * (q2[0] - q0[0])) / a2;
+      }
+      const double a = ss[0] * ss[0] + ss[1] * ss[1] + ss[2] * ss[2];
+      const double b = ss[0] * st[0] + ss[1] * st[1] + ss[2] * st[2];
+      const double cc = st[0] * st[0] + st[1] * st[1] + st[2] * st[2];
+      const double root = std::sqrt(std::max(0.0, (a - cc) * (a - cc) + 4 * b * b));
+      const double largest = std::sqrt(std::max(0.0, 0.5 * (a + cc + root)));
+      l2_sum += 0.5 * (a + cc) * area_3d;
+      metrics.stretch_linf = std::max(metrics.stretch_linf, largest);
+    } else {
+      metrics.stretch_linf = INFINITY;
+    }
+  }
+  metrics.area_distortion = area_3d_total > 0 ? area_error / area_3d_total : 0.0;
+  metrics.stretch_l2 = area_3d_total > 0 ? std::sqrt(l2_sum / area_3d_total) : 0.0;
+
+  const TriMesh& mesh = opened.topology;
+  double length_total = 0.0, length_error = 0.0;
+  for (auto e : mesh.edges()) {
+    const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
+    const double l3 = length3(positions[a], positions[b]);
+    const double l2 = length2(uv[a], uv[b]);
+    const double strain = l3 > 0 ? std::abs(l2 - l3) / l3 : 0.0;
+    length_total += l3;
+    length_error += std::abs(l2 - l3);
+    metrics.max_edge_strain = std::max(metrics.max_edge_strain, strain);
+    for (auto h : {e.h0(), e.h1()}) {
+      if (h.face().is_valid()) {
+        auto& face_strain = metrics.face_max_strain[static_cast<std::size_t>(h.face().idx())];
+        face_strain = std::max(face_strain, strain);
+      }
+    }
+  }
+  metrics.edge_length_distortion = length_total > 0 ? length_error / length_total : 0.0;
+
+  // Seam sides: an edge a -> b of a seam has a face on each side; the face that runs a -> b is on the
+  // left. Its opened copies of a and b give that side's 2D length.
+  for (const Seam& seam : cut.seams) {
+    SeamSides sides;
+    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
+      const std::uint32_t a = seam.vertices[i], b = seam.vertices[i + 1];
+      std::uint32_t edge = UINT32_MAX;
+      for (std::uint32_t k = graph.offset[a]; k < graph.offset[a + 1]; ++k) {
+        if (graph.neighbour[k] == b) edge = graph.neighbour_edge[k];
+      }
+      for (std::uint32_t f : graph.edge_faces[edge]) {
+        if (f == no_face) continue;
+        const auto& corners = graph.faces[f];
+        std::size_t at_a = 0;
+        while (corners[at_a] != a) ++at_a;
+        const std::size_t at_b = corners[(at_a + 1) % 3] == b ? (at_a + 1) % 3 : (at_a + 2) % 3;
+        const double side = length2(uv[opened.faces[f][at_a]], uv[opened.faces[f][at_b]]);
+        (at_b == (at_a + 1) % 3 ? sides.left : sides.right) += side;
+      }
+    }
+    sides.difference = std::abs(sides.left - sides.right);
+    metrics.seam_sides.push_back(sides);
+  }
+  return metrics;
+}
+
+}  // namespace flatcut

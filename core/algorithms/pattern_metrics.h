@@ -1,0 +1,48 @@
+// How far a flattened pattern is from its 3D surface, by definitions a sewer or a CAD user can check:
+//   area_distortion        = sum |A_2D - A_3D| / sum A_3D over faces
+//   edge_length_distortion = sum |l_2D - l_3D| / sum l_3D over the edges of the opened mesh
+//   max_edge_strain        = max |l_2D - l_3D| / l_3D over those edges
+//   flipped_triangles      = faces whose 2D orientation is reversed (signed area <= 0; Definition 1.2)
+//   stretch_l2, stretch_linf: Sander et al. (2001) texture stretch of the map from the pattern to the
+//     surface, at true scale (1 for an isometry): per face the singular values G >= g of its Jacobian,
+//     L2 = sqrt(sum (G^2 + g^2)/2 * A_3D / sum A_3D), Linf = max G.
+// plus per-face area ratio A_2D / A_3D and maximum edge strain (for heat maps), and for every seam the
+// 2D lengths of its two sides, which a sewer joins.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/algorithms/cut_graph.h"
+#include "core/algorithms/open_along_seams.h"
+#include "core/algorithms/spring_flattening.h"
+#include "core/mesh/mesh_graph.h"
+
+namespace flatcut {
+
+struct SeamSides {
+  double left = 0.0;   // 2D length along the faces on the left of the seam's direction
+  double right = 0.0;  // along the faces on its right (0 for a seam side on the boundary: none there)
+  double difference = 0.0;  // |left - right|
+};
+
+struct PatternMetrics {
+  double area_distortion = 0.0;
+  double edge_length_distortion = 0.0;
+  double max_edge_strain = 0.0;
+  std::size_t flipped_triangles = 0;
+  double stretch_l2 = 0.0;
+  double stretch_linf = 0.0;
+  std::vector<double> face_area_ratio;   // per face
+  std::vector<double> face_max_strain;   // per face
+  std::vector<bool> face_flipped;        // per face
+  std::vector<SeamSides> seam_sides;     // per seam of the cut graph
+};
+
+// positions: 3D per opened vertex; uv: 2D per opened vertex. graph and cut: the mesh the opened mesh
+// came from and its seams.
+PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
+                               std::span<const Vec3> positions, std::span<const Vec2> uv);
+
+}  // namespace flatcut

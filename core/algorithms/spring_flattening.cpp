@@ -1,0 +1,281 @@
+#include "core/algorithms/spring_flattening.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <unordered_map>
+
+namespace flatcut {
+namespace {
+
+struct Spring {
+  std::uint32_t a, b;  // local vertex ids
+  double rest;
+};
+
+double distance3(const Vec3& p, const Vec3& q) { return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]); }
+double distance2(const Vec2& p, const Vec2& q) { return std::hypot(p[0] - q[0], p[1] - q[1]); }
+// The point at distances (from_a, from_b) from a and b, on the left of a->b (counter-clockwise).
+Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
+  const double d = std::max(distance2(a, b), 1e-300);
+  const double along = (from_a * from_a - from_b * from_b + d * d) / (2 * d);
+  const double across = std::sqrt(std::max(0.0, from_a * from_a - along * along));
+  const Vec2 unit{(b[0] - a[0]) / d, (b[1] - a[1]) / d};
+  return {a[0] + along * unit[0] - across * unit[1], a[1] + along * unit[1] + across * unit[0]};
+}
+
+class PieceSolver {
+ public:
+  PieceSolver(const OpenedMesh& opened, std::span<const Vec3> positions, const std::vector<std::uint32_t>& faces,
+              const FlatteningOptions& options)
+      : opened_(opened), positions_(positions), faces_(faces), options_(options) {}
+
+  PieceFlattening run(std::vector<Vec2>& uv) {
+    number_vertices();
+    in_placed_.assign(opened_.faces.size(), false);
+    place_triangles();
+    springs_ = springs_of(placed_order_);
+    PieceFlattening report;
+    report.initial_energy = energy(local_uv_);
+    relax(report);
+    for (std::size_t i = 0; i < global_.size(); ++i) uv[global_[i]] = local_uv_[i];
+    return report;
+  }
+
+ private:
+  void number_vertices() {
+    for (std::uint32_t f : faces_) {
+      for (std::uint32_t v : opened_.faces[f]) {
+        if (local_.emplace(v, static_cast<std::uint32_t>(global_.size())).second) global_.push_back(v);
+      }
+    }
+    local_uv_.assign(global_.size(), {0.0, 0.0});
+  }
+
+  std::uint32_t local(std::uint32_t v) const { return local_.at(v); }
+  const Vec3& position(std::uint32_t v) const { return positions_[v]; }
+
+  // The face farthest (in face steps) from the piece's boundary, so that the placement front grows
+  // evenly outwards and closes last where the piece is open.
+  std::uint32_t deepest_face() const {
+    const TriMesh& mesh = opened_.topology;
+    std::unordered_map<std::uint32_t, std::uint32_t> depth;
+    std::queue<std::uint32_t> queue;
+    for (std::uint32_t f : faces_) {
+      for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
+        if (mesh.is_boundary(mesh.opposite_halfedge_handle(h)) && depth.emplace(f, 0).second) queue.push(f);
+      }
+    }
+    std::uint32_t deepest = faces_[0];
+    while (!queue.empty()) {
+      const std::uint32_t f = queue.front();
+      queue.pop();
+      deepest = f;
+      for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
+        const auto g = mesh.opposite_face_handle(h);
+        if (g.is_valid() && depth.emplace(static_cast<std::uint32_t>(g.idx()), depth[f] + 1).second) {
+          queue.push(static_cast<std::uint32_t>(g.idx()));
+        }
+      }
+    }
+    return deepest;
+  }
+
+  // Triangles placed one by one, breadth first across uncut edges from the deepest face, each new
+  // corner where its two 3D edge lengths put it, on the side that keeps the face counter-clockwise.
+  // As in the energy model, the partial spring system is relaxed as it grows (whenever the placed
+  // faces have doubled), so that the front carries no accumulated strain when it closes.
+  void place_triangles() {
+    const TriMesh& mesh = opened_.topology;
+    std::vector<bool> placed(global_.size(), false);
+    std::queue<OpenMesh::FaceHandle> queue;
+    const std::uint32_t seed = deepest_face();
+    const auto first = opened_.faces[seed];
+    local_uv_[local(first[0])] = {0.0, 0.0};
+    local_uv_[local(first[1])] = {distance3(position(first[0]), position(first[1])), 0.0};
+    local_uv_[local(first[2])] = apex_left_of(local_uv_[local(first[0])], local_uv_[local(first[1])],
+                                              distance3(position(first[0]), position(first[2])),
+                                              distance3(position(first[1]), position(first[2])));
+    for (std::uint32_t v : first) placed[local(v)] = true;
+    mark_placed(seed);
+    queue.push(OpenMesh::FaceHandle(static_cast<int>(seed)));
+    std::size_t next_relaxation = 64;
+    while (!queue.empty()) {
+      const auto face = mesh.face_handle(queue.front().idx());
+      queue.pop();
+      for (auto h : mesh.fh_range(face)) {
+        const auto neighbour = mesh.opposite_face_handle(h);
+        if (!neighbour.is_valid() || in_placed_[static_cast<std::size_t>(neighbour.idx())]) continue;
+        // In the neighbour, the shared edge runs b -> a and its far corner c follows.
+        const auto opposite = mesh.opposite_halfedge_handle(h);
+        const auto b = static_cast<std::uint32_t>(mesh.from_vertex_handle(opposite).idx());
+        const auto a = static_cast<std::uint32_t>(mesh.to_vertex_handle(opposite).idx());
+        const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(opposite)).idx());
+        if (!placed[local(c)]) {
+          local_uv_[local(c)] = apex_left_of(local_uv_[local(b)], local_uv_[local(a)], distance3(position(b), position(c)),
+                                             distance3(position(a), position(c)));
+          placed[local(c)] = true;
+        }
+        mark_placed(static_cast<std::uint32_t>(neighbour.idx()));
+        queue.push(neighbour);
+      }
+      if (placed_order_.size() >= next_relaxation && placed_order_.size() < faces_.size()) {
+        springs_ = springs_of(placed_order_);
+        PieceFlattening partial;
+        partial.initial_energy = energy(local_uv_);
+        relax(partial);
+        next_relaxation = 2 * placed_order_.size();
+      }
+    }
+  }
+
+  void mark_placed(std::uint32_t face) {
+    in_placed_[face] = true;
+    placed_order_.push_back(face);
+  }
+
+  // Springs of the faces in `faces` (all of them placed): every edge once, and a hinge spring across
+  // every edge whose two faces are both in the set.
+  std::vector<Spring> springs_of(const std::vector<std::uint32_t>& faces) const {
+    const TriMesh& mesh = opened_.topology;
+    std::vector<Spring> springs;
+    for (std::uint32_t f : faces) {
+      for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
+        const auto from = static_cast<std::uint32_t>(mesh.from_vertex_handle(h).idx());
+        const auto to = static_cast<std::uint32_t>(mesh.to_vertex_handle(h).idx());
+        const auto opposite = mesh.opposite_halfedge_handle(h);
+        const auto other = mesh.face_handle(opposite);
+        const bool shared = other.is_valid() && in_placed_[static_cast<std::size_t>(other.idx())];
+        // A shared edge once (from its smaller-index halfedge), an edge on the set's rim from its face.
+        if (shared && h.idx() > opposite.idx()) continue;
+        springs.push_back({local(from), local(to), distance3(position(from), position(to))});
+        if (!shared || !options_.hinge_springs) continue;
+        const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx());
+        const auto d = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(opposite)).idx());
+        // Unfold the two triangles about from->to: c lies left of it, d right.
+        const Vec2 p_from{0.0, 0.0}, p_to{distance3(position(from), position(to)), 0.0};
+        const Vec2 p_c = apex_left_of(p_from, p_to, distance3(position(from), position(c)), distance3(position(to), position(c)));
+        const Vec2 p_d = apex_left_of(p_to, p_from, distance3(position(to), position(d)), distance3(position(from), position(d)));
+        springs.push_back({local(c), local(d), distance2(p_c, p_d)});
+      }
+    }
+    return springs;
+  }
+
+  double energy(const std::vector<Vec2>& uv) const {
+    double total = 0.0;
+    for (const Spring& s : springs_) {
+      const double stretch = distance2(uv[s.a], uv[s.b]) - s.rest;
+      total += 0.5 * options_.spring_constant * stretch * stretch;
+    }
+    return total;
+  }
+
+  // Local-global minimisation of eq. 4. Each spring's term 1/2 (|P_a P_b| - d)^2 equals the least
+  // value of 1/2 |P_a - P_b - d t|^2 over unit directions t, so the energy is minimised alternately over
+  // the directions (local: t = (P_a - P_b) / |P_a - P_b|) and over the positions (global: one sparse
+  // linear solve with the springs' graph Laplacian, factorised once; the first vertex stays put, as the
+  // energy does not see translations). Neither step can raise the energy, so it decreases monotonically.
+  void relax(PieceFlattening& report) {
+    const auto n = static_cast<Eigen::Index>(global_.size());
+    double current = report.initial_energy;
+    report.final_energy = current;
+    double rest_squares = 0.0;
+    for (const Spring& s : springs_) rest_squares += s.rest * s.rest;
+    // The energy of a 1e-9 relative stretch on every spring counts as none.
+    const double negligible = 0.5 * options_.spring_constant * 1e-18 * rest_squares;
+    if (current <= negligible || n < 2) {
+      report.converged = true;
+      return;
+    }
+    // Unknowns: vertices 1..n-1 (vertex 0 is pinned).
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(4 * springs_.size());
+    std::vector<bool> used(global_.size(), false);
+    for (const Spring& s : springs_) {
+      used[s.a] = used[s.b] = true;
+      const Eigen::Index a = s.a, b = s.b;
+      if (a > 0) triplets.emplace_back(a - 1, a - 1, 1.0);
+      if (b > 0) triplets.emplace_back(b - 1, b - 1, 1.0);
+      if (a > 0 && b > 0) {
+        triplets.emplace_back(a - 1, b - 1, -1.0);
+        triplets.emplace_back(b - 1, a - 1, -1.0);
+      }
+    }
+    // Vertices no spring reaches yet (a partial system) keep their place.
+    for (Eigen::Index v = 1; v < n; ++v) {
+      if (!used[static_cast<std::size_t>(v)]) triplets.emplace_back(v - 1, v - 1, 1.0);
+    }
+    Eigen::SparseMatrix<double> laplacian(n - 1, n - 1);
+    laplacian.setFromTriplets(triplets.begin(), triplets.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
+    if (solver.info() != Eigen::Success) return;  // a disconnected system; keep the placement
+    Eigen::MatrixXd rhs(n - 1, 2), solution(n - 1, 2);
+    const Vec2 pinned = local_uv_[0];
+    while (report.iterations < options_.max_iterations) {
+      ++report.iterations;
+      rhs.setZero();
+      for (Eigen::Index v = 1; v < n; ++v) {
+        if (!used[static_cast<std::size_t>(v)]) rhs.row(v - 1) << local_uv_[static_cast<std::size_t>(v)][0], local_uv_[static_cast<std::size_t>(v)][1];
+      }
+      for (const Spring& s : springs_) {
+        const Vec2& p = local_uv_[s.a];
+        const Vec2& q = local_uv_[s.b];
+        const double length = distance2(p, q);
+        // A collapsed spring keeps the direction it had in the unfolded 3D pair: any unit vector will do.
+        const double tx = length > 0 ? (p[0] - q[0]) / length : 1.0, ty = length > 0 ? (p[1] - q[1]) / length : 0.0;
+        const double fx = s.rest * tx, fy = s.rest * ty;
+        if (s.a > 0) rhs(s.a - 1, 0) += fx, rhs(s.a - 1, 1) += fy;
+        if (s.b > 0) rhs(s.b - 1, 0) -= fx, rhs(s.b - 1, 1) -= fy;
+        // The pinned vertex's side of the Laplacian moves to the right-hand side.
+        if (s.a == 0 && s.b > 0) rhs(s.b - 1, 0) += pinned[0], rhs(s.b - 1, 1) += pinned[1];
+        if (s.b == 0 && s.a > 0) rhs(s.a - 1, 0) += pinned[0], rhs(s.a - 1, 1) += pinned[1];
+      }
+      solution = solver.solve(rhs);
+      std::vector<Vec2> trial = local_uv_;
+      for (Eigen::Index v = 1; v < n; ++v) trial[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
+      const double next = energy(trial);
+      if (!(next < current)) {  // the directions were already optimal: a fixed point
+        report.converged = true;
+        break;
+      }
+      const double decrease = (current - next) / current;
+      local_uv_.swap(trial);
+      current = next;
+      if (decrease < options_.relative_tolerance || current <= negligible) {
+        report.converged = true;
+        break;
+      }
+    }
+    report.final_energy = current;
+  }
+
+  const OpenedMesh& opened_;
+  std::span<const Vec3> positions_;
+  const std::vector<std::uint32_t>& faces_;
+  const FlatteningOptions& options_;
+  std::unordered_map<std::uint32_t, std::uint32_t> local_;  // opened vertex -> local id
+  std::vector<std::uint32_t> global_;                       // local id -> opened vertex
+  std::vector<Vec2> local_uv_;
+  std::vector<Spring> springs_;              // of the system being relaxed
+  std::vector<bool> in_placed_;              // per opened face
+  std::vector<std::uint32_t> placed_order_;  // faces of the piece in the order they were placed
+};
+
+}  // namespace
+
+Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options) {
+  Flattening result;
+  result.uv.assign(opened.source_vertex.size(), {0.0, 0.0});
+  std::vector<std::vector<std::uint32_t>> faces_of_piece(opened.pieces.size());
+  for (std::uint32_t f = 0; f < opened.faces.size(); ++f) faces_of_piece[opened.piece[f]].push_back(f);
+  for (const auto& faces : faces_of_piece) {
+    result.pieces.push_back(PieceSolver(opened, positions, faces, options).run(result.uv));
+  }
+  return result;
+}
+
+}  // namespace flatcut

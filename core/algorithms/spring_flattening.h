@@ -1,0 +1,45 @@
+// Spring-mass flattening (paper section 4.3, after Wang, Smith and Yuen, CAD 34(11), 2002): each piece
+// of the opened mesh is laid into the plane triangle by triangle, then the planar spring system is
+// relaxed by minimising eq. 4,
+//   E = sum over springs of 1/2 C (|P_i P_j| - d_ij)^2,
+// with a spring along every edge (rest length its 3D length) and, optionally, one across the two
+// triangles of every interior edge (rest length the distance between their far corners once the pair
+// is unfolded flat), which keeps angles and shear as the energy model does.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/algorithms/open_along_seams.h"
+#include "core/mesh/polygon_soup.h"
+
+namespace flatcut {
+
+using Vec2 = std::array<double, 2>;
+
+struct FlatteningOptions {
+  bool hinge_springs = true;          // springs across the two triangles of each interior edge
+  int max_iterations = 2000;          // local-global steps per relaxation
+  double relative_tolerance = 1e-6;   // stop once a step lowers the energy by less than this fraction
+  double spring_constant = 1.0;       // C of eq. 3; scales the energy, not the result
+};
+
+struct PieceFlattening {
+  double initial_energy = 0.0;  // after placing the triangles one by one
+  double final_energy = 0.0;    // after relaxation; never above initial_energy
+  int iterations = 0;
+  bool converged = false;       // stopped by the tolerance, not the iteration cap
+};
+
+struct Flattening {
+  std::vector<Vec2> uv;                  // per opened vertex, at true scale
+  std::vector<PieceFlattening> pieces;   // per piece of the opened mesh
+};
+
+// positions: 3D position per opened vertex. Each piece must be a disk (open_along_seams guarantees
+// it for the cuts of find_cut_graph). Deterministic.
+Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options = {});
+
+}  // namespace flatcut

@@ -1,0 +1,43 @@
+// A flatten job end to end: the cut job, then spring-mass flattening, flip cuts (section 4.4) while
+// flipped triangles remain, layout and metrics.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include "core/algorithms/pattern_layout.h"
+#include "core/algorithms/pattern_metrics.h"
+#include "core/algorithms/spring_flattening.h"
+#include "core/pipeline/cut_pipeline.h"
+
+namespace flatcut {
+
+enum class CutStrategy {
+  curvature,  // section 4.2 only: cuts through the high-curvature vertices
+  flips,      // section 4.4 only: the cuts that make disks, then cuts from flipped triangles
+  automatic,  // "auto": curvature cuts, then flip cuts while any triangle is flipped
+};
+
+const char* to_string(CutStrategy strategy);
+std::optional<CutStrategy> parse_cut_strategy(std::string_view name);
+
+struct FlattenJobOptions {
+  CutJobOptions cut;
+  FlatteningOptions flattening;
+  LayoutOptions layout;
+  CutStrategy strategy = CutStrategy::automatic;
+  int max_flip_cuts = 64;  // flip cuts added at most before the pattern is taken as it is
+};
+
+struct FlattenJobResult {
+  CutJobResult cut;                 // seams (flip cuts included) and the opened mesh
+  std::vector<Vec3> positions;      // 3D per opened vertex
+  Flattening flattening;            // 2D per opened vertex, laid out
+  PatternMetrics metrics;
+  std::size_t flip_cuts = 0;
+  double flatten_ms = 0.0;          // flattening, flip cuts and layout
+};
+
+FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options = {});
+
+}  // namespace flatcut

@@ -1,0 +1,79 @@
+// `flatcut flatten`: the metrics it writes are what their definitions give on the pattern it writes,
+// recomputed here from the file alone, and the cuts lower the distortion (the paper's Fig. 8).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "core/io/mesh_reader.h"
+
+namespace {
+
+nlohmann::json flatten_document(const std::string& mesh, const std::string& options) {
+  static int calls = 0;
+  const auto out = std::filesystem::temp_directory_path() / ("flatcut_cli_flatten_" + std::to_string(++calls) + ".json");
+  const std::string command = std::string(FLATCUT_CLI) + " flatten " + mesh + " -o " + out.string() + " " + options + " 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 0) << command;
+  std::ifstream file(out);
+  nlohmann::json document = nlohmann::json::parse(file);
+  std::filesystem::remove(out);
+  return document;
+}
+
+const std::string hemisphere = std::string(FLATCUT_SHARED_MESHES) + "/hemisphere.off";
+
+TEST(CliFlatten, ReportedMetricsAreRecomputedFromTheFile) {
+  if (!std::filesystem::exists(hemisphere)) GTEST_SKIP() << "no developer mesh set";
+  const nlohmann::json doc = flatten_document(hemisphere, "");
+  const flatcut::PolygonSoup input = flatcut::read_mesh_file(hemisphere);
+  const auto& faces = doc["pattern"]["faces"];
+  const auto& uv = doc["pattern"]["vertices"];
+  const auto& source = doc["pattern"]["source_vertex"];
+  auto p3 = [&](std::size_t v) { return input.positions[source[v].get<std::size_t>()]; };
+  double area3 = 0, area_error = 0;
+  std::size_t flipped = 0;
+  std::set<std::pair<std::size_t, std::size_t>> edges;
+  for (const auto& face : faces) {
+    const std::size_t a = face[0], b = face[1], c = face[2];
+    const auto pa = p3(a), pb = p3(b), pc = p3(c);
+    const double ux = pb[0] - pa[0], uy = pb[1] - pa[1], uz = pb[2] - pa[2];
+    const double wx = pc[0] - pa[0], wy = pc[1] - pa[1], wz = pc[2] - pa[2];
+    const double a3 = 0.5 * std::hypot(uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx);
+    const double a2 = 0.5 * ((uv[b][0].get<double>() - uv[a][0].get<double>()) * (uv[c][1].get<double>() - uv[a][1].get<double>()) -
+                             (uv[b][1].get<double>() - uv[a][1].get<double>()) * (uv[c][0].get<double>() - uv[a][0].get<double>()));
+    flipped += a2 <= 0 ? 1 : 0;
+    area3 += a3;
+    area_error += std::abs(std::abs(a2) - a3);
+    for (auto [x, y] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) edges.insert({std::min(x, y), std::max(x, y)});
+  }
+  double length3 = 0, length_error = 0;
+  for (auto [a, b] : edges) {
+    const auto pa = p3(a), pb = p3(b);
+    const double l3 = std::hypot(pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]);
+    const double l2 = std::hypot(uv[a][0].get<double>() - uv[b][0].get<double>(), uv[a][1].get<double>() - uv[b][1].get<double>());
+    length3 += l3;
+    length_error += std::abs(l2 - l3);
+  }
+  EXPECT_NEAR(doc["metrics"]["area_distortion"].get<double>(), area_error / area3, 1e-12);
+  EXPECT_NEAR(doc["metrics"]["edge_length_distortion"].get<double>(), length_error / length3, 1e-12);
+  EXPECT_EQ(doc["metrics"]["flipped_triangles"].get<std::size_t>(), flipped);
+  EXPECT_EQ(flipped, 0u);
+  EXPECT_EQ(doc["pattern"]["units"], "mm");
+}
+
+TEST(CliFlatten, CutsLowerTheHemispheresDistortion) {
+  if (!std::filesystem::exists(hemisphere)) GTEST_SKIP() << "no developer mesh set";
+  // Fig. 8: the same surface with only the cuts a disk needs (none: it is one) and with the paper's.
+  const nlohmann::json uncut = flatten_document(hemisphere, "--strategy flips --max-flip-cuts 0");
+  const nlohmann::json cut = flatten_document(hemisphere, "");
+  EXPECT_TRUE(uncut["seams"]["paths"].empty());
+  EXPECT_FALSE(cut["seams"]["paths"].empty());
+  EXPECT_LT(cut["metrics"]["area_distortion"].get<double>(), 0.6 * uncut["metrics"]["area_distortion"].get<double>());
+  EXPECT_LT(cut["metrics"]["edge_length_distortion"].get<double>(), 0.6 * uncut["metrics"]["edge_length_distortion"].get<double>());
+}
+
+}  // namespace

@@ -1,0 +1,78 @@
+#include "core/algorithms/spring_flattening.h"
+
+#include <gtest/gtest.h>
+
+#include "analytic_meshes.h"
+#include "core/pipeline/flatten_pipeline.h"
+
+namespace flatcut {
+namespace {
+
+FlattenJobResult flatten(const testing::Soup& soup, CutStrategy strategy = CutStrategy::automatic) {
+  FlattenJobOptions options;
+  options.strategy = strategy;
+  return run_flatten_job(soup.polygon_soup(), options);
+}
+
+TEST(SpringFlattening, OpenCylinderCutAlongAGeneratorFlattensIsometrically) {
+  const FlattenJobResult result = flatten(testing::open_cylinder(8, 24, 1.0, 3.0));
+  ASSERT_EQ(result.cut.opened.pieces.size(), 1u);
+  EXPECT_LT(result.metrics.edge_length_distortion, 1e-6);
+  EXPECT_LT(result.metrics.area_distortion, 1e-6);
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);
+}
+
+TEST(SpringFlattening, ConeCutFromItsApexFlattensIsometrically) {
+  const FlattenJobResult result = flatten(testing::cone(8, 24, 1.0, 1.2));
+  ASSERT_EQ(result.cut.cut.seams.size(), 1u);
+  EXPECT_LT(result.metrics.edge_length_distortion, 1e-6);
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);
+}
+
+TEST(SpringFlattening, FlatPatchStaysCongruent) {
+  const testing::Soup patch = testing::height_field(12, 2.0, [](double, double) { return 0.0; });
+  const FlattenJobResult result = flatten(patch);
+  EXPECT_TRUE(result.cut.cut.seams.empty());
+  // Congruent: every pair of vertices keeps its distance, not just the edges.
+  const auto& uv = result.flattening.uv;
+  const auto& p = result.positions;
+  for (std::size_t a = 0; a < uv.size(); a += 7) {
+    for (std::size_t b = a + 1; b < uv.size(); b += 11) {
+      const double d3 = std::hypot(p[a][0] - p[b][0], p[a][1] - p[b][1], p[a][2] - p[b][2]);
+      const double d2 = std::hypot(uv[a][0] - uv[b][0], uv[a][1] - uv[b][1]);
+      EXPECT_NEAR(d2, d3, 1e-9 * (1 + d3));
+    }
+  }
+}
+
+TEST(SpringFlattening, RelaxationLowersTheEnergyOfACurvedPatch) {
+  const FlattenJobResult result = flatten(testing::height_field(16, 2.0, [](double x, double y) {
+    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
+  }), CutStrategy::curvature);
+  ASSERT_EQ(result.flattening.pieces.size(), 1u);
+  const PieceFlattening& piece = result.flattening.pieces[0];
+  EXPECT_LT(piece.final_energy, piece.initial_energy);
+  EXPECT_TRUE(piece.converged);
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);
+}
+
+TEST(SpringFlattening, PiecesAreLaidOutSideBySideWithoutOverlap) {
+  testing::Soup two = testing::cone(4, 12, 1.0, 0.5);
+  testing::Soup other = testing::cone(4, 12, 1.0, 0.5);
+  for (auto& v : other.vertices) v[2] += 10;
+  two.append(other);
+  const FlattenJobResult result = flatten(two);
+  ASSERT_EQ(result.cut.opened.pieces.size(), 2u);
+  double right_of_first = -1e300, left_of_second = 1e300;
+  for (std::size_t f = 0; f < result.cut.opened.faces.size(); ++f) {
+    for (std::uint32_t v : result.cut.opened.faces[f]) {
+      const double x = result.flattening.uv[v][0];
+      if (result.cut.opened.piece[f] == 0) right_of_first = std::max(right_of_first, x);
+      else left_of_second = std::min(left_of_second, x);
+    }
+  }
+  EXPECT_LT(right_of_first, left_of_second);
+}
+
+}  // namespace
+}  // namespace flatcut
