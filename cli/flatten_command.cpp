@@ -3,6 +3,7 @@
 #include <charconv>
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <string_view>
 
@@ -10,6 +11,7 @@
 #include "cli/exit_codes.h"
 #include "cli/mesh_arguments.h"
 #include "core/io/mesh_reader.h"
+#include "core/io/pattern_files.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "server/codec/result_json.h"
 
@@ -25,7 +27,11 @@ const char* const flatten_help =
     "  --strategy S        curvature (section 4.2 cuts only), flips (disk cuts, then cuts from flipped\n"
     "                      triangles), or auto (default: curvature cuts, then flip cuts while any flip remains)\n"
     "  --max-flip-cuts N   flip cuts added at most (default 64)\n"
-    "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n";
+    "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n"
+    "  --svg FILE          the pattern as SVG at true scale: outlines, seams in red\n"
+    "  --svg-strain        shade the SVG's faces by their largest edge strain\n"
+    "  --obj FILE          the pattern as OBJ: 3D positions, vt per opened vertex, a group per piece\n"
+    "  --dxf FILE          the pattern as DXF R12: outlines on layer OUTLINE, seams on layer SEAM\n";
 
 namespace {
 
@@ -46,7 +52,8 @@ int count_of(std::span<char*> args, std::size_t& i) {
 int run_flatten(std::span<char*> args) {
   MeshArguments mesh;
   FlattenJobOptions options;
-  std::string output, units = "mm";
+  std::string output, units = "mm", svg, obj, dxf;
+  bool svg_strain = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     if (arg == "-o" || arg == "--output") {
@@ -60,6 +67,11 @@ int run_flatten(std::span<char*> args) {
       options.strategy = *strategy;
     } else if (arg == "--max-flip-cuts") {
       options.max_flip_cuts = count_of(args, i);
+    } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {
+      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a file");
+      (arg == "--svg" ? svg : arg == "--obj" ? obj : dxf) = args[++i];
+    } else if (arg == "--svg-strain") {
+      svg_strain = true;
     } else if (arg == "--units") {
       if (i + 1 >= args.size()) throw UsageError("--units needs a value");
       units = args[++i];
@@ -91,6 +103,20 @@ int run_flatten(std::span<char*> args) {
       file << document.dump() << '\n';
       if (!file) {
         std::cerr << "flatcut: cannot write " << output << '\n';
+        return exit_bad_input;
+      }
+    }
+    const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
+                           result.flattening.uv, result.metrics, units};
+    for (const auto& [path, write] :
+         {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, view, svg_strain); }},
+          {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},
+          {dxf, [&](std::ostream& o) { write_pattern_dxf(o, view); }}}) {
+      if (path.empty()) continue;
+      std::ofstream file(path);
+      write(file);
+      if (!file) {
+        std::cerr << "flatcut: cannot write " << path << '\n';
         return exit_bad_input;
       }
     }

@@ -12,6 +12,7 @@ add_library(flatcut_core
   errors.cpp
   io/mesh_reader.cpp
   io/obj_reader.cpp
+  io/pattern_files.cpp
   io/off_reader.cpp
   io/ply_reader.cpp
   io/read_limits.cpp

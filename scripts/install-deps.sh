@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev # libFuzzer targets and the sanitizer build
   python3
+  librsvg2-bin python3-ezdxf  # tests read the SVG and DXF patterns back with real readers
 )
 
 missing=()

@@ -1,5 +1,6 @@
 #include "core/pipeline/flatten_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace flatcut {
@@ -20,6 +21,48 @@ std::optional<CutStrategy> parse_cut_strategy(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// Groups the flipped faces into regions joined across uncut edges and cuts from each region (at most
+// `budget` regions, largest first); returns the number of cuts made.
+std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, const std::vector<bool>& flipped, CutGraph& cut,
+                          const FlattenJobOptions& options, std::size_t budget) {
+  const TriMesh& mesh = opened.topology;
+  std::vector<std::int64_t> region(flipped.size(), -1);
+  std::vector<std::vector<std::uint32_t>> regions;
+  for (std::uint32_t seed = 0; seed < flipped.size(); ++seed) {
+    if (!flipped[seed] || region[seed] >= 0) continue;
+    regions.emplace_back();
+    std::vector<std::uint32_t> stack = {seed};
+    region[seed] = static_cast<std::int64_t>(regions.size() - 1);
+    while (!stack.empty()) {
+      const std::uint32_t f = stack.back();
+      stack.pop_back();
+      regions.back().push_back(f);
+      for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
+        const auto g = mesh.opposite_face_handle(h);
+        if (!g.is_valid()) continue;
+        const auto gi = static_cast<std::uint32_t>(g.idx());
+        if (flipped[gi] && region[gi] < 0) {
+          region[gi] = region[f];
+          stack.push_back(gi);
+        }
+      }
+    }
+  }
+  std::stable_sort(regions.begin(), regions.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::size_t added = 0;
+  for (const auto& faces : regions) {
+    if (added == budget) break;
+    std::vector<std::uint32_t> vertices;
+    for (std::uint32_t f : faces) vertices.insert(vertices.end(), graph.faces[f].begin(), graph.faces[f].end());
+    if (add_cut_from_nearest(graph, cut, vertices, options.cut.cut.map)) ++added;
+  }
+  return added;
+}
+
+}  // namespace
+
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options) {
   CutJobOptions cut_options = options.cut;
   cut_options.cut.curvature_cuts = options.strategy != CutStrategy::flips;
@@ -38,13 +81,12 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
         result.flip_cuts >= static_cast<std::size_t>(options.max_flip_cuts)) {
       break;
     }
-    std::vector<std::uint32_t> flipped_vertices;
-    for (std::size_t f = 0; f < opened.faces.size(); ++f) {
-      if (!result.metrics.face_flipped[f]) continue;
-      for (std::uint32_t v : graph.faces[f]) flipped_vertices.push_back(v);
-    }
-    if (!add_cut_from_nearest(graph, result.cut.cut, flipped_vertices, options.cut.cut.map)) break;
-    ++result.flip_cuts;
+    // One cut per connected region of flipped triangles (the paper cuts one per flattening; a region
+    // each saves re-flattening once per region), each from the region's vertex nearest the cut.
+    const std::size_t added = add_flip_cuts(graph, opened, result.metrics.face_flipped, result.cut.cut, options,
+                                            static_cast<std::size_t>(options.max_flip_cuts) - result.flip_cuts);
+    if (added == 0) break;
+    result.flip_cuts += added;
     result.cut.opened = open_along_seams(graph, result.cut.cut.seam_edge);
   }
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);

@@ -1,0 +1,173 @@
+#include "core/io/pattern_files.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cstdio>
+#include <vector>
+
+namespace flatcut {
+namespace {
+
+// A boundary edge of the opened mesh, as opened vertex ids, and whether it is a seam (not the
+// surface's own boundary).
+struct OutlineEdge {
+  std::uint32_t from, to;
+  bool seam;
+};
+
+struct Outline {
+  std::vector<std::vector<std::uint32_t>> loops;  // closed loops of opened vertices, per piece order
+  std::vector<std::uint32_t> loop_piece;
+  std::vector<OutlineEdge> edges;
+};
+
+Outline outline_of(const PatternView& pattern) {
+  const TriMesh& mesh = pattern.opened.topology;
+  const MeshGraph& graph = pattern.graph;
+  auto is_seam = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint32_t sa = pattern.opened.source_vertex[a], sb = pattern.opened.source_vertex[b];
+    for (std::uint32_t k = graph.offset[sa]; k < graph.offset[sa + 1]; ++k) {
+      if (graph.neighbour[k] == sb) return static_cast<bool>(pattern.cut.seam_edge[graph.neighbour_edge[k]]);
+    }
+    return false;
+  };
+  Outline outline;
+  std::vector<bool> seen(mesh.n_halfedges(), false);
+  for (auto h : mesh.halfedges()) {
+    if (!h.is_boundary() || seen[static_cast<std::size_t>(h.idx())]) continue;
+    outline.loops.emplace_back();
+    outline.loop_piece.push_back(pattern.opened.piece[static_cast<std::size_t>(h.opp().face().idx())]);
+    for (auto walk = h; !seen[static_cast<std::size_t>(walk.idx())]; walk = walk.next()) {
+      seen[static_cast<std::size_t>(walk.idx())] = true;
+      const auto a = static_cast<std::uint32_t>(walk.from().idx()), b = static_cast<std::uint32_t>(walk.to().idx());
+      outline.loops.back().push_back(a);
+      outline.edges.push_back({a, b, is_seam(a, b)});
+    }
+  }
+  return outline;
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+}  // namespace
+
+void write_pattern_obj(std::ostream& out, const PatternView& pattern) {
+  out << "# flatcut pattern: 3D positions, vt at true scale in " << pattern.units << ", one group per piece\n";
+  for (const Vec3& p : pattern.positions) out << "v " << number(p[0]) << ' ' << number(p[1]) << ' ' << number(p[2]) << '\n';
+  for (const Vec2& q : pattern.uv) out << "vt " << number(q[0]) << ' ' << number(q[1]) << '\n';
+  for (std::size_t piece = 0; piece < pattern.opened.pieces.size(); ++piece) {
+    out << "g piece_" << piece << '\n';
+    for (std::size_t f = 0; f < pattern.opened.faces.size(); ++f) {
+      if (pattern.opened.piece[f] != piece) continue;
+      out << 'f';
+      for (std::uint32_t v : pattern.opened.faces[f]) out << ' ' << v + 1 << '/' << v + 1;
+      out << '\n';
+    }
+  }
+}
+
+void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strain_colours) {
+  double min_x = DBL_MAX, min_y = DBL_MAX, max_x = -DBL_MAX, max_y = -DBL_MAX;
+  for (const Vec2& q : pattern.uv) {
+    min_x = std::min(min_x, q[0]), min_y = std::min(min_y, q[1]);
+    max_x = std::max(max_x, q[0]), max_y = std::max(max_y, q[1]);
+  }
+  const double margin = 0.02 * std::max(max_x - min_x, max_y - min_y);
+  const double width = max_x - min_x + 2 * margin, height = max_y - min_y + 2 * margin;
+  // SVG lengths take mm, cm, in; other units are written as user units.
+  const bool svg_unit = pattern.units == "mm" || pattern.units == "cm" || pattern.units == "in";
+  const std::string unit = svg_unit ? pattern.units : "";
+  // y grows downwards in SVG: flip so the pattern reads as laid out.
+  auto x = [&](const Vec2& q) { return number(q[0] - min_x + margin); };
+  auto y = [&](const Vec2& q) { return number(max_y - q[1] + margin); };
+  const double stroke = 0.002 * std::max(width, height);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << number(width) << unit << "\" height=\"" << number(height) << unit
+      << "\" viewBox=\"0 0 " << number(width) << ' ' << number(height) << "\">\n"
+      << "<title>flatcut pattern, true scale, units " << pattern.units << "</title>\n";
+  if (strain_colours) {
+    const double worst = std::max(pattern.metrics.max_edge_strain, 1e-300);
+    out << "<g id=\"strain\" stroke=\"none\">\n";
+    for (std::size_t f = 0; f < pattern.opened.faces.size(); ++f) {
+      const auto& c = pattern.opened.faces[f];
+      const int shade = 255 - static_cast<int>(std::clamp(pattern.metrics.face_max_strain[f] / worst, 0.0, 1.0) * 255);
+      out << "<polygon fill=\"rgb(255," << shade << ',' << shade << ")\" points=\"" << x(pattern.uv[c[0]]) << ',' << y(pattern.uv[c[0]])
+          << ' ' << x(pattern.uv[c[1]]) << ',' << y(pattern.uv[c[1]]) << ' ' << x(pattern.uv[c[2]]) << ',' << y(pattern.uv[c[2]]) << "\"/>\n";
+    }
+    out << "</g>\n";
+  }
+  const Outline outline = outline_of(pattern);
+  out << "<g id=\"outlines\" fill=\"none\" stroke=\"black\" stroke-width=\"" << number(stroke) << "\">\n";
+  for (std::size_t l = 0; l < outline.loops.size(); ++l) {
+    out << "<path data-piece=\"" << outline.loop_piece[l] << "\" d=\"";
+    for (std::size_t i = 0; i < outline.loops[l].size(); ++i) {
+      const Vec2& q = pattern.uv[outline.loops[l][i]];
+      out << (i == 0 ? "M" : " L") << x(q) << ' ' << y(q);
+    }
+    out << " Z\"/>\n";
+  }
+  out << "</g>\n<g id=\"seams\" stroke=\"red\" stroke-width=\"" << number(stroke) << "\">\n";
+  for (const OutlineEdge& e : outline.edges) {
+    if (!e.seam) continue;
+    out << "<line x1=\"" << x(pattern.uv[e.from]) << "\" y1=\"" << y(pattern.uv[e.from]) << "\" x2=\"" << x(pattern.uv[e.to])
+        << "\" y2=\"" << y(pattern.uv[e.to]) << "\"/>\n";
+  }
+  out << "</g>\n</svg>\n";
+}
+
+void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
+  auto pair = [&out](int code, const std::string& value) { out << code << '\n' << value << '\n'; };
+  pair(0, "SECTION");
+  pair(2, "HEADER");
+  pair(9, "$ACADVER");
+  pair(1, "AC1009");
+  pair(0, "ENDSEC");
+  pair(0, "SECTION");
+  pair(2, "TABLES");
+  pair(0, "TABLE");
+  pair(2, "LAYER");
+  pair(70, "2");
+  for (const auto& [name, colour] : {std::pair{"OUTLINE", "7"}, std::pair{"SEAM", "1"}}) {
+    pair(0, "LAYER");
+    pair(2, name);
+    pair(70, "0");
+    pair(62, colour);
+    pair(6, "CONTINUOUS");
+  }
+  pair(0, "ENDTAB");
+  pair(0, "ENDSEC");
+  pair(0, "SECTION");
+  pair(2, "ENTITIES");
+  const Outline outline = outline_of(pattern);
+  for (const auto& loop : outline.loops) {
+    pair(0, "POLYLINE");
+    pair(8, "OUTLINE");
+    pair(66, "1");
+    pair(70, "1");  // closed
+    for (std::uint32_t v : loop) {
+      pair(0, "VERTEX");
+      pair(8, "OUTLINE");
+      pair(10, number(pattern.uv[v][0]));
+      pair(20, number(pattern.uv[v][1]));
+    }
+    pair(0, "SEQEND");
+    pair(8, "OUTLINE");
+  }
+  for (const OutlineEdge& e : outline.edges) {
+    if (!e.seam) continue;
+    pair(0, "LINE");
+    pair(8, "SEAM");
+    pair(10, number(pattern.uv[e.from][0]));
+    pair(20, number(pattern.uv[e.from][1]));
+    pair(11, number(pattern.uv[e.to][0]));
+    pair(21, number(pattern.uv[e.to][1]));
+  }
+  pair(0, "ENDSEC");
+  pair(0, "EOF");
+}
+
+}  // namespace flatcut

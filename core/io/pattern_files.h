@@ -1,0 +1,34 @@
+// The flattened pattern as files that garment and CAD tools open, at true scale:
+//  - OBJ: 3D positions with a `vt` per opened vertex, one group per piece;
+//  - SVG: each piece's outline, its seams in red on top, optionally faces shaded by edge strain;
+//  - DXF (R12): each outline as a closed POLYLINE on layer OUTLINE, seams as LINEs on layer SEAM.
+#pragma once
+
+#include <ostream>
+#include <span>
+#include <string>
+
+#include "core/algorithms/cut_graph.h"
+#include "core/algorithms/open_along_seams.h"
+#include "core/algorithms/pattern_metrics.h"
+#include "core/algorithms/spring_flattening.h"
+#include "core/mesh/mesh_graph.h"
+
+namespace flatcut {
+
+struct PatternView {
+  const MeshGraph& graph;            // the mesh that was cut
+  const CutGraph& cut;               // its seams
+  const OpenedMesh& opened;          // the opened mesh
+  std::span<const Vec3> positions;   // 3D per opened vertex
+  std::span<const Vec2> uv;          // 2D per opened vertex
+  const PatternMetrics& metrics;
+  std::string units = "mm";          // of the coordinates: mm, cm, m, in, or anything (written as is)
+};
+
+void write_pattern_obj(std::ostream& out, const PatternView& pattern);
+// strain_colours: shade each face from white (no strain) to red (the pattern's largest strain).
+void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strain_colours = false);
+void write_pattern_dxf(std::ostream& out, const PatternView& pattern);
+
+}  // namespace flatcut

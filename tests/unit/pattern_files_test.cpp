@@ -1,0 +1,111 @@
+// The pattern files, read back by real readers: rsvg-convert renders the SVG, ezdxf opens the DXF and
+// finds the outlines, the project's own intake reloads the OBJ with the same faces.
+#include "core/io/pattern_files.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "analytic_meshes.h"
+#include "core/io/obj_reader.h"
+#include "core/pipeline/flatten_pipeline.h"
+
+namespace flatcut {
+namespace {
+
+class PatternFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::Soup soup = testing::cone(5, 16, 1.0, 0.8);
+    testing::Soup cylinder = testing::open_cylinder(4, 12, 0.5, 1.0);
+    for (auto& p : cylinder.vertices) p[0] += 4;
+    soup.append(cylinder);
+    result = run_flatten_job(soup.polygon_soup());
+    view = std::make_unique<PatternView>(PatternView{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
+                                                     result.flattening.uv, result.metrics, "mm"});
+    directory = std::filesystem::temp_directory_path() /
+                ("flatcut_pattern_files_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::create_directories(directory);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory); }
+
+  std::size_t boundary_loops() const {
+    std::size_t loops = 0;
+    for (const ComponentInfo& piece : result.cut.opened.pieces) loops += piece.boundary_loops;
+    return loops;
+  }
+  std::size_t boundary_edges() const {
+    std::size_t edges = 0;
+    for (auto h : result.cut.opened.topology.halfedges()) edges += h.is_boundary() ? 1 : 0;
+    return edges;
+  }
+
+  FlattenJobResult result;
+  std::unique_ptr<PatternView> view;
+  std::filesystem::path directory;
+};
+
+int run(const std::string& command) { return WEXITSTATUS(std::system(command.c_str())); }
+
+TEST_F(PatternFiles, SvgRendersWithRsvgConvert) {
+  const auto svg = directory / "pattern.svg", png = directory / "pattern.png";
+  std::ofstream(svg) << [&] {
+    std::ostringstream out;
+    write_pattern_svg(out, *view, true);
+    return out.str();
+  }();
+  ASSERT_EQ(run("rsvg-convert -w 400 " + svg.string() + " -o " + png.string()), 0);
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+  std::ifstream text(svg);
+  const std::string content((std::istreambuf_iterator<char>(text)), {});
+  EXPECT_NE(content.find("mm\" height=\""), std::string::npos);  // true scale, in the mesh's units
+  EXPECT_NE(content.find("stroke=\"red\""), std::string::npos);
+}
+
+TEST_F(PatternFiles, DxfOpensWithEzdxfAndHoldsTheOutlines) {
+  const auto dxf = directory / "pattern.dxf", report = directory / "report.txt";
+  {
+    std::ofstream out(dxf);
+    write_pattern_dxf(out, *view);
+  }
+  const std::string script =
+      "import ezdxf, sys\n"
+      "doc = ezdxf.readfile(sys.argv[1])\n"
+      "msp = doc.modelspace()\n"
+      "polylines = [p for p in msp.query('POLYLINE') if p.dxf.layer == 'OUTLINE' and p.is_closed]\n"
+      "seams = msp.query('LINE[layer==\"SEAM\"]')\n"
+      "print(len(polylines), sum(len(list(p.vertices)) for p in polylines), len(seams))\n";
+  const auto script_file = directory / "read.py";
+  std::ofstream(script_file) << script;
+  ASSERT_EQ(run("/usr/bin/python3 " + script_file.string() + " " + dxf.string() + " > " + report.string()), 0);
+  std::ifstream in(report);
+  std::size_t polylines = 0, vertices = 0, seam_lines = 0;
+  in >> polylines >> vertices >> seam_lines;
+  EXPECT_EQ(polylines, boundary_loops());
+  EXPECT_EQ(vertices, boundary_edges());
+  // Each seam edge is cut open into two outline edges, both drawn on the SEAM layer.
+  std::size_t seam_edges = 0;
+  for (bool seam : result.cut.cut.seam_edge) seam_edges += seam ? 1 : 0;
+  EXPECT_EQ(seam_lines, 2 * seam_edges);
+}
+
+TEST_F(PatternFiles, ObjReloadsThroughTheIntakeWithTheSameFaces) {
+  std::ostringstream out;
+  write_pattern_obj(out, *view);
+  const PolygonSoup reloaded = read_obj(out.str());
+  ASSERT_EQ(reloaded.polygon_count(), result.cut.opened.faces.size());
+  for (std::size_t f = 0; f < reloaded.polygon_count(); f += 5) {
+    // Face f of the file is a face of the opened mesh in piece order; its corners are opened vertices.
+    for (std::int64_t corner : reloaded.polygon(f)) EXPECT_LT(static_cast<std::size_t>(corner), result.positions.size());
+  }
+  // Welding the seams shut gives back the cleaned mesh's faces, corner positions and all.
+  const IntakeResult intake = build_mesh(reloaded);
+  EXPECT_EQ(intake.mesh.topology.n_faces(), result.cut.graph.face_count());
+  EXPECT_EQ(intake.mesh.topology.n_vertices(), result.cut.graph.vertex_count());
+  EXPECT_EQ(intake.mesh.components.size(), result.cut.opened.pieces.size());
+}
+
+}  // namespace
+}  // namespace flatcut
