@@ -27,6 +27,8 @@ const char* const flatten_help =
     "  --strategy S        curvature (section 4.2 cuts only), flips (disk cuts, then cuts from flipped\n"
     "                      triangles), or auto (default: curvature cuts, then flip cuts while any flip remains)\n"
     "  --max-flip-cuts N   flip cuts added at most (default 64)\n"
+    "  --no-injective-fallback  keep flips that flip cuts could not clear, instead of re-flattening the\n"
+    "                      final cut from a flip-free (Tutte) start\n"
     "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n"
     "  --svg FILE          the pattern as SVG at true scale: outlines, seams in red\n"
     "  --svg-strain        shade the SVG's faces by their largest edge strain\n"
@@ -65,6 +67,8 @@ int run_flatten(std::span<char*> args) {
       const auto strategy = parse_cut_strategy(name);
       if (!strategy) throw UsageError("--strategy takes curvature, flips or auto, not '" + std::string(name) + "'");
       options.strategy = *strategy;
+    } else if (arg == "--no-injective-fallback") {
+      options.injective_fallback = false;
     } else if (arg == "--max-flip-cuts") {
       options.max_flip_cuts = count_of(args, i);
     } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {

@@ -36,7 +36,11 @@ class PieceSolver {
   PieceFlattening run(std::vector<Vec2>& uv) {
     number_vertices();
     in_placed_.assign(opened_.faces.size(), false);
-    place_triangles();
+    if (options_.injective) {
+      embed_in_circle();
+    } else {
+      place_triangles();
+    }
     springs_ = springs_of(placed_order_);
     PieceFlattening report;
     report.initial_energy = energy(local_uv_);
@@ -53,6 +57,87 @@ class PieceSolver {
       }
     }
     local_uv_.assign(global_.size(), {0.0, 0.0});
+    for (std::uint32_t f : faces_) {
+      const auto& c = opened_.faces[f];
+      local_faces_.push_back({local(c[0]), local(c[1]), local(c[2])});
+    }
+  }
+
+  // Tutte's embedding: the boundary loop on a circle of the same perimeter (spaced by 3D arc length),
+  // every interior vertex at the average of its neighbours. For a disk this places every triangle
+  // with the same orientation (Floater), the start the injective relaxation keeps.
+  void embed_in_circle() {
+    const TriMesh& mesh = opened_.topology;
+    OpenMesh::SmartHalfedgeHandle start;
+    for (std::uint32_t f : faces_) {
+      for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
+        if (h.opp().is_boundary()) start = h.opp();
+      }
+    }
+    std::vector<std::uint32_t> loop;
+    for (auto h = start; loop.empty() || h != start; h = h.next()) loop.push_back(static_cast<std::uint32_t>(h.from().idx()));
+    std::vector<double> arc(loop.size() + 1, 0.0);
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      arc[i + 1] = arc[i] + distance3(position(loop[i]), position(loop[(i + 1) % loop.size()]));
+    }
+    const double perimeter = arc.back(), radius = perimeter / (2 * 3.14159265358979323846);
+    std::vector<bool> on_boundary(global_.size(), false);
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const double angle = 2 * 3.14159265358979323846 * arc[i] / perimeter;
+      local_uv_[local(loop[i])] = {radius * std::cos(angle), radius * std::sin(angle)};
+      on_boundary[local(loop[i])] = true;
+    }
+    std::vector<Eigen::Index> unknown(global_.size(), -1);
+    Eigen::Index count = 0;
+    for (std::size_t v = 0; v < global_.size(); ++v) {
+      if (!on_boundary[v]) unknown[v] = count++;
+    }
+    if (count > 0) {
+      std::vector<Eigen::Triplet<double>> triplets;
+      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
+      for (const auto& face : local_faces_) {
+        for (int k = 0; k < 3; ++k) {
+          // Each directed face edge i -> j adds j to i's neighbours; interior edges come from both faces,
+          // boundary edges from one, so interior neighbours count twice and boundary ones once: the
+          // weights stay positive, which is all the embedding theorem needs.
+          const std::uint32_t i = face[static_cast<std::size_t>(k)], j = face[static_cast<std::size_t>((k + 1) % 3)];
+          for (const auto& [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
+            if (unknown[a] < 0) continue;
+            triplets.emplace_back(unknown[a], unknown[a], 1.0);
+            if (unknown[b] >= 0) {
+              triplets.emplace_back(unknown[a], unknown[b], -1.0);
+            } else {
+              rhs(unknown[a], 0) += local_uv_[b][0];
+              rhs(unknown[a], 1) += local_uv_[b][1];
+            }
+          }
+        }
+      }
+      Eigen::SparseMatrix<double> laplacian(count, count);
+      laplacian.setFromTriplets(triplets.begin(), triplets.end());
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
+      const Eigen::MatrixXd solution = solver.solve(rhs);
+      for (std::size_t v = 0; v < global_.size(); ++v) {
+        if (unknown[v] >= 0) local_uv_[v] = {solution(unknown[v], 0), solution(unknown[v], 1)};
+      }
+    }
+    // The loop may run either way round: mirror if the faces came out clockwise.
+    double signed_area = 0.0;
+    for (const auto& face : local_faces_) signed_area += signed_area_of(local_uv_, face);
+    if (signed_area < 0) {
+      for (Vec2& q : local_uv_) q[1] = -q[1];
+    }
+    for (std::uint32_t f : faces_) mark_placed(f);
+  }
+
+  static double signed_area_of(const std::vector<Vec2>& uv, const std::array<std::uint32_t, 3>& face) {
+    const Vec2 &a = uv[face[0]], &b = uv[face[1]], &c = uv[face[2]];
+    return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+  }
+
+  bool any_flipped(const std::vector<Vec2>& uv) const {
+    return std::any_of(local_faces_.begin(), local_faces_.end(),
+                       [&](const auto& face) { return signed_area_of(uv, face) <= 0.0; });
   }
 
   std::uint32_t local(std::uint32_t v) const { return local_.at(v); }
@@ -237,6 +322,22 @@ class PieceSolver {
       solution = solver.solve(rhs);
       std::vector<Vec2> trial = local_uv_;
       for (Eigen::Index v = 1; v < n; ++v) trial[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
+      if (options_.injective) {
+        // Shorten the step until no triangle turns over (the start has none).
+        double fraction = 1.0;
+        const std::vector<Vec2> target = trial;
+        while (any_flipped(trial) && fraction > 1e-6) {
+          fraction /= 2;
+          for (std::size_t v = 0; v < trial.size(); ++v) {
+            trial[v] = {local_uv_[v][0] + fraction * (target[v][0] - local_uv_[v][0]),
+                        local_uv_[v][1] + fraction * (target[v][1] - local_uv_[v][1])};
+          }
+        }
+        if (any_flipped(trial)) {
+          report.converged = true;
+          break;
+        }
+      }
       const double next = energy(trial);
       if (!(next < current)) {  // the directions were already optimal: a fixed point
         report.converged = true;
@@ -260,6 +361,7 @@ class PieceSolver {
   std::unordered_map<std::uint32_t, std::uint32_t> local_;  // opened vertex -> local id
   std::vector<std::uint32_t> global_;                       // local id -> opened vertex
   std::vector<Vec2> local_uv_;
+  std::vector<std::array<std::uint32_t, 3>> local_faces_;  // the piece's faces in local ids
   std::vector<Spring> springs_;              // of the system being relaxed
   std::vector<bool> in_placed_;              // per opened face
   std::vector<std::uint32_t> placed_order_;  // faces of the piece in the order they were placed

@@ -24,6 +24,10 @@ struct FlatteningOptions {
   int max_iterations = 2000;          // local-global steps per relaxation
   double relative_tolerance = 1e-6;   // stop once a step lowers the energy by less than this fraction
   double spring_constant = 1.0;       // C of eq. 3; scales the energy, not the result
+  // Start from Tutte's embedding in a circle instead of placing triangles, and refuse any relaxation
+  // step that turns a triangle over: no flips, at some cost in stretch. The flatten job uses it for a
+  // final pass when flip cuts leave flips behind.
+  bool injective = false;
 };
 
 struct PieceFlattening {

@@ -89,6 +89,14 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     result.flip_cuts += added;
     result.cut.opened = open_along_seams(graph, result.cut.cut.seam_edge);
   }
+  if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {
+    // Flip cuts could not clear every flip: flatten the final cut once more with the injective start.
+    FlatteningOptions injective = options.flattening;
+    injective.injective = true;
+    result.flattening = flatten_pieces(result.cut.opened, result.positions, injective);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
+    result.injective_pass = true;
+  }
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
   result.flatten_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.cut.timings.total += result.flatten_ms;

@@ -27,6 +27,7 @@ struct FlattenJobOptions {
   LayoutOptions layout;
   CutStrategy strategy = CutStrategy::automatic;
   int max_flip_cuts = 64;  // flip cuts added at most before the pattern is taken as it is
+  bool injective_fallback = true;  // re-flatten with FlatteningOptions::injective if flips remain
 };
 
 struct FlattenJobResult {
@@ -35,6 +36,7 @@ struct FlattenJobResult {
   Flattening flattening;            // 2D per opened vertex, laid out
   PatternMetrics metrics;
   std::size_t flip_cuts = 0;
+  bool injective_pass = false;      // flips remained after the flip cuts; the final pass kept orientation
   double flatten_ms = 0.0;          // flattening, flip cuts and layout
 };
 

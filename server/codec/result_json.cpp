@@ -100,7 +100,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
     pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
                       {"iterations", piece.iterations}, {"converged", piece.converged}});
   }
-  document["flattening"] = {{"pieces", pieces}, {"flip_cuts", result.flip_cuts}};
+  document["flattening"] = {{"pieces", pieces}, {"flip_cuts", result.flip_cuts}, {"injective_pass", result.injective_pass}};
   document["timings_ms"]["flatten"] = result.flatten_ms;
   document["timings_ms"]["total"] = result.cut.timings.total;
   return document;
