@@ -4,3 +4,6 @@ target_link_libraries(intake_benchmark PRIVATE flatcut_core benchmark::benchmark
 add_executable(cut_benchmark cut_benchmark.cpp)
 target_link_libraries(cut_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
 target_compile_definitions(cut_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
+add_executable(flatten_benchmark flatten_benchmark.cpp)
+target_link_libraries(flatten_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
+target_compile_definitions(flatten_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")

@@ -1,0 +1,40 @@
+// Cut and flatten (the whole flatten job after reading) on the paper's cow, the hemisphere, and the
+// hemisphere subdivided to about 60k and 230k triangles.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "core/io/mesh_reader.h"
+#include "core/pipeline/flatten_pipeline.h"
+#include "subdivide.h"
+
+namespace {
+
+using namespace flatcut;
+
+PolygonSoup mesh_for(std::int64_t which) {
+  const std::filesystem::path meshes = FLATCUT_SHARED_MESHES;
+  if (which == 0) return read_mesh_file(meshes / "cow.obj");
+  return subdivided(read_mesh_file(meshes / "hemisphere.off"), static_cast<int>(which - 1));
+}
+
+void BM_CutAndFlatten(benchmark::State& state) {
+  const PolygonSoup soup = mesh_for(state.range(0));
+  FlattenJobOptions options;
+  options.strategy = static_cast<CutStrategy>(state.range(1));
+  std::size_t faces = 0;
+  for (auto _ : state) {
+    const FlattenJobResult result = run_flatten_job(soup, options);
+    faces = result.cut.opened.faces.size();
+    benchmark::DoNotOptimize(result.flattening.uv.data());
+  }
+  state.counters["triangles"] = static_cast<double>(faces);
+}
+
+}  // namespace
+
+// Arguments: mesh (0 cow, 1 hemisphere, 2 and 3 its subdivisions), strategy (0 curvature, 2 auto).
+BENCHMARK(BM_CutAndFlatten)
+    ->Args({0, 0})->Args({0, 2})->Args({1, 2})->Args({2, 2})->Args({3, 2})
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_MAIN();
