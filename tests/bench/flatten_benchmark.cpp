@@ -1,5 +1,5 @@
 // Cut and flatten (the whole flatten job after reading) on the paper's cow, the hemisphere, and the
-// hemisphere subdivided to about 60k and 230k triangles.
+// hemisphere subdivided once and twice (14.4k and 57.6k triangles).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
