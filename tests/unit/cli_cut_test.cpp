@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <set>
 #include <string>
 
@@ -20,11 +21,10 @@ int run(const std::string& arguments) {
 std::string data(const char* file) { return std::string(FLATCUT_TEST_DATA) + "/" + file; }
 
 nlohmann::json cut_document(const std::string& mesh, const std::string& options = "") {
-  // ctest runs tests in parallel: each call writes a file of its own.
+  // ctest runs each test in a process of its own, in parallel: name the file after both.
   static int calls = 0;
   const auto out = std::filesystem::temp_directory_path() /
-                   ("flatcut_cli_cut_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-                    "_" + std::to_string(++calls) + ".json");
+                   ("flatcut_cli_cut_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".json");
   EXPECT_EQ(run("cut " + mesh + " -o " + out.string() + " " + options), 0);
   std::ifstream file(out);
   nlohmann::json document = nlohmann::json::parse(file);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <set>
 
 #include "core/io/mesh_reader.h"
@@ -14,8 +15,10 @@
 namespace {
 
 nlohmann::json flatten_document(const std::string& mesh, const std::string& options) {
+  // ctest runs each test in a process of its own, in parallel: name the file after both.
   static int calls = 0;
-  const auto out = std::filesystem::temp_directory_path() / ("flatcut_cli_flatten_" + std::to_string(++calls) + ".json");
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("flatcut_cli_flatten_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".json");
   const std::string command = std::string(FLATCUT_CLI) + " flatten " + mesh + " -o " + out.string() + " " + options + " 2>/dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 0) << command;
   std::ifstream file(out);

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "analytic_meshes.h"
 #include "core/io/obj_reader.h"
 #include "core/pipeline/flatten_pipeline.h"
@@ -26,7 +28,8 @@ class PatternFiles : public ::testing::Test {
     view = std::make_unique<PatternView>(PatternView{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
                                                      result.flattening.uv, result.metrics, "mm"});
     directory = std::filesystem::temp_directory_path() /
-                ("flatcut_pattern_files_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+                ("flatcut_pattern_files_" + std::to_string(getpid()) + "_" +
+                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(directory);
   }
   void TearDown() override { std::filesystem::remove_all(directory); }
