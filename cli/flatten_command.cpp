@@ -1,7 +1,6 @@
 #include "cli/flatten_command.h"
 
 #include <charconv>
-#include <chrono>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -10,7 +9,7 @@
 #include "cli/cut_arguments.h"
 #include "cli/exit_codes.h"
 #include "cli/mesh_arguments.h"
-#include "core/io/mesh_reader.h"
+#include "cli/result_output.h"
 #include "core/io/pattern_files.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "server/codec/result_json.h"
@@ -58,9 +57,7 @@ int run_flatten(std::span<char*> args) {
   bool svg_strain = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
-    if (arg == "-o" || arg == "--output") {
-      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a file");
-      output = args[++i];
+    if (parse_output_option(args, i, output)) {
     } else if (arg == "--strategy") {
       if (i + 1 >= args.size()) throw UsageError("--strategy needs a value");
       const std::string_view name = args[++i];
@@ -93,23 +90,12 @@ int run_flatten(std::span<char*> args) {
   options.cut.intake = mesh.intake;
 
   try {
-    const auto start = std::chrono::steady_clock::now();
-    const PolygonSoup soup = read_mesh_file(mesh.path, mesh.format, mesh.limits());
-    const double read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    FlattenJobResult result = run_flatten_job(soup, options);
-    result.cut.timings.load += read_ms;
-    result.cut.timings.total += read_ms;
+    const TimedSoup input = read_mesh_timed(mesh);
+    FlattenJobResult result = run_flatten_job(input.soup, options);
+    result.cut.timings.load += input.read_ms;
+    result.cut.timings.total += input.read_ms;
     const nlohmann::json document = flatten_result_json(result, options, units);
-    if (output == "-") {
-      std::cout << document.dump() << '\n';
-    } else {
-      std::ofstream file(output);
-      file << document.dump() << '\n';
-      if (!file) {
-        std::cerr << "flatcut: cannot write " << output << '\n';
-        return exit_bad_input;
-      }
-    }
+    if (!write_output(output, document.dump())) return exit_bad_input;
     const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
                            result.flattening.uv, result.metrics, units};
     for (const auto& [path, write] :

@@ -5,7 +5,6 @@
 
 #include "cli/exit_codes.h"
 #include "cli/mesh_arguments.h"
-#include "core/io/mesh_reader.h"
 #include "server/codec/report_json.h"
 
 namespace flatcut::cli {
@@ -72,19 +71,14 @@ int run_info(std::span<char*> args) {
     const std::string_view arg = args[i];
     if (arg == "--json") {
       json = true;
-    } else if (parse_mesh_option(args, i, arguments)) {
-    } else if (arg.starts_with("-")) {
-      throw UsageError("unknown option " + std::string(arg));
-    } else if (arguments.path.empty()) {
-      arguments.path = arg;
-    } else {
-      throw UsageError("info takes one MESH, got a second: " + std::string(arg));
+    } else if (!parse_mesh_option(args, i, arguments)) {
+      take_mesh_path(arg, arguments, "info");
     }
   }
   if (arguments.path.empty()) throw UsageError("info needs a MESH file");
 
   try {
-    const PolygonSoup soup = read_mesh_file(arguments.path, arguments.format, arguments.limits());
+    const PolygonSoup soup = read_mesh_timed(arguments).soup;
     const IntakeResult intake = build_mesh(soup, arguments.intake);
     if (json) {
       nlohmann::json document = input_summary_json(intake);

@@ -1,6 +1,7 @@
 #include "cli/mesh_arguments.h"
 
 #include <charconv>
+#include <chrono>
 #include <string_view>
 
 #include "core/io/mesh_reader.h"
@@ -52,6 +53,19 @@ bool parse_mesh_option(std::span<char*> args, std::size_t& i, MeshArguments& out
     return false;
   }
   return true;
+}
+
+void take_mesh_path(std::string_view arg, MeshArguments& out, const char* command) {
+  if (arg.starts_with("-")) throw UsageError("unknown option " + std::string(arg));
+  if (!out.path.empty()) throw UsageError(std::string(command) + " takes one MESH, got a second: " + std::string(arg));
+  out.path = arg;
+}
+
+TimedSoup read_mesh_timed(const MeshArguments& arguments) {
+  const auto start = std::chrono::steady_clock::now();
+  TimedSoup timed{read_mesh_file(arguments.path, arguments.format, arguments.limits()), 0.0};
+  timed.read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return timed;
 }
 
 }  // namespace flatcut::cli

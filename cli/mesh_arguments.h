@@ -5,6 +5,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "core/io/read_limits.h"
 #include "core/mesh/intake.h"
@@ -23,6 +24,7 @@ struct MeshArguments {
   std::optional<MeshFormat> format;  // --format obj|off|ply|stl; else from the extension or the bytes
   IntakeOptions intake;              // --strict, --max-faces N, --max-vertices N, --max-bytes N
   ReadLimits& limits() { return intake.limits; }
+  const ReadLimits& limits() const { return intake.limits; }
 };
 
 // Help text for the options above, one per line.
@@ -30,5 +32,16 @@ extern const char* const mesh_options_help;
 
 // Consumes argument i (and its value) if it is a mesh option; returns whether it did.
 bool parse_mesh_option(std::span<char*> args, std::size_t& i, MeshArguments& out);
+
+// Takes an argument no option claimed: the MESH path, once. Throws UsageError for an unknown option or a
+// second path; `command` names the subcommand in the message.
+void take_mesh_path(std::string_view arg, MeshArguments& out, const char* command);
+
+// Reads the mesh the arguments name (throws what read_mesh_file throws) and how long that took.
+struct TimedSoup {
+  PolygonSoup soup;
+  double read_ms = 0.0;
+};
+TimedSoup read_mesh_timed(const MeshArguments& arguments);
 
 }  // namespace flatcut::cli
