@@ -26,6 +26,8 @@ const char* const flatten_help =
     "  --strategy S        curvature (section 4.2 cuts only), flips (disk cuts, then cuts from flipped\n"
     "                      triangles), or auto (default: curvature cuts, then flip cuts while any flip remains)\n"
     "  --max-flip-cuts N   flip cuts added at most (default 64)\n"
+    "  --unfold-iterations N  as-rigid-as-possible steps before the spring relaxation (default 0)\n"
+    "  --max-iterations N  local-global steps of each spring relaxation (default 2000)\n"
     "  --no-injective-fallback  keep flips that flip cuts could not clear, instead of re-flattening the\n"
     "                      final cut from a flip-free (Tutte) start\n"
     "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n"
@@ -66,6 +68,10 @@ int run_flatten(std::span<char*> args) {
       options.strategy = *strategy;
     } else if (arg == "--no-injective-fallback") {
       options.injective_fallback = false;
+    } else if (arg == "--max-iterations") {
+      options.flattening.max_iterations = count_of(args, i);
+    } else if (arg == "--unfold-iterations") {
+      options.flattening.unfold_iterations = count_of(args, i);
     } else if (arg == "--max-flip-cuts") {
       options.max_flip_cuts = count_of(args, i);
     } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {

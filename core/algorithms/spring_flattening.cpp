@@ -40,6 +40,7 @@ class PieceSolver {
       embed_in_circle();
     } else {
       place_triangles();
+      unfold(options_.unfold_iterations);
     }
     springs_ = springs_of(placed_order_);
     PieceFlattening report;
@@ -128,6 +129,85 @@ class PieceSolver {
       for (Vec2& q : local_uv_) q[1] = -q[1];
     }
     for (std::uint32_t f : faces_) mark_placed(f);
+  }
+
+  // As-rigid-as-possible steps (Liu et al. 2008) on the placed layout: each triangle's best rotation
+  // of its own flat copy (local; a rotation never mirrors, so folded triangles are pulled back over),
+  // then the positions closest to all of them (global, cotangent Laplacian factorised once). The spring
+  // energy, which does not see orientation, would keep a fold; this stage undoes folds first.
+  void unfold(int iterations) {
+    const auto n = static_cast<Eigen::Index>(global_.size());
+    if (iterations <= 0 || n < 3) return;
+    // Each face's corners in its own plane, and the cotangent weight of each of its edges.
+    struct FlatFace {
+      std::array<Vec2, 3> corner;
+      std::array<double, 3> weight;  // of edge k -> k+1, from the angle at corner k+2
+    };
+    std::vector<FlatFace> flat(local_faces_.size());
+    for (std::size_t f = 0; f < local_faces_.size(); ++f) {
+      const auto& c = local_faces_[f];
+      const Vec3 &p0 = position(global_[c[0]]), &p1 = position(global_[c[1]]), &p2 = position(global_[c[2]]);
+      const double l01 = distance3(p0, p1);
+      flat[f].corner = {Vec2{0, 0}, Vec2{l01, 0}, apex_left_of({0, 0}, {l01, 0}, distance3(p0, p2), distance3(p1, p2))};
+      for (int k = 0; k < 3; ++k) {
+        const Vec2& a = flat[f].corner[static_cast<std::size_t>(k)];
+        const Vec2& b = flat[f].corner[static_cast<std::size_t>((k + 1) % 3)];
+        const Vec2& o = flat[f].corner[static_cast<std::size_t>((k + 2) % 3)];
+        const double ux = a[0] - o[0], uy = a[1] - o[1], vx = b[0] - o[0], vy = b[1] - o[1];
+        const double cross = std::abs(ux * vy - uy * vx);
+        // Clamped at a small positive weight: obtuse angles would make the system indefinite.
+        flat[f].weight[static_cast<std::size_t>(k)] = std::max(0.5 * (ux * vx + uy * vy) / std::max(cross, 1e-300), 1e-3);
+      }
+    }
+    std::vector<Eigen::Triplet<double>> triplets;
+    for (std::size_t f = 0; f < local_faces_.size(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Index i = local_faces_[f][static_cast<std::size_t>(k)], j = local_faces_[f][static_cast<std::size_t>((k + 1) % 3)];
+        const double w = flat[f].weight[static_cast<std::size_t>(k)];
+        if (i > 0) triplets.emplace_back(i - 1, i - 1, w);
+        if (j > 0) triplets.emplace_back(j - 1, j - 1, w);
+        if (i > 0 && j > 0) {
+          triplets.emplace_back(i - 1, j - 1, -w);
+          triplets.emplace_back(j - 1, i - 1, -w);
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> laplacian(n - 1, n - 1);
+    laplacian.setFromTriplets(triplets.begin(), triplets.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
+    if (solver.info() != Eigen::Success) return;
+    Eigen::MatrixXd rhs(n - 1, 2);
+    const Vec2 pinned = local_uv_[0];
+    for (int iteration = 0; iteration < iterations; ++iteration) {
+      rhs.setZero();
+      for (std::size_t f = 0; f < local_faces_.size(); ++f) {
+        const auto& c = local_faces_[f];
+        // Best rotation: from the weighted covariance of the face's edges, flat copy against current.
+        double a = 0, b = 0, cc = 0, d = 0;
+        for (int k = 0; k < 3; ++k) {
+          const auto kk = static_cast<std::size_t>(k), next = static_cast<std::size_t>((k + 1) % 3);
+          const double w = flat[f].weight[kk];
+          const double ex = flat[f].corner[kk][0] - flat[f].corner[next][0], ey = flat[f].corner[kk][1] - flat[f].corner[next][1];
+          const double ux = local_uv_[c[kk]][0] - local_uv_[c[next]][0], uy = local_uv_[c[kk]][1] - local_uv_[c[next]][1];
+          a += w * ux * ex, b += w * ux * ey, cc += w * uy * ex, d += w * uy * ey;
+        }
+        const double angle = std::atan2(cc - b, a + d);
+        const double cs = std::cos(angle), sn = std::sin(angle);
+        for (int k = 0; k < 3; ++k) {
+          const auto kk = static_cast<std::size_t>(k), next = static_cast<std::size_t>((k + 1) % 3);
+          const double w = flat[f].weight[kk];
+          const double ex = flat[f].corner[kk][0] - flat[f].corner[next][0], ey = flat[f].corner[kk][1] - flat[f].corner[next][1];
+          const double rx = w * (cs * ex - sn * ey), ry = w * (sn * ex + cs * ey);
+          const std::uint32_t i = c[kk], j = c[next];
+          if (i > 0) rhs(i - 1, 0) += rx, rhs(i - 1, 1) += ry;
+          if (j > 0) rhs(j - 1, 0) -= rx, rhs(j - 1, 1) -= ry;
+          if (i == 0 && j > 0) rhs(j - 1, 0) += w * pinned[0], rhs(j - 1, 1) += w * pinned[1];
+          if (j == 0 && i > 0) rhs(i - 1, 0) += w * pinned[0], rhs(i - 1, 1) += w * pinned[1];
+        }
+      }
+      const Eigen::MatrixXd solution = solver.solve(rhs);
+      for (Eigen::Index v = 1; v < n; ++v) local_uv_[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
+    }
   }
 
   static double signed_area_of(const std::vector<Vec2>& uv, const std::array<std::uint32_t, 3>& face) {

@@ -28,6 +28,9 @@ struct FlatteningOptions {
   // step that turns a triangle over: no flips, at some cost in stretch. The flatten job uses it for a
   // final pass when flip cuts leave flips behind.
   bool injective = false;
+  // As-rigid-as-possible steps between the placement and the spring relaxation, to undo folds that the
+  // spring energy cannot see (0: the energy model alone).
+  int unfold_iterations = 0;
 };
 
 struct PieceFlattening {
