@@ -27,6 +27,10 @@ Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
   return {a[0] + along * unit[0] - across * unit[1], a[1] + along * unit[1] + across * unit[0]};
 }
 
+// As-rigid-as-possible steps from Tutte's embedding in the injective pass: they spread the embedding's
+// crowded interior out, keeping every triangle's orientation, before the springs take over.
+constexpr int injective_unfold_iterations = 100;
+
 class PieceSolver {
  public:
   PieceSolver(const OpenedMesh& opened, std::span<const Vec3> positions, const std::vector<std::uint32_t>& faces,
@@ -38,6 +42,7 @@ class PieceSolver {
     in_placed_.assign(opened_.faces.size(), false);
     if (options_.injective) {
       embed_in_circle();
+      unfold(injective_unfold_iterations);
     } else {
       place_triangles();
       unfold(options_.unfold_iterations);
@@ -206,8 +211,27 @@ class PieceSolver {
         }
       }
       const Eigen::MatrixXd solution = solver.solve(rhs);
-      for (Eigen::Index v = 1; v < n; ++v) local_uv_[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
+      std::vector<Vec2> trial = local_uv_;
+      for (Eigen::Index v = 1; v < n; ++v) trial[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
+      if (options_.injective && !step_without_flips(trial)) return;
+      local_uv_.swap(trial);
     }
+  }
+
+  // Shortens the step from the current layout to `trial` until no triangle turns over (the current
+  // layout has none); false if even a millionth of it would.
+  bool step_without_flips(std::vector<Vec2>& trial) const {
+    const std::vector<Vec2> target = trial;
+    double fraction = 1.0;
+    while (any_flipped(trial)) {
+      fraction /= 2;
+      if (fraction < 1e-6) return false;
+      for (std::size_t v = 0; v < trial.size(); ++v) {
+        trial[v] = {local_uv_[v][0] + fraction * (target[v][0] - local_uv_[v][0]),
+                    local_uv_[v][1] + fraction * (target[v][1] - local_uv_[v][1])};
+      }
+    }
+    return true;
   }
 
   static double signed_area_of(const std::vector<Vec2>& uv, const std::array<std::uint32_t, 3>& face) {
@@ -402,21 +426,9 @@ class PieceSolver {
       solution = solver.solve(rhs);
       std::vector<Vec2> trial = local_uv_;
       for (Eigen::Index v = 1; v < n; ++v) trial[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
-      if (options_.injective) {
-        // Shorten the step until no triangle turns over (the start has none).
-        double fraction = 1.0;
-        const std::vector<Vec2> target = trial;
-        while (any_flipped(trial) && fraction > 1e-6) {
-          fraction /= 2;
-          for (std::size_t v = 0; v < trial.size(); ++v) {
-            trial[v] = {local_uv_[v][0] + fraction * (target[v][0] - local_uv_[v][0]),
-                        local_uv_[v][1] + fraction * (target[v][1] - local_uv_[v][1])};
-          }
-        }
-        if (any_flipped(trial)) {
-          report.converged = true;
-          break;
-        }
+      if (options_.injective && !step_without_flips(trial)) {
+        report.converged = true;
+        break;
       }
       const double next = energy(trial);
       if (!(next < current)) {  // the directions were already optimal: a fixed point
