@@ -1,6 +1,7 @@
 #include "core/algorithms/cut_graph.h"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <numeric>
 #include <queue>
@@ -170,7 +171,9 @@ class CutBuilder {
     find_candidates();
     if (result_.candidates.empty()) return;
     DistanceMap map(graph_, options_.map);
+    const auto start = std::chrono::steady_clock::now();
     map.reset(cut_vertices_);
+    result_.map_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     using Entry = std::pair<double, std::uint32_t>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
     for (std::uint32_t v : result_.candidates) heap.emplace(map[v], v);

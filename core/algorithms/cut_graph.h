@@ -52,6 +52,7 @@ struct CutGraph {
   double epsilon = 0.0;             // the threshold used
   std::vector<std::uint32_t> candidates;  // vertices with kappa > epsilon, by vertex id
   std::size_t descent_fallbacks = 0;      // paths the exact shortest path had to finish
+  double map_ms = 0.0;                    // computing the candidates' first boundary distance map
 };
 
 // kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.

@@ -21,17 +21,9 @@ CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options) 
   result.kappa = gaussian_curvature(result.graph, options.curvature);
   result.timings.curvature = milliseconds_since(stage);
 
-  // Timed on its own for the report; the cut stage computes and updates its own maps.
-  stage = std::chrono::steady_clock::now();
-  std::vector<std::uint32_t> boundary;
-  for (std::uint32_t v = 0; v < result.graph.vertex_count(); ++v) {
-    if (result.graph.boundary_vertex[v]) boundary.push_back(v);
-  }
-  distance_map(result.graph, boundary, options.cut.map);
-  result.timings.map = milliseconds_since(stage);
-
   stage = std::chrono::steady_clock::now();
   result.cut = find_cut_graph(result.graph, result.kappa, options.cut);
+  result.timings.map = result.cut.map_ms;
   result.opened = open_along_seams(result.graph, result.cut.seam_edge);
   result.timings.cut = milliseconds_since(stage);
   result.timings.total = milliseconds_since(start);

@@ -19,7 +19,7 @@ struct CutJobOptions {
 struct StageTimings {  // milliseconds of wall time
   double load = 0.0;       // intake (validation, repair, building the mesh and its arrays)
   double curvature = 0.0;
-  double map = 0.0;        // the first boundary distance map, on its own
+  double map = 0.0;        // the candidates' first boundary distance map (part of `cut`; 0 without candidates)
   double cut = 0.0;        // seams and opening, maps included
   double total = 0.0;
 };
