@@ -9,7 +9,6 @@ add_library(flatcut_core
   algorithms/pattern_metrics.cpp
   algorithms/seam_path.cpp
   algorithms/spring_flattening.cpp
-  errors.cpp
   io/mesh_reader.cpp
   io/obj_reader.cpp
   io/pattern_files.cpp

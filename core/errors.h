@@ -18,9 +18,6 @@ struct Location {
   std::optional<std::uint64_t> vertex;       // the user's 0-based vertex number
 };
 
-// Renders "line 12", "face 3 (line 40)", "byte 84"... for messages; empty when nothing is known.
-std::string describe(const Location& where);
-
 class Error : public std::runtime_error {
  public:
   Error(std::string code, const std::string& message, Location where = {})

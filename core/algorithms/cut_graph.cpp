@@ -25,11 +25,10 @@ const char* to_string(SeamReason reason) {
 
 namespace {
 
-std::uint32_t edge_between(const MeshGraph& graph, std::uint32_t a, std::uint32_t b) {
-  const auto neighbours = graph.neighbours(a);
-  for (std::size_t i = 0; i < neighbours.size(); ++i) {
-    if (neighbours[i] == b) return graph.neighbour_edges(a)[i];
-  }
+// The edge a seam steps along; a step that is not an edge is a bug of the seam's maker.
+std::uint32_t seam_edge_between(const MeshGraph& graph, std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t edge = graph.edge_between(a, b);
+  if (edge != no_edge) return edge;
   throw std::logic_error("cut graph: vertices " + std::to_string(a) + " and " + std::to_string(b) + " share no edge");
 }
 
@@ -65,7 +64,7 @@ class CutBuilder {
 
   void add_seam(Seam seam) {
     for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
-      result_.seam_edge[edge_between(graph_, seam.vertices[i], seam.vertices[i + 1])] = true;
+      result_.seam_edge[seam_edge_between(graph_, seam.vertices[i], seam.vertices[i + 1])] = true;
     }
     for (std::uint32_t v : seam.vertices) add_to_cut(v);
     result_.seams.push_back(std::move(seam));
@@ -296,7 +295,7 @@ bool add_cut_from_nearest(const MeshGraph& graph, CutGraph& cut, std::span<const
   SeamPath path = descend_to_seeds(graph, map, nearest);
   cut.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
   for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) {
-    cut.seam_edge[edge_between(graph, path.vertices[i], path.vertices[i + 1])] = true;
+    cut.seam_edge[seam_edge_between(graph, path.vertices[i], path.vertices[i + 1])] = true;
   }
   cut.seams.push_back({std::move(path.vertices), SeamReason::flip, nearest, 0.0});
   return true;

@@ -80,11 +80,7 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
     SeamSides sides;
     for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
       const std::uint32_t a = seam.vertices[i], b = seam.vertices[i + 1];
-      std::uint32_t edge = UINT32_MAX;
-      for (std::uint32_t k = graph.offset[a]; k < graph.offset[a + 1]; ++k) {
-        if (graph.neighbour[k] == b) edge = graph.neighbour_edge[k];
-      }
-      for (std::uint32_t f : graph.edge_faces[edge]) {
+      for (std::uint32_t f : graph.edge_faces[graph.edge_between(a, b)]) {
         if (f == no_face) continue;
         const auto& corners = graph.faces[f];
         std::size_t at_a = 0;

@@ -25,11 +25,8 @@ Outline outline_of(const PatternView& pattern) {
   const TriMesh& mesh = pattern.opened.topology;
   const MeshGraph& graph = pattern.graph;
   auto is_seam = [&](std::uint32_t a, std::uint32_t b) {
-    const std::uint32_t sa = pattern.opened.source_vertex[a], sb = pattern.opened.source_vertex[b];
-    for (std::uint32_t k = graph.offset[sa]; k < graph.offset[sa + 1]; ++k) {
-      if (graph.neighbour[k] == sb) return static_cast<bool>(pattern.cut.seam_edge[graph.neighbour_edge[k]]);
-    }
-    return false;
+    const std::uint32_t edge = graph.edge_between(pattern.opened.source_vertex[a], pattern.opened.source_vertex[b]);
+    return edge != no_edge && pattern.cut.seam_edge[edge];
   };
   Outline outline;
   std::vector<bool> seen(mesh.n_halfedges(), false);

@@ -57,7 +57,6 @@ MeshGraph build_mesh_graph(const SurfaceMesh& mesh) {
   }
   for (const ComponentInfo& component : mesh.components) {
     graph.component_genus.push_back(component.genus);
-    graph.component_boundary_loops.push_back(component.boundary_loops);
   }
   return graph;
 }

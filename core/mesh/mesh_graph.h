@@ -14,6 +14,7 @@
 namespace flatcut {
 
 inline constexpr std::uint32_t no_face = UINT32_MAX;
+inline constexpr std::uint32_t no_edge = UINT32_MAX;
 
 struct MeshGraph {
   std::vector<Vec3> positions;                       // per vertex
@@ -25,7 +26,6 @@ struct MeshGraph {
   std::vector<bool> boundary_edge;                   // per edge: has one face only
   std::vector<std::uint32_t> vertex_component;       // per vertex: its connected piece
   std::vector<std::int64_t> component_genus;         // per piece, as the intake found it
-  std::vector<std::uint32_t> component_boundary_loops;
   // Vertex v's neighbours are neighbour[offset[v] .. offset[v+1]), joined to v by neighbour_edge[...].
   std::vector<std::uint32_t> offset;
   std::vector<std::uint32_t> neighbour;
@@ -41,8 +41,13 @@ struct MeshGraph {
   std::span<const std::uint32_t> neighbour_edges(std::uint32_t v) const {
     return {neighbour_edge.data() + offset[v], offset[v + 1] - offset[v]};
   }
-  // The other end of edge e from v.
-  std::uint32_t other_end(std::uint32_t e, std::uint32_t v) const { return edges[e][0] == v ? edges[e][1] : edges[e][0]; }
+  // The edge joining a and b, or no_edge.
+  std::uint32_t edge_between(std::uint32_t a, std::uint32_t b) const {
+    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k) {
+      if (neighbour[k] == b) return neighbour_edge[k];
+    }
+    return no_edge;
+  }
 };
 
 MeshGraph build_mesh_graph(const SurfaceMesh& mesh);

@@ -188,8 +188,7 @@ inline void expect_disks_through_candidates(const CutJobResult& result) {
   }
   for (const Seam& seam : result.cut.seams) {
     for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
-      const auto neighbours = graph.neighbours(seam.vertices[i]);
-      EXPECT_NE(std::find(neighbours.begin(), neighbours.end(), seam.vertices[i + 1]), neighbours.end())
+      EXPECT_NE(graph.edge_between(seam.vertices[i], seam.vertices[i + 1]), no_edge)
           << "seam step " << seam.vertices[i] << "-" << seam.vertices[i + 1] << " is not an edge";
     }
   }

@@ -10,11 +10,9 @@ namespace {
 MeshGraph graph_of(const testing::Soup& soup) { return build_mesh_graph(build_mesh(soup.polygon_soup()).mesh); }
 
 std::uint32_t edge_id(const MeshGraph& graph, std::uint32_t a, std::uint32_t b) {
-  for (std::uint32_t k = graph.offset[a]; k < graph.offset[a + 1]; ++k) {
-    if (graph.neighbour[k] == b) return graph.neighbour_edge[k];
-  }
-  ADD_FAILURE() << "no edge " << a << "-" << b;
-  return 0;
+  const std::uint32_t edge = graph.edge_between(a, b);
+  if (edge == no_edge) ADD_FAILURE() << "no edge " << a << "-" << b;
+  return edge == no_edge ? 0 : edge;
 }
 
 TEST(OpenAlongSeams, NoSeamsKeepsTheMesh) {

@@ -22,9 +22,9 @@ TEST(SeamPath, SteepestDescentOnAnExactMapIsAShortestPath) {
     EXPECT_TRUE(map.is_seed(path.vertices.back()));
     double length = 0.0;
     for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) {
-      for (std::uint32_t k = graph.offset[path.vertices[i]]; k < graph.offset[path.vertices[i] + 1]; ++k) {
-        if (graph.neighbour[k] == path.vertices[i + 1]) length += graph.edge_length[graph.neighbour_edge[k]];
-      }
+      const std::uint32_t edge = graph.edge_between(path.vertices[i], path.vertices[i + 1]);
+      ASSERT_NE(edge, no_edge);
+      length += graph.edge_length[edge];
     }
     EXPECT_NEAR(length, map[start], 1e-12);
   }
