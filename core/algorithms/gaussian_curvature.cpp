@@ -3,17 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/mesh/vector_math.h"
+
 namespace flatcut {
-namespace {
-
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-}  // namespace
-
 std::vector<double> gaussian_curvature(const MeshGraph& graph, const CurvatureOptions& options) {
   const std::size_t n = graph.vertex_count();
   std::vector<double> angle_sum(n, 0.0), area_sum(n, 0.0);
@@ -21,14 +13,13 @@ std::vector<double> gaussian_curvature(const MeshGraph& graph, const CurvatureOp
     const Vec3 e0 = minus(graph.positions[face[1]], graph.positions[face[0]]);
     const Vec3 e1 = minus(graph.positions[face[2]], graph.positions[face[1]]);
     const Vec3 e2 = minus(graph.positions[face[0]], graph.positions[face[2]]);
-    const Vec3 normal = cross(e0, minus(graph.positions[face[2]], graph.positions[face[0]]));
-    const double doubled_area = std::sqrt(dot(normal, normal));
+    const double twice_area = doubled_area(graph.positions[face[0]], graph.positions[face[1]], graph.positions[face[2]]);
     // atan2(|a x b|, a . b) is accurate for the needle-thin corners that acos loses.
-    const double angles[3] = {std::atan2(doubled_area, -dot(e2, e0)), std::atan2(doubled_area, -dot(e0, e1)),
-                              std::atan2(doubled_area, -dot(e1, e2))};
+    const double angles[3] = {std::atan2(twice_area, -dot(e2, e0)), std::atan2(twice_area, -dot(e0, e1)),
+                              std::atan2(twice_area, -dot(e1, e2))};
     for (int k = 0; k < 3; ++k) {
       angle_sum[face[static_cast<std::size_t>(k)]] += angles[k];
-      area_sum[face[static_cast<std::size_t>(k)]] += 0.5 * doubled_area;
+      area_sum[face[static_cast<std::size_t>(k)]] += 0.5 * twice_area;
     }
   }
   std::vector<double> kappa(n, 0.0);

@@ -3,14 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/mesh/vector_math.h"
+
 namespace flatcut {
-namespace {
-
-double length3(const Vec3& p, const Vec3& q) { return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]); }
-double length2(const Vec2& p, const Vec2& q) { return std::hypot(p[0] - q[0], p[1] - q[1]); }
-
-}  // namespace
-
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                                std::span<const Vec3> positions, std::span<const Vec2> uv) {
   PatternMetrics metrics;
@@ -22,8 +17,8 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   for (std::size_t f = 0; f < face_count; ++f) {
     const auto& c = opened.faces[f];
     const Vec3 &p0 = positions[c[0]], &p1 = positions[c[1]], &p2 = positions[c[2]];
-    const Vec3 e1{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]}, e2{p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-    const double area_3d = 0.5 * std::hypot(e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]);
+    const Vec3 e1 = minus(p1, p0), e2 = minus(p2, p0);
+    const double area_3d = 0.5 * doubled_area(p0, p1, p2);
     const Vec2 &q0 = uv[c[0]], &q1 = uv[c[1]], &q2 = uv[c[2]];
     const double signed_area_2d = 0.5 * ((q1[0] - q0[0]) * (q2[1] - q0[1]) - (q1[1] - q0[1]) * (q2[0] - q0[0]));
     metrics.face_flipped[f] = signed_area_2d <= 0.0;
@@ -59,8 +54,8 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   double length_total = 0.0, length_error = 0.0;
   for (auto e : mesh.edges()) {
     const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
-    const double l3 = length3(positions[a], positions[b]);
-    const double l2 = length2(uv[a], uv[b]);
+    const double l3 = distance(positions[a], positions[b]);
+    const double l2 = distance(uv[a], uv[b]);
     const double strain = l3 > 0 ? std::abs(l2 - l3) / l3 : 0.0;
     length_total += l3;
     length_error += std::abs(l2 - l3);
@@ -86,7 +81,7 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
         std::size_t at_a = 0;
         while (corners[at_a] != a) ++at_a;
         const std::size_t at_b = corners[(at_a + 1) % 3] == b ? (at_a + 1) % 3 : (at_a + 2) % 3;
-        const double side = length2(uv[opened.faces[f][at_a]], uv[opened.faces[f][at_b]]);
+        const double side = distance(uv[opened.faces[f][at_a]], uv[opened.faces[f][at_b]]);
         (at_b == (at_a + 1) % 3 ? sides.left : sides.right) += side;
       }
     }

@@ -8,6 +8,8 @@
 #include <queue>
 #include <unordered_map>
 
+#include "core/mesh/vector_math.h"
+
 namespace flatcut {
 namespace {
 
@@ -16,11 +18,9 @@ struct Spring {
   double rest;
 };
 
-double distance3(const Vec3& p, const Vec3& q) { return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]); }
-double distance2(const Vec2& p, const Vec2& q) { return std::hypot(p[0] - q[0], p[1] - q[1]); }
 // The point at distances (from_a, from_b) from a and b, on the left of a->b (counter-clockwise).
 Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
-  const double d = std::max(distance2(a, b), 1e-300);
+  const double d = std::max(distance(a, b), 1e-300);
   const double along = (from_a * from_a - from_b * from_b + d * d) / (2 * d);
   const double across = std::sqrt(std::max(0.0, from_a * from_a - along * along));
   const Vec2 unit{(b[0] - a[0]) / d, (b[1] - a[1]) / d};
@@ -84,7 +84,7 @@ class PieceSolver {
     for (auto h = start; loop.empty() || h != start; h = h.next()) loop.push_back(static_cast<std::uint32_t>(h.from().idx()));
     std::vector<double> arc(loop.size() + 1, 0.0);
     for (std::size_t i = 0; i < loop.size(); ++i) {
-      arc[i + 1] = arc[i] + distance3(position(loop[i]), position(loop[(i + 1) % loop.size()]));
+      arc[i + 1] = arc[i] + distance(position(loop[i]), position(loop[(i + 1) % loop.size()]));
     }
     const double perimeter = arc.back(), radius = perimeter / (2 * 3.14159265358979323846);
     std::vector<bool> on_boundary(global_.size(), false);
@@ -152,8 +152,8 @@ class PieceSolver {
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
       const auto& c = local_faces_[f];
       const Vec3 &p0 = position(global_[c[0]]), &p1 = position(global_[c[1]]), &p2 = position(global_[c[2]]);
-      const double l01 = distance3(p0, p1);
-      flat[f].corner = {Vec2{0, 0}, Vec2{l01, 0}, apex_left_of({0, 0}, {l01, 0}, distance3(p0, p2), distance3(p1, p2))};
+      const double l01 = distance(p0, p1);
+      flat[f].corner = {Vec2{0, 0}, Vec2{l01, 0}, apex_left_of({0, 0}, {l01, 0}, distance(p0, p2), distance(p1, p2))};
       for (int k = 0; k < 3; ++k) {
         const Vec2& a = flat[f].corner[static_cast<std::size_t>(k)];
         const Vec2& b = flat[f].corner[static_cast<std::size_t>((k + 1) % 3)];
@@ -284,10 +284,10 @@ class PieceSolver {
     const std::uint32_t seed = deepest_face();
     const auto first = opened_.faces[seed];
     local_uv_[local(first[0])] = {0.0, 0.0};
-    local_uv_[local(first[1])] = {distance3(position(first[0]), position(first[1])), 0.0};
+    local_uv_[local(first[1])] = {distance(position(first[0]), position(first[1])), 0.0};
     local_uv_[local(first[2])] = apex_left_of(local_uv_[local(first[0])], local_uv_[local(first[1])],
-                                              distance3(position(first[0]), position(first[2])),
-                                              distance3(position(first[1]), position(first[2])));
+                                              distance(position(first[0]), position(first[2])),
+                                              distance(position(first[1]), position(first[2])));
     for (std::uint32_t v : first) placed[local(v)] = true;
     mark_placed(seed);
     queue.push(OpenMesh::FaceHandle(static_cast<int>(seed)));
@@ -304,8 +304,8 @@ class PieceSolver {
         const auto a = static_cast<std::uint32_t>(mesh.to_vertex_handle(opposite).idx());
         const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(opposite)).idx());
         if (!placed[local(c)]) {
-          local_uv_[local(c)] = apex_left_of(local_uv_[local(b)], local_uv_[local(a)], distance3(position(b), position(c)),
-                                             distance3(position(a), position(c)));
+          local_uv_[local(c)] = apex_left_of(local_uv_[local(b)], local_uv_[local(a)], distance(position(b), position(c)),
+                                             distance(position(a), position(c)));
           placed[local(c)] = true;
         }
         mark_placed(static_cast<std::uint32_t>(neighbour.idx()));
@@ -340,15 +340,15 @@ class PieceSolver {
         const bool shared = other.is_valid() && in_placed_[static_cast<std::size_t>(other.idx())];
         // A shared edge once (from its smaller-index halfedge), an edge on the set's rim from its face.
         if (shared && h.idx() > opposite.idx()) continue;
-        springs.push_back({local(from), local(to), distance3(position(from), position(to))});
+        springs.push_back({local(from), local(to), distance(position(from), position(to))});
         if (!shared || !options_.hinge_springs) continue;
         const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx());
         const auto d = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(opposite)).idx());
         // Unfold the two triangles about from->to: c lies left of it, d right.
-        const Vec2 p_from{0.0, 0.0}, p_to{distance3(position(from), position(to)), 0.0};
-        const Vec2 p_c = apex_left_of(p_from, p_to, distance3(position(from), position(c)), distance3(position(to), position(c)));
-        const Vec2 p_d = apex_left_of(p_to, p_from, distance3(position(to), position(d)), distance3(position(from), position(d)));
-        springs.push_back({local(c), local(d), distance2(p_c, p_d)});
+        const Vec2 p_from{0.0, 0.0}, p_to{distance(position(from), position(to)), 0.0};
+        const Vec2 p_c = apex_left_of(p_from, p_to, distance(position(from), position(c)), distance(position(to), position(c)));
+        const Vec2 p_d = apex_left_of(p_to, p_from, distance(position(to), position(d)), distance(position(from), position(d)));
+        springs.push_back({local(c), local(d), distance(p_c, p_d)});
       }
     }
     return springs;
@@ -357,7 +357,7 @@ class PieceSolver {
   double energy(const std::vector<Vec2>& uv) const {
     double total = 0.0;
     for (const Spring& s : springs_) {
-      const double stretch = distance2(uv[s.a], uv[s.b]) - s.rest;
+      const double stretch = distance(uv[s.a], uv[s.b]) - s.rest;
       total += 0.5 * options_.spring_constant * stretch * stretch;
     }
     return total;
@@ -413,7 +413,7 @@ class PieceSolver {
       for (const Spring& s : springs_) {
         const Vec2& p = local_uv_[s.a];
         const Vec2& q = local_uv_[s.b];
-        const double length = distance2(p, q);
+        const double length = distance(p, q);
         // A collapsed spring keeps the direction it had in the unfolded 3D pair: any unit vector will do.
         const double tx = length > 0 ? (p[0] - q[0]) / length : 1.0, ty = length > 0 ? (p[1] - q[1]) / length : 0.0;
         const double fx = s.rest * tx, fy = s.rest * ty;

@@ -13,11 +13,9 @@
 #include <vector>
 
 #include "core/algorithms/open_along_seams.h"
-#include "core/mesh/polygon_soup.h"
+#include "core/mesh/vector_math.h"
 
 namespace flatcut {
-
-using Vec2 = std::array<double, 2>;
 
 struct FlatteningOptions {
   bool hinge_springs = true;          // springs across the two triangles of each interior edge

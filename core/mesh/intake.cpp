@@ -11,6 +11,7 @@
 
 #include "core/mesh/component_summary.h"
 #include "core/mesh/union_find.h"
+#include "core/mesh/vector_math.h"
 
 namespace flatcut {
 namespace {
@@ -201,12 +202,6 @@ class Intake {
 
   const Vec3& position(std::uint32_t v) const { return soup_.positions[v]; }
 
-  static Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-  static Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  }
-  static double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-  static double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
   void add_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t source) {
     triangles_.push_back({a, b, c});
@@ -343,9 +338,7 @@ class Intake {
     for (std::size_t t = 0; t < triangles_.size(); ++t) {
       const Triangle& tri = triangles_[t];
       const bool coincident = tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2];
-      const double doubled_area =
-          coincident ? 0.0 : norm(cross(minus(position(tri[1]), position(tri[0])), minus(position(tri[2]), position(tri[0]))));
-      if (coincident || doubled_area <= tolerance) {
+      if (coincident || doubled_area(position(tri[0]), position(tri[1]), position(tri[2])) <= tolerance) {
         const std::uint32_t source = triangle_source_[t];
         if (zero_area.count++ == 0) {
           zero_area.detail = face_name(source) + (coincident ? " has coincident corners" : " has zero area");

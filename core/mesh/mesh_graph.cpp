@@ -1,6 +1,6 @@
 #include "core/mesh/mesh_graph.h"
 
-#include <cmath>
+#include "core/mesh/vector_math.h"
 
 namespace flatcut {
 
@@ -25,9 +25,7 @@ MeshGraph build_mesh_graph(const SurfaceMesh& mesh) {
   for (auto e : topology.edges()) {
     const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
     graph.edges.push_back({a, b});
-    const Vec3& p = graph.positions[a];
-    const Vec3& q = graph.positions[b];
-    graph.edge_length.push_back(std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
+    graph.edge_length.push_back(distance(graph.positions[a], graph.positions[b]));
     graph.boundary_edge.push_back(e.is_boundary());
     auto face_of = [](OpenMesh::SmartHalfedgeHandle h) {
       return h.face().is_valid() ? static_cast<std::uint32_t>(h.face().idx()) : no_face;

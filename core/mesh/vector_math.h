@@ -1,0 +1,24 @@
+// The few vector operations the geometry code needs, on the plain array types it stores.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "core/mesh/polygon_soup.h"
+
+namespace flatcut {
+
+using Vec2 = std::array<double, 2>;
+
+inline Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+inline double norm(const Vec3& a) { return std::hypot(a[0], a[1], a[2]); }
+inline double distance(const Vec3& a, const Vec3& b) { return norm(minus(a, b)); }
+inline double distance(const Vec2& a, const Vec2& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+// Twice the area of triangle (a, b, c).
+inline double doubled_area(const Vec3& a, const Vec3& b, const Vec3& c) { return norm(cross(minus(b, a), minus(c, a))); }
+
+}  // namespace flatcut
