@@ -1,6 +1,6 @@
 #include "cli/flatten_command.h"
 
-#include <charconv>
+#include <climits>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -36,22 +36,6 @@ const char* const flatten_help =
     "  --obj FILE          the pattern as OBJ: 3D positions, vt per opened vertex, a group per piece\n"
     "  --dxf FILE          the pattern as DXF R12: outlines on layer OUTLINE, seams on layer SEAM\n";
 
-namespace {
-
-int count_of(std::span<char*> args, std::size_t& i) {
-  const std::string option = args[i];
-  if (i + 1 >= args.size()) throw UsageError(option + " needs a value");
-  const std::string_view text = args[++i];
-  int value = 0;
-  auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || value < 0) {
-    throw UsageError(option + " needs a whole number >= 0, not '" + std::string(text) + "'");
-  }
-  return value;
-}
-
-}  // namespace
-
 int run_flatten(std::span<char*> args) {
   MeshArguments mesh;
   FlattenJobOptions options;
@@ -61,34 +45,26 @@ int run_flatten(std::span<char*> args) {
     const std::string_view arg = args[i];
     if (parse_output_option(args, i, output)) {
     } else if (arg == "--strategy") {
-      if (i + 1 >= args.size()) throw UsageError("--strategy needs a value");
-      const std::string_view name = args[++i];
+      const std::string_view name = option_value(args, i);
       const auto strategy = parse_cut_strategy(name);
       if (!strategy) throw UsageError("--strategy takes curvature, flips or auto, not '" + std::string(name) + "'");
       options.strategy = *strategy;
     } else if (arg == "--no-injective-fallback") {
       options.injective_fallback = false;
     } else if (arg == "--max-iterations") {
-      options.flattening.max_iterations = count_of(args, i);
+      options.flattening.max_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--unfold-iterations") {
-      options.flattening.unfold_iterations = count_of(args, i);
+      options.flattening.unfold_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--max-flip-cuts") {
-      options.max_flip_cuts = count_of(args, i);
+      options.max_flip_cuts = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {
-      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a file");
-      (arg == "--svg" ? svg : arg == "--obj" ? obj : dxf) = args[++i];
+      (arg == "--svg" ? svg : arg == "--obj" ? obj : dxf) = option_value(args, i, "a file");
     } else if (arg == "--svg-strain") {
       svg_strain = true;
     } else if (arg == "--units") {
-      if (i + 1 >= args.size()) throw UsageError("--units needs a value");
-      units = args[++i];
-    } else if (parse_mesh_option(args, i, mesh) || parse_cut_option(args, i, options.cut.cut)) {
-    } else if (arg.starts_with("-")) {
-      throw UsageError("unknown option " + std::string(arg));
-    } else if (mesh.path.empty()) {
-      mesh.path = arg;
-    } else {
-      throw UsageError("flatten takes one MESH, got a second: " + std::string(arg));
+      units = option_value(args, i);
+    } else if (!parse_mesh_option(args, i, mesh) && !parse_cut_option(args, i, options.cut.cut)) {
+      take_mesh_path(arg, mesh, "flatten");
     }
   }
   if (mesh.path.empty()) throw UsageError("flatten needs a MESH file");

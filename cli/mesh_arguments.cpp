@@ -1,6 +1,5 @@
 #include "cli/mesh_arguments.h"
 
-#include <charconv>
 #include <chrono>
 #include <string_view>
 
@@ -15,40 +14,20 @@ const char* const mesh_options_help =
     "  --max-vertices N    most vertices accepted (default 10000000)\n"
     "  --max-faces N       most faces accepted, after triangulation (default 20000000)\n";
 
-namespace {
-
-std::string_view value_of(std::span<char*> args, std::size_t& i) {
-  if (i + 1 >= args.size()) throw UsageError(std::string(args[i]) + " needs a value");
-  return args[++i];
-}
-
-std::uint64_t count_of(std::span<char*> args, std::size_t& i) {
-  const std::string option = args[i];
-  std::string_view text = value_of(args, i);
-  std::uint64_t value = 0;
-  auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || value == 0) {
-    throw UsageError(option + " needs a positive whole number, not '" + std::string(text) + "'");
-  }
-  return value;
-}
-
-}  // namespace
-
 bool parse_mesh_option(std::span<char*> args, std::size_t& i, MeshArguments& out) {
   const std::string_view arg = args[i];
   if (arg == "--format") {
-    std::string_view name = value_of(args, i);
+    const std::string_view name = option_value(args, i);
     out.format = parse_format(name);
     if (!out.format) throw UsageError("--format takes obj, off, ply or stl, not '" + std::string(name) + "'");
   } else if (arg == "--strict") {
     out.intake.mode = IntakeMode::strict;
   } else if (arg == "--max-bytes") {
-    out.limits().max_bytes = count_of(args, i);
+    out.limits().max_bytes = whole_number_value(args, i, 1);
   } else if (arg == "--max-vertices") {
-    out.limits().max_vertices = count_of(args, i);
+    out.limits().max_vertices = whole_number_value(args, i, 1);
   } else if (arg == "--max-faces") {
-    out.limits().max_faces = count_of(args, i);
+    out.limits().max_faces = whole_number_value(args, i, 1);
   } else {
     return false;
   }

@@ -3,21 +3,15 @@
 
 #include <optional>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "cli/option_values.h"
 #include "core/io/read_limits.h"
 #include "core/mesh/intake.h"
 #include "core/mesh/polygon_soup.h"
 
 namespace flatcut::cli {
-
-// Thrown for a malformed command line; main() prints it with the usage and exits 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct MeshArguments {
   std::string path;

@@ -4,15 +4,14 @@
 #include <iostream>
 #include <string_view>
 
-#include "cli/mesh_arguments.h"
+#include "cli/option_values.h"
 
 namespace flatcut::cli {
 
 bool parse_output_option(std::span<char*> args, std::size_t& i, std::string& output) {
   const std::string_view arg = args[i];
   if (arg != "-o" && arg != "--output") return false;
-  if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a file");
-  output = args[++i];
+  output = option_value(args, i, "a file");
   return true;
 }
 
