@@ -9,6 +9,7 @@ add_library(flatcut_core
   algorithms/pattern_metrics.cpp
   algorithms/seam_path.cpp
   algorithms/spring_flattening.cpp
+  algorithms/symmetric_dirichlet.cpp
   io/mesh_reader.cpp
   io/obj_reader.cpp
   io/pattern_files.cpp

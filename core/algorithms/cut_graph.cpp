@@ -273,7 +273,7 @@ class CutBuilder {
 
 }  // namespace
 
-bool add_cut_from_nearest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
+bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
                           DistanceMapMethod method) {
   std::vector<std::uint32_t> seeds;
   std::vector<bool> on_cut(graph.vertex_count(), false);
@@ -286,18 +286,21 @@ bool add_cut_from_nearest(const MeshGraph& graph, CutGraph& cut, std::span<const
   }
   DistanceMap map(graph, method);
   map.reset(seeds);
-  std::uint32_t nearest = UINT32_MAX;
+  // The paper's step 3 starts from the vertex of smallest map value; from a large folded region that
+  // cut only nicks its near edge and the fold stays (64 such cuts left the spot folded with 0.74 of
+  // seams; from the farthest vertex the cut runs through the fold: 47 cuts clear it).
+  std::uint32_t start = UINT32_MAX;
   for (std::uint32_t v : vertices) {
     if (on_cut[v]) continue;
-    if (nearest == UINT32_MAX || map[v] < map[nearest] || (map[v] == map[nearest] && v < nearest)) nearest = v;
+    if (start == UINT32_MAX || map[v] > map[start] || (map[v] == map[start] && v < start)) start = v;
   }
-  if (nearest == UINT32_MAX) return false;
-  SeamPath path = descend_to_seeds(graph, map, nearest);
+  if (start == UINT32_MAX) return false;
+  SeamPath path = descend_to_seeds(graph, map, start);
   cut.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
   for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) {
     cut.seam_edge[seam_edge_between(graph, path.vertices[i], path.vertices[i + 1])] = true;
   }
-  cut.seams.push_back({std::move(path.vertices), SeamReason::flip, nearest, 0.0});
+  cut.seams.push_back({std::move(path.vertices), SeamReason::flip, start, 0.0});
   return true;
 }
 

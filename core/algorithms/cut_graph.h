@@ -20,7 +20,7 @@ enum class SeamReason {
                 // opens nothing
   loop_join,    // the shortest cut joining two boundary loops, by the map B' of one loop (section 4.4)
   handle,       // a shortest non-contractible loop through the cuts, one per handle generator
-  flip,         // from the flipped triangle vertex nearest the cut, after a flattening (section 4.4)
+  flip,         // from a region of flipped triangles after a flattening, through it to the cut (section 4.4)
 };
 
 const char* to_string(SeamReason reason);
@@ -58,10 +58,10 @@ struct CutGraph {
 // kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.
 CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options = {});
 
-// Section 4.4's extra cut: of `vertices` (those of the flipped triangles), the one nearest the cut by
-// the map from the boundary and all seams so far, cut to the cut by PathGeneration; reason `flip`.
-// Returns false, adding nothing, when every one of them already lies on the cut.
-bool add_cut_from_nearest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
+// Section 4.4's extra cut: of `vertices` (those of a region of flipped triangles), the one farthest
+// from the cut by the map from the boundary and all seams so far, cut to the cut by PathGeneration;
+// reason `flip`. Returns false, adding nothing, when every one of them already lies on the cut.
+bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
                           DistanceMapMethod method);
 
 }  // namespace flatcut

@@ -1,13 +1,17 @@
 #include "core/algorithms/spring_flattening.h"
 
+#include <Eigen/QR>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
+#include "core/algorithms/symmetric_dirichlet.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {
@@ -27,35 +31,54 @@ Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
   return {a[0] + along * unit[0] - across * unit[1], a[1] + along * unit[1] + across * unit[0]};
 }
 
-// As-rigid-as-possible steps from Tutte's embedding in the injective pass: they spread the embedding's
-// crowded interior out, keeping every triangle's orientation, before the springs take over.
-constexpr int injective_unfold_iterations = 100;
+// As-rigid-as-possible steps that untangle the neighbourhood of flipped triangles.
+constexpr int untangle_iterations = 300;
 
 class PieceSolver {
  public:
   PieceSolver(const OpenedMesh& opened, std::span<const Vec3> positions, const std::vector<std::uint32_t>& faces,
               const FlatteningOptions& options)
-      : opened_(opened), positions_(positions), faces_(faces), options_(options) {}
-
-  PieceFlattening run(std::vector<Vec2>& uv) {
+      : opened_(opened), positions_(positions), faces_(faces), options_(options) {
     number_vertices();
     in_placed_.assign(opened_.faces.size(), false);
-    if (options_.injective) {
+  }
+
+  // Section 4.3: triangles placed one by one, then the spring system relaxed.
+  PieceFlattening flatten(std::vector<Vec2>& uv) {
+    place_triangles();
+    unfold(options_.unfold_iterations);
+    return relax_all(uv);
+  }
+
+  // From the piece's layout in `uv`, a layout with no flipped triangle: the flipped ones untangled in
+  // place, or, failing that, Tutte's embedding in a circle relaxed by the symmetric Dirichlet energy
+  // (whose barrier lets it leave the crowded embedding without flipping anything, where the springs
+  // alone would stall); then the springs relaxed by steps that turn no triangle over. A piece with no
+  // flips is left as it is.
+  std::optional<PieceFlattening> remove_flips(std::vector<Vec2>& uv) {
+    for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = uv[global_[i]];
+    if (!any_flipped(local_uv_)) return std::nullopt;
+    keep_orientation_ = true;
+    if (!untangle()) {
       embed_in_circle();
-      unfold(injective_unfold_iterations);
-    } else {
-      place_triangles();
-      unfold(options_.unfold_iterations);
+      minimise_symmetric_dirichlet(local_faces_, rest_triangles(), local_uv_);
     }
+    for (std::uint32_t f : faces_) {
+      if (!in_placed_[f]) mark_placed(f);
+    }
+    return relax_all(uv);
+  }
+
+ private:
+  PieceFlattening relax_all(std::vector<Vec2>& uv) {
     springs_ = springs_of(placed_order_);
     PieceFlattening report;
     report.initial_energy = energy(local_uv_);
-    relax(report);
+    relax(report, options_.max_iterations);
     for (std::size_t i = 0; i < global_.size(); ++i) uv[global_[i]] = local_uv_[i];
     return report;
   }
 
- private:
   void number_vertices() {
     for (std::uint32_t f : faces_) {
       for (std::uint32_t v : opened_.faces[f]) {
@@ -93,47 +116,96 @@ class PieceSolver {
       local_uv_[local(loop[i])] = {radius * std::cos(angle), radius * std::sin(angle)};
       on_boundary[local(loop[i])] = true;
     }
-    std::vector<Eigen::Index> unknown(global_.size(), -1);
-    Eigen::Index count = 0;
-    for (std::size_t v = 0; v < global_.size(); ++v) {
-      if (!on_boundary[v]) unknown[v] = count++;
-    }
-    if (count > 0) {
-      std::vector<Eigen::Triplet<double>> triplets;
-      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
-      for (const auto& face : local_faces_) {
-        for (int k = 0; k < 3; ++k) {
-          // Each directed face edge i -> j adds j to i's neighbours; interior edges come from both faces,
-          // boundary edges from one, so interior neighbours count twice and boundary ones once: the
-          // weights stay positive, which is all the embedding theorem needs.
-          const std::uint32_t i = face[static_cast<std::size_t>(k)], j = face[static_cast<std::size_t>((k + 1) % 3)];
-          for (const auto& [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
-            if (unknown[a] < 0) continue;
-            triplets.emplace_back(unknown[a], unknown[a], 1.0);
-            if (unknown[b] >= 0) {
-              triplets.emplace_back(unknown[a], unknown[b], -1.0);
-            } else {
-              rhs(unknown[a], 0) += local_uv_[b][0];
-              rhs(unknown[a], 1) += local_uv_[b][1];
-            }
-          }
-        }
-      }
-      Eigen::SparseMatrix<double> laplacian(count, count);
-      laplacian.setFromTriplets(triplets.begin(), triplets.end());
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
-      const Eigen::MatrixXd solution = solver.solve(rhs);
-      for (std::size_t v = 0; v < global_.size(); ++v) {
-        if (unknown[v] >= 0) local_uv_[v] = {solution(unknown[v], 0), solution(unknown[v], 1)};
-      }
-    }
+    std::vector<bool> interior(global_.size());
+    for (std::size_t v = 0; v < global_.size(); ++v) interior[v] = !on_boundary[v];
+    local_uv_ = averaged(local_uv_, interior);
     // The loop may run either way round: mirror if the faces came out clockwise.
     double signed_area = 0.0;
     for (const auto& face : local_faces_) signed_area += signed_area_of(local_uv_, face);
     if (signed_area < 0) {
       for (Vec2& q : local_uv_) q[1] = -q[1];
     }
-    for (std::uint32_t f : faces_) mark_placed(f);
+  }
+
+  // `uv` with every free vertex at the weighted average of its neighbours and the others held: Tutte's
+  // embedding of the free part inside the held part (one sparse solve).
+  std::vector<Vec2> averaged(std::vector<Vec2> uv, const std::vector<bool>& is_free) const {
+    std::vector<Eigen::Index> unknown(global_.size(), -1);
+    Eigen::Index count = 0;
+    for (std::size_t v = 0; v < global_.size(); ++v) {
+      if (is_free[v]) unknown[v] = count++;
+    }
+    if (count == 0) return uv;
+    std::vector<Eigen::Triplet<double>> triplets;
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
+    for (const auto& face : local_faces_) {
+      for (int k = 0; k < 3; ++k) {
+        // Each directed face edge i -> j adds j to i's neighbours; interior edges come from both faces,
+        // boundary edges from one, so interior neighbours count twice and boundary ones once: the
+        // weights stay positive, which is all the embedding theorem needs.
+        const std::uint32_t i = face[static_cast<std::size_t>(k)], j = face[static_cast<std::size_t>((k + 1) % 3)];
+        for (const auto& [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
+          if (unknown[a] < 0) continue;
+          triplets.emplace_back(unknown[a], unknown[a], 1.0);
+          if (unknown[b] >= 0) {
+            triplets.emplace_back(unknown[a], unknown[b], -1.0);
+          } else {
+            rhs(unknown[a], 0) += uv[b][0];
+            rhs(unknown[a], 1) += uv[b][1];
+          }
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> laplacian(count, count);
+    laplacian.setFromTriplets(triplets.begin(), triplets.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
+    const Eigen::MatrixXd solution = solver.solve(rhs);
+    for (std::size_t v = 0; v < global_.size(); ++v) {
+      if (unknown[v] >= 0) uv[v] = {solution(unknown[v], 0), solution(unknown[v], 1)};
+    }
+    return uv;
+  }
+
+  // Frees the vertices within a few rings of the flipped triangles and unfolds them by
+  // as-rigid-as-possible steps, the rest of the piece held (a rotation never mirrors, so each freed
+  // triangle is pulled towards its unflipped shape). The rings double until no triangle is flipped;
+  // false once the whole piece was free and flips remain.
+  bool untangle() {
+    const std::size_t n = global_.size();
+    std::vector<std::vector<std::uint32_t>> neighbours(n);
+    for (const auto& face : local_faces_) {
+      for (std::size_t k = 0; k < 3; ++k) neighbours[face[k]].push_back(face[(k + 1) % 3]), neighbours[face[(k + 1) % 3]].push_back(face[k]);
+    }
+    std::vector<std::uint32_t> front;
+    std::vector<bool> is_free(n, false);
+    for (const auto& face : local_faces_) {
+      if (signed_area_of(local_uv_, face) > 0.0) continue;
+      for (std::uint32_t v : face) {
+        if (!is_free[v]) is_free[v] = true, front.push_back(v);
+      }
+    }
+    const std::vector<Vec2> start = local_uv_;
+    const bool keep_orientation = keep_orientation_;
+    keep_orientation_ = false;  // the start has flips; no step could keep them all away
+    bool untangled = false;
+    for (int rings = 1, grown = 0; !untangled; rings *= 2) {
+      for (; grown < rings && !front.empty(); ++grown) {
+        std::vector<std::uint32_t> next;
+        for (std::uint32_t v : front) {
+          for (std::uint32_t w : neighbours[v]) {
+            if (!is_free[w]) is_free[w] = true, next.push_back(w);
+          }
+        }
+        front.swap(next);
+      }
+      local_uv_ = start;
+      unfold(untangle_iterations, is_free);
+      untangled = !any_flipped(local_uv_);
+      if (front.empty()) break;  // the whole piece was free
+    }
+    keep_orientation_ = keep_orientation;
+    if (!untangled) local_uv_ = start;
+    return untangled;
   }
 
   // As-rigid-as-possible steps (Liu et al. 2008) on the placed layout: each triangle's best rotation
@@ -141,19 +213,28 @@ class PieceSolver {
   // then the positions closest to all of them (global, cotangent Laplacian factorised once). The spring
   // energy, which does not see orientation, would keep a fold; this stage undoes folds first.
   void unfold(int iterations) {
-    const auto n = static_cast<Eigen::Index>(global_.size());
-    if (iterations <= 0 || n < 3) return;
+    std::vector<bool> is_free(global_.size(), true);
+    is_free[0] = false;  // the energy does not see translations
+    unfold(iterations, is_free);
+  }
+
+  // The same on the free vertices only, the others held where they are.
+  void unfold(int iterations, const std::vector<bool>& is_free) {
+    std::vector<Eigen::Index> unknown(global_.size(), -1);
+    Eigen::Index n = 0;
+    for (std::size_t v = 0; v < global_.size(); ++v) {
+      if (is_free[v]) unknown[v] = n++;
+    }
+    if (iterations <= 0 || n == 0) return;
     // Each face's corners in its own plane, and the cotangent weight of each of its edges.
     struct FlatFace {
       std::array<Vec2, 3> corner;
       std::array<double, 3> weight;  // of edge k -> k+1, from the angle at corner k+2
     };
     std::vector<FlatFace> flat(local_faces_.size());
+    const std::vector<std::array<Vec2, 3>> rest = rest_triangles();
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
-      const auto& c = local_faces_[f];
-      const Vec3 &p0 = position(global_[c[0]]), &p1 = position(global_[c[1]]), &p2 = position(global_[c[2]]);
-      const double l01 = distance(p0, p1);
-      flat[f].corner = {Vec2{0, 0}, Vec2{l01, 0}, apex_left_of({0, 0}, {l01, 0}, distance(p0, p2), distance(p1, p2))};
+      flat[f].corner = rest[f];
       for (int k = 0; k < 3; ++k) {
         const Vec2& a = flat[f].corner[static_cast<std::size_t>(k)];
         const Vec2& b = flat[f].corner[static_cast<std::size_t>((k + 1) % 3)];
@@ -167,26 +248,27 @@ class PieceSolver {
     std::vector<Eigen::Triplet<double>> triplets;
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
       for (int k = 0; k < 3; ++k) {
-        const Eigen::Index i = local_faces_[f][static_cast<std::size_t>(k)], j = local_faces_[f][static_cast<std::size_t>((k + 1) % 3)];
+        const Eigen::Index i = unknown[local_faces_[f][static_cast<std::size_t>(k)]];
+        const Eigen::Index j = unknown[local_faces_[f][static_cast<std::size_t>((k + 1) % 3)]];
         const double w = flat[f].weight[static_cast<std::size_t>(k)];
-        if (i > 0) triplets.emplace_back(i - 1, i - 1, w);
-        if (j > 0) triplets.emplace_back(j - 1, j - 1, w);
-        if (i > 0 && j > 0) {
-          triplets.emplace_back(i - 1, j - 1, -w);
-          triplets.emplace_back(j - 1, i - 1, -w);
+        if (i >= 0) triplets.emplace_back(i, i, w);
+        if (j >= 0) triplets.emplace_back(j, j, w);
+        if (i >= 0 && j >= 0) {
+          triplets.emplace_back(i, j, -w);
+          triplets.emplace_back(j, i, -w);
         }
       }
     }
-    Eigen::SparseMatrix<double> laplacian(n - 1, n - 1);
+    Eigen::SparseMatrix<double> laplacian(n, n);
     laplacian.setFromTriplets(triplets.begin(), triplets.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
     if (solver.info() != Eigen::Success) return;
-    Eigen::MatrixXd rhs(n - 1, 2);
-    const Vec2 pinned = local_uv_[0];
+    Eigen::MatrixXd rhs(n, 2);
     for (int iteration = 0; iteration < iterations; ++iteration) {
       rhs.setZero();
       for (std::size_t f = 0; f < local_faces_.size(); ++f) {
         const auto& c = local_faces_[f];
+        if (unknown[c[0]] < 0 && unknown[c[1]] < 0 && unknown[c[2]] < 0) continue;
         // Best rotation: from the weighted covariance of the face's edges, flat copy against current.
         double a = 0, b = 0, cc = 0, d = 0;
         for (int k = 0; k < 3; ++k) {
@@ -203,19 +285,34 @@ class PieceSolver {
           const double w = flat[f].weight[kk];
           const double ex = flat[f].corner[kk][0] - flat[f].corner[next][0], ey = flat[f].corner[kk][1] - flat[f].corner[next][1];
           const double rx = w * (cs * ex - sn * ey), ry = w * (sn * ex + cs * ey);
-          const std::uint32_t i = c[kk], j = c[next];
-          if (i > 0) rhs(i - 1, 0) += rx, rhs(i - 1, 1) += ry;
-          if (j > 0) rhs(j - 1, 0) -= rx, rhs(j - 1, 1) -= ry;
-          if (i == 0 && j > 0) rhs(j - 1, 0) += w * pinned[0], rhs(j - 1, 1) += w * pinned[1];
-          if (j == 0 && i > 0) rhs(i - 1, 0) += w * pinned[0], rhs(i - 1, 1) += w * pinned[1];
+          const Eigen::Index i = unknown[c[kk]], j = unknown[c[next]];
+          if (i >= 0) rhs(i, 0) += rx, rhs(i, 1) += ry;
+          if (j >= 0) rhs(j, 0) -= rx, rhs(j, 1) -= ry;
+          // A held end's side of the Laplacian moves to the right-hand side.
+          if (i < 0 && j >= 0) rhs(j, 0) += w * local_uv_[c[kk]][0], rhs(j, 1) += w * local_uv_[c[kk]][1];
+          if (j < 0 && i >= 0) rhs(i, 0) += w * local_uv_[c[next]][0], rhs(i, 1) += w * local_uv_[c[next]][1];
         }
       }
       const Eigen::MatrixXd solution = solver.solve(rhs);
       std::vector<Vec2> trial = local_uv_;
-      for (Eigen::Index v = 1; v < n; ++v) trial[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
-      if (options_.injective && !step_without_flips(trial)) return;
+      for (std::size_t v = 0; v < global_.size(); ++v) {
+        if (unknown[v] >= 0) trial[v] = {solution(unknown[v], 0), solution(unknown[v], 1)};
+      }
+      if (keep_orientation_ && !step_without_flips(trial)) return;
       local_uv_.swap(trial);
     }
+  }
+
+  // Each face's 3D triangle laid flat, counter-clockwise, corners in the face's order.
+  std::vector<std::array<Vec2, 3>> rest_triangles() const {
+    std::vector<std::array<Vec2, 3>> rest(local_faces_.size());
+    for (std::size_t f = 0; f < local_faces_.size(); ++f) {
+      const auto& c = local_faces_[f];
+      const Vec3 &p0 = position(global_[c[0]]), &p1 = position(global_[c[1]]), &p2 = position(global_[c[2]]);
+      const double l01 = distance(p0, p1);
+      rest[f] = {Vec2{0, 0}, Vec2{l01, 0}, apex_left_of({0, 0}, {l01, 0}, distance(p0, p2), distance(p1, p2))};
+    }
+    return rest;
   }
 
   // Shortens the step from the current layout to `trial` until no triangle turns over (the current
@@ -315,7 +412,7 @@ class PieceSolver {
         springs_ = springs_of(placed_order_);
         PieceFlattening partial;
         partial.initial_energy = energy(local_uv_);
-        relax(partial);
+        relax(partial, options_.partial_iterations);
         next_relaxation = 2 * placed_order_.size();
       }
     }
@@ -368,7 +465,7 @@ class PieceSolver {
   // the directions (local: t = (P_a - P_b) / |P_a - P_b|) and over the positions (global: one sparse
   // linear solve with the springs' graph Laplacian, factorised once; the first vertex stays put, as the
   // energy does not see translations). Neither step can raise the energy, so it decreases monotonically.
-  void relax(PieceFlattening& report) {
+  void relax(PieceFlattening& report, int max_iterations) {
     const auto n = static_cast<Eigen::Index>(global_.size());
     double current = report.initial_energy;
     report.final_energy = current;
@@ -402,19 +499,19 @@ class PieceSolver {
     laplacian.setFromTriplets(triplets.begin(), triplets.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
     if (solver.info() != Eigen::Success) return;  // a disconnected system; keep the placement
-    Eigen::MatrixXd rhs(n - 1, 2), solution(n - 1, 2);
     const Vec2 pinned = local_uv_[0];
-    while (report.iterations < options_.max_iterations) {
-      ++report.iterations;
+    // G: the local step (each spring's direction) and then the global one (the positions).
+    Eigen::MatrixXd rhs(n - 1, 2);
+    const auto local_global_step = [&](const std::vector<Vec2>& from) {
       rhs.setZero();
       for (Eigen::Index v = 1; v < n; ++v) {
-        if (!used[static_cast<std::size_t>(v)]) rhs.row(v - 1) << local_uv_[static_cast<std::size_t>(v)][0], local_uv_[static_cast<std::size_t>(v)][1];
+        if (!used[static_cast<std::size_t>(v)]) rhs.row(v - 1) << from[static_cast<std::size_t>(v)][0], from[static_cast<std::size_t>(v)][1];
       }
       for (const Spring& s : springs_) {
-        const Vec2& p = local_uv_[s.a];
-        const Vec2& q = local_uv_[s.b];
+        const Vec2& p = from[s.a];
+        const Vec2& q = from[s.b];
         const double length = distance(p, q);
-        // A collapsed spring keeps the direction it had in the unfolded 3D pair: any unit vector will do.
+        // A collapsed spring has no direction: any unit vector will do.
         const double tx = length > 0 ? (p[0] - q[0]) / length : 1.0, ty = length > 0 ? (p[1] - q[1]) / length : 0.0;
         const double fx = s.rest * tx, fy = s.rest * ty;
         if (s.a > 0) rhs(s.a - 1, 0) += fx, rhs(s.a - 1, 1) += fy;
@@ -423,20 +520,56 @@ class PieceSolver {
         if (s.a == 0 && s.b > 0) rhs(s.b - 1, 0) += pinned[0], rhs(s.b - 1, 1) += pinned[1];
         if (s.b == 0 && s.a > 0) rhs(s.a - 1, 0) += pinned[0], rhs(s.a - 1, 1) += pinned[1];
       }
-      solution = solver.solve(rhs);
-      std::vector<Vec2> trial = local_uv_;
-      for (Eigen::Index v = 1; v < n; ++v) trial[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
-      if (options_.injective && !step_without_flips(trial)) {
-        report.converged = true;
-        break;
+      const Eigen::MatrixXd solution = solver.solve(rhs);
+      std::vector<Vec2> to = from;
+      for (Eigen::Index v = 1; v < n; ++v) to[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
+      return to;
+    };
+    const auto pack = [&](const std::vector<Vec2>& uv) {
+      Eigen::VectorXd x(2 * (n - 1));
+      for (Eigen::Index v = 1; v < n; ++v) x.segment<2>(2 * (v - 1)) << uv[static_cast<std::size_t>(v)][0], uv[static_cast<std::size_t>(v)][1];
+      return x;
+    };
+    // Anderson acceleration of the fixed-point map x -> G(x) (Peng et al., "Anderson acceleration for
+    // geometry optimization and physics simulation", SIGGRAPH 2018): the next iterate combines the last
+    // few values of G so as to cancel their residuals G(x) - x, and it is kept only when its energy is
+    // below that of the plain step G(x), so the energy still falls monotonically. Local-global alone
+    // converges linearly and slowly on curved pieces.
+    constexpr std::size_t history = 5;
+    std::deque<Eigen::VectorXd> g_changes, residual_changes;
+    Eigen::VectorXd previous_g, previous_residual;
+    while (report.iterations < max_iterations) {
+      ++report.iterations;
+      std::vector<Vec2> next_uv = local_global_step(local_uv_);
+      if (keep_orientation_ && !step_without_flips(next_uv)) break;  // blocked, not converged
+      double next = energy(next_uv);
+      const Eigen::VectorXd g = pack(next_uv), residual = g - pack(local_uv_);
+      if (previous_g.size() > 0) {
+        g_changes.push_back(g - previous_g);
+        residual_changes.push_back(residual - previous_residual);
+        if (g_changes.size() > history) g_changes.pop_front(), residual_changes.pop_front();
       }
-      const double next = energy(trial);
+      previous_g = g;
+      previous_residual = residual;
+      if (!g_changes.empty()) {
+        const auto m = static_cast<Eigen::Index>(g_changes.size());
+        Eigen::MatrixXd dg(g.size(), m), dr(g.size(), m);
+        for (Eigen::Index j = 0; j < m; ++j) dg.col(j) = g_changes[static_cast<std::size_t>(j)], dr.col(j) = residual_changes[static_cast<std::size_t>(j)];
+        const Eigen::VectorXd theta = dr.colPivHouseholderQr().solve(residual);
+        const Eigen::VectorXd accelerated = g - dg * theta;
+        std::vector<Vec2> candidate = next_uv;
+        for (Eigen::Index v = 1; v < n; ++v) candidate[static_cast<std::size_t>(v)] = {accelerated[2 * (v - 1)], accelerated[2 * (v - 1) + 1]};
+        if (!(keep_orientation_ && any_flipped(candidate))) {
+          const double candidate_energy = energy(candidate);
+          if (candidate_energy < next) next_uv.swap(candidate), next = candidate_energy;
+        }
+      }
       if (!(next < current)) {  // the directions were already optimal: a fixed point
         report.converged = true;
         break;
       }
       const double decrease = (current - next) / current;
-      local_uv_.swap(trial);
+      local_uv_.swap(next_uv);
       current = next;
       if (decrease < options_.relative_tolerance || current <= negligible) {
         report.converged = true;
@@ -450,6 +583,7 @@ class PieceSolver {
   std::span<const Vec3> positions_;
   const std::vector<std::uint32_t>& faces_;
   const FlatteningOptions& options_;
+  bool keep_orientation_ = false;  // refuse any step that turns a triangle over
   std::unordered_map<std::uint32_t, std::uint32_t> local_;  // opened vertex -> local id
   std::vector<std::uint32_t> global_;                       // local id -> opened vertex
   std::vector<Vec2> local_uv_;
@@ -461,15 +595,31 @@ class PieceSolver {
 
 }  // namespace
 
+namespace {
+
+std::vector<std::vector<std::uint32_t>> faces_by_piece(const OpenedMesh& opened) {
+  std::vector<std::vector<std::uint32_t>> faces(opened.pieces.size());
+  for (std::uint32_t f = 0; f < opened.faces.size(); ++f) faces[opened.piece[f]].push_back(f);
+  return faces;
+}
+
+}  // namespace
+
 Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options) {
   Flattening result;
   result.uv.assign(opened.source_vertex.size(), {0.0, 0.0});
-  std::vector<std::vector<std::uint32_t>> faces_of_piece(opened.pieces.size());
-  for (std::uint32_t f = 0; f < opened.faces.size(); ++f) faces_of_piece[opened.piece[f]].push_back(f);
-  for (const auto& faces : faces_of_piece) {
-    result.pieces.push_back(PieceSolver(opened, positions, faces, options).run(result.uv));
+  for (const auto& faces : faces_by_piece(opened)) {
+    result.pieces.push_back(PieceSolver(opened, positions, faces, options).flatten(result.uv));
   }
   return result;
+}
+
+void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                  const FlatteningOptions& options) {
+  const auto pieces = faces_by_piece(opened);
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    if (auto report = PieceSolver(opened, positions, pieces[p], options).remove_flips(flattening.uv)) flattening.pieces[p] = *report;
+  }
 }
 
 }  // namespace flatcut

@@ -19,23 +19,21 @@ namespace flatcut {
 
 struct FlatteningOptions {
   bool hinge_springs = true;          // springs across the two triangles of each interior edge
-  int max_iterations = 2000;          // local-global steps per relaxation
+  int max_iterations = 100;           // local-global steps of the final relaxation
+  int partial_iterations = 10;        // of each relaxation of the partial system while placing
   double relative_tolerance = 1e-6;   // stop once a step lowers the energy by less than this fraction
   double spring_constant = 1.0;       // C of eq. 3; scales the energy, not the result
-  // Start from Tutte's embedding in a circle instead of placing triangles, and refuse any relaxation
-  // step that turns a triangle over: no flips, at some cost in stretch. The flatten job uses it for a
-  // final pass when flip cuts leave flips behind.
-  bool injective = false;
-  // As-rigid-as-possible steps between the placement and the spring relaxation, to undo folds that the
-  // spring energy cannot see (0: the energy model alone).
-  int unfold_iterations = 0;
+  // As-rigid-as-possible steps between the placement and the spring relaxation: they undo folds that
+  // the spring energy, which does not see orientation, would keep (0: the energy model alone).
+  int unfold_iterations = 30;
 };
 
 struct PieceFlattening {
   double initial_energy = 0.0;  // after placing the triangles one by one
   double final_energy = 0.0;    // after relaxation; never above initial_energy
   int iterations = 0;
-  bool converged = false;       // stopped by the tolerance, not the iteration cap
+  bool converged = false;       // stopped by the tolerance; not by the iteration cap, nor (removing
+                                // flips) by a step that would turn a triangle over
 };
 
 struct Flattening {
@@ -46,5 +44,13 @@ struct Flattening {
 // positions: 3D position per opened vertex. Each piece must be a disk (open_along_seams guarantees
 // it for the cuts of find_cut_graph). Deterministic.
 Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options = {});
+
+// Makes every piece of `flattening` free of flipped triangles, leaving the pieces that have none as they
+// are: the flipped triangles are untangled in place (their neighbourhood re-embedded by Tutte's method
+// inside the rest, widened until the flips are gone), or, where a fold reaches the outline, the piece
+// starts again from Tutte's embedding in a circle; then the springs are relaxed by steps that turn no
+// triangle over. The flatten job's final pass when flip cuts leave flips behind.
+void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                  const FlatteningOptions& options = {});
 
 }  // namespace flatcut

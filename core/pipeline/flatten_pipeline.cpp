@@ -23,8 +23,9 @@ std::optional<CutStrategy> parse_cut_strategy(std::string_view name) {
 
 namespace {
 
-// Groups the flipped faces into regions joined across uncut edges and cuts from each region (at most
-// `budget` regions, largest first); returns the number of cuts made.
+// Groups the flipped faces into regions joined across uncut edges and cuts from the largest ones (those
+// at least half the size of the largest, at most `budget`); returns the number of cuts made. The small
+// regions wait for the next flattening: most of them are strain that the big cuts release.
 std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, const std::vector<bool>& flipped, CutGraph& cut,
                           const FlattenJobOptions& options, std::size_t budget) {
   const TriMesh& mesh = opened.topology;
@@ -53,10 +54,10 @@ std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, cons
   std::stable_sort(regions.begin(), regions.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   std::size_t added = 0;
   for (const auto& faces : regions) {
-    if (added == budget) break;
+    if (added == budget || faces.size() * 2 < regions[0].size()) break;
     std::vector<std::uint32_t> vertices;
     for (std::uint32_t f : faces) vertices.insert(vertices.end(), graph.faces[f].begin(), graph.faces[f].end());
-    if (add_cut_from_nearest(graph, cut, vertices, options.cut.cut.map)) ++added;
+    if (add_cut_from_farthest(graph, cut, vertices, options.cut.cut.map)) ++added;
   }
   return added;
 }
@@ -81,8 +82,8 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
         result.flip_cuts >= static_cast<std::size_t>(options.max_flip_cuts)) {
       break;
     }
-    // One cut per connected region of flipped triangles (the paper cuts one per flattening; a region
-    // each saves re-flattening once per region), each from the region's vertex nearest the cut.
+    // A cut per large region of flipped triangles (the paper cuts one per flattening; several save
+    // flattenings when a surface folds in several places).
     const std::size_t added = add_flip_cuts(graph, opened, result.metrics.face_flipped, result.cut.cut, options,
                                             static_cast<std::size_t>(options.max_flip_cuts) - result.flip_cuts);
     if (added == 0) break;
@@ -90,10 +91,8 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     result.cut.opened = open_along_seams(graph, result.cut.cut.seam_edge);
   }
   if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {
-    // Flip cuts could not clear every flip: flatten the final cut once more with the injective start.
-    FlatteningOptions injective = options.flattening;
-    injective.injective = true;
-    result.flattening = flatten_pieces(result.cut.opened, result.positions, injective);
+    // Flip cuts could not clear every flip.
+    remove_flips(result.cut.opened, result.positions, result.flattening, options.flattening);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
     result.injective_pass = true;
   }

@@ -1,0 +1,214 @@
+#include "core/algorithms/symmetric_dirichlet.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace flatcut {
+namespace {
+
+using Mat2 = std::array<double, 4>;  // row-major 2x2
+
+// What each face needs, fixed by its rest triangle: J = sum over corners k of uv_k (x) G_k, so
+// J(s, c) = sum_k uv_k[s] * gradient[k][c].
+struct FaceFrame {
+  std::array<std::array<double, 2>, 3> gradient;
+  double area;
+};
+
+FaceFrame frame_of(const std::array<Vec2, 3>& rest) {
+  const double e1x = rest[1][0] - rest[0][0], e1y = rest[1][1] - rest[0][1];
+  const double e2x = rest[2][0] - rest[0][0], e2y = rest[2][1] - rest[0][1];
+  const double det = e1x * e2y - e2x * e1y;
+  // The inverse of the rest edge matrix [e1 e2]; its rows are the gradients of corners 1 and 2.
+  const Mat2 inverse = {e2y / det, -e2x / det, -e1y / det, e1x / det};
+  FaceFrame frame;
+  frame.gradient[1] = {inverse[0], inverse[1]};
+  frame.gradient[2] = {inverse[2], inverse[3]};
+  frame.gradient[0] = {-inverse[0] - inverse[2], -inverse[1] - inverse[3]};
+  frame.area = 0.5 * det;
+  return frame;
+}
+
+Mat2 jacobian(const FaceFrame& frame, const std::array<std::uint32_t, 3>& face, const std::vector<Vec2>& uv) {
+  Mat2 j = {0, 0, 0, 0};
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t s = 0; s < 2; ++s) {
+      for (std::size_t c = 0; c < 2; ++c) j[2 * s + c] += uv[face[k]][s] * frame.gradient[k][c];
+    }
+  }
+  return j;
+}
+
+// Closed-form SVD of a 2x2 matrix with positive determinant: J = rot(phi) diag(s1, s2) rot(theta).
+struct Svd2 {
+  double s1, s2, phi, theta;
+};
+
+Svd2 svd(const Mat2& j) {
+  const double e = (j[0] + j[3]) / 2, f = (j[0] - j[3]) / 2, g = (j[2] + j[1]) / 2, h = (j[2] - j[1]) / 2;
+  const double q = std::hypot(e, h), r = std::hypot(f, g);
+  const double a1 = std::atan2(g, f), a2 = std::atan2(h, e);
+  return {q + r, q - r, (a2 + a1) / 2, (a2 - a1) / 2};
+}
+
+double face_energy(const FaceFrame& frame, const Mat2& j) {
+  const double det = j[0] * j[3] - j[1] * j[2];
+  if (!(det > 0)) return std::numeric_limits<double>::infinity();
+  const double frobenius = j[0] * j[0] + j[1] * j[1] + j[2] * j[2] + j[3] * j[3];
+  return frame.area * (frobenius + frobenius / (det * det));  // |J^-1|^2 = |J|^2 / det^2 in 2D
+}
+
+double total_energy(std::span<const std::array<std::uint32_t, 3>> faces, const std::vector<FaceFrame>& frames,
+                    const std::vector<Vec2>& uv) {
+  double total = 0.0;
+  for (std::size_t f = 0; f < faces.size(); ++f) total += face_energy(frames[f], jacobian(frames[f], faces[f], uv));
+  return total;
+}
+
+// The largest step along `direction` before some face's area reaches 0 (infinity if none would).
+double step_to_first_collapse(std::span<const std::array<std::uint32_t, 3>> faces, const std::vector<Vec2>& uv,
+                              const Eigen::VectorXd& direction) {
+  double limit = std::numeric_limits<double>::infinity();
+  for (const auto& face : faces) {
+    const Vec2 &p0 = uv[face[0]], &p1 = uv[face[1]], &p2 = uv[face[2]];
+    const auto d = [&](std::uint32_t v, int s) { return direction[2 * static_cast<Eigen::Index>(v) + s]; };
+    const double ex = p1[0] - p0[0], ey = p1[1] - p0[1], fx = p2[0] - p0[0], fy = p2[1] - p0[1];
+    const double dex = d(face[1], 0) - d(face[0], 0), dey = d(face[1], 1) - d(face[0], 1);
+    const double dfx = d(face[2], 0) - d(face[0], 0), dfy = d(face[2], 1) - d(face[0], 1);
+    // Twice the area along the step: a t^2 + b t + c, c > 0.
+    const double a = dex * dfy - dey * dfx, b = ex * dfy + dex * fy - ey * dfx - dey * fx, c = ex * fy - ey * fx;
+    double root = std::numeric_limits<double>::infinity();
+    if (std::abs(a) < 1e-300) {
+      if (b < 0) root = -c / b;
+    } else {
+      const double discriminant = b * b - 4 * a * c;
+      if (discriminant >= 0) {
+        const double sq = std::sqrt(discriminant);
+        // Stable roots; the smallest positive one counts.
+        const double q = -0.5 * (b + std::copysign(sq, b));
+        for (const double t : {q / a, c / q}) {
+          if (t > 0) root = std::min(root, t);
+        }
+      }
+    }
+    limit = std::min(limit, root);
+  }
+  return limit;
+}
+
+}  // namespace
+
+SymmetricDirichletReport minimise_symmetric_dirichlet(std::span<const std::array<std::uint32_t, 3>> faces,
+                                                      std::span<const std::array<Vec2, 3>> rest, std::vector<Vec2>& uv,
+                                                      const SymmetricDirichletOptions& options) {
+  SymmetricDirichletReport report;
+  std::vector<FaceFrame> frames;
+  frames.reserve(faces.size());
+  for (const auto& corners : rest) frames.push_back(frame_of(corners));
+  double current = total_energy(faces, frames, uv);
+  report.initial_energy = report.final_energy = current;
+  if (faces.empty() || !std::isfinite(current)) return report;
+
+  // Variables 2v + s (s: coordinate). Each face couples its three vertices in both coordinates; only
+  // the lower triangle is stored, which is what the factorisation reads.
+  const auto size = static_cast<Eigen::Index>(2 * uv.size());
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (Eigen::Index i = 0; i < size; ++i) triplets.emplace_back(i, i, 0.0);
+  const auto variable = [](std::uint32_t v, std::size_t s) { return 2 * static_cast<Eigen::Index>(v) + static_cast<Eigen::Index>(s); };
+  for (const auto& face : faces) {
+    for (std::size_t a = 0; a < 6; ++a) {
+      for (std::size_t b = 0; b < 6; ++b) {
+        const Eigen::Index row = variable(face[a / 2], a % 2), col = variable(face[b / 2], b % 2);
+        if (row >= col) triplets.emplace_back(row, col, 0.0);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> system(size, size);
+  system.setFromTriplets(triplets.begin(), triplets.end());
+  // Per face, where each of its 36 entries (lower ones only) lives among the matrix's values.
+  std::vector<std::array<double*, 36>> slots(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t a = 0; a < 6; ++a) {
+      for (std::size_t b = 0; b < 6; ++b) {
+        const Eigen::Index row = variable(faces[f][a / 2], a % 2), col = variable(faces[f][b / 2], b % 2);
+        slots[f][6 * a + b] = row >= col ? &system.coeffRef(row, col) : nullptr;
+      }
+    }
+  }
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  solver.analyzePattern(system);
+  Eigen::VectorXd rhs(size), position(size);
+
+  while (report.iterations < options.max_iterations) {
+    ++report.iterations;
+    std::fill(system.valuePtr(), system.valuePtr() + system.nonZeros(), 0.0);
+    rhs.setZero();
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      const FaceFrame& frame = frames[f];
+      const Svd2 d = svd(jacobian(frame, faces[f], uv));
+      // SLIM's weights for this energy: W^2 = U diag(w_i^2) U^T with w^2 = (s - s^-3) / (s - 1), which
+      // simplifies to (s + 1)(s^2 + 1) / s^3; the proxy target is the closest rotation U V^T.
+      const double w1 = (d.s1 + 1) * (d.s1 * d.s1 + 1) / (d.s1 * d.s1 * d.s1);
+      const double w2 = (d.s2 + 1) * (d.s2 * d.s2 + 1) / (d.s2 * d.s2 * d.s2);
+      const double cu = std::cos(d.phi), su = std::sin(d.phi);
+      const Mat2 w = {w1 * cu * cu + w2 * su * su, (w1 - w2) * cu * su, (w1 - w2) * cu * su, w1 * su * su + w2 * cu * cu};
+      const double angle = d.phi + d.theta, cr = std::cos(angle), sr = std::sin(angle);
+      const Mat2 rotation = {cr, -sr, sr, cr};
+      const Mat2 target = {w[0] * rotation[0] + w[1] * rotation[2], w[0] * rotation[1] + w[1] * rotation[3],
+                           w[2] * rotation[0] + w[3] * rotation[2], w[2] * rotation[1] + w[3] * rotation[3]};  // W^2 R
+      // The face's term A |W (J - R)|^2: Hessian A (W^2 (x) G G^T), right-hand side A W^2 R G^T.
+      for (std::size_t a = 0; a < 6; ++a) {
+        const std::size_t k = a / 2, s = a % 2;
+        rhs[variable(faces[f][k], s)] += frame.area * (target[2 * s] * frame.gradient[k][0] + target[2 * s + 1] * frame.gradient[k][1]);
+        for (std::size_t b = 0; b < 6; ++b) {
+          if (slots[f][6 * a + b] == nullptr) continue;
+          const std::size_t k2 = b / 2, s2 = b % 2;
+          const double gg = frame.gradient[k][0] * frame.gradient[k2][0] + frame.gradient[k][1] * frame.gradient[k2][1];
+          *slots[f][6 * a + b] += frame.area * w[2 * s + s2] * gg;
+        }
+      }
+    }
+    // A small pull towards the current layout: the energy does not see translations.
+    double largest = 0.0;
+    for (Eigen::Index i = 0; i < size; ++i) largest = std::max(largest, system.coeff(i, i));
+    const double pull = 1e-9 * largest;
+    for (Eigen::Index i = 0; i < size; ++i) {
+      system.coeffRef(i, i) += pull;
+      position[i] = uv[static_cast<std::size_t>(i / 2)][static_cast<std::size_t>(i % 2)];
+    }
+    rhs += pull * position;
+    solver.factorize(system);
+    if (solver.info() != Eigen::Success) break;
+    const Eigen::VectorXd direction = solver.solve(rhs) - position;
+    double fraction = std::min(1.0, 0.9 * step_to_first_collapse(faces, uv, direction));
+    std::vector<Vec2> trial(uv.size());
+    double next = current;
+    for (; fraction > 1e-12; fraction /= 2) {
+      for (std::size_t v = 0; v < uv.size(); ++v) {
+        trial[v] = {uv[v][0] + fraction * direction[variable(static_cast<std::uint32_t>(v), 0)],
+                    uv[v][1] + fraction * direction[variable(static_cast<std::uint32_t>(v), 1)]};
+      }
+      next = total_energy(faces, frames, trial);
+      if (next < current) break;
+    }
+    if (!(next < current)) {
+      report.converged = true;
+      break;
+    }
+    const double decrease = (current - next) / current;
+    uv.swap(trial);
+    current = next;
+    if (decrease < options.relative_tolerance) {
+      report.converged = true;
+      break;
+    }
+  }
+  report.final_energy = current;
+  return report;
+}
+
+}  // namespace flatcut

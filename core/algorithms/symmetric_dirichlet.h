@@ -1,0 +1,39 @@
+// Flip-free relaxation of a planar triangulation towards its rest shapes: minimises the symmetric
+// Dirichlet energy
+//   E = sum over faces of A_f (|J_f|^2 + |J_f^-1|^2)
+// (J_f the map from the face's rest triangle to its planar one, A_f its rest area) by the scalable
+// locally injective mappings method of Rabinovich et al. (ACM TOG 36(2), 2017): each step solves a
+// reweighted least-squares problem (one sparse factorisation) and the line search never lets a
+// triangle's area reach 0. E grows without bound as a triangle degenerates, so from a layout with no
+// flipped triangle the result has none. The flatten job uses it to leave Tutte's embedding, which
+// has no flips but crowds the interior, when the spring layout folds where no cut helped.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/mesh/vector_math.h"
+
+namespace flatcut {
+
+struct SymmetricDirichletOptions {
+  int max_iterations = 100;          // reweighted steps
+  double relative_tolerance = 1e-4;  // stop once a step lowers the energy by less than this fraction
+};
+
+struct SymmetricDirichletReport {
+  double initial_energy = 0.0;
+  double final_energy = 0.0;  // never above initial_energy; 4 * sum A_f for an isometry
+  int iterations = 0;
+  bool converged = false;
+};
+
+// faces: corner indices into uv; rest: each face's corners in its own plane (counter-clockwise, the
+// same corner order), e.g. the 3D triangle laid flat. uv must have no face of area <= 0 on entry.
+SymmetricDirichletReport minimise_symmetric_dirichlet(std::span<const std::array<std::uint32_t, 3>> faces,
+                                                      std::span<const std::array<Vec2, 3>> rest, std::vector<Vec2>& uv,
+                                                      const SymmetricDirichletOptions& options = {});
+
+}  // namespace flatcut

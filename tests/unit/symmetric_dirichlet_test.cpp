@@ -1,0 +1,91 @@
+#include "core/algorithms/symmetric_dirichlet.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace flatcut {
+namespace {
+
+// An n x n grid of unit squares split into counter-clockwise triangles; rest shapes are the grid's own.
+struct Grid {
+  int n;
+  std::vector<Vec2> points;
+  std::vector<std::array<std::uint32_t, 3>> faces;
+  std::vector<std::array<Vec2, 3>> rest;
+
+  explicit Grid(int size) : n(size) {
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; j <= n; ++j) points.push_back({static_cast<double>(i), static_cast<double>(j)});
+    }
+    const auto id = [this](int i, int j) { return static_cast<std::uint32_t>(i * (n + 1) + j); };
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    }
+    for (const auto& f : faces) rest.push_back({points[f[0]], points[f[1]], points[f[2]]});
+  }
+
+  double min_signed_area(const std::vector<Vec2>& uv) const {
+    double least = 1e300;
+    for (const auto& f : faces) {
+      const Vec2 &a = uv[f[0]], &b = uv[f[1]], &c = uv[f[2]];
+      least = std::min(least, 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])));
+    }
+    return least;
+  }
+};
+
+TEST(SymmetricDirichlet, SquashedGridRelaxesToAnIsometry) {
+  const Grid grid(8);
+  std::vector<Vec2> uv = grid.points;
+  for (Vec2& p : uv) p = {p[0] * 1.7 + 0.2 * p[1], p[1] * 0.3};  // affine, no flips
+  SymmetricDirichletOptions options;
+  options.max_iterations = 500;
+  options.relative_tolerance = 1e-12;
+  const SymmetricDirichletReport report = minimise_symmetric_dirichlet(grid.faces, grid.rest, uv, options);
+  // 4 * total rest area (8 x 8 unit squares) is the energy of an isometry, its minimum.
+  EXPECT_NEAR(report.final_energy, 4 * 64.0, 1e-6);
+  EXPECT_LT(report.final_energy, report.initial_energy);
+  for (const auto& f : grid.faces) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 &a = uv[f[static_cast<std::size_t>(k)]], &b = uv[f[static_cast<std::size_t>((k + 1) % 3)]];
+      const Vec2 &ra = grid.points[f[static_cast<std::size_t>(k)]], &rb = grid.points[f[static_cast<std::size_t>((k + 1) % 3)]];
+      EXPECT_NEAR(std::hypot(a[0] - b[0], a[1] - b[1]), std::hypot(ra[0] - rb[0], ra[1] - rb[1]), 1e-4);
+    }
+  }
+}
+
+TEST(SymmetricDirichlet, CrowdedStartNeverFlipsAndTheEnergyFalls) {
+  const Grid grid(12);
+  // Interior vertices pulled almost onto the centre, as in Tutte's embedding of a deep piece: every
+  // triangle keeps a positive but tiny area.
+  std::vector<Vec2> uv = grid.points;
+  for (Vec2& p : uv) {
+    const double dx = p[0] - 6, dy = p[1] - 6, r = std::max(std::abs(dx), std::abs(dy));
+    const double scale = r == 6 ? 1.0 : 1e-3 + r / 6 * r / 6 * r / 6;
+    p = {6 + dx * scale, 6 + dy * scale};
+  }
+  ASSERT_GT(grid.min_signed_area(uv), 0.0);
+  const SymmetricDirichletReport report = minimise_symmetric_dirichlet(grid.faces, grid.rest, uv);
+  EXPECT_GT(grid.min_signed_area(uv), 0.0);
+  EXPECT_GT(report.initial_energy, 100 * 4 * 144.0);
+  EXPECT_LT(report.final_energy, 1.01 * 4 * 144.0);  // within 1% of an isometry's
+  EXPECT_GT(report.iterations, 0);
+}
+
+TEST(SymmetricDirichlet, AFlippedStartIsRefusedUnchanged) {
+  const Grid grid(2);
+  std::vector<Vec2> uv = grid.points;
+  for (Vec2& p : uv) p[1] = -p[1];  // mirrored: every face flipped
+  const std::vector<Vec2> before = uv;
+  const SymmetricDirichletReport report = minimise_symmetric_dirichlet(grid.faces, grid.rest, uv);
+  EXPECT_EQ(report.iterations, 0);
+  EXPECT_TRUE(std::isinf(report.initial_energy));
+  EXPECT_EQ(uv, before);
+}
+
+}  // namespace
+}  // namespace flatcut
