@@ -24,7 +24,7 @@ std::optional<CutStrategy> parse_cut_strategy(std::string_view name) {
 namespace {
 
 // Groups the flipped faces into regions joined across uncut edges and cuts from the largest ones (those
-// at least half the size of the largest, at most `budget`); returns the number of cuts made. The small
+// at least an eighth of the largest, at most `budget`); returns the number of cuts made. The small
 // regions wait for the next flattening: most of them are strain that the big cuts release.
 std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, const std::vector<bool>& flipped, CutGraph& cut,
                           const FlattenJobOptions& options, std::size_t budget) {
@@ -54,7 +54,7 @@ std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, cons
   std::stable_sort(regions.begin(), regions.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   std::size_t added = 0;
   for (const auto& faces : regions) {
-    if (added == budget || faces.size() * 2 < regions[0].size()) break;
+    if (added == budget || faces.size() * 8 < regions[0].size()) break;
     std::vector<std::uint32_t> vertices;
     for (std::uint32_t f : faces) vertices.insert(vertices.end(), graph.faces[f].begin(), graph.faces[f].end());
     if (add_cut_from_farthest(graph, cut, vertices, options.cut.cut.map)) ++added;

@@ -1,0 +1,68 @@
+// The whole flatten job on the real meshes: no flipped triangle in any final pattern, and the paper's
+// Fig. 8 claim (cuts lower the distortion) on the cow.
+#include "core/pipeline/flatten_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/io/mesh_reader.h"
+
+namespace flatcut {
+namespace {
+
+std::filesystem::path shared_mesh(const char* name) { return std::filesystem::path(FLATCUT_SHARED_MESHES) / name; }
+
+class RealMeshFlatten : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedTriangle) {
+  const auto path = shared_mesh(GetParam());
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no developer mesh set at " << FLATCUT_SHARED_MESHES;
+  const FlattenJobResult result = run_flatten_job(read_mesh_file(path));
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);
+  // Every one of these lands well below xatlas's 0.11 on the cow; 0.2 leaves room for the cut to vary.
+  EXPECT_LT(result.metrics.area_distortion, 0.2);
+  EXPECT_LE(result.flip_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_flip_cuts));
+}
+
+// All of the developer set but turbineblade.ply (199k triangles, five minutes: README has its figures).
+INSTANTIATE_TEST_SUITE_P(SharedMeshes, RealMeshFlatten,
+                         ::testing::Values("cow.obj", "spot.obj", "fertility.off", "camelhead.off", "snail.obj",
+                                           "hemisphere.off", "cylinder.obj", "beetle.off", "nefertiti.off", "tshirt.obj",
+                                           "teapot.obj", "longsleeve.obj", "Vase.stl"),
+                         [](const auto& test_info) {
+                           std::string name = test_info.param;
+                           std::replace(name.begin(), name.end(), '.', '_');
+                           return name;
+                         });
+
+TEST(FlattenPipeline, CutsLowerTheCowsDistortion) {
+  // Fig. 8 on the cow: the pattern with only the cuts a disk needs (the closed seed) against the
+  // pattern with flatcut's cuts.
+  const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
+  FlattenJobOptions disk_only;
+  disk_only.strategy = CutStrategy::flips;
+  disk_only.max_flip_cuts = 0;
+  const FlattenJobResult uncut = run_flatten_job(cow, disk_only);
+  const FlattenJobResult cut = run_flatten_job(cow);
+  ASSERT_EQ(uncut.cut.cut.seams.size(), 1u);
+  EXPECT_GT(cut.cut.cut.seams.size(), 1u);
+  EXPECT_EQ(uncut.metrics.flipped_triangles, 0u);
+  EXPECT_EQ(cut.metrics.flipped_triangles, 0u);
+  EXPECT_LT(cut.metrics.area_distortion, 0.25 * uncut.metrics.area_distortion);
+  EXPECT_LT(cut.metrics.edge_length_distortion, 0.25 * uncut.metrics.edge_length_distortion);
+}
+
+TEST(FlattenPipeline, CurvatureStrategyMakesNoFlipCuts) {
+  const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  const FlattenJobResult result = run_flatten_job(cow, options);
+  EXPECT_EQ(result.flip_cuts, 0u);
+  for (const Seam& seam : result.cut.cut.seams) EXPECT_NE(seam.reason, SeamReason::flip);
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);  // the final pass removes the spring layout's folds
+  EXPECT_TRUE(result.injective_pass);
+}
+
+}  // namespace
+}  // namespace flatcut
