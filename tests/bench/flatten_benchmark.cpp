@@ -1,5 +1,5 @@
 // Cut and flatten (the whole flatten job after reading) on the paper's cow, the hemisphere, and the
-// hemisphere subdivided once and twice (14.4k and 57.6k triangles).
+// hemisphere subdivided one to four times (14.4k, 57.6k, 230k and 921.6k triangles).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -33,8 +33,8 @@ void BM_CutAndFlatten(benchmark::State& state) {
 
 }  // namespace
 
-// Arguments: mesh (0 cow, 1 hemisphere, 2 and 3 its subdivisions), strategy (0 curvature, 2 auto).
+// Arguments: mesh (0 cow, 1 hemisphere, 2 to 5 its subdivisions), strategy (0 curvature, 2 auto).
 BENCHMARK(BM_CutAndFlatten)
-    ->Args({0, 0})->Args({0, 2})->Args({1, 2})->Args({2, 2})->Args({3, 2})
+    ->Args({0, 0})->Args({0, 2})->Args({1, 2})->Args({2, 2})->Args({3, 2})->Args({4, 2})->Args({5, 2})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();
