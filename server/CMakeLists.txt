@@ -1,5 +1,43 @@
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(cpprestsdk REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(Threads REQUIRED)
 
 # Wire formats of the core's results, shared by the service and the command-line tool.
 add_library(flatcut_codec codec/report_json.cpp codec/result_json.cpp)
 target_link_libraries(flatcut_codec PUBLIC flatcut_core nlohmann_json::nlohmann_json PRIVATE flatcut_warnings)
+
+# The protobuf schema (proto/flatcut.proto), compiled.
+protobuf_generate_cpp(FLATCUT_PROTO_SOURCES FLATCUT_PROTO_HEADERS ${PROJECT_SOURCE_DIR}/proto/flatcut.proto)
+add_library(flatcut_proto ${FLATCUT_PROTO_SOURCES})
+target_include_directories(flatcut_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(flatcut_proto PUBLIC protobuf::libprotobuf)
+
+# The OpenAPI document, compiled in; editing openapi.json reconfigures.
+file(READ api/openapi.json FLATCUT_OPENAPI)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS api/openapi.json)
+configure_file(api/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
+
+# Everything of the service but main(): the integration tests and flatcutd share it.
+add_library(flatcut_service
+  api/api.cpp
+  api/base64.cpp
+  api/job_request.cpp
+  api/problem.cpp
+  api/result_files.cpp
+  api/strict_json.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
+  http/cpprest_listener.cpp
+  jobs/file_job_store.cpp
+  jobs/job.cpp
+  jobs/job_service.cpp
+  jobs/json_log.cpp
+  proto/job_request_proto.cpp
+  proto/result_proto.cpp)
+target_link_libraries(flatcut_service
+  PUBLIC flatcut_core flatcut_codec flatcut_proto nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto flatcut_warnings)
+
+add_executable(flatcutd daemon/main.cpp)
+target_link_libraries(flatcutd PRIVATE flatcut_service flatcut_warnings)

@@ -67,11 +67,16 @@ std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, cons
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options) {
   CutJobOptions cut_options = options.cut;
   cut_options.cut.curvature_cuts = options.strategy != CutStrategy::flips;
+  const JobControl no_control;
+  const JobControl& control = options.control != nullptr ? *options.control : no_control;
   FlattenJobResult result;
+  control.checkpoint("cut", 0.0);
   result.cut = run_cut_job(soup, cut_options);
   const auto start = std::chrono::steady_clock::now();
   const MeshGraph& graph = result.cut.graph;
   for (;;) {
+    // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
+    control.checkpoint("flatten", 0.05 + 0.85 * static_cast<double>(result.flip_cuts) / std::max(1, options.max_flip_cuts));
     const OpenedMesh& opened = result.cut.opened;
     result.positions.clear();
     for (std::uint32_t v : opened.source_vertex) result.positions.push_back(graph.positions[v]);
@@ -92,10 +97,12 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   }
   if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {
     // Flip cuts could not clear every flip.
+    control.checkpoint("remove-flips", 0.9);
     remove_flips(result.cut.opened, result.positions, result.flattening, options.flattening);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
     result.injective_pass = true;
   }
+  control.checkpoint("layout", 0.98);
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
   result.flatten_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.cut.timings.total += result.flatten_ms;

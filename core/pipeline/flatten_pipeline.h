@@ -9,6 +9,7 @@
 #include "core/algorithms/pattern_metrics.h"
 #include "core/algorithms/spring_flattening.h"
 #include "core/pipeline/cut_pipeline.h"
+#include "core/pipeline/job_control.h"
 
 namespace flatcut {
 
@@ -27,7 +28,8 @@ struct FlattenJobOptions {
   LayoutOptions layout;
   CutStrategy strategy = CutStrategy::automatic;
   int max_flip_cuts = 64;  // flip cuts added at most before the pattern is taken as it is
-  bool injective_fallback = true;  // re-flatten with FlatteningOptions::injective if flips remain
+  bool injective_fallback = true;  // remove_flips() on the final pattern if flips remain
+  const JobControl* control = nullptr;  // progress and stopping; none by default
 };
 
 struct FlattenJobResult {
@@ -40,6 +42,7 @@ struct FlattenJobResult {
   double flatten_ms = 0.0;          // flattening, flip cuts and layout
 };
 
+// Throws what run_cut_job() throws for a refused mesh, and JobStopped when options.control asks.
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options = {});
 
 }  // namespace flatcut

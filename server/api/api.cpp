@@ -1,0 +1,433 @@
+#include "server/api/api.h"
+
+#include <openssl/evp.h>
+
+#include <ctime>
+#include <sstream>
+
+#include "core/mesh/intake.h"
+#include "server/api/job_request.h"
+#include "server/api/openapi_document.h"
+#include "server/api/problem.h"
+#include "server/api/result_files.h"
+
+namespace flatcut::api {
+
+using http::HttpRequest;
+using http::HttpResponse;
+using jobs::JobRecord;
+using jobs::JobState;
+
+namespace {
+
+HttpResponse json_response(int status, const nlohmann::json& body) {
+  HttpResponse response;
+  response.status = status;
+  response.headers["content-type"] = "application/json";
+  response.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return response;
+}
+
+std::string iso_time(std::int64_t unix_ms) {
+  if (unix_ms == 0) return {};
+  const std::time_t seconds = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  char millis[8];
+  std::snprintf(millis, sizeof millis, ".%03dZ", static_cast<int>(unix_ms % 1000));
+  return std::string(text) + millis;
+}
+
+nlohmann::json status_json(const JobRecord& r) {
+  const auto time_or_null = [](std::int64_t ms) { return ms == 0 ? nlohmann::json(nullptr) : nlohmann::json(iso_time(ms)); };
+  return {{"id", r.id},
+          {"state", to_string(r.state)},
+          {"progress", r.progress},
+          {"stage", r.stage},
+          {"created_at", iso_time(r.created_at_ms)},
+          {"started_at", time_or_null(r.started_at_ms)},
+          {"finished_at", time_or_null(r.finished_at_ms)},
+          {"attempts", r.attempts},
+          {"error", r.error ? nlohmann::json{{"code", r.error->code}, {"detail", r.error->detail}} : nlohmann::json(nullptr)},
+          {"links", {{"self", "/v1/jobs/" + r.id}, {"result", "/v1/jobs/" + r.id + "/result"}}}};
+}
+
+// "model/obj; charset=utf-8" -> "model/obj"
+std::string media_type(const std::string& header) {
+  const std::string type = http::lower_case(header.substr(0, header.find(';')));
+  const auto first = type.find_first_not_of(" \t"), last = type.find_last_not_of(" \t");
+  return first == std::string::npos ? std::string() : type.substr(first, last - first + 1);
+}
+
+std::string sha256_hex(const std::string& bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);
+  static const char* const alphabet = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < length; ++i) out += alphabet[digest[i] >> 4], out += alphabet[digest[i] & 15];
+  return out;
+}
+
+// Compares in time that depends only on the lengths, so that a key cannot be guessed byte by byte.
+bool equal_in_constant_time(const std::string& a, const std::string& b) {
+  unsigned char difference = a.size() == b.size() ? 0 : 1;
+  for (std::size_t i = 0; i < a.size(); ++i) difference |= static_cast<unsigned char>(a[i] ^ b[i % std::max<std::size_t>(b.size(), 1)]);
+  return difference == 0;
+}
+
+// The result kind a request asks for: ?format= first, then Accept (the first type it names that we
+// have; q-values are not weighed). JSON when neither says.
+std::string wanted_kind(const HttpRequest& request, bool allow_query) {
+  if (allow_query) {
+    const auto named = request.query.find("format");
+    if (named != request.query.end()) {
+      const auto kind = kind_of_name(named->second);
+      if (!kind) throw ApiError(400, "invalid-format", "format must be json, protobuf, svg, obj or dxf, not '" + named->second + "'");
+      return *kind;
+    }
+  }
+  const auto accept = request.header("accept");
+  if (!accept || accept->empty()) return "json";
+  std::stringstream types(*accept);
+  std::string type;
+  while (std::getline(types, type, ',')) {
+    if (const auto kind = kind_of_media_type(media_type(type))) return *kind;
+  }
+  throw ApiError(406, "not-acceptable", "Accept '" + *accept + "' names no type this result has: application/json, "
+                                        "application/x-protobuf, image/svg+xml, model/obj, image/vnd.dxf");
+}
+
+HttpResponse file_response(const std::string& kind, std::string bytes) {
+  HttpResponse response;
+  response.headers["content-type"] = media_type_of_kind(kind);
+  response.body = std::move(bytes);
+  return response;
+}
+
+// Checks the mesh as the job will (repairs and defects), so that a bad mesh is answered now, not later.
+void validate(const ParsedJob& job) {
+  try {
+    (void)build_mesh(job.soup, job.options.cut.intake);
+  } catch (const Error& error) {
+    throw api_error(error);
+  }
+}
+
+}  // namespace
+
+jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control) {
+  ParsedJob job;
+  try {
+    job = parse_job_request(input, limits);
+  } catch (const ApiError& error) {
+    throw Error(error.code(), error.what());  // cannot happen for an accepted job; fail it plainly if it does
+  }
+  job.options.cut.intake.limits = limits;
+  job.options.control = &control;
+  const FlattenJobResult result = run_flatten_job(job.soup, job.options);
+  jobs::RunOutcome outcome;
+  outcome.files = render_result_files(result, job.options, job.units);
+  const StageTimings& t = result.cut.timings;
+  outcome.stage_ms = {{"load", t.load}, {"curvature", t.curvature}, {"cut", t.cut}, {"flatten", result.flatten_ms}};
+  return outcome;
+}
+
+Api::Api(jobs::JobService& service, ApiOptions options, jobs::JsonLog& log) : service_(service), options_(std::move(options)), log_(log) {}
+
+HttpResponse Api::handle(const HttpRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  HttpResponse response;
+  try {
+    response = route(request);
+  } catch (const ApiError& error) {
+    response = problem_response(error);
+  } catch (const std::exception& error) {
+    response = problem_response(500, "internal-error", error.what());
+  }
+  add_cors(request, response);
+  {
+    const std::lock_guard lock(counts_mutex_);
+    ++responses_by_status_[response.status];
+  }
+  nlohmann::json line = {{"event", "request"},
+                         {"method", request.method},
+                         {"path", request.path},
+                         {"status", response.status},
+                         {"ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()},
+                         {"peer", request.peer}};
+  if (const auto location = response.headers.find("location"); location != response.headers.end()) {
+    line["job"] = location->second.substr(location->second.rfind('/') + 1);
+  } else if (request.path.rfind("/v1/jobs/", 0) == 0) {
+    line["job"] = request.path.substr(9, request.path.find('/', 9) - 9);
+  }
+  log_.write(line);
+  return response;
+}
+
+HttpResponse Api::route(const HttpRequest& request) {
+  const std::string& path = request.path;
+  const std::string& method = request.method;
+  const auto only = [&method](std::initializer_list<const char*> allowed) {
+    for (const char* m : allowed) {
+      if (method == m) return;
+    }
+    std::string list;
+    for (const char* m : allowed) list += (list.empty() ? "" : ", ") + std::string(m);
+    throw ApiError(405, "method-not-allowed", method + " is not allowed here; use " + list, {{"allow", list}});
+  };
+  if (method == "OPTIONS") {  // CORS preflight; add_cors() adds the allowances
+    HttpResponse response;
+    response.status = 204;
+    return response;
+  }
+  if (path == "/healthz") {
+    only({"GET"});
+    return json_response(200, {{"status", "ok"}});
+  }
+  if (path == "/readyz") {
+    only({"GET"});
+    if (service_.draining()) return problem_response(503, "shutting-down", "the service is shutting down");
+    return json_response(200, {{"status", "ready"}});
+  }
+  if (path == "/metrics") {
+    only({"GET"});
+    HttpResponse response;
+    response.headers["content-type"] = "text/plain; version=0.0.4";
+    response.body = metrics_text();
+    return response;
+  }
+  if (path.rfind("/v1/", 0) != 0) throw ApiError(404, "not-found", "no resource at " + path);
+  authorise(request);
+  if (path == "/v1/openapi.json") {
+    only({"GET"});
+    HttpResponse response;
+    response.headers["content-type"] = "application/json";
+    response.body = openapi_document;
+    return response;
+  }
+  if (path == "/v1/jobs") {
+    only({"GET", "POST"});
+    return method == "POST" ? submit(request) : list(request);
+  }
+  if (path == "/v1/flatten") {
+    only({"POST"});
+    return flatten_now(request);
+  }
+  if (path.rfind("/v1/jobs/", 0) == 0) {
+    const std::string rest = path.substr(9);
+    const auto slash = rest.find('/');
+    const std::string id = rest.substr(0, slash);
+    if (slash == std::string::npos) {
+      only({"GET", "DELETE"});
+      return method == "GET" ? job_status(id) : cancel(id);
+    }
+    if (rest.substr(slash) == "/result") {
+      only({"GET"});
+      return job_result(id, request);
+    }
+  }
+  throw ApiError(404, "not-found", "no resource at " + path);
+}
+
+void Api::authorise(const HttpRequest& request) const {
+  if (options_.api_keys.empty()) return;
+  const auto header = request.header("authorization");
+  const std::string prefix = "Bearer ";
+  if (!header || header->rfind(prefix, 0) != 0) {
+    throw ApiError(401, "unauthorized", "this service needs an API key: send Authorization: Bearer KEY");
+  }
+  const std::string key = header->substr(prefix.size());
+  bool known = false;
+  for (const std::string& candidate : options_.api_keys) known |= equal_in_constant_time(key, candidate);
+  if (!known) throw ApiError(401, "unauthorized", "the API key is not one of this service's");
+}
+
+void Api::add_cors(const HttpRequest& request, HttpResponse& response) const {
+  const auto origin = request.header("origin");
+  if (!origin || options_.cors_origins.empty()) return;
+  const bool any = std::find(options_.cors_origins.begin(), options_.cors_origins.end(), "*") != options_.cors_origins.end();
+  if (!any && std::find(options_.cors_origins.begin(), options_.cors_origins.end(), *origin) == options_.cors_origins.end()) return;
+  response.headers["access-control-allow-origin"] = any ? "*" : *origin;
+  response.headers["vary"] = "Origin";
+  response.headers["access-control-expose-headers"] = "Location, Retry-After, Idempotent-Replayed";
+  if (request.method == "OPTIONS") {
+    response.headers["access-control-allow-methods"] = "GET, POST, DELETE, OPTIONS";
+    response.headers["access-control-allow-headers"] = "Authorization, Content-Type, Idempotency-Key, Accept";
+    response.headers["access-control-max-age"] = "600";
+  }
+}
+
+jobs::JobInput Api::job_input(const HttpRequest& request) const {
+  const auto type = request.header("content-type");
+  if (!type) throw ApiError(415, "unsupported-media-type", std::string("the request has no Content-Type; send one of ") + accepted_media_types);
+  if (request.header("content-encoding") && *request.header("content-encoding") != "identity") {
+    throw ApiError(415, "unsupported-encoding", "Content-Encoding '" + *request.header("content-encoding") + "' is not accepted; send the body as it is");
+  }
+  return {media_type(*type), request.query, request.body};
+}
+
+HttpResponse Api::submit(const HttpRequest& request) {
+  if (service_.draining()) throw ApiError(503, "shutting-down", "the service is shutting down; submit again later");
+  std::string key;
+  if (const auto header = request.header("idempotency-key")) {
+    key = *header;
+    const bool printable = std::all_of(key.begin(), key.end(), [](char c) { return c > ' ' && c < 127; });
+    if (key.empty() || key.size() > 255 || !printable) {
+      throw ApiError(400, "invalid-idempotency-key", "Idempotency-Key must be 1 to 255 printable ASCII characters");
+    }
+  }
+  const jobs::JobInput input = job_input(request);
+  validate(parse_job_request(input, options_.limits));
+  std::string query;
+  for (const auto& [name, value] : input.query) query += name + "=" + value + "&";
+  const std::string digest = sha256_hex(input.content_type + "\n" + query + "\n" + input.body);
+  jobs::JobService::Submission submission;
+  try {
+    submission = service_.submit(input, key, digest);
+  } catch (const jobs::SubmitRefused& refused) {
+    switch (refused.why()) {
+      case jobs::Refusal::queue_full: {
+        HttpResponse response = problem_response(429, "queue-full", refused.what());
+        response.headers["retry-after"] = "5";
+        return response;
+      }
+      case jobs::Refusal::key_reused: throw ApiError(422, "idempotency-key-reused", refused.what());
+      case jobs::Refusal::shutting_down: throw ApiError(503, "shutting-down", refused.what());
+    }
+    throw;
+  }
+  HttpResponse response = json_response(202, status_json(submission.record));
+  response.headers["location"] = "/v1/jobs/" + submission.record.id;
+  response.headers["retry-after"] = "1";
+  if (submission.existing) response.headers["idempotent-replayed"] = "true";
+  return response;
+}
+
+HttpResponse Api::flatten_now(const HttpRequest& request) {
+  if (service_.draining()) throw ApiError(503, "shutting-down", "the service is shutting down");
+  const std::string kind = wanted_kind(request, false);
+  const jobs::JobInput input = job_input(request);
+  validate(parse_job_request(input, options_.limits));
+  if (++sync_running_ > options_.sync_slots) {
+    --sync_running_;
+    HttpResponse response = problem_response(429, "busy", "all " + std::to_string(options_.sync_slots) +
+                                                              " synchronous slots are busy; retry, or submit to /v1/jobs");
+    response.headers["retry-after"] = "1";
+    return response;
+  }
+  struct Release {
+    std::atomic<int>& count;
+    ~Release() { --count; }
+  } release{sync_running_};
+  const auto deadline = std::chrono::steady_clock::now() + options_.sync_timeout;
+  JobControl control;
+  control.stop_requested = [&deadline] { return std::chrono::steady_clock::now() > deadline; };
+  try {
+    jobs::RunOutcome outcome = run_job(input, options_.limits, control);
+    return file_response(kind, std::move(outcome.files.at(kind)));
+  } catch (const JobStopped&) {
+    throw ApiError(504, "deadline-exceeded", "the mesh took longer than the synchronous limit of " +
+                                                 std::to_string(options_.sync_timeout.count()) + " s; submit it to /v1/jobs instead");
+  } catch (const Error& error) {
+    throw api_error(error);
+  }
+}
+
+void Api::unknown_job(const std::string& id) const {
+  const auto created = jobs::created_at_of_id(id);
+  const auto ttl_ms = std::chrono::duration_cast<std::chrono::milliseconds>(service_.options().result_ttl).count();
+  if (created && *created + ttl_ms < jobs::unix_ms()) {
+    throw ApiError(410, "job-expired", "job " + id + " is older than the result lifetime of " +
+                                           std::to_string(service_.options().result_ttl.count()) + " s and was removed");
+  }
+  throw ApiError(404, "job-not-found", "no job " + id);
+}
+
+HttpResponse Api::job_status(const std::string& id) {
+  const auto record = service_.find(id);
+  if (!record) unknown_job(id);
+  HttpResponse response = json_response(200, status_json(*record));
+  if (!is_final(record->state)) response.headers["retry-after"] = "1";
+  return response;
+}
+
+HttpResponse Api::job_result(const std::string& id, const HttpRequest& request) {
+  const std::string kind = wanted_kind(request, true);
+  const auto record = service_.find(id);
+  if (!record) unknown_job(id);
+  if (!is_final(record->state)) {
+    HttpResponse response = problem_response(409, "job-not-finished", "job " + id + " is " + to_string(record->state) + "; poll /v1/jobs/" + id,
+                                             {{"state", to_string(record->state)}});
+    response.headers["retry-after"] = "1";
+    return response;
+  }
+  if (record->state != JobState::succeeded) {
+    nlohmann::json extra = {{"state", to_string(record->state)}};
+    if (record->error) extra["job_error"] = {{"code", record->error->code}, {"detail", record->error->detail}};
+    return problem_response(409, "job-" + std::string(to_string(record->state)),
+                            "job " + id + " is " + to_string(record->state) + (record->error ? ": " + record->error->detail : std::string()), extra);
+  }
+  auto bytes = service_.result(id, kind);
+  if (!bytes) unknown_job(id);  // expired between the two lookups
+  return file_response(kind, std::move(*bytes));
+}
+
+HttpResponse Api::cancel(const std::string& id) {
+  const auto record = service_.cancel(id);
+  if (!record) unknown_job(id);
+  if (record->state == JobState::succeeded || record->state == JobState::failed) {
+    return problem_response(409, "job-finished", "job " + id + " already " + to_string(record->state), {{"state", to_string(record->state)}});
+  }
+  // A running job stops at its next stage; the answer says so with 202.
+  return json_response(record->state == JobState::running ? 202 : 200, status_json(*record));
+}
+
+HttpResponse Api::list(const HttpRequest& request) {
+  std::optional<JobState> state;
+  std::size_t limit = 100;
+  std::string after;
+  for (const auto& [name, value] : request.query) {
+    if (name == "state") {
+      state = jobs::parse_job_state(value);
+      if (!state) throw ApiError(400, "invalid-parameter", "state must be queued, running, succeeded, failed or cancelled", {{"parameter", "state"}});
+    } else if (name == "limit") {
+      const bool digits = !value.empty() && value.size() <= 4 && std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (!digits || std::stoul(value) < 1 || std::stoul(value) > 1000) {
+        throw ApiError(400, "invalid-parameter", "limit must be a whole number from 1 to 1000", {{"parameter", "limit"}});
+      }
+      limit = std::stoul(value);
+    } else if (name == "after") {
+      after = value;
+    } else {
+      throw ApiError(400, "unknown-parameter", "unknown parameter '" + name + "'; use state, limit, after", {{"parameter", name}});
+    }
+  }
+  const std::vector<JobRecord> page = service_.list(state, limit + 1, after);
+  nlohmann::json jobs = nlohmann::json::array();
+  for (std::size_t i = 0; i < std::min(limit, page.size()); ++i) jobs.push_back(status_json(page[i]));
+  const nlohmann::json next = page.size() > limit ? nlohmann::json(page[limit - 1].id) : nlohmann::json(nullptr);
+  return json_response(200, {{"jobs", jobs}, {"next", next}});
+}
+
+std::string Api::metrics_text() const {
+  const jobs::ServiceMetrics m = service_.metrics();
+  std::ostringstream out;
+  out << "# HELP flatcut_jobs Jobs the service keeps, by state.\n# TYPE flatcut_jobs gauge\n";
+  for (const auto& [state, count] : m.jobs_by_state) out << "flatcut_jobs{state=\"" << state << "\"} " << count << "\n";
+  out << "# HELP flatcut_queue_depth Jobs waiting for a worker.\n# TYPE flatcut_queue_depth gauge\nflatcut_queue_depth " << m.queue_depth << "\n";
+  out << "# HELP flatcut_workers_busy Workers running a job.\n# TYPE flatcut_workers_busy gauge\nflatcut_workers_busy " << m.running << "\n";
+  out << "# HELP flatcut_stage_seconds Time spent in each stage of finished jobs.\n# TYPE flatcut_stage_seconds summary\n";
+  for (const auto& [stage, totals] : m.stage_seconds) {
+    out << "flatcut_stage_seconds_sum{stage=\"" << stage << "\"} " << totals.first << "\n";
+    out << "flatcut_stage_seconds_count{stage=\"" << stage << "\"} " << totals.second << "\n";
+  }
+  out << "# HELP flatcut_http_responses_total HTTP responses, by status.\n# TYPE flatcut_http_responses_total counter\n";
+  const std::lock_guard lock(counts_mutex_);
+  for (const auto& [status, count] : responses_by_status_) out << "flatcut_http_responses_total{status=\"" << status << "\"} " << count << "\n";
+  return out.str();
+}
+
+}  // namespace flatcut::api

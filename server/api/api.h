@@ -1,0 +1,62 @@
+// The HTTP/JSON API, version 1, as a plain function from request to response: routing, API keys,
+// CORS, content negotiation and problem+json errors. It runs no job itself (JobService does) except
+// the bounded synchronous POST /v1/flatten, and knows nothing of the HTTP library.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/io/read_limits.h"
+#include "server/http/http_message.h"
+#include "server/jobs/job_service.h"
+#include "server/jobs/json_log.h"
+
+namespace flatcut::api {
+
+struct ApiOptions {
+  ReadLimits limits;                       // body bytes, vertices, faces of an upload
+  std::vector<std::string> api_keys;       // empty: no key needed
+  std::vector<std::string> cors_origins;   // origins allowed to call from a browser; "*" for any
+  std::chrono::seconds sync_timeout{30};   // POST /v1/flatten gives up after this
+  int sync_slots = 2;                      // POST /v1/flatten requests running at once
+};
+
+// What a job runs: the request parsed again, cut, flattened and rendered. Also what POST /v1/flatten
+// runs in place.
+jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control);
+
+class Api {
+ public:
+  Api(jobs::JobService& service, ApiOptions options, jobs::JsonLog& log);
+
+  // Never throws; every failure is a problem+json response. Logs one line per request.
+  http::HttpResponse handle(const http::HttpRequest& request);
+  // Prometheus text exposition of the service and the API.
+  std::string metrics_text() const;
+
+ private:
+  http::HttpResponse route(const http::HttpRequest& request);
+  http::HttpResponse submit(const http::HttpRequest& request);
+  http::HttpResponse flatten_now(const http::HttpRequest& request);
+  http::HttpResponse job_status(const std::string& id);
+  http::HttpResponse job_result(const std::string& id, const http::HttpRequest& request);
+  http::HttpResponse cancel(const std::string& id);
+  http::HttpResponse list(const http::HttpRequest& request);
+  jobs::JobInput job_input(const http::HttpRequest& request) const;
+  void authorise(const http::HttpRequest& request) const;
+  void add_cors(const http::HttpRequest& request, http::HttpResponse& response) const;
+  [[noreturn]] void unknown_job(const std::string& id) const;
+
+  jobs::JobService& service_;
+  ApiOptions options_;
+  jobs::JsonLog& log_;
+  std::atomic<int> sync_running_{0};
+  mutable std::mutex counts_mutex_;
+  std::map<int, std::uint64_t> responses_by_status_;
+};
+
+}  // namespace flatcut::api

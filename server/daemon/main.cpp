@@ -1,0 +1,172 @@
+// flatcutd: the HTTP/JSON service. Flags override the environment, which overrides the defaults;
+// --help lists them all.
+#include <malloc.h>
+#include <pthread.h>
+#include <signal.h>
+
+#include <charconv>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "server/api/api.h"
+#include "server/api/problem.h"
+#include "server/http/cpprest_listener.h"
+#include "server/jobs/file_job_store.h"
+
+namespace {
+
+using namespace flatcut;
+
+struct Setting {
+  const char* flag;
+  const char* variable;
+  const char* fallback;
+  const char* help;
+};
+
+const Setting settings[] = {
+    {"--addr", "FLATCUT_ADDR", "127.0.0.1", "address to listen on (0.0.0.0 for every interface)"},
+    {"--port", "FLATCUT_PORT", "8080", "TCP port"},
+    {"--workers", "FLATCUT_WORKERS", "0", "worker threads running jobs (0: one per core)"},
+    {"--queue-max", "FLATCUT_QUEUE_MAX", "1000", "queued jobs at most; more are refused with 429"},
+    {"--max-body-mb", "FLATCUT_MAX_BODY_MB", "64", "largest request body, in MiB (413 above)"},
+    {"--max-faces", "FLATCUT_MAX_FACES", "2000000", "most faces in a mesh (413 above)"},
+    {"--job-timeout-s", "FLATCUT_JOB_TIMEOUT_S", "600", "a running job fails with deadline-exceeded after this"},
+    {"--result-ttl-s", "FLATCUT_RESULT_TTL_S", "86400", "finished jobs and their results are kept this long (410 after)"},
+    {"--data-dir", "FLATCUT_DATA_DIR", "flatcut-data", "folder holding jobs and results (created if missing)"},
+    {"--api-keys", "FLATCUT_API_KEYS", "", "comma-separated keys; when set, /v1/ needs Authorization: Bearer KEY"},
+    {"--cors-origins", "FLATCUT_CORS_ORIGINS", "", "comma-separated origins browsers may call from, or *"},
+    {"--sync-timeout-s", "FLATCUT_SYNC_TIMEOUT_S", "30", "time limit of POST /v1/flatten"},
+    {"--shutdown-grace-s", "FLATCUT_SHUTDOWN_GRACE_S", "30", "on SIGTERM/SIGINT, how long running jobs may finish"},
+};
+
+void print_help() {
+  std::cout << "usage: flatcutd [options]\n"
+               "The flatcut HTTP/JSON service: POST /v1/jobs, GET /v1/jobs/{id}, GET /v1/jobs/{id}/result,\n"
+               "DELETE /v1/jobs/{id}, GET /v1/jobs, POST /v1/flatten, /healthz, /readyz, /metrics,\n"
+               "/v1/openapi.json. Each option can also be set by its environment variable; the flag wins.\n"
+               "options:\n";
+  for (const Setting& s : settings) {
+    std::cout << "  " << s.flag << " VALUE";
+    for (std::size_t pad = std::string(s.flag).size(); pad < 18; ++pad) std::cout << ' ';
+    std::cout << s.help << "\n" << "                          env " << s.variable << ", default '" << s.fallback << "'\n";
+  }
+  std::cout << "  --help                  this text\n";
+}
+
+struct Config {
+  std::map<std::string, std::string> values;  // by flag
+  const std::string& operator[](const std::string& flag) const { return values.at(flag); }
+};
+
+Config read_config(int argc, char** argv) {
+  Config config;
+  for (const Setting& s : settings) {
+    const char* from_env = std::getenv(s.variable);
+    config.values[s.flag] = from_env != nullptr ? from_env : s.fallback;
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      print_help();
+      std::exit(0);
+    }
+    if (!config.values.count(arg)) throw std::invalid_argument("unknown option " + arg + " (see --help)");
+    if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+    config.values[arg] = argv[++i];
+  }
+  return config;
+}
+
+std::uint64_t number(const Config& config, const std::string& flag, std::uint64_t low, std::uint64_t high) {
+  const std::string& text = config[flag];
+  std::uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < low || value > high) {
+    throw std::invalid_argument(flag + " must be a whole number from " + std::to_string(low) + " to " + std::to_string(high) + ", not '" + text + "'");
+  }
+  return value;
+}
+
+std::vector<std::string> comma_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+int serve(const Config& config) {
+  // Jobs allocate and free large arrays; keeping the heap (instead of returning it to the kernel each
+  // time) halves the intake's time and stops RSS from swinging.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // Signals go to the main thread only, which waits for them below.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  ReadLimits limits;
+  limits.max_bytes = number(config, "--max-body-mb", 1, 4096) << 20;
+  limits.max_faces = number(config, "--max-faces", 1, 100'000'000);
+  limits.max_vertices = std::min<std::uint64_t>(limits.max_vertices, 3 * limits.max_faces);
+  const auto workers = static_cast<int>(number(config, "--workers", 0, 256));
+  jobs::ServiceOptions service_options;
+  service_options.workers = workers > 0 ? workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  service_options.queue_max = number(config, "--queue-max", 1, 1'000'000);
+  service_options.job_timeout = std::chrono::seconds(number(config, "--job-timeout-s", 1, 86400 * 7));
+  service_options.result_ttl = std::chrono::seconds(number(config, "--result-ttl-s", 1, 86400 * 365));
+  api::ApiOptions api_options;
+  api_options.limits = limits;
+  api_options.api_keys = comma_list(config["--api-keys"]);
+  api_options.cors_origins = comma_list(config["--cors-origins"]);
+  api_options.sync_timeout = std::chrono::seconds(number(config, "--sync-timeout-s", 1, 3600));
+  api_options.sync_slots = service_options.workers;
+  const auto grace = std::chrono::seconds(number(config, "--shutdown-grace-s", 0, 3600));
+  const auto port = number(config, "--port", 1, 65535);
+
+  jobs::JsonLog log(std::cerr);
+  jobs::FileJobStore store(config["--data-dir"]);
+  jobs::JobService service(store, [limits](const jobs::JobInput& input, const JobControl& control) {
+    return api::run_job(input, limits, control);
+  }, service_options, log);
+  service.start();
+  api::Api api(service, api_options, log);
+  const std::string address = "http://" + config["--addr"] + ":" + std::to_string(port);
+  http::ListenerLimits listener_limits;
+  listener_limits.max_body_bytes = limits.max_bytes;
+  http::CpprestListener listener(address, listener_limits, [&api](const http::HttpRequest& request) { return api.handle(request); },
+                                 [](int status, const std::string& code, const std::string& detail) {
+                                   return api::problem_response(status, code, detail);
+                                 });
+  log.write({{"event", "listening"}, {"address", address}, {"workers", service_options.workers}, {"data_dir", config["--data-dir"]}});
+
+  int received = 0;
+  sigwait(&signals, &received);
+  log.write({{"event", "draining"}, {"signal", received == SIGTERM ? "SIGTERM" : "SIGINT"}, {"grace_s", grace.count()}});
+  // New submissions get 503 from here; running jobs get the grace period; the queue stays on disk.
+  service.drain(grace);
+  listener.close(std::chrono::seconds(5));
+  log.write({{"event", "stopped"}, {"still_queued", service.metrics().queue_depth}});
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return serve(read_config(argc, argv));
+  } catch (const std::invalid_argument& error) {
+    std::cerr << "flatcutd: " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "flatcutd: " << error.what() << "\n";
+    return 1;
+  }
+}

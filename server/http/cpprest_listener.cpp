@@ -1,0 +1,137 @@
+#include "server/http/cpprest_listener.h"
+
+#include <cpprest/http_listener.h>
+#include <cpprest/uri.h>
+
+#include <thread>
+
+namespace flatcut::http {
+
+std::string lower_case(std::string text) {
+  for (char& c : text) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return text;
+}
+
+namespace {
+
+namespace listener = web::http::experimental::listener;
+
+// "retry-after" -> "Retry-After": names are stored lower-cased, sent as people write them.
+std::string canonical_name(std::string name) {
+  bool start = true;
+  for (char& c : name) {
+    if (start && c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+    start = c == '-';
+  }
+  return name;
+}
+
+void send(web::http::http_request& request, const HttpResponse& answer) {
+  web::http::http_response response(static_cast<web::http::status_code>(answer.status));
+  std::string content_type = "application/octet-stream";
+  for (const auto& [name, value] : answer.headers) {
+    if (name == "content-type") content_type = value;
+  }
+  response.set_body(std::string(answer.body), content_type);
+  for (const auto& [name, value] : answer.headers) {
+    if (name != "content-type") response.headers().add(canonical_name(name), value);
+  }
+  // A failed send (the client went away) has nobody left to tell; observe the task so that its
+  // exception is not reported as unhandled.
+  request.reply(response).then([](pplx::task<void> sent) {
+    try {
+      sent.get();
+    } catch (...) {
+    }
+  });
+}
+
+}  // namespace
+
+struct CpprestListener::Impl {
+  listener::http_listener listener;
+  explicit Impl(const std::string& address) : listener(address) {}
+};
+
+CpprestListener::CpprestListener(const std::string& address, ListenerLimits limits, Handler handler, RefusalWriter refuse)
+    : impl_(std::make_unique<Impl>(address)), in_flight_(std::make_shared<std::atomic<std::size_t>>(0)) {
+  auto in_flight = in_flight_;
+  impl_->listener.support([limits, handler, refuse, in_flight](web::http::http_request request) {
+    ++*in_flight;
+    // Counts the request as answered when the last copy of `done` goes, on every path out, the body
+    // continuation's included.
+    std::shared_ptr<std::atomic<std::size_t>> done(in_flight.get(), [in_flight](std::atomic<std::size_t>*) { --*in_flight; });
+    HttpRequest converted;
+    converted.method = request.method();
+    converted.path = web::uri::decode(request.relative_uri().path());
+    for (const auto& [name, value] : web::uri::split_query(request.relative_uri().query())) {
+      converted.query[web::uri::decode(name)] = web::uri::decode(value);
+    }
+    std::size_t header_bytes = 0;
+    for (const auto& [name, value] : request.headers()) {
+      converted.headers[lower_case(name)] = value;
+      header_bytes += name.size() + value.size();
+    }
+    converted.peer = request.remote_address();
+    if (converted.headers.size() > limits.max_header_count || header_bytes > limits.max_header_bytes) {
+      send(request, refuse(431, "headers-too-large",
+                           "the request's headers exceed " + std::to_string(limits.max_header_count) + " fields or " +
+                               std::to_string(limits.max_header_bytes) + " bytes"));
+      return;
+    }
+    const bool has_body = converted.method == "POST" || converted.method == "PUT" || converted.method == "PATCH";
+    if (has_body) {
+      const auto length = converted.header("content-length");
+      if (!length) {
+        // Chunked or unbounded: cpprestsdk would buffer it all before we could count it.
+        HttpResponse refusal = refuse(411, "length-required", "send the body with a Content-Length header (chunked uploads are not accepted)");
+        refusal.headers["connection"] = "close";
+        send(request, refusal);
+        return;
+      }
+      if (request.headers().content_length() > limits.max_body_bytes) {
+        HttpResponse refusal = refuse(413, "body-too-large",
+                                      "the body has " + *length + " bytes; the limit is " + std::to_string(limits.max_body_bytes));
+        refusal.headers["connection"] = "close";  // do not read the rest
+        send(request, refusal);
+        return;
+      }
+    }
+    request.extract_vector().then([request, converted, handler, refuse, done](pplx::task<std::vector<unsigned char>> body) mutable {
+      try {
+        const std::vector<unsigned char> bytes = body.get();
+        converted.body.assign(bytes.begin(), bytes.end());
+      } catch (const std::exception&) {
+        send(request, refuse(400, "truncated-body", "the connection ended before the body was complete"));
+        return;
+      }
+      HttpResponse answer;
+      try {
+        answer = handler(converted);
+      } catch (const std::exception& error) {
+        answer = refuse(500, "internal-error", error.what());
+      }
+      send(request, answer);
+    });
+  });
+  impl_->listener.open().wait();  // at start-up, before any handler exists: no pool thread to block
+}
+
+CpprestListener::~CpprestListener() {
+  try {
+    impl_->listener.close().wait();
+  } catch (...) {
+  }
+}
+
+void CpprestListener::close(std::chrono::milliseconds grace) {
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (in_flight_->load() > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  impl_->listener.close().wait();
+}
+
+}  // namespace flatcut::http

@@ -1,0 +1,49 @@
+// The one place that knows cpprestsdk: an http_listener that turns each exchange into an HttpRequest,
+// hands it to the service's handler and sends back the HttpResponse. What cpprestsdk 2.10 lacks on
+// Linux is done here: Content-Length is checked against the body limit before the body is read (and a
+// body without one is refused with 411, so nothing unbounded is buffered), oversized header sets are
+// refused, and close() waits for requests in flight instead of cutting them. Handlers run as task
+// continuations and never wait on the task pool (a blocking wait there can deadlock it for good).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "server/http/http_message.h"
+
+namespace flatcut::http {
+
+struct ListenerLimits {
+  std::uint64_t max_body_bytes = 64ull << 20;
+  std::size_t max_header_count = 100;
+  std::size_t max_header_bytes = 16 * 1024;  // all names and values together
+};
+
+using Handler = std::function<HttpResponse(const HttpRequest&)>;
+// Answers a request the listener refuses itself (411, 413, 431, 400 truncated-body): status, problem code
+// and detail to a response, so that these look like every other error of the service.
+using RefusalWriter = std::function<HttpResponse(int status, const std::string& code, const std::string& detail)>;
+
+class CpprestListener {
+ public:
+  // address: "http://127.0.0.1:8080". Opens at once; throws std::runtime_error if it cannot listen.
+  CpprestListener(const std::string& address, ListenerLimits limits, Handler handler, RefusalWriter refuse);
+  ~CpprestListener();
+  CpprestListener(const CpprestListener&) = delete;
+  CpprestListener& operator=(const CpprestListener&) = delete;
+
+  // Waits (up to `grace`) for the requests in flight to be answered, then stops listening.
+  void close(std::chrono::milliseconds grace);
+  std::size_t in_flight() const { return in_flight_->load(); }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::shared_ptr<std::atomic<std::size_t>> in_flight_;
+};
+
+}  // namespace flatcut::http

@@ -1,0 +1,44 @@
+// A job as the service keeps it: what was asked (verbatim, so that a restarted server parses it again
+// exactly as the first time) and how far it got.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace flatcut::jobs {
+
+enum class JobState { queued, running, succeeded, failed, cancelled };
+
+const char* to_string(JobState state);
+std::optional<JobState> parse_job_state(std::string_view name);
+inline bool is_final(JobState state) { return state != JobState::queued && state != JobState::running; }
+
+struct JobInput {
+  std::string content_type;                  // media type of the body, parameters stripped
+  std::map<std::string, std::string> query;  // the request's query parameters
+  std::string body;
+};
+
+struct JobError {
+  std::string code;
+  std::string detail;
+};
+
+struct JobRecord {
+  std::string id;
+  JobState state = JobState::queued;
+  double progress = 0.0;             // 0..1
+  std::string stage = "queued";
+  std::int64_t created_at_ms = 0;    // Unix time in milliseconds
+  std::int64_t started_at_ms = 0;    // 0: not yet
+  std::int64_t finished_at_ms = 0;   // 0: not yet
+  std::optional<JobError> error;     // failed jobs
+  std::string idempotency_key;       // empty: none given
+  std::string body_digest;           // of the request, to tell a retry from another request
+  int attempts = 0;                  // times started; above 1 after a restart re-ran it
+};
+
+}  // namespace flatcut::jobs

@@ -1,0 +1,288 @@
+#include "server/jobs/job_service.h"
+
+#include <algorithm>
+#include <random>
+
+namespace flatcut::jobs {
+
+namespace {
+
+std::string hex(std::uint64_t value, int digits) {
+  static const char* const alphabet = "0123456789abcdef";
+  std::string out(static_cast<std::size_t>(digits), '0');
+  for (int i = digits - 1; i >= 0; --i, value >>= 4) out[static_cast<std::size_t>(i)] = alphabet[value & 15];
+  return out;
+}
+
+}  // namespace
+
+// Ids are 12 hex digits of the creation time in milliseconds, '-', 16 random hex digits: they sort by
+// age and cannot be guessed.
+std::string JobService::new_id(std::int64_t created_at_ms) {
+  static thread_local std::mt19937_64 random{std::random_device{}()};
+  return hex(static_cast<std::uint64_t>(created_at_ms), 12) + "-" + hex(random(), 16);
+}
+
+std::optional<std::int64_t> created_at_of_id(const std::string& id) {
+  if (id.size() != 29 || id[12] != '-') return std::nullopt;
+  std::int64_t created = 0;
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    if (i == 12) continue;
+    const char c = id[i];
+    const int digit = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+    if (digit < 0) return std::nullopt;
+    if (i < 12) created = created * 16 + digit;
+  }
+  return created;
+}
+
+JobService::JobService(JobStore& store, JobRunner runner, ServiceOptions options, JsonLog& log)
+    : store_(store), runner_(std::move(runner)), options_(options), log_(log) {}
+
+JobService::~JobService() {
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;  // running jobs stop at their next stage and stay "running" in the store, to re-run
+  }
+  wake_.notify_all();
+  for (std::thread& worker : workers_) worker.join();
+}
+
+void JobService::start() {
+  std::vector<JobRecord> records = store_.load_all();
+  std::sort(records.begin(), records.end(), [](const JobRecord& a, const JobRecord& b) { return a.id < b.id; });
+  {
+    const std::lock_guard lock(mutex_);
+    for (JobRecord& record : records) {
+      if (record.state == JobState::running) {
+        // It was running when the service stopped: run it again (jobs are deterministic).
+        record.state = JobState::queued;
+        record.stage = "requeued";
+        record.progress = 0.0;
+        store_.update(record);
+        log_.write({{"event", "job"}, {"id", record.id}, {"state", "queued"}, {"stage", "requeued"}});
+      }
+      if (record.state == JobState::queued) queue_.push_back(record.id);
+      if (!record.idempotency_key.empty()) by_key_[record.idempotency_key] = record.id;
+      jobs_[record.id] = Entry{record, false};
+    }
+  }
+  log_.write({{"event", "start"}, {"jobs", records.size()}, {"queued", queue_.size()}});
+  for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { work(); });
+}
+
+JobService::Submission JobService::submit(const JobInput& input, const std::string& idempotency_key, const std::string& body_digest) {
+  std::unique_lock lock(mutex_);
+  if (draining_) throw SubmitRefused(Refusal::shutting_down, "the service is shutting down");
+  if (!idempotency_key.empty()) {
+    const auto known = by_key_.find(idempotency_key);
+    if (known != by_key_.end()) {
+      const JobRecord& first = jobs_.at(known->second).record;
+      if (first.body_digest != body_digest) {
+        throw SubmitRefused(Refusal::key_reused, "Idempotency-Key '" + idempotency_key + "' was used for another request (job " + first.id + ")");
+      }
+      return {first, true};
+    }
+  }
+  if (queue_.size() >= options_.queue_max) {
+    throw SubmitRefused(Refusal::queue_full, "the queue holds " + std::to_string(queue_.size()) + " jobs, its limit");
+  }
+  JobRecord record;
+  record.created_at_ms = unix_ms();
+  record.id = new_id(record.created_at_ms);
+  record.idempotency_key = idempotency_key;
+  record.body_digest = body_digest;
+  // Durable before anyone hears of it; under the lock so that a retry racing this one finds its key.
+  store_.create(record, input);
+  jobs_[record.id] = Entry{record, false};
+  if (!idempotency_key.empty()) by_key_[idempotency_key] = record.id;
+  queue_.push_back(record.id);
+  lock.unlock();
+  wake_.notify_one();
+  log_transition(record);
+  return {record, false};
+}
+
+std::optional<JobRecord> JobService::find(const std::string& id) const {
+  const std::lock_guard lock(mutex_);
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end()) return std::nullopt;
+  return it->second.record;
+}
+
+std::vector<JobRecord> JobService::list(std::optional<JobState> state, std::size_t limit, const std::string& after) const {
+  const std::lock_guard lock(mutex_);
+  std::vector<JobRecord> page;
+  for (auto it = after.empty() ? jobs_.begin() : jobs_.upper_bound(after); it != jobs_.end() && page.size() < limit; ++it) {
+    if (!state || it->second.record.state == *state) page.push_back(it->second.record);
+  }
+  return page;
+}
+
+std::optional<JobRecord> JobService::cancel(const std::string& id) {
+  std::unique_lock lock(mutex_);
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end()) return std::nullopt;
+  Entry& entry = it->second;
+  if (entry.record.state == JobState::running) {
+    entry.cancel_requested = true;
+    return entry.record;
+  }
+  if (entry.record.state != JobState::queued) return entry.record;
+  queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+  entry.record.state = JobState::cancelled;
+  entry.record.stage = "cancelled";
+  entry.record.finished_at_ms = unix_ms();
+  store_.update(entry.record);
+  const JobRecord record = entry.record;
+  lock.unlock();
+  log_transition(record);
+  return record;
+}
+
+std::optional<std::string> JobService::result(const std::string& id, const std::string& kind) const {
+  return store_.result(id, kind);
+}
+
+void JobService::work() {
+  for (;;) {
+    std::string id;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || (!draining_ && !queue_.empty()); });
+      if (stopping_) return;
+      id = queue_.front();
+      queue_.pop_front();
+      ++running_;
+    }
+    run(id);
+    {
+      const std::lock_guard lock(mutex_);
+      --running_;
+    }
+    idle_.notify_all();
+    expire_results();
+  }
+}
+
+void JobService::run(const std::string& id) {
+  JobRecord record;
+  {
+    const std::lock_guard lock(mutex_);
+    Entry& entry = jobs_.at(id);
+    entry.record.state = JobState::running;
+    entry.record.stage = "starting";
+    entry.record.started_at_ms = unix_ms();
+    ++entry.record.attempts;
+    record = entry.record;
+  }
+  store_.update(record);  // a crash from here on re-runs the job at the next start
+  log_transition(record);
+  const auto deadline = std::chrono::steady_clock::now() + options_.job_timeout;
+  bool timed_out = false;
+  JobControl control;
+  control.on_progress = [this, &id](std::string_view stage, double fraction) {
+    const std::lock_guard lock(mutex_);
+    JobRecord& r = jobs_.at(id).record;
+    r.stage = std::string(stage);
+    r.progress = fraction;
+  };
+  control.stop_requested = [this, &id, &deadline, &timed_out] {
+    if (std::chrono::steady_clock::now() > deadline) return timed_out = true;
+    const std::lock_guard lock(mutex_);
+    return jobs_.at(id).cancel_requested || stopping_;
+  };
+  try {
+    const RunOutcome outcome = runner_(store_.input(id), control);
+    store_.put_results(id, outcome.files);
+    {
+      const std::lock_guard lock(mutex_);
+      for (const auto& [stage, ms] : outcome.stage_ms) {
+        auto& [sum, count] = stage_seconds_[stage];
+        sum += ms / 1000.0;
+        ++count;
+      }
+    }
+    finish(id, JobState::succeeded, std::nullopt);
+  } catch (const JobStopped&) {
+    bool shutting_down = false;
+    {
+      const std::lock_guard lock(mutex_);
+      shutting_down = stopping_ && !jobs_.at(id).cancel_requested;
+    }
+    if (shutting_down) return;  // stays "running" in the store: the next start runs it again
+    if (timed_out) {
+      finish(id, JobState::failed,
+             JobError{"deadline-exceeded", "the job ran past its limit of " + std::to_string(options_.job_timeout.count()) + " s"});
+    } else {
+      finish(id, JobState::cancelled, std::nullopt);
+    }
+  } catch (const Error& error) {
+    finish(id, JobState::failed, JobError{error.code(), error.what()});
+  } catch (const std::exception& error) {
+    finish(id, JobState::failed, JobError{"internal-error", error.what()});
+  }
+}
+
+void JobService::finish(const std::string& id, JobState state, std::optional<JobError> error) {
+  JobRecord record;
+  {
+    const std::lock_guard lock(mutex_);
+    JobRecord& r = jobs_.at(id).record;
+    r.state = state;
+    r.stage = to_string(state);
+    if (state == JobState::succeeded) r.progress = 1.0;
+    r.finished_at_ms = unix_ms();
+    r.error = std::move(error);
+    record = r;
+  }
+  store_.update(record);
+  log_transition(record);
+}
+
+void JobService::log_transition(const JobRecord& record) {
+  nlohmann::json line = {{"event", "job"}, {"id", record.id}, {"state", to_string(record.state)}, {"attempts", record.attempts}};
+  if (record.error) line["error"] = record.error->code;
+  log_.write(line);
+}
+
+void JobService::drain(std::chrono::milliseconds grace) {
+  draining_ = true;
+  std::unique_lock lock(mutex_);
+  idle_.wait_for(lock, grace, [this] { return running_ == 0; });
+}
+
+void JobService::expire_results() {
+  const std::int64_t now = unix_ms();
+  const std::int64_t ttl_ms = std::chrono::duration_cast<std::chrono::milliseconds>(options_.result_ttl).count();
+  std::vector<std::string> expired;
+  {
+    const std::lock_guard lock(mutex_);
+    for (auto it = jobs_.begin(); it != jobs_.end();) {
+      const JobRecord& r = it->second.record;
+      if (is_final(r.state) && r.finished_at_ms + ttl_ms <= now) {
+        if (!r.idempotency_key.empty()) by_key_.erase(r.idempotency_key);
+        expired.push_back(it->first);
+        it = jobs_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  for (const std::string& id : expired) store_.remove(id);
+}
+
+ServiceMetrics JobService::metrics() const {
+  const std::lock_guard lock(mutex_);
+  ServiceMetrics m;
+  for (JobState state : {JobState::queued, JobState::running, JobState::succeeded, JobState::failed, JobState::cancelled}) {
+    m.jobs_by_state[to_string(state)] = 0;
+  }
+  for (const auto& [id, entry] : jobs_) ++m.jobs_by_state[to_string(entry.record.state)];
+  m.queue_depth = queue_.size();
+  m.running = running_;
+  m.stage_seconds = stage_seconds_;
+  return m;
+}
+
+}  // namespace flatcut::jobs

@@ -1,0 +1,125 @@
+// The job queue: a bounded queue of accepted jobs and a pool of worker threads that run them, over a
+// JobStore that holds every job durably. Accepting a job writes it to the store before returning, so
+// the 202 that follows is never a promise the store cannot keep; at start the service resumes the
+// queued jobs and runs again the ones that were running when it stopped (kill -9 included). Final
+// jobs are kept until their results expire.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/pipeline/job_control.h"
+#include "server/jobs/job_store.h"
+#include "server/jobs/json_log.h"
+
+namespace flatcut::jobs {
+
+struct RunOutcome {
+  ResultFiles files;
+  std::map<std::string, double> stage_ms;  // "load", "curvature", "cut", "flatten"
+};
+
+// Runs one job from its input: parse, cut, flatten, render. Throws flatcut::Error for a job that
+// cannot succeed (its code and message become the job's error) and JobStopped when the control asks.
+using JobRunner = std::function<RunOutcome(const JobInput& input, const JobControl& control)>;
+
+struct ServiceOptions {
+  int workers = 2;
+  std::size_t queue_max = 1000;
+  std::chrono::seconds job_timeout{300};
+  std::chrono::seconds result_ttl{86400};
+};
+
+struct ServiceMetrics {
+  std::map<std::string, std::size_t> jobs_by_state;
+  std::size_t queue_depth = 0;
+  std::size_t running = 0;
+  std::map<std::string, std::pair<double, std::uint64_t>> stage_seconds;  // stage -> (sum, count)
+};
+
+// Why a submission was refused: the API turns these into 429, 422 and 503.
+enum class Refusal { queue_full, key_reused, shutting_down };
+class SubmitRefused : public std::runtime_error {
+ public:
+  SubmitRefused(Refusal why, const std::string& detail) : std::runtime_error(detail), why_(why) {}
+  Refusal why() const { return why_; }
+
+ private:
+  Refusal why_;
+};
+
+class JobService {
+ public:
+  JobService(JobStore& store, JobRunner runner, ServiceOptions options, JsonLog& log);
+  ~JobService();  // stops the workers at once; running jobs stay "running" in the store and run again
+  JobService(const JobService&) = delete;
+  JobService& operator=(const JobService&) = delete;
+
+  // Loads the store (queued and interrupted jobs go back on the queue) and starts the workers.
+  void start();
+
+  struct Submission {
+    JobRecord record;
+    bool existing = false;  // an idempotent retry: the first job, unchanged
+  };
+  // body_digest: of the whole request, so that the same Idempotency-Key with another body is refused.
+  Submission submit(const JobInput& input, const std::string& idempotency_key, const std::string& body_digest);
+
+  std::optional<JobRecord> find(const std::string& id) const;
+  // Jobs created after the job `after` (if given), oldest first, at most `limit`.
+  std::vector<JobRecord> list(std::optional<JobState> state, std::size_t limit, const std::string& after) const;
+  // Queued: cancelled at once. Running: asked to stop at its next stage. Final: returned as it is.
+  std::optional<JobRecord> cancel(const std::string& id);
+  std::optional<std::string> result(const std::string& id, const std::string& kind) const;
+
+  // Stops taking jobs from the queue and refuses new ones, then waits up to `grace` for the running
+  // ones. What is still queued stays queued in the store for the next start.
+  void drain(std::chrono::milliseconds grace);
+  bool draining() const { return draining_.load(); }
+  ServiceMetrics metrics() const;
+  // Drops final jobs whose results outlived the TTL (also done by the workers as they go).
+  void expire_results();
+  const ServiceOptions& options() const { return options_; }
+
+ private:
+  struct Entry {
+    JobRecord record;
+    bool cancel_requested = false;
+  };
+  void work();
+  void run(const std::string& id);
+  void finish(const std::string& id, JobState state, std::optional<JobError> error);
+  void log_transition(const JobRecord& record);
+  static std::string new_id(std::int64_t created_at_ms);
+
+  JobStore& store_;
+  JobRunner runner_;
+  ServiceOptions options_;
+  JsonLog& log_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable idle_;
+  std::map<std::string, Entry> jobs_;
+  std::map<std::string, std::string> by_key_;  // idempotency key -> job id
+  std::deque<std::string> queue_;
+  std::size_t running_ = 0;
+  std::map<std::string, std::pair<double, std::uint64_t>> stage_seconds_;
+  std::atomic<bool> draining_{false};
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+};
+
+// The creation time an id carries (ids start with it), so that an unknown id can be told "expired"
+// (410) from "never existed" (404) without keeping tombstones; nullopt if it is not an id's shape.
+std::optional<std::int64_t> created_at_of_id(const std::string& id);
+
+}  // namespace flatcut::jobs
