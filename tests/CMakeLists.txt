@@ -6,7 +6,7 @@ set(FLATCUT_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "T
 
 function(flatcut_test name)
   add_executable(${name} unit/${name}.cpp)
-  target_link_libraries(${name} PRIVATE flatcut_core flatcut_codec GTest::gtest_main GTest::gmock flatcut_warnings)
+  target_link_libraries(${name} PRIVATE flatcut_core flatcut_codec flatcut_service GTest::gtest_main GTest::gmock flatcut_warnings)
   target_compile_definitions(${name} PRIVATE
     FLATCUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}"
@@ -35,6 +35,15 @@ flatcut_test(pattern_files_test)
 flatcut_test(cli_info_test)
 flatcut_test(cli_cut_test)
 flatcut_test(cli_flatten_test)
+flatcut_test(job_request_test)
+
+# Integration tests of the real flatcutd, driven over loopback HTTP.
+find_package(cpprestsdk REQUIRED)
+find_package(OpenSSL REQUIRED)
+flatcut_test(flatcutd_test)
+target_link_libraries(flatcutd_test PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto)
+target_compile_definitions(flatcutd_test PRIVATE FLATCUT_DAEMON="$<TARGET_FILE:flatcutd>")
+add_dependencies(flatcutd_test flatcutd)
 add_dependencies(cli_info_test flatcut)
 add_dependencies(cli_cut_test flatcut)
 add_dependencies(cli_flatten_test flatcut)

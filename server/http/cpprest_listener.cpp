@@ -3,6 +3,7 @@
 #include <cpprest/http_listener.h>
 #include <cpprest/uri.h>
 
+#include <functional>
 #include <thread>
 
 namespace flatcut::http {
@@ -26,6 +27,29 @@ std::string canonical_name(std::string name) {
     start = c == '-';
   }
   return name;
+}
+
+// cpprestsdk sends an answer only once it has read the whole request body, and keeps what it reads;
+// a refused body is read and thrown away in small pieces, so that it costs no memory.
+void discard_body(const web::http::http_request& request) {
+  auto body = request.body().streambuf();
+  auto chunk = std::make_shared<std::vector<std::uint8_t>>(64 * 1024);
+  auto next = std::make_shared<std::function<void()>>();
+  *next = [body, chunk, next]() mutable {
+    body.getn(chunk->data(), chunk->size()).then([chunk, next](pplx::task<std::size_t> read) {
+      std::size_t count = 0;
+      try {
+        count = read.get();
+      } catch (...) {
+      }
+      if (count > 0) {
+        (*next)();
+      } else {
+        *next = nullptr;  // breaks the cycle next -> lambda -> next
+      }
+    });
+  };
+  (*next)();
 }
 
 void send(web::http::http_request& request, const HttpResponse& answer) {
@@ -58,7 +82,7 @@ struct CpprestListener::Impl {
 CpprestListener::CpprestListener(const std::string& address, ListenerLimits limits, Handler handler, RefusalWriter refuse)
     : impl_(std::make_unique<Impl>(address)), in_flight_(std::make_shared<std::atomic<std::size_t>>(0)) {
   auto in_flight = in_flight_;
-  impl_->listener.support([limits, handler, refuse, in_flight](web::http::http_request request) {
+  const auto serve = [limits, handler, refuse, in_flight](web::http::http_request request) {
     ++*in_flight;
     // Counts the request as answered when the last copy of `done` goes, on every path out, the body
     // continuation's included.
@@ -76,6 +100,7 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
     }
     converted.peer = request.remote_address();
     if (converted.headers.size() > limits.max_header_count || header_bytes > limits.max_header_bytes) {
+      discard_body(request);
       send(request, refuse(431, "headers-too-large",
                            "the request's headers exceed " + std::to_string(limits.max_header_count) + " fields or " +
                                std::to_string(limits.max_header_bytes) + " bytes"));
@@ -88,13 +113,15 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
         // Chunked or unbounded: cpprestsdk would buffer it all before we could count it.
         HttpResponse refusal = refuse(411, "length-required", "send the body with a Content-Length header (chunked uploads are not accepted)");
         refusal.headers["connection"] = "close";
+        discard_body(request);
         send(request, refusal);
         return;
       }
       if (request.headers().content_length() > limits.max_body_bytes) {
         HttpResponse refusal = refuse(413, "body-too-large",
                                       "the body has " + *length + " bytes; the limit is " + std::to_string(limits.max_body_bytes));
-        refusal.headers["connection"] = "close";  // do not read the rest
+        refusal.headers["connection"] = "close";
+        discard_body(request);
         send(request, refusal);
         return;
       }
@@ -115,7 +142,11 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
       }
       send(request, answer);
     });
-  });
+  };
+  impl_->listener.support(serve);
+  // cpprestsdk answers OPTIONS (no CORS headers) and TRACE (an echo) itself unless told otherwise.
+  impl_->listener.support(web::http::methods::OPTIONS, serve);
+  impl_->listener.support(web::http::methods::TRCE, serve);
   impl_->listener.open().wait();  // at start-up, before any handler exists: no pool thread to block
 }
 

@@ -1,9 +1,11 @@
 // The one place that knows cpprestsdk: an http_listener that turns each exchange into an HttpRequest,
 // hands it to the service's handler and sends back the HttpResponse. What cpprestsdk 2.10 lacks on
-// Linux is done here: Content-Length is checked against the body limit before the body is read (and a
-// body without one is refused with 411, so nothing unbounded is buffered), oversized header sets are
-// refused, and close() waits for requests in flight instead of cutting them. Handlers run as task
-// continuations and never wait on the task pool (a blocking wait there can deadlock it for good).
+// Linux is done here: Content-Length is checked against the body limit before the body is kept (and a
+// body without one is refused with 411); a refused body is read and dropped in 64 KiB pieces, because
+// cpprestsdk sends no answer before the whole body has arrived; oversized header sets are refused; and
+// close() waits for requests in flight instead of cutting them. Handlers run as task continuations and
+// never wait on the task pool (a blocking wait there can deadlock it for good). Slow clients and
+// bodies that never end are the reverse proxy's to cut off (docker/nginx.conf).
 #pragma once
 
 #include <atomic>

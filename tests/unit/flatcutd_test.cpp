@@ -1,0 +1,340 @@
+// The real flatcutd, started on a free loopback port with a temporary data folder and driven over HTTP:
+// every input form and result format, every error code, idempotency, cancelling, concurrency, kill -9
+// and SIGTERM.
+// cpprestsdk defines a macro U() that breaks gtest unless told not to.
+#define _TURN_OFF_PLATFORM_STRING
+#include <cpprest/http_client.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "binary_builder.h"
+#include "core/io/mesh_reader.h"
+#include "flatcut.pb.h"
+#include "server_process.h"
+
+namespace flatcut {
+namespace {
+
+using testing::ServerProcess;
+
+struct Reply {
+  int status = 0;
+  std::map<std::string, std::string> headers;  // lower-cased names
+  std::string body;
+  nlohmann::json json() const { return nlohmann::json::parse(body); }
+};
+
+Reply call(const ServerProcess& server, const std::string& method, const std::string& path, const std::string& body = {},
+           const std::string& content_type = {}, const std::map<std::string, std::string>& headers = {}) {
+  web::http::client::http_client client(server.url());
+  web::http::http_request request(method);
+  request.set_request_uri(path);
+  if (!content_type.empty()) request.set_body(body, content_type);
+  for (const auto& [name, value] : headers) request.headers().add(name, value);
+  const web::http::http_response response = client.request(request).get();
+  Reply reply;
+  reply.status = response.status_code();
+  for (const auto& [name, value] : response.headers()) {
+    std::string lower = name;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    reply.headers[lower] = value;
+  }
+  const auto bytes = response.extract_vector().get();
+  reply.body.assign(bytes.begin(), bytes.end());
+  return reply;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+const std::string cow = read_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
+
+// A small curved patch as JSON arrays; `lift` varies it so that bodies differ.
+std::string patch_json(double lift = 0.3) {
+  nlohmann::json vertices = nlohmann::json::array(), faces = nlohmann::json::array();
+  const int n = 6;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) vertices.push_back({i, j, lift * std::sin(i * 0.5) * std::cos(j * 0.5)});
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j;
+      faces.push_back({a, a + n + 1, a + n + 2});
+      faces.push_back({a, a + n + 2, a + 1});
+    }
+  }
+  return nlohmann::json{{"mesh", {{"vertices", vertices}, {"faces", faces}}}}.dump();
+}
+
+std::filesystem::path temporary_folder(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("flatcutd-test-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(path);
+  return path;
+}
+
+// Polls the job until it is final (or `timeout`); returns its last status.
+nlohmann::json wait_for(const ServerProcess& server, const std::string& id, std::chrono::seconds timeout = std::chrono::seconds(180)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  nlohmann::json status;
+  while (std::chrono::steady_clock::now() < deadline) {
+    status = call(server, "GET", "/v1/jobs/" + id).json();
+    const std::string state = status["state"];
+    if (state != "queued" && state != "running") return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return status;
+}
+
+void wait_until_running(const ServerProcess& server, const std::string& id) {
+  for (int i = 0; i < 2000 && call(server, "GET", "/v1/jobs/" + id).json()["state"] == "queued"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+std::string submit(const ServerProcess& server, const std::string& body, const std::string& type = "application/json") {
+  const Reply reply = call(server, "POST", "/v1/jobs", body, type);
+  EXPECT_EQ(reply.status, 202) << reply.body;
+  return reply.json().value("id", std::string());
+}
+
+TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
+  ServerProcess server(temporary_folder("forms"));
+  // Raw OBJ with query parameters.
+  const Reply accepted = call(server, "POST", "/v1/jobs?units=cm", cow, "model/obj");
+  ASSERT_EQ(accepted.status, 202) << accepted.body;
+  const std::string id = accepted.json()["id"];
+  EXPECT_EQ(accepted.headers.at("location"), "/v1/jobs/" + id);
+  EXPECT_TRUE(accepted.headers.count("retry-after"));
+  // JSON arrays, an embedded binary STL in base64, and protobuf arrays.
+  const std::string arrays = submit(server, patch_json());
+  testing::BinaryBuilder stl(std::endian::little, std::string(80, ' '));
+  stl.put<std::uint32_t>(1);
+  for (float v : {0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) stl.put(v);
+  stl.put<std::uint16_t>(0);
+  std::string base64;
+  {
+    static const char* const alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const std::string& b = stl.bytes();
+    for (std::size_t i = 0; i < b.size(); i += 3) {
+      const std::uint32_t chunk = (static_cast<std::uint8_t>(b[i]) << 16) | (i + 1 < b.size() ? static_cast<std::uint8_t>(b[i + 1]) << 8 : 0) |
+                                  (i + 2 < b.size() ? static_cast<std::uint8_t>(b[i + 2]) : 0);
+      base64 += alphabet[(chunk >> 18) & 63];
+      base64 += alphabet[(chunk >> 12) & 63];
+      base64 += i + 1 < b.size() ? alphabet[(chunk >> 6) & 63] : '=';
+      base64 += i + 2 < b.size() ? alphabet[chunk & 63] : '=';
+    }
+  }
+  const std::string embedded = submit(server, nlohmann::json{{"mesh", {{"format", "stl"}, {"data", base64}, {"encoding", "base64"}}}}.dump());
+  flatcut::v1::JobRequest request;
+  for (double c : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0}) request.mutable_arrays()->add_positions(c);
+  for (std::uint64_t i : {0u, 1u, 2u}) request.mutable_arrays()->add_indices(i);
+  const std::string protobuf = submit(server, request.SerializeAsString(), "application/x-protobuf");
+  for (const std::string& job : {id, arrays, embedded, protobuf}) EXPECT_EQ(wait_for(server, job)["state"], "succeeded") << job;
+
+  const nlohmann::json document = call(server, "GET", "/v1/jobs/" + id + "/result").json();
+  EXPECT_EQ(document["format"], "flatcut.result/1");
+  EXPECT_EQ(document["pattern"]["faces"].size(), 5804u);
+  EXPECT_EQ(document["pattern"]["units"], "cm");
+  EXPECT_FALSE(document["seams"]["paths"].empty());
+  EXPECT_EQ(document["metrics"]["flipped_triangles"], 0);
+
+  const Reply pb = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "application/x-protobuf"}});
+  EXPECT_EQ(pb.headers.at("content-type"), "application/x-protobuf");
+  flatcut::v1::Result result;
+  ASSERT_TRUE(result.ParseFromString(pb.body));
+  EXPECT_EQ(result.pattern().faces_size(), 3 * 5804);
+  EXPECT_EQ(static_cast<std::size_t>(result.seams().paths_size()), document["seams"]["paths"].size());
+  EXPECT_DOUBLE_EQ(result.metrics().area_distortion(), document["metrics"]["area_distortion"].get<double>());
+
+  const Reply svg = call(server, "GET", "/v1/jobs/" + id + "/result?format=svg");
+  EXPECT_EQ(svg.headers.at("content-type"), "image/svg+xml");
+  EXPECT_NE(svg.body.find("<svg"), std::string::npos);
+  const Reply obj = call(server, "GET", "/v1/jobs/" + id + "/result?format=obj");
+  EXPECT_EQ(read_mesh(obj.body, MeshFormat::obj).polygon_count(), 5804u);
+  const Reply dxf = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "image/vnd.dxf"}});
+  EXPECT_NE(dxf.body.find("POLYLINE"), std::string::npos);
+  EXPECT_NE(dxf.body.find("SEAM"), std::string::npos);
+
+  // The synchronous form answers the result itself.
+  const Reply now = call(server, "POST", "/v1/flatten", patch_json(), "application/json", {{"Accept", "image/svg+xml"}});
+  EXPECT_EQ(now.status, 200) << now.body;
+  EXPECT_NE(now.body.find("<svg"), std::string::npos);
+  // The page of jobs holds the four.
+  const nlohmann::json page = call(server, "GET", "/v1/jobs?state=succeeded").json();
+  EXPECT_EQ(page["jobs"].size(), 4u);
+  EXPECT_EQ(call(server, "GET", "/v1/openapi.json").json()["openapi"], "3.0.3");
+  const Reply metrics = call(server, "GET", "/metrics");
+  EXPECT_NE(metrics.body.find("flatcut_jobs{state=\"succeeded\"} 4"), std::string::npos) << metrics.body;
+}
+
+int status_of_raw(const std::string& answer) { return answer.size() > 12 ? std::stoi(answer.substr(9, 3)) : 0; }
+
+TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
+  ServerProcess server(temporary_folder("errors"), {"--max-body-mb", "1", "--max-faces", "1000", "--result-ttl-s", "2", "--workers", "1"});
+  const auto code_of = [](const Reply& reply) { return reply.json().value("code", std::string()); };
+  Reply r = call(server, "POST", "/v1/jobs", "{\"mesh\": [", "application/json");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(r.headers.at("content-type"), "application/problem+json");
+  EXPECT_EQ(code_of(r), "malformed-json");
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/0123456789ab-0123456789abcdef").status, 410);  // an id from 1970
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/nonsense").status, 404);
+  EXPECT_EQ(call(server, "PUT", "/v1/jobs", "x", "text/plain").status, 405);
+  r = call(server, "POST", "/v1/jobs", cow, "model/obj");
+  EXPECT_EQ(r.status, 413);  // 5,804 faces over the limit of 1,000
+  EXPECT_NE(r.json()["detail"].get<std::string>().find("1000"), std::string::npos) << r.body;
+  EXPECT_EQ(call(server, "POST", "/v1/jobs", "x", "text/html").status, 415);
+  r = call(server, "POST", "/v1/jobs", R"({"mesh": {"vertices": [[0,0,0],[1,0,0],[0,1,0]], "faces": [[0,1,7]]}})", "application/json");
+  EXPECT_EQ(r.status, 422);
+  EXPECT_EQ(r.json()["defects"][0]["code"], "index-out-of-range");
+  r = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Idempotency-Key", std::string(300, 'k')}});
+  EXPECT_EQ(r.status, 400);
+
+  // Over the socket: no Content-Length (chunked), a declared body over the limit, a truncated body.
+  const std::string chunked = testing::raw_exchange(server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n"
+                                                                   "Transfer-Encoding: chunked\r\n\r\n5\r\nv 0 0\r\n0\r\n\r\n");
+  EXPECT_EQ(status_of_raw(chunked), 411) << chunked;
+  // cpprestsdk answers only once the declared body is in; the server drops it as it comes.
+  const std::string large = testing::raw_exchange(server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n"
+                                                                 "Content-Length: 5000000\r\n\r\n" + std::string(5000000, '#'));
+  EXPECT_EQ(status_of_raw(large), 413) << large;
+  EXPECT_NE(large.find("1048576"), std::string::npos) << large;  // the limit is stated
+  const std::string truncated = testing::raw_exchange(
+      server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\nContent-Length: 500\r\n\r\nv 0 0 0\n", true);
+  const int truncated_status = status_of_raw(truncated);
+  EXPECT_TRUE(truncated_status == 400 || truncated.empty()) << truncated;  // answered, or closed: never a job
+
+  // 406, 409 and 410 on a real job.
+  const std::string id = submit(server, patch_json());
+  EXPECT_EQ(wait_for(server, id)["state"], "succeeded");
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "text/csv"}}).status, 406);
+  EXPECT_EQ(call(server, "DELETE", "/v1/jobs/" + id).status, 409);
+  std::this_thread::sleep_for(std::chrono::milliseconds(3500));
+  call(server, "GET", "/healthz");
+  const std::string other = submit(server, patch_json(0.4));  // a worker pass expires the first
+  wait_for(server, other);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id).status, 410);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result").status, 410);
+  // The job list never had a job for any refused request.
+  EXPECT_LE(call(server, "GET", "/v1/jobs").json()["jobs"].size(), 1u);
+}
+
+TEST(Flatcutd, ApiKeysAndCors) {
+  ServerProcess server(temporary_folder("keys"), {"--api-keys", "alpha,beta", "--cors-origins", "https://cad.example"});
+  EXPECT_EQ(call(server, "GET", "/v1/jobs").status, 401);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "Bearer gamma"}}).status, 401);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "Bearer beta"}}).status, 200);
+  EXPECT_EQ(call(server, "GET", "/healthz").status, 200);  // probes need no key
+  const Reply preflight = call(server, "OPTIONS", "/v1/jobs", {}, {}, {{"Origin", "https://cad.example"}, {"Access-Control-Request-Method", "POST"}});
+  EXPECT_EQ(preflight.status, 204);
+  EXPECT_EQ(preflight.headers.at("access-control-allow-origin"), "https://cad.example");
+  const Reply foreign = call(server, "OPTIONS", "/v1/jobs", {}, {}, {{"Origin", "https://evil.example"}});
+  EXPECT_FALSE(foreign.headers.count("access-control-allow-origin"));
+}
+
+TEST(Flatcutd, IdempotentRetriesAndQueueLimits) {
+  ServerProcess server(temporary_folder("idempotency"), {"--workers", "1", "--queue-max", "1"});
+  const Reply first = call(server, "POST", "/v1/jobs", cow, "model/obj", {{"Idempotency-Key", "cow-1"}});
+  ASSERT_EQ(first.status, 202);
+  const Reply retry = call(server, "POST", "/v1/jobs", cow, "model/obj", {{"Idempotency-Key", "cow-1"}});
+  EXPECT_EQ(retry.status, 202);
+  EXPECT_EQ(retry.json()["id"], first.json()["id"]);
+  EXPECT_EQ(retry.headers.at("idempotent-replayed"), "true");
+  const Reply reused = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Idempotency-Key", "cow-1"}});
+  EXPECT_EQ(reused.status, 422);
+  EXPECT_EQ(reused.json()["code"], "idempotency-key-reused");
+  wait_until_running(server, first.json()["id"]);
+  // One running, one queued fills the queue of 1: the next is refused with Retry-After.
+  EXPECT_EQ(call(server, "POST", "/v1/jobs", cow, "model/obj").status, 202);
+  const Reply full = call(server, "POST", "/v1/jobs", cow, "model/obj");
+  EXPECT_EQ(full.status, 429);
+  EXPECT_TRUE(full.headers.count("retry-after"));
+}
+
+TEST(Flatcutd, CancelQueuedAndRunningJobs) {
+  ServerProcess server(temporary_folder("cancel"), {"--workers", "1"});
+  const std::string running = submit(server, cow, "model/obj");
+  const std::string queued = submit(server, cow, "model/obj");
+  wait_until_running(server, running);
+  const Reply cancelled = call(server, "DELETE", "/v1/jobs/" + queued);
+  EXPECT_EQ(cancelled.status, 200);
+  EXPECT_EQ(cancelled.json()["state"], "cancelled");
+  const Reply stopping = call(server, "DELETE", "/v1/jobs/" + running);
+  EXPECT_EQ(stopping.status, 202);
+  EXPECT_EQ(wait_for(server, running)["state"], "cancelled");
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + running + "/result").status, 409);
+  // Final states never change.
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + queued).json()["state"], "cancelled");
+}
+
+TEST(Flatcutd, ThreeHundredJobsFromEightThreadsNoneLostOrDuplicated) {
+  ServerProcess server(temporary_folder("load"), {"--workers", "2"});
+  std::mutex mutex;
+  std::vector<std::string> ids;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = t; k < 300; k += 8) {
+        const Reply reply = call(server, "POST", "/v1/jobs", patch_json(0.1 + 0.001 * k), "application/json");
+        const std::lock_guard lock(mutex);
+        if (reply.status == 202) ids.push_back(reply.json()["id"]);
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  ASSERT_EQ(ids.size(), 300u);
+  EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), 300u);
+  for (const std::string& id : ids) EXPECT_EQ(wait_for(server, id)["state"], "succeeded");
+  EXPECT_EQ(call(server, "GET", "/v1/jobs?limit=1000").json()["jobs"].size(), 300u);
+}
+
+TEST(Flatcutd, KillNineThenRestartFinishesEveryAcceptedJob) {
+  const auto folder = temporary_folder("kill");
+  std::vector<std::string> ids;
+  {
+    ServerProcess server(folder, {"--workers", "1"});
+    for (int i = 0; i < 3; ++i) ids.push_back(submit(server, cow, "model/obj"));
+    wait_until_running(server, ids[0]);
+    server.stop(SIGKILL);
+  }
+  ServerProcess restarted(folder, {"--workers", "2"});
+  for (const std::string& id : ids) EXPECT_EQ(wait_for(restarted, id)["state"], "succeeded") << id;
+  EXPECT_GE(call(restarted, "GET", "/v1/jobs/" + ids[0]).json()["attempts"].get<int>(), 2);  // it ran again
+}
+
+TEST(Flatcutd, SigtermDrainsRunningJobsAndKeepsTheQueue) {
+  const auto folder = temporary_folder("drain");
+  std::string running, queued;
+  {
+    ServerProcess server(folder, {"--workers", "1", "--shutdown-grace-s", "120"});
+    running = submit(server, cow, "model/obj");
+    queued = submit(server, cow, "model/obj");
+    wait_until_running(server, running);
+    server.signal(SIGTERM);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    try {  // while draining, new work is refused (the process may already have finished and gone)
+      const Reply refused = call(server, "POST", "/v1/jobs", patch_json(), "application/json");
+      EXPECT_EQ(refused.status, 503);
+    } catch (const std::exception&) {
+    }
+    const int status = server.wait();
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  }
+  ServerProcess restarted(folder, {"--workers", "1"});
+  const nlohmann::json first = call(restarted, "GET", "/v1/jobs/" + running).json();
+  EXPECT_EQ(first["state"], "succeeded");  // finished within the grace period
+  EXPECT_EQ(first["attempts"], 1);
+  EXPECT_EQ(wait_for(restarted, queued)["state"], "succeeded");  // kept queued on disk
+}
+
+}  // namespace
+}  // namespace flatcut
