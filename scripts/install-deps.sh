@@ -15,6 +15,7 @@ packages=(
   clang-14 libclang-rt-14-dev # libFuzzer targets and the sanitizer build
   python3
   librsvg2-bin python3-ezdxf  # tests read the SVG and DXF patterns back with real readers
+  curl wrk                    # the service's curl session and its load benchmark
 )
 
 missing=()

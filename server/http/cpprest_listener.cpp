@@ -62,14 +62,17 @@ void send(web::http::http_request& request, const HttpResponse& answer) {
   for (const auto& [name, value] : answer.headers) {
     if (name != "content-type") response.headers().add(canonical_name(name), value);
   }
-  // A failed send (the client went away) has nobody left to tell; observe the task so that its
-  // exception is not reported as unhandled.
-  request.reply(response).then([](pplx::task<void> sent) {
-    try {
-      sent.get();
-    } catch (...) {
-    }
-  });
+  // A failed send (the client went away) has nobody left to tell. Its exception must still be observed:
+  // pplx calls std::terminate for a task exception nobody looked at.
+  try {
+    request.reply(response).then([](pplx::task<void> sent) {
+      try {
+        sent.get();
+      } catch (...) {
+      }
+    });
+  } catch (...) {
+  }
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 namespace flatcut::jobs {
@@ -25,8 +27,8 @@ void sync_folder(const std::filesystem::path& folder) {
   ::close(fd);
 }
 
-// Temporary file, fsync, rename, fsync of the folder.
-void write_durably(const std::filesystem::path& path, const std::string& bytes) {
+// Temporary file, fsync (when durable), rename. The caller syncs the folder.
+void write_file(const std::filesystem::path& path, const std::string& bytes, bool durable) {
   const std::filesystem::path temporary = path.string() + ".tmp";
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) fail("cannot create", temporary);
@@ -40,13 +42,12 @@ void write_durably(const std::filesystem::path& path, const std::string& bytes) 
     }
     written += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) {
+  if (durable && ::fsync(fd) != 0) {
     ::close(fd);
     fail("cannot flush", temporary);
   }
   ::close(fd);
   if (::rename(temporary.c_str(), path.c_str()) != 0) fail("cannot rename", temporary);
-  sync_folder(path.parent_path());
 }
 
 std::optional<std::string> read_whole(const std::filesystem::path& path) {
@@ -92,58 +93,137 @@ JobRecord record_from(const nlohmann::json& in) {
 
 FileJobStore::FileJobStore(std::filesystem::path data_dir) : jobs_(std::move(data_dir) / "jobs") {
   std::filesystem::create_directories(jobs_);
+  open_journal();
+}
+
+FileJobStore::~FileJobStore() {
+  if (journal_ >= 0) ::close(journal_);
+}
+
+void FileJobStore::open_journal() {
+  if (journal_ >= 0) ::close(journal_);
+  const auto path = jobs_ / "journal.log";
+  journal_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (journal_ < 0) fail("cannot open", path);
+}
+
+void FileJobStore::append(const std::string& id, const std::string& line, bool durable) {
+  const std::string text = line + "\n";
+  const std::lock_guard lock(journal_mutex_);
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(journal_, text.data() + written, text.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot append to", jobs_ / "journal.log");
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (durable && ::fdatasync(journal_) != 0) fail("cannot flush", jobs_ / "journal.log");
+  ++journal_lines_;
+  if (line.find("\"removed\":true") != std::string::npos) {
+    live_lines_.erase(id);
+  } else {
+    live_lines_[id] = line;
+  }
+  if (journal_lines_ > 2 * live_lines_.size() + 1000) rewrite_journal();
+}
+
+// Under journal_mutex_ (or before any other thread exists).
+void FileJobStore::rewrite_journal() {
+  std::string compacted;
+  for (const auto& [id, line] : live_lines_) compacted += line + "\n";
+  write_file(jobs_ / "journal.log", compacted, true);
+  sync_folder(jobs_);
+  open_journal();
+  journal_lines_ = live_lines_.size();
 }
 
 void FileJobStore::create(const JobRecord& record, const JobInput& input) {
-  const auto dir = folder(record.id);
-  std::filesystem::create_directories(dir);
-  write_durably(dir / "input.json", nlohmann::json{{"content_type", input.content_type}, {"query", input.query}}.dump());
-  write_durably(dir / "input.body", input.body);
-  write_durably(dir / "job.json", record_json(record).dump());
+  // The input file: a JSON line of metadata, then the body's bytes as they came.
+  write_file(file(record.id, ".input"), nlohmann::json{{"content_type", input.content_type}, {"query", input.query}}.dump() + "\n" + input.body, true);
+  sync_folder(jobs_);
+  append(record.id, record_json(record).dump(), true);
+}
+
+void FileJobStore::update(const JobRecord& record, bool durable) { append(record.id, record_json(record).dump(), durable); }
+
+// The result file: for each kind, a line "KIND BYTES", then that many bytes.
+void FileJobStore::put_results(const std::string& id, const ResultFiles& files) {
+  std::string packed;
+  for (const auto& [kind, bytes] : files) packed += kind + " " + std::to_string(bytes.size()) + "\n" + bytes;
+  write_file(file(id, ".result"), packed, true);
   sync_folder(jobs_);
 }
 
-void FileJobStore::update(const JobRecord& record) { write_durably(folder(record.id) / "job.json", record_json(record).dump()); }
-
-void FileJobStore::put_results(const std::string& id, const ResultFiles& files) {
-  for (const auto& [kind, bytes] : files) write_durably(folder(id) / ("result." + kind), bytes);
-}
-
 std::optional<std::string> FileJobStore::result(const std::string& id, const std::string& kind) const {
-  return read_whole(folder(id) / ("result." + kind));
+  const auto packed = read_whole(file(id, ".result"));
+  if (!packed) return std::nullopt;
+  std::size_t at = 0;
+  while (at < packed->size()) {
+    const std::size_t line_end = packed->find('\n', at);
+    if (line_end == std::string::npos) break;
+    const std::string header = packed->substr(at, line_end - at);
+    const std::size_t space = header.find(' ');
+    if (space == std::string::npos) break;
+    const std::size_t size = std::stoull(header.substr(space + 1));
+    if (header.substr(0, space) == kind) return packed->substr(line_end + 1, size);
+    at = line_end + 1 + size;
+  }
+  return std::nullopt;
 }
 
 JobInput FileJobStore::input(const std::string& id) const {
-  const auto meta = read_whole(folder(id) / "input.json");
-  const auto body = read_whole(folder(id) / "input.body");
-  if (!meta || !body) throw std::runtime_error("the input of job " + id + " is missing from " + folder(id).string());
-  const nlohmann::json parsed = nlohmann::json::parse(*meta);
-  return {parsed.at("content_type").get<std::string>(), parsed.at("query").get<std::map<std::string, std::string>>(), *body};
+  const auto bytes = read_whole(file(id, ".input"));
+  const std::size_t line_end = bytes ? bytes->find('\n') : std::string::npos;
+  if (line_end == std::string::npos) throw std::runtime_error("the input of job " + id + " is missing or damaged in " + jobs_.string());
+  const nlohmann::json meta = nlohmann::json::parse(bytes->substr(0, line_end));
+  return {meta.at("content_type").get<std::string>(), meta.at("query").get<std::map<std::string, std::string>>(), bytes->substr(line_end + 1)};
 }
 
 std::vector<JobRecord> FileJobStore::load_all() {
-  std::vector<JobRecord> records;
-  std::vector<std::filesystem::path> half_written;
-  for (const auto& entry : std::filesystem::directory_iterator(jobs_)) {
-    if (!entry.is_directory()) continue;
-    const auto text = read_whole(entry.path() / "job.json");
-    if (!text) {  // created but never acknowledged
-      half_written.push_back(entry.path());
-      continue;
-    }
-    try {
-      records.push_back(record_from(nlohmann::json::parse(*text)));
-    } catch (const std::exception&) {
-      half_written.push_back(entry.path());  // cannot happen with rename; refuse to trust it anyway
+  std::map<std::string, JobRecord> latest;
+  if (const auto journal = read_whole(jobs_ / "journal.log")) {
+    std::istringstream lines(*journal);
+    std::string line;
+    while (std::getline(lines, line)) {
+      try {
+        const nlohmann::json parsed = nlohmann::json::parse(line);
+        if (parsed.value("removed", false)) {
+          latest.erase(parsed.at("id").get<std::string>());
+        } else {
+          JobRecord record = record_from(parsed);
+          latest[record.id] = std::move(record);
+        }
+      } catch (const std::exception&) {
+        // The last line, cut short by a crash: it was never acknowledged.
+      }
     }
   }
-  for (const auto& path : half_written) std::filesystem::remove_all(path);
+  // Compact: the journal again with one line per live job, swapped in atomically.
+  live_lines_.clear();
+  for (const auto& [id, record] : latest) live_lines_[id] = record_json(record).dump();
+  rewrite_journal();
+  // What a crash left behind: temporary files; inputs whose record was never written (never
+  // acknowledged, so nobody is waiting for them); the rest of a job whose removal was cut short.
+  for (const auto& entry : std::filesystem::directory_iterator(jobs_)) {
+    const std::string name = entry.path().filename().string();
+    const std::string id = name.substr(0, name.find('.'));
+    const auto extension = entry.path().extension();
+    if (extension == ".tmp" || ((extension == ".input" || extension == ".result") && !latest.count(id))) {
+      std::filesystem::remove(entry.path());
+    }
+  }
+  std::vector<JobRecord> records;
+  for (auto& [id, record] : latest) records.push_back(std::move(record));
   return records;
 }
 
 void FileJobStore::remove(const std::string& id) {
-  std::filesystem::remove_all(folder(id));
-  sync_folder(jobs_);
+  // The journal line first: without it the files are debris that load_all() clears.
+  append(id, nlohmann::json{{"id", id}, {"removed", true}}.dump(), false);
+  std::filesystem::remove(file(id, ".result"));
+  std::filesystem::remove(file(id, ".input"));
 }
 
 }  // namespace flatcut::jobs

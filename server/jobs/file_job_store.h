@@ -1,10 +1,17 @@
-// Jobs as files under DATA_DIR/jobs/ID/: job.json (the record), input.json and input.body (the request
-// as it came), result.KIND (outputs). Each file is written to a temporary name, flushed with fsync and
-// renamed, and the directory is synced, so a crash (kill -9 included) leaves the old file or the new
-// one, never half of one. A job exists once its job.json does; create() writes it last.
+// Jobs in DATA_DIR/jobs/: ID.input (the request as it came) and ID.result (every output kind in one
+// file), each written once to a temporary name, flushed with fsync and renamed; and journal.log, where
+// every change of a record is appended as one JSON line (flushed with fdatasync when durable). The last
+// line of a job wins; a line cut short by a crash is ignored, which is safe because it was never
+// acknowledged. A job exists once its first line is in the journal; create() writes it last. Records
+// live in a journal rather than a file each because rewriting a file per change (new inode, old one
+// freed) made ext4's inode allocator scan its recently freed inodes and cost more than the jobs.
+// The journal is rewritten with only the live records at start and whenever it has grown to twice
+// their number (plus 1,000 lines), so that it does not grow with the jobs that came and went.
 #pragma once
 
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "server/jobs/job_store.h"
 
@@ -14,9 +21,12 @@ class FileJobStore : public JobStore {
  public:
   // Creates the folder if needed; throws std::runtime_error if it cannot.
   explicit FileJobStore(std::filesystem::path data_dir);
+  ~FileJobStore() override;
+  FileJobStore(const FileJobStore&) = delete;
+  FileJobStore& operator=(const FileJobStore&) = delete;
 
   void create(const JobRecord& record, const JobInput& input) override;
-  void update(const JobRecord& record) override;
+  void update(const JobRecord& record, bool durable = true) override;
   void put_results(const std::string& id, const ResultFiles& files) override;
   std::optional<std::string> result(const std::string& id, const std::string& kind) const override;
   JobInput input(const std::string& id) const override;
@@ -24,8 +34,15 @@ class FileJobStore : public JobStore {
   void remove(const std::string& id) override;
 
  private:
-  std::filesystem::path folder(const std::string& id) const { return jobs_ / id; }
+  std::filesystem::path file(const std::string& id, const char* extension) const { return jobs_ / (id + extension); }
+  void append(const std::string& id, const std::string& line, bool durable);
+  void open_journal();
+  void rewrite_journal();
   std::filesystem::path jobs_;
+  std::mutex journal_mutex_;
+  int journal_ = -1;  // append-only descriptor of journal.log
+  std::size_t journal_lines_ = 0;
+  std::map<std::string, std::string> live_lines_;  // id -> its last journal line
 };
 
 }  // namespace flatcut::jobs

@@ -176,7 +176,8 @@ void JobService::run(const std::string& id) {
     ++entry.record.attempts;
     record = entry.record;
   }
-  store_.update(record);  // a crash from here on re-runs the job at the next start
+  // Not durable: lost in a crash, the job is simply queued at the next start and runs again.
+  store_.update(record, false);
   log_transition(record);
   const auto deadline = std::chrono::steady_clock::now() + options_.job_timeout;
   bool timed_out = false;

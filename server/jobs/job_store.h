@@ -19,7 +19,9 @@ class JobStore {
  public:
   virtual ~JobStore() = default;
   virtual void create(const JobRecord& record, const JobInput& input) = 0;
-  virtual void update(const JobRecord& record) = 0;
+  // durable = false: the change may be lost in a crash, for changes whose loss is harmless (a job
+  // marked running that is lost comes back queued and runs again).
+  virtual void update(const JobRecord& record, bool durable = true) = 0;
   virtual void put_results(const std::string& id, const ResultFiles& files) = 0;
   virtual std::optional<std::string> result(const std::string& id, const std::string& kind) const = 0;
   virtual JobInput input(const std::string& id) const = 0;

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Load benchmark of flatcutd with wrk: a real server on loopback, a small mesh.
+#  1. the workers' own core time per job, from the server's /metrics after a warm-up;
+#  2. job throughput: JOBS jobs submitted at once by wrk, timed until every one has finished,
+#     against workers x 1000 / core-ms-per-job;
+#  3. status latency (p50/p99) from wrk while both workers are busy;
+#  4. memory: RSS before and after ROUNDS x 1000 jobs once their results have expired.
+# Usage: tests/bench/service_load.sh [JOBS] [ROUNDS]   (after a Release build in build/)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+jobs=${1:-1000}
+rounds=${2:-10}
+workers=2
+port=$((20000 + RANDOM % 20000))
+data=$(mktemp -d)
+body=$(mktemp)
+script=$(mktemp --suffix=.lua)
+trap 'kill $server 2>/dev/null || true; rm -rf "$data" "$body" "$script"' EXIT
+
+# A 6x6 curved patch (72 triangles), as JSON arrays.
+python3 - "$body" <<'PY'
+import json, math, sys
+n = 6
+vertices = [[i, j, 0.3 * math.sin(i * 0.5) * math.cos(j * 0.5)] for i in range(n + 1) for j in range(n + 1)]
+faces = []
+for i in range(n):
+    for j in range(n):
+        a = i * (n + 1) + j
+        faces += [[a, a + n + 1, a + n + 2], [a, a + n + 2, a + 1]]
+json.dump({"mesh": {"vertices": vertices, "faces": faces}}, open(sys.argv[1], "w"))
+PY
+
+build/bin/flatcutd --port "$port" --data-dir "$data" --workers "$workers" --queue-max 1000000 --result-ttl-s 2 2>/dev/null &
+server=$!
+until curl -sf "localhost:$port/healthz" >/dev/null; do sleep 0.1; done
+url="http://127.0.0.1:$port"
+
+metric() { curl -s "$url/metrics" | awk -v name="$1" '$1 == name { print $2 }'; }
+wait_idle() {
+  while :; do
+    q=$(metric flatcut_queue_depth); b=$(metric flatcut_workers_busy)
+    [ "$q" = 0 ] && [ "$b" = 0 ] && break
+    sleep 0.05
+  done
+}
+core_ms() {  # mean core time per finished job: the stages' sums over the jobs counted
+  curl -s "$url/metrics" | awk '/^flatcut_stage_seconds_sum/ { s += $2 } /^flatcut_stage_seconds_count\{stage="load"\}/ { n = $2 } END { printf "%.3f", 1000 * s / n }'
+}
+
+for _ in $(seq 50); do curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs"; done
+wait_idle
+per_job=$(core_ms)
+
+cat > "$script" <<LUA
+wrk.method = "POST"
+wrk.headers["Content-Type"] = "application/json"
+local f = io.open("$body", "rb"); wrk.body = f:read("*a"); f:close()
+local sent = 0
+request = function()
+  sent = sent + 1
+  if sent > $jobs / 4 then wrk.thread:stop() end
+  return wrk.format()
+end
+LUA
+start=$(date +%s.%N)
+wrk -t4 -c8 -d60s -s "$script" "$url/v1/jobs" > /dev/null
+submitted=$(date +%s.%N)
+wait_idle
+finished=$(date +%s.%N)
+done_jobs=$(curl -s "$url/metrics" | awk '/^flatcut_stage_seconds_count\{stage="load"\}/ { print $2 }')
+python3 - "$start" "$submitted" "$finished" "$per_job" "$workers" "$done_jobs" <<'PY'
+import sys
+start, submitted, finished, per_job, workers, done = map(float, sys.argv[1:])
+jobs = done - 50
+rate = jobs / (finished - start)
+ceiling = workers * 1000 / per_job
+print(f"core time per job {per_job:.2f} ms; {jobs:.0f} jobs submitted in {submitted - start:.2f} s, all done in {finished - start:.2f} s")
+print(f"jobs per second {rate:.0f}, ceiling workers x 1000 / core ms {ceiling:.0f}: {100 * rate / ceiling:.0f} %")
+PY
+
+# Status latency while both workers run: keep the queue full of jobs, poll one job's status.
+for _ in $(seq 400); do curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs"; done &
+filler=$!
+id=$(curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+sleep 0.5
+echo "busy workers during the status run: $(metric flatcut_workers_busy)"
+wrk -t2 -c4 -d5s --latency "$url/v1/jobs/$id" | grep -E "Requests/sec|50%|99%"
+wait $filler
+wait_idle
+
+# Memory over many jobs once their results expire (TTL 2 s).
+rss() { awk '/VmRSS/ { print $2 }' "/proc/$server/status"; }
+sleep 3; curl -s -o /dev/null "$url/healthz"
+before=$(rss)
+for r in $(seq "$rounds"); do
+  wrk -t4 -c8 -d60s -s "$script" "$url/v1/jobs" > /dev/null
+  wait_idle
+  sleep 2.5
+  curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" > /dev/null  # a worker pass expires the old ones
+  wait_idle
+  echo "round $r: RSS $(rss) KiB, jobs kept $(curl -s "$url/metrics" | awk '/^flatcut_jobs/ { s += $2 } END { print s }')"
+done
+echo "RSS before $before KiB, after $(rss) KiB"
