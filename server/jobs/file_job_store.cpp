@@ -107,7 +107,7 @@ void FileJobStore::open_journal() {
   if (journal_ < 0) fail("cannot open", path);
 }
 
-void FileJobStore::append(const std::string& id, const std::string& line, bool durable) {
+void FileJobStore::append(const std::string& id, const std::string& line, bool durable, bool removal) {
   const std::string text = line + "\n";
   const std::lock_guard lock(journal_mutex_);
   std::size_t written = 0;
@@ -121,7 +121,7 @@ void FileJobStore::append(const std::string& id, const std::string& line, bool d
   }
   if (durable && ::fdatasync(journal_) != 0) fail("cannot flush", jobs_ / "journal.log");
   ++journal_lines_;
-  if (line.find("\"removed\":true") != std::string::npos) {
+  if (removal) {
     live_lines_.erase(id);
   } else {
     live_lines_[id] = line;
@@ -143,10 +143,10 @@ void FileJobStore::create(const JobRecord& record, const JobInput& input) {
   // The input file: a JSON line of metadata, then the body's bytes as they came.
   write_file(file(record.id, ".input"), nlohmann::json{{"content_type", input.content_type}, {"query", input.query}}.dump() + "\n" + input.body, true);
   sync_folder(jobs_);
-  append(record.id, record_json(record).dump(), true);
+  append(record.id, record_json(record).dump(), true, false);
 }
 
-void FileJobStore::update(const JobRecord& record, bool durable) { append(record.id, record_json(record).dump(), durable); }
+void FileJobStore::update(const JobRecord& record, bool durable) { append(record.id, record_json(record).dump(), durable, false); }
 
 // The result file: for each kind, a line "KIND BYTES", then that many bytes.
 void FileJobStore::put_results(const std::string& id, const ResultFiles& files) {
@@ -221,7 +221,7 @@ std::vector<JobRecord> FileJobStore::load_all() {
 
 void FileJobStore::remove(const std::string& id) {
   // The journal line first: without it the files are debris that load_all() clears.
-  append(id, nlohmann::json{{"id", id}, {"removed", true}}.dump(), false);
+  append(id, nlohmann::json{{"id", id}, {"removed", true}}.dump(), false, true);
   std::filesystem::remove(file(id, ".result"));
   std::filesystem::remove(file(id, ".input"));
 }

@@ -35,7 +35,8 @@ class FileJobStore : public JobStore {
 
  private:
   std::filesystem::path file(const std::string& id, const char* extension) const { return jobs_ / (id + extension); }
-  void append(const std::string& id, const std::string& line, bool durable);
+  // removal: the line records that the job is gone.
+  void append(const std::string& id, const std::string& line, bool durable, bool removal);
   void open_journal();
   void rewrite_journal();
   std::filesystem::path jobs_;

@@ -64,5 +64,29 @@ TEST(FlattenPipeline, CurvatureStrategyMakesNoFlipCuts) {
   EXPECT_TRUE(result.injective_pass);
 }
 
+TEST(FlattenPipeline, ReportsItsStagesAndStopsWhenAsked) {
+  const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
+  std::vector<std::string> stages;
+  std::vector<double> fractions;
+  JobControl control;
+  control.on_progress = [&](std::string_view stage, double fraction) {
+    stages.emplace_back(stage);
+    fractions.push_back(fraction);
+  };
+  FlattenJobOptions options;
+  options.control = &control;
+  run_flatten_job(cow, options);
+  ASSERT_GE(stages.size(), 3u);
+  EXPECT_EQ(stages.front(), "cut");
+  EXPECT_EQ(stages.back(), "layout");
+  EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+  // Asked to stop after the first flattening round: it stops at the next checkpoint.
+  int checkpoints = 0;
+  control.on_progress = nullptr;
+  control.stop_requested = [&checkpoints] { return ++checkpoints > 2; };
+  EXPECT_THROW(run_flatten_job(cow, options), JobStopped);
+  EXPECT_EQ(checkpoints, 3);
+}
+
 }  // namespace
 }  // namespace flatcut
