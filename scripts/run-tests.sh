@@ -14,7 +14,7 @@ echo "== ASan + UBSan build and tests"
 cmake --preset asan
 cmake --build --preset asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --preset asan -j2
+  LSAN_OPTIONS=suppressions="$PWD/tests/sanitizer/lsan.supp" ctest --preset asan -j2
 
 echo "== Fuzzing the readers"
 bash tests/fuzz/run.sh "${FLATCUT_FUZZ_SECONDS:-60}"

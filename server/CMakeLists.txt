@@ -39,5 +39,11 @@ target_link_libraries(flatcut_service
   PUBLIC flatcut_core flatcut_codec flatcut_proto nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto flatcut_warnings)
 
+# cpprestsdk's stream classes are instantiated both in its library (no RTTI merged with ours) and in
+# this file, so UBSan's vptr check reports every call on them as a type mismatch; it is off here only.
+if(FLATCUT_SANITIZE OR FLATCUT_FUZZ)
+  set_source_files_properties(http/cpprest_listener.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
+
 add_executable(flatcutd daemon/main.cpp)
 target_link_libraries(flatcutd PRIVATE flatcut_service flatcut_warnings)

@@ -129,9 +129,11 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
   job.options.control = &control;
   const FlattenJobResult result = run_flatten_job(job.soup, job.options);
   jobs::RunOutcome outcome;
+  const auto render_start = std::chrono::steady_clock::now();
   outcome.files = render_result_files(result, job.options, job.units);
+  const double render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - render_start).count();
   const StageTimings& t = result.cut.timings;
-  outcome.stage_ms = {{"load", t.load}, {"curvature", t.curvature}, {"cut", t.cut}, {"flatten", result.flatten_ms}};
+  outcome.stage_ms = {{"load", t.load}, {"curvature", t.curvature}, {"cut", t.cut}, {"flatten", result.flatten_ms}, {"render", render_ms}};
   return outcome;
 }
 

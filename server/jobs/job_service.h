@@ -25,7 +25,7 @@ namespace flatcut::jobs {
 
 struct RunOutcome {
   ResultFiles files;
-  std::map<std::string, double> stage_ms;  // "load", "curvature", "cut", "flatten"
+  std::map<std::string, double> stage_ms;  // "load", "curvature", "cut", "flatten", "render"
 };
 
 // Runs one job from its input: parse, cut, flatten, render. Throws flatcut::Error for a job that

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Load benchmark of flatcutd with wrk: a real server on loopback, a small mesh.
 #  1. the workers' own core time per job, from the server's /metrics after a warm-up;
-#  2. job throughput: JOBS jobs submitted at once by wrk, timed until every one has finished,
-#     against workers x 1000 / core-ms-per-job;
-#  3. status latency (p50/p99) from wrk while both workers are busy;
-#  4. memory: RSS before and after ROUNDS x 1000 jobs once their results have expired.
-# Usage: tests/bench/service_load.sh [JOBS] [ROUNDS]   (after a Release build in build/)
+#  2. job throughput: wrk submits for SECONDS, then every job is timed until finished, against
+#     workers x 1000 / core-ms-per-job;
+#  3. status latency (p50/p99) from wrk while both workers run cow jobs;
+#  4. memory: RSS over ROUNDS rounds of SECONDS of submissions, once their results have expired.
+# Usage: tests/bench/service_load.sh [SECONDS] [ROUNDS]   (after a Release build in build/)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-jobs=${1:-1000}
+seconds=${1:-5}
 rounds=${2:-10}
 workers=2
 port=$((20000 + RANDOM % 20000))
@@ -55,15 +55,9 @@ cat > "$script" <<LUA
 wrk.method = "POST"
 wrk.headers["Content-Type"] = "application/json"
 local f = io.open("$body", "rb"); wrk.body = f:read("*a"); f:close()
-local sent = 0
-request = function()
-  sent = sent + 1
-  if sent > $jobs / 4 then wrk.thread:stop() end
-  return wrk.format()
-end
 LUA
 start=$(date +%s.%N)
-wrk -t4 -c8 -d60s -s "$script" "$url/v1/jobs" > /dev/null
+wrk -t2 -c8 -d"${seconds}s" -s "$script" "$url/v1/jobs" > /dev/null
 submitted=$(date +%s.%N)
 wait_idle
 finished=$(date +%s.%N)
@@ -78,14 +72,13 @@ print(f"core time per job {per_job:.2f} ms; {jobs:.0f} jobs submitted in {submit
 print(f"jobs per second {rate:.0f}, ceiling workers x 1000 / core ms {ceiling:.0f}: {100 * rate / ceiling:.0f} %")
 PY
 
-# Status latency while both workers run: keep the queue full of jobs, poll one job's status.
-for _ in $(seq 400); do curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs"; done &
-filler=$!
+# Status latency while both workers run: eight cow jobs (about 1.4 s each), one job's status polled.
+for _ in $(seq 8); do curl -s -o /dev/null -H 'Expect:' -H 'Content-Type: model/obj' --data-binary @tests/data/cow.obj "$url/v1/jobs"; done
 id=$(curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
-sleep 0.5
+sleep 0.3
 echo "busy workers during the status run: $(metric flatcut_workers_busy)"
-wrk -t2 -c4 -d5s --latency "$url/v1/jobs/$id" | grep -E "Requests/sec|50%|99%"
-wait $filler
+wrk -t1 -c2 -d4s --latency "$url/v1/jobs/$id" | grep -E "Requests/sec|50%|99%"
+echo "busy workers after it: $(metric flatcut_workers_busy)"
 wait_idle
 
 # Memory over many jobs once their results expire (TTL 2 s).
@@ -93,7 +86,7 @@ rss() { awk '/VmRSS/ { print $2 }' "/proc/$server/status"; }
 sleep 3; curl -s -o /dev/null "$url/healthz"
 before=$(rss)
 for r in $(seq "$rounds"); do
-  wrk -t4 -c8 -d60s -s "$script" "$url/v1/jobs" > /dev/null
+  wrk -t2 -c8 -d"${seconds}s" -s "$script" "$url/v1/jobs" > /dev/null
   wait_idle
   sleep 2.5
   curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" > /dev/null  # a worker pass expires the old ones

@@ -7,7 +7,7 @@ seconds=${1:-60}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz
+cmake --build --preset fuzz --target fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 for format in obj off ply stl; do
