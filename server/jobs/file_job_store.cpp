@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -96,37 +97,44 @@ FileJobStore::FileJobStore(std::filesystem::path data_dir) : jobs_(std::move(dat
   open_journal();
 }
 
-FileJobStore::~FileJobStore() {
-  if (journal_ >= 0) ::close(journal_);
-}
+FileJobStore::~FileJobStore() = default;
 
 void FileJobStore::open_journal() {
-  if (journal_ >= 0) ::close(journal_);
   const auto path = jobs_ / "journal.log";
-  journal_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  if (journal_ < 0) fail("cannot open", path);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) fail("cannot open", path);
+  journal_ = std::shared_ptr<const int>(new int(fd), [](const int* descriptor) {
+    ::close(*descriptor);
+    delete descriptor;
+  });
 }
 
 void FileJobStore::append(const std::string& id, const std::string& line, bool durable, bool removal) {
   const std::string text = line + "\n";
-  const std::lock_guard lock(journal_mutex_);
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(journal_, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot append to", jobs_ / "journal.log");
+  std::shared_ptr<const int> journal;
+  {
+    const std::lock_guard lock(journal_mutex_);
+    std::size_t written = 0;
+    while (written < text.size()) {
+      const ssize_t n = ::write(*journal_, text.data() + written, text.size() - written);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        fail("cannot append to", jobs_ / "journal.log");
+      }
+      written += static_cast<std::size_t>(n);
     }
-    written += static_cast<std::size_t>(n);
+    ++journal_lines_;
+    if (removal) {
+      live_lines_.erase(id);
+    } else {
+      live_lines_[id] = line;
+    }
+    if (journal_lines_ > 2 * live_lines_.size() + 1000) rewrite_journal();
+    journal = journal_;
   }
-  if (durable && ::fdatasync(journal_) != 0) fail("cannot flush", jobs_ / "journal.log");
-  ++journal_lines_;
-  if (removal) {
-    live_lines_.erase(id);
-  } else {
-    live_lines_[id] = line;
-  }
-  if (journal_lines_ > 2 * live_lines_.size() + 1000) rewrite_journal();
+  // Flushed outside the lock, so that appends from other threads go on meanwhile and one flush covers
+  // them all. A rewrite only swaps journal_; this descriptor stays open while it is held here.
+  if (durable && ::fdatasync(*journal) != 0) fail("cannot flush", jobs_ / "journal.log");
 }
 
 // Under journal_mutex_ (or before any other thread exists).

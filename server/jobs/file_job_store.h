@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include "server/jobs/job_store.h"
@@ -41,7 +42,7 @@ class FileJobStore : public JobStore {
   void rewrite_journal();
   std::filesystem::path jobs_;
   std::mutex journal_mutex_;
-  int journal_ = -1;  // append-only descriptor of journal.log
+  std::shared_ptr<const int> journal_;  // append-only descriptor of journal.log, closed with its last holder
   std::size_t journal_lines_ = 0;
   std::map<std::string, std::string> live_lines_;  // id -> its last journal line
 };

@@ -1,6 +1,10 @@
 #include "server/jobs/job_service.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <exception>
 #include <random>
 
 namespace flatcut::jobs {
@@ -73,8 +77,9 @@ void JobService::start() {
 
 JobService::Submission JobService::submit(const JobInput& input, const std::string& idempotency_key, const std::string& body_digest) {
   std::unique_lock lock(mutex_);
-  if (draining_) throw SubmitRefused(Refusal::shutting_down, "the service is shutting down");
   if (!idempotency_key.empty()) {
+    // A retry racing the first request waits for it to be written, then gets its job.
+    settled_.wait(lock, [&] { return !accepting_keys_.count(idempotency_key); });
     const auto known = by_key_.find(idempotency_key);
     if (known != by_key_.end()) {
       const JobRecord& first = jobs_.at(known->second).record;
@@ -84,20 +89,37 @@ JobService::Submission JobService::submit(const JobInput& input, const std::stri
       return {first, true};
     }
   }
-  if (queue_.size() >= options_.queue_max) {
-    throw SubmitRefused(Refusal::queue_full, "the queue holds " + std::to_string(queue_.size()) + " jobs, its limit");
+  if (draining_) throw SubmitRefused(Refusal::shutting_down, "the service is shutting down");
+  if (queue_.size() + accepting_ >= options_.queue_max) {
+    throw SubmitRefused(Refusal::queue_full, "the queue holds " + std::to_string(queue_.size() + accepting_) + " jobs, its limit");
   }
   JobRecord record;
   record.created_at_ms = unix_ms();
   record.id = new_id(record.created_at_ms);
   record.idempotency_key = idempotency_key;
   record.body_digest = body_digest;
-  // Durable before anyone hears of it; under the lock so that a retry racing this one finds its key.
-  store_.create(record, input);
-  jobs_[record.id] = Entry{record, false};
-  if (!idempotency_key.empty()) by_key_[idempotency_key] = record.id;
-  queue_.push_back(record.id);
+  ++accepting_;
+  if (!idempotency_key.empty()) accepting_keys_.insert(idempotency_key);
   lock.unlock();
+  // Durable before anyone hears of it, and outside the lock: flushing takes a millisecond or more,
+  // and workers and status requests need the lock meanwhile.
+  std::exception_ptr failure;
+  try {
+    store_.create(record, input);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  lock.lock();
+  --accepting_;
+  accepting_keys_.erase(idempotency_key);
+  if (!failure) {
+    jobs_[record.id] = Entry{record, false};
+    if (!idempotency_key.empty()) by_key_[idempotency_key] = record.id;
+    queue_.push_back(record.id);
+  }
+  lock.unlock();
+  settled_.notify_all();
+  if (failure) std::rethrow_exception(failure);
   wake_.notify_one();
   log_transition(record);
   return {record, false};
@@ -145,6 +167,9 @@ std::optional<std::string> JobService::result(const std::string& id, const std::
 }
 
 void JobService::work() {
+  // Workers are batch work; the threads answering HTTP requests are not. A lower priority lets a status
+  // request preempt a running job instead of waiting out its time slice.
+  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
   for (;;) {
     std::string id;
     {
@@ -255,6 +280,9 @@ void JobService::drain(std::chrono::milliseconds grace) {
 
 void JobService::expire_results() {
   const std::int64_t now = unix_ms();
+  // A pass looks at every job under the lock: once a second is enough.
+  std::int64_t last = last_expiry_ms_.load();
+  if (now - last < 1000 || !last_expiry_ms_.compare_exchange_strong(last, now)) return;
   const std::int64_t ttl_ms = std::chrono::duration_cast<std::chrono::milliseconds>(options_.result_ttl).count();
   std::vector<std::string> expired;
   {

@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -110,10 +111,14 @@ class JobService {
   std::condition_variable idle_;
   std::map<std::string, Entry> jobs_;
   std::map<std::string, std::string> by_key_;  // idempotency key -> job id
+  std::size_t accepting_ = 0;                  // submissions being written to the store
+  std::set<std::string> accepting_keys_;       // and their idempotency keys
+  std::condition_variable settled_;            // a submission finished writing
   std::deque<std::string> queue_;
   std::size_t running_ = 0;
   std::map<std::string, std::pair<double, std::uint64_t>> stage_seconds_;
   std::atomic<bool> draining_{false};
+  std::atomic<std::int64_t> last_expiry_ms_{0};
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };

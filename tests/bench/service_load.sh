@@ -5,14 +5,15 @@
 #     workers x 1000 / core-ms-per-job;
 #  3. status latency (p50/p99) from wrk while both workers run cow jobs;
 #  4. memory: RSS over ROUNDS rounds of SECONDS of submissions, once their results have expired.
-# Usage: tests/bench/service_load.sh [SECONDS] [ROUNDS]   (after a Release build in build/)
+# Usage: tests/bench/service_load.sh [SECONDS] [ROUNDS]   (after a Release build in build/); the data
+# folder goes under FLATCUT_BENCH_DIR (default /tmp; /dev/shm takes the disk out of the figures).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-5}
 rounds=${2:-10}
 workers=2
 port=$((20000 + RANDOM % 20000))
-data=$(mktemp -d)
+data=$(mktemp -d "${FLATCUT_BENCH_DIR:-/tmp}/flatcut-load.XXXXXX")
 body=$(mktemp)
 script=$(mktemp --suffix=.lua)
 trap 'kill $server 2>/dev/null || true; rm -rf "$data" "$body" "$script"' EXIT
