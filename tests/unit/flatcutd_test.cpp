@@ -76,11 +76,22 @@ std::string patch_json(double lift = 0.3) {
   return nlohmann::json{{"mesh", {{"vertices", vertices}, {"faces", faces}}}}.dump();
 }
 
-std::filesystem::path temporary_folder(const std::string& name) {
-  const auto path = std::filesystem::temp_directory_path() / ("flatcutd-test-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(path);
-  return path;
-}
+// A data folder of its own for each test, removed when the test ends.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / ("flatcutd-test-" + std::to_string(::getpid()) + "-" + name)) {
+    std::filesystem::remove_all(path_);
+  }
+  ~TemporaryFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  operator const std::filesystem::path&() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 // Polls the job until it is final (or `timeout`); returns its last status.
 nlohmann::json wait_for(const ServerProcess& server, const std::string& id, std::chrono::seconds timeout = std::chrono::seconds(180)) {
@@ -108,7 +119,8 @@ std::string submit(const ServerProcess& server, const std::string& body, const s
 }
 
 TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
-  ServerProcess server(temporary_folder("forms"));
+  const TemporaryFolder folder("forms");
+  ServerProcess server(folder);
   // Raw OBJ with query parameters.
   const Reply accepted = call(server, "POST", "/v1/jobs?units=cm", cow, "model/obj");
   ASSERT_EQ(accepted.status, 202) << accepted.body;
@@ -180,7 +192,8 @@ TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
 int status_of_raw(const std::string& answer) { return answer.size() > 12 ? std::stoi(answer.substr(9, 3)) : 0; }
 
 TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
-  ServerProcess server(temporary_folder("errors"), {"--max-body-mb", "1", "--max-faces", "1000", "--result-ttl-s", "2", "--workers", "1"});
+  const TemporaryFolder folder("errors");
+  ServerProcess server(folder, {"--max-body-mb", "1", "--max-faces", "1000", "--result-ttl-s", "2", "--workers", "1"});
   const auto code_of = [](const Reply& reply) { return reply.json().value("code", std::string()); };
   Reply r = call(server, "POST", "/v1/jobs", "{\"mesh\": [", "application/json");
   EXPECT_EQ(r.status, 400);
@@ -229,7 +242,8 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
 }
 
 TEST(Flatcutd, ApiKeysAndCors) {
-  ServerProcess server(temporary_folder("keys"), {"--api-keys", "alpha,beta", "--cors-origins", "https://cad.example"});
+  const TemporaryFolder folder("keys");
+  ServerProcess server(folder, {"--api-keys", "alpha,beta", "--cors-origins", "https://cad.example"});
   EXPECT_EQ(call(server, "GET", "/v1/jobs").status, 401);
   EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "Bearer gamma"}}).status, 401);
   EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "Bearer beta"}}).status, 200);
@@ -242,7 +256,8 @@ TEST(Flatcutd, ApiKeysAndCors) {
 }
 
 TEST(Flatcutd, IdempotentRetriesAndQueueLimits) {
-  ServerProcess server(temporary_folder("idempotency"), {"--workers", "1", "--queue-max", "1"});
+  const TemporaryFolder folder("idempotency");
+  ServerProcess server(folder, {"--workers", "1", "--queue-max", "1"});
   const Reply first = call(server, "POST", "/v1/jobs", cow, "model/obj", {{"Idempotency-Key", "cow-1"}});
   ASSERT_EQ(first.status, 202);
   const Reply retry = call(server, "POST", "/v1/jobs", cow, "model/obj", {{"Idempotency-Key", "cow-1"}});
@@ -261,7 +276,8 @@ TEST(Flatcutd, IdempotentRetriesAndQueueLimits) {
 }
 
 TEST(Flatcutd, CancelQueuedAndRunningJobs) {
-  ServerProcess server(temporary_folder("cancel"), {"--workers", "1"});
+  const TemporaryFolder folder("cancel");
+  ServerProcess server(folder, {"--workers", "1"});
   const std::string running = submit(server, cow, "model/obj");
   const std::string queued = submit(server, cow, "model/obj");
   wait_until_running(server, running);
@@ -277,7 +293,8 @@ TEST(Flatcutd, CancelQueuedAndRunningJobs) {
 }
 
 TEST(Flatcutd, ThreeHundredJobsFromEightThreadsNoneLostOrDuplicated) {
-  ServerProcess server(temporary_folder("load"), {"--workers", "2"});
+  const TemporaryFolder folder("load");
+  ServerProcess server(folder, {"--workers", "2"});
   std::mutex mutex;
   std::vector<std::string> ids;
   std::vector<std::thread> threads;
@@ -298,7 +315,7 @@ TEST(Flatcutd, ThreeHundredJobsFromEightThreadsNoneLostOrDuplicated) {
 }
 
 TEST(Flatcutd, KillNineThenRestartFinishesEveryAcceptedJob) {
-  const auto folder = temporary_folder("kill");
+  const TemporaryFolder folder("kill");
   std::vector<std::string> ids;
   {
     ServerProcess server(folder, {"--workers", "1"});
@@ -312,7 +329,7 @@ TEST(Flatcutd, KillNineThenRestartFinishesEveryAcceptedJob) {
 }
 
 TEST(Flatcutd, SigtermDrainsRunningJobsAndKeepsTheQueue) {
-  const auto folder = temporary_folder("drain");
+  const TemporaryFolder folder("drain");
   std::string running, queued;
   {
     ServerProcess server(folder, {"--workers", "1", "--shutdown-grace-s", "120"});
