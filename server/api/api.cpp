@@ -125,7 +125,6 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
   } catch (const ApiError& error) {
     throw Error(error.code(), error.what());  // cannot happen for an accepted job; fail it plainly if it does
   }
-  job.options.cut.intake.limits = limits;
   job.options.control = &control;
   const FlattenJobResult result = run_flatten_job(job.soup, job.options);
   jobs::RunOutcome outcome;

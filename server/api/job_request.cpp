@@ -222,9 +222,7 @@ std::optional<MeshFormat> format_of_media_type(const std::string& type) {
   return std::nullopt;
 }
 
-}  // namespace
-
-ParsedJob parse_job_request(const jobs::JobInput& input, const ReadLimits& limits) {
+ParsedJob parse_any_form(const jobs::JobInput& input, const ReadLimits& limits) {
   const std::string& type = input.content_type;
   std::map<std::string, std::string> query = input.query;
   if (type == "application/json") {
@@ -259,6 +257,16 @@ ParsedJob parse_job_request(const jobs::JobInput& input, const ReadLimits& limit
   for (const auto& [name, value] : query) params[name] = typed_query_value(name, value);
   job.soup = read_file(input.body, *format, limits);
   apply_params(params, job);
+  return job;
+}
+
+}  // namespace
+
+ParsedJob parse_job_request(const jobs::JobInput& input, const ReadLimits& limits) {
+  ParsedJob job = parse_any_form(input, limits);
+  // The cleaned mesh (after triangulation and splitting) is held to the same caps as the file, both
+  // when the request is checked and when the job runs.
+  job.options.cut.intake.limits = limits;
   return job;
 }
 
