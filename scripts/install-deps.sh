@@ -9,6 +9,7 @@ packages=(
   libopenmesh-dev           # halfedge topology of the cleaned mesh
   libeigen3-dev             # sparse solvers for flattening
   libcpprest-dev libssl-dev # the HTTP service
+  zlib1g-dev                # CRC-32 of the job store's entries
   nlohmann-json3-dev        # JSON documents at the edges (CLI, server)
   libprotobuf-dev protobuf-compiler
   libgtest-dev libgmock-dev libbenchmark-dev

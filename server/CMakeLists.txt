@@ -3,6 +3,7 @@ find_package(Protobuf REQUIRED)
 find_package(cpprestsdk REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of the job store's entries
 
 # Wire formats of the core's results, shared by the service and the command-line tool.
 add_library(flatcut_codec codec/report_json.cpp codec/result_json.cpp)
@@ -37,7 +38,7 @@ add_library(flatcut_service
   proto/result_proto.cpp)
 target_link_libraries(flatcut_service
   PUBLIC flatcut_core flatcut_codec flatcut_proto nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto flatcut_warnings)
+  PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto ZLIB::ZLIB flatcut_warnings)
 
 # cpprestsdk's stream classes are instantiated both in its library (no RTTI merged with ours) and in
 # this file, so UBSan's vptr check reports every call on them as a type mismatch; it is off here only.

@@ -1,62 +1,88 @@
 #include "server/jobs/file_job_store.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
-#include <map>
-#include <memory>
-#include <set>
 #include <stdexcept>
 
 namespace flatcut::jobs {
 
 namespace {
 
+constexpr std::size_t max_header_bytes = 256;  // "result:json ID BYTES CRC" is under 80
+
 [[noreturn]] void fail(const std::string& what, const std::filesystem::path& path) {
   throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(errno));
+}
+
+std::shared_ptr<const int> shared_descriptor(int fd) {
+  return std::shared_ptr<const int>(new int(fd), [](const int* descriptor) {
+    ::close(*descriptor);
+    delete descriptor;
+  });
 }
 
 void sync_folder(const std::filesystem::path& folder) {
   const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
   if (fd < 0) fail("cannot open folder", folder);
-  ::fsync(fd);
+  const int synced = ::fsync(fd);
   ::close(fd);
+  if (synced != 0) fail("cannot flush folder", folder);
 }
 
-// Temporary file, fsync (when durable), rename. The caller syncs the folder.
-void write_file(const std::filesystem::path& path, const std::string& bytes, bool durable) {
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) fail("cannot create", temporary);
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+std::uint32_t checksum(std::string_view bytes) {
+  return static_cast<std::uint32_t>(::crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
+}
+
+std::string header(std::string_view kind, std::string_view id, std::string_view payload) {
+  char crc[9];
+  std::snprintf(crc, sizeof crc, "%08x", checksum(payload));
+  return std::string(kind) + " " + std::string(id) + " " + std::to_string(payload.size()) + " " + crc + "\n";
+}
+
+// Parses "KIND ID BYTES CRC" into its fields; false if it is not such a line.
+bool parse_header(std::string_view line, std::string& kind, std::string& id, std::uint64_t& bytes, std::uint32_t& crc) {
+  std::string_view fields[4];
+  for (auto& field : fields) {
+    const std::size_t space = line.find(' ');
+    field = line.substr(0, space);
+    if (field.empty()) return false;
+    line = space == std::string_view::npos ? std::string_view{} : line.substr(space + 1);
+  }
+  if (!line.empty()) return false;
+  const auto [bytes_end, bytes_error] = std::from_chars(fields[2].data(), fields[2].data() + fields[2].size(), bytes);
+  const auto [crc_end, crc_error] = std::from_chars(fields[3].data(), fields[3].data() + fields[3].size(), crc, 16);
+  if (bytes_error != std::errc{} || bytes_end != fields[2].data() + fields[2].size()) return false;
+  if (crc_error != std::errc{} || crc_end != fields[3].data() + fields[3].size()) return false;
+  kind = fields[0];
+  id = fields[1];
+  return true;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) fail("cannot open", path);
+  std::string bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
-      if (errno == EINTR) continue;
       ::close(fd);
-      fail("cannot write", temporary);
+      fail("cannot read", path);
     }
-    written += static_cast<std::size_t>(n);
-  }
-  if (durable && ::fsync(fd) != 0) {
-    ::close(fd);
-    fail("cannot flush", temporary);
+    if (n == 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
   }
   ::close(fd);
-  if (::rename(temporary.c_str(), path.c_str()) != 0) fail("cannot rename", temporary);
-}
-
-std::optional<std::string> read_whole(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  return bytes;
 }
 
 nlohmann::json record_json(const JobRecord& r) {
@@ -90,148 +116,303 @@ JobRecord record_from(const nlohmann::json& in) {
   return r;
 }
 
+// Segment numbers are the file names: 12 decimal digits, so that they sort as numbers do.
+std::optional<std::uint64_t> segment_number(const std::filesystem::path& path) {
+  const std::string stem = path.stem().string();
+  if (path.extension() != ".log" || stem.size() != 12 || !std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return std::stoull(stem);
+}
+
 }  // namespace
 
-FileJobStore::FileJobStore(std::filesystem::path data_dir) : jobs_(std::move(data_dir) / "jobs") {
+FileJobStore::FileJobStore(std::filesystem::path data_dir, std::uint64_t segment_bytes)
+    : jobs_(std::move(data_dir) / "jobs"), segment_bytes_(segment_bytes) {
   std::filesystem::create_directories(jobs_);
-  open_journal();
+  std::vector<std::uint64_t> numbers;
+  for (const auto& file : std::filesystem::directory_iterator(jobs_)) {
+    if (const auto number = segment_number(file.path())) numbers.push_back(*number);
+  }
+  std::sort(numbers.begin(), numbers.end());
+  const std::lock_guard lock(mutex_);
+  for (const std::uint64_t number : numbers) scan(number);
+  // A job is there once its record and its input are (create() writes both at once; a crash can cut
+  // the two short only together, before the job was acknowledged).
+  for (auto it = jobs_held_.begin(); it != jobs_held_.end();) {
+    if (it->second.record.entry_size == 0 || it->second.input.entry_size == 0) {
+      forget(it->second.record);
+      forget(it->second.input);
+      for (const auto& [kind, at] : it->second.results) forget(at);
+      it = jobs_held_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  open_new_segment(numbers.empty() ? 1 : numbers.back() + 1);
+  reclaim();
 }
 
 FileJobStore::~FileJobStore() = default;
 
-void FileJobStore::open_journal() {
-  const auto path = jobs_ / "journal.log";
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  if (fd < 0) fail("cannot open", path);
-  journal_ = std::shared_ptr<const int>(new int(fd), [](const int* descriptor) {
-    ::close(*descriptor);
-    delete descriptor;
-  });
+std::filesystem::path FileJobStore::segment_path(std::uint64_t number) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "%012llu.log", static_cast<unsigned long long>(number));
+  return jobs_ / name;
 }
 
-void FileJobStore::append(const std::string& id, const std::string& line, bool durable, bool removal) {
-  const std::string text = line + "\n";
-  std::shared_ptr<const int> journal;
-  {
-    const std::lock_guard lock(journal_mutex_);
-    std::size_t written = 0;
-    while (written < text.size()) {
-      const ssize_t n = ::write(*journal_, text.data() + written, text.size() - written);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        fail("cannot append to", jobs_ / "journal.log");
-      }
-      written += static_cast<std::size_t>(n);
-    }
-    ++journal_lines_;
-    if (removal) {
-      live_lines_.erase(id);
-    } else {
-      live_lines_[id] = line;
-    }
-    if (journal_lines_ > 2 * live_lines_.size() + 1000) rewrite_journal();
-    journal = journal_;
+// Under mutex_.
+void FileJobStore::scan(std::uint64_t number) {
+  const auto path = segment_path(number);
+  const std::string bytes = read_file(path);
+  const int reader = ::open(path.c_str(), O_RDONLY);
+  if (reader < 0) fail("cannot open", path);
+  segments_[number] = Segment{shared_descriptor(reader), bytes.size(), 0};
+  total_bytes_ += bytes.size();
+  std::size_t at = 0;
+  while (at < bytes.size()) {
+    const std::size_t line_end = bytes.find('\n', at);
+    if (line_end == std::string::npos || line_end - at > max_header_bytes) break;
+    std::string kind, id;
+    std::uint64_t size = 0;
+    std::uint32_t crc = 0;
+    if (!parse_header(std::string_view(bytes).substr(at, line_end - at), kind, id, size, crc)) break;
+    const std::size_t payload_at = line_end + 1;
+    if (size > bytes.size() - payload_at) break;
+    const std::string_view payload = std::string_view(bytes).substr(payload_at, size);
+    if (checksum(payload) != crc) break;
+    index(kind, id, std::string(payload), Location{number, payload_at, size, payload_at + size - at});
+    at = payload_at + size;
   }
-  // Flushed outside the lock, so that appends from other threads go on meanwhile and one flush covers
-  // them all. A rewrite only swaps journal_; this descriptor stays open while it is held here.
-  if (durable && ::fdatasync(*journal) != 0) fail("cannot flush", jobs_ / "journal.log");
 }
 
-// Under journal_mutex_ (or before any other thread exists).
-void FileJobStore::rewrite_journal() {
-  std::string compacted;
-  for (const auto& [id, line] : live_lines_) compacted += line + "\n";
-  write_file(jobs_ / "journal.log", compacted, true);
-  sync_folder(jobs_);
-  open_journal();
-  journal_lines_ = live_lines_.size();
+// Under mutex_ (or in the constructor).
+void FileJobStore::open_new_segment(std::uint64_t number) {
+  const auto path = segment_path(number);
+  const int writer = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND, 0644);
+  if (writer < 0) fail("cannot create", path);
+  writer_ = shared_descriptor(writer);
+  sync_folder(jobs_);  // the segment's name must outlive a crash as its entries will
+  const int reader = ::open(path.c_str(), O_RDONLY);
+  if (reader < 0) fail("cannot open", path);
+  segments_[number] = Segment{shared_descriptor(reader), 0, 0};
+  current_ = number;
+}
+
+// Under mutex_.
+void FileJobStore::index(const std::string& kind, const std::string& id, const std::string& payload, const Location& at) {
+  const auto remember = [this, &at](Location& slot) {
+    forget(slot);
+    slot = at;
+    segments_[at.segment].live += at.entry_size;
+    live_bytes_ += at.entry_size;
+  };
+  if (kind == "removed") {
+    const auto held = jobs_held_.find(id);
+    if (held == jobs_held_.end()) return;
+    forget(held->second.record);
+    forget(held->second.input);
+    for (const auto& [result_kind, location] : held->second.results) forget(location);
+    jobs_held_.erase(held);
+  } else if (kind == "record") {
+    Held& held = jobs_held_[id];
+    remember(held.record);
+    held.record_json = payload;
+  } else if (kind == "input") {
+    remember(jobs_held_[id].input);
+  } else if (kind.rfind("result:", 0) == 0) {
+    remember(jobs_held_[id].results[kind.substr(7)]);
+  }
+}
+
+// Under mutex_.
+void FileJobStore::forget(const Location& at) {
+  if (at.entry_size == 0) return;
+  const auto segment = segments_.find(at.segment);
+  if (segment != segments_.end()) segment->second.live -= at.entry_size;
+  live_bytes_ -= at.entry_size;
+}
+
+std::uint64_t FileJobStore::append(const std::vector<Entry>& entries) {
+  const std::lock_guard lock(mutex_);
+  write_entries(entries);
+  const std::uint64_t sequence = ++appended_;
+  reclaim();
+  return sequence;
+}
+
+// Under mutex_.
+void FileJobStore::write_entries(const std::vector<Entry>& entries) {
+  std::string bytes;
+  std::vector<std::pair<std::size_t, std::size_t>> spans;  // (entry start, payload start) in bytes
+  for (const Entry& entry : entries) {
+    const std::size_t start = bytes.size();
+    bytes += header(entry.kind, entry.id, entry.payload);
+    spans.emplace_back(start, bytes.size());
+    bytes += entry.payload;
+  }
+  if (segments_.at(current_).size > 0 && segments_.at(current_).size + bytes.size() > segment_bytes_) {
+    // Roll over. What went into the old segment is made durable first: later flushes see only the new one.
+    if (::fdatasync(*writer_) != 0) fail("cannot flush", segment_path(current_));
+    synced_.store(std::max(synced_.load(), appended_));
+    open_new_segment(current_ + 1);
+  }
+  Segment& segment = segments_.at(current_);
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(*writer_, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int error = errno;
+      // A half-written entry would end the segment's scan at the next start and hide every entry after it.
+      if (::ftruncate(*writer_, static_cast<off_t>(segment.size)) != 0) open_new_segment(current_ + 1);
+      errno = error;
+      fail("cannot append to", segment_path(current_));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto [entry_start, payload_start] = spans[i];
+    const std::uint64_t payload_size = entries[i].payload.size();
+    index(entries[i].kind, entries[i].id, entries[i].payload,
+          Location{current_, segment.size + payload_start, payload_size, payload_start + payload_size - entry_start});
+  }
+  segment.size += bytes.size();
+  total_bytes_ += bytes.size();
+}
+
+void FileJobStore::make_durable(std::uint64_t sequence) {
+  if (synced_.load() >= sequence) return;
+  // Group commit: whoever holds sync_mutex_ flushes every append made so far, so the threads queued
+  // behind it mostly find their append flushed already.
+  const std::lock_guard sync_lock(sync_mutex_);
+  if (synced_.load() >= sequence) return;
+  std::uint64_t covered = 0;
+  std::shared_ptr<const int> writer;
+  std::uint64_t number = 0;
+  {
+    const std::lock_guard lock(mutex_);
+    covered = appended_;
+    writer = writer_;
+    number = current_;
+  }
+  if (::fdatasync(*writer) != 0) fail("cannot flush", segment_path(number));
+  std::uint64_t previous = synced_.load();
+  while (previous < covered && !synced_.compare_exchange_weak(previous, covered)) {
+  }
+}
+
+// Under mutex_.
+void FileJobStore::reclaim() {
+  while (segments_.begin()->first != current_) {
+    const auto oldest = segments_.begin();
+    if (oldest->second.live > 0) {
+      if (total_bytes_ <= 2 * live_bytes_ + segment_bytes_) return;
+      // Mostly dead: its live entries go forward, made durable before the segment is deleted.
+      std::vector<Entry> moved;
+      for (const auto& [id, held] : jobs_held_) {
+        if (held.input.segment == oldest->first) moved.push_back({"input", id, read(locate(held.input))});
+        for (const auto& [kind, at] : held.results) {
+          if (at.segment == oldest->first) moved.push_back({"result:" + kind, id, read(locate(at))});
+        }
+        if (held.record.segment == oldest->first) moved.push_back({"record", id, held.record_json});
+      }
+      write_entries(moved);
+      if (::fdatasync(*writer_) != 0) fail("cannot flush", segment_path(current_));
+      synced_.store(std::max(synced_.load(), appended_));
+    }
+    std::filesystem::remove(segment_path(oldest->first));
+    total_bytes_ -= oldest->second.size;
+    segments_.erase(oldest);
+  }
+}
+
+// Under mutex_: the descriptor travels with the place, so that reading can be done outside the lock
+// (the descriptor stays open even if the segment is deleted meanwhile).
+FileJobStore::Place FileJobStore::locate(const Location& at) const { return {segments_.at(at.segment).reader, at}; }
+
+std::string FileJobStore::read(const Place& place) const {
+  std::string bytes(place.at.size, '\0');
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::pread(*place.reader, bytes.data() + done, bytes.size() - done, static_cast<off_t>(place.at.offset + done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("cannot read", segment_path(place.at.segment));
+    done += static_cast<std::size_t>(n);
+  }
+  return bytes;
 }
 
 void FileJobStore::create(const JobRecord& record, const JobInput& input) {
-  // The input file: a JSON line of metadata, then the body's bytes as they came.
-  write_file(file(record.id, ".input"), nlohmann::json{{"content_type", input.content_type}, {"query", input.query}}.dump() + "\n" + input.body, true);
-  sync_folder(jobs_);
-  append(record.id, record_json(record).dump(), true, false);
+  const std::string meta = nlohmann::json{{"content_type", input.content_type}, {"query", input.query}}.dump();
+  make_durable(append({{"input", record.id, meta + "\n" + input.body}, {"record", record.id, record_json(record).dump()}}));
 }
 
-void FileJobStore::update(const JobRecord& record, bool durable) { append(record.id, record_json(record).dump(), durable, false); }
+void FileJobStore::update(const JobRecord& record, bool durable) {
+  const std::uint64_t sequence = append({{"record", record.id, record_json(record).dump()}});
+  if (durable) make_durable(sequence);
+}
 
-// The result file: for each kind, a line "KIND BYTES", then that many bytes.
-void FileJobStore::put_results(const std::string& id, const ResultFiles& files) {
-  std::string packed;
-  for (const auto& [kind, bytes] : files) packed += kind + " " + std::to_string(bytes.size()) + "\n" + bytes;
-  write_file(file(id, ".result"), packed, true);
-  sync_folder(jobs_);
+void FileJobStore::finish(const JobRecord& record, const ResultFiles& files, bool durable) {
+  std::vector<Entry> entries;
+  for (const auto& [kind, bytes] : files) entries.push_back({"result:" + kind, record.id, bytes});
+  entries.push_back({"record", record.id, record_json(record).dump()});
+  const std::uint64_t sequence = append(entries);
+  if (durable) make_durable(sequence);
+}
+
+void FileJobStore::sync() {
+  std::uint64_t last = 0;
+  {
+    const std::lock_guard lock(mutex_);
+    last = appended_;
+  }
+  make_durable(last);
 }
 
 std::optional<std::string> FileJobStore::result(const std::string& id, const std::string& kind) const {
-  const auto packed = read_whole(file(id, ".result"));
-  if (!packed) return std::nullopt;
-  std::size_t at = 0;
-  while (at < packed->size()) {
-    const std::size_t line_end = packed->find('\n', at);
-    if (line_end == std::string::npos) break;
-    const std::string header = packed->substr(at, line_end - at);
-    const std::size_t space = header.find(' ');
-    if (space == std::string::npos) break;
-    const std::size_t size = std::stoull(header.substr(space + 1));
-    if (header.substr(0, space) == kind) return packed->substr(line_end + 1, size);
-    at = line_end + 1 + size;
+  std::optional<Place> place;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto held = jobs_held_.find(id);
+    if (held == jobs_held_.end()) return std::nullopt;
+    const auto at = held->second.results.find(kind);
+    if (at == held->second.results.end()) return std::nullopt;
+    place = locate(at->second);
   }
-  return std::nullopt;
+  return read(*place);
 }
 
 JobInput FileJobStore::input(const std::string& id) const {
-  const auto bytes = read_whole(file(id, ".input"));
-  const std::size_t line_end = bytes ? bytes->find('\n') : std::string::npos;
-  if (line_end == std::string::npos) throw std::runtime_error("the input of job " + id + " is missing or damaged in " + jobs_.string());
-  const nlohmann::json meta = nlohmann::json::parse(bytes->substr(0, line_end));
-  return {meta.at("content_type").get<std::string>(), meta.at("query").get<std::map<std::string, std::string>>(), bytes->substr(line_end + 1)};
+  std::optional<Place> place;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto held = jobs_held_.find(id);
+    if (held == jobs_held_.end()) throw std::runtime_error("the input of job " + id + " is not in " + jobs_.string());
+    place = locate(held->second.input);
+  }
+  const std::string bytes = read(*place);
+  const std::size_t line_end = bytes.find('\n');
+  if (line_end == std::string::npos) throw std::runtime_error("the input of job " + id + " is damaged in " + jobs_.string());
+  const nlohmann::json meta = nlohmann::json::parse(bytes.substr(0, line_end));
+  return {meta.at("content_type").get<std::string>(), meta.at("query").get<std::map<std::string, std::string>>(), bytes.substr(line_end + 1)};
 }
 
 std::vector<JobRecord> FileJobStore::load_all() {
-  std::map<std::string, JobRecord> latest;
-  if (const auto journal = read_whole(jobs_ / "journal.log")) {
-    std::istringstream lines(*journal);
-    std::string line;
-    while (std::getline(lines, line)) {
-      try {
-        const nlohmann::json parsed = nlohmann::json::parse(line);
-        if (parsed.value("removed", false)) {
-          latest.erase(parsed.at("id").get<std::string>());
-        } else {
-          JobRecord record = record_from(parsed);
-          latest[record.id] = std::move(record);
-        }
-      } catch (const std::exception&) {
-        // The last line, cut short by a crash: it was never acknowledged.
-      }
-    }
-  }
-  // Compact: the journal again with one line per live job, swapped in atomically.
-  live_lines_.clear();
-  for (const auto& [id, record] : latest) live_lines_[id] = record_json(record).dump();
-  rewrite_journal();
-  // What a crash left behind: temporary files; inputs whose record was never written (never
-  // acknowledged, so nobody is waiting for them); the rest of a job whose removal was cut short.
-  for (const auto& entry : std::filesystem::directory_iterator(jobs_)) {
-    const std::string name = entry.path().filename().string();
-    const std::string id = name.substr(0, name.find('.'));
-    const auto extension = entry.path().extension();
-    if (extension == ".tmp" || ((extension == ".input" || extension == ".result") && !latest.count(id))) {
-      std::filesystem::remove(entry.path());
-    }
-  }
+  const std::lock_guard lock(mutex_);
   std::vector<JobRecord> records;
-  for (auto& [id, record] : latest) records.push_back(std::move(record));
+  for (const auto& [id, held] : jobs_held_) records.push_back(record_from(nlohmann::json::parse(held.record_json)));
   return records;
 }
 
 void FileJobStore::remove(const std::string& id) {
-  // The journal line first: without it the files are debris that load_all() clears.
-  append(id, nlohmann::json{{"id", id}, {"removed", true}}.dump(), false, true);
-  std::filesystem::remove(file(id, ".result"));
-  std::filesystem::remove(file(id, ".input"));
+  // Not durable: a removal lost in a crash only brings back an expired job, which expires again.
+  append({{"removed", id, ""}});
+}
+
+std::size_t FileJobStore::segment_count() const {
+  const std::lock_guard lock(mutex_);
+  return segments_.size();
 }
 
 }  // namespace flatcut::jobs

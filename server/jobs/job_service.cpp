@@ -50,6 +50,12 @@ JobService::~JobService() {
   }
   wake_.notify_all();
   for (std::thread& worker : workers_) worker.join();
+  {
+    const std::lock_guard lock(mutex_);
+    workers_stopped_ = true;
+  }
+  commit_wake_.notify_all();
+  if (committer_.joinable()) committer_.join();
 }
 
 void JobService::start() {
@@ -72,6 +78,7 @@ void JobService::start() {
     }
   }
   log_.write({{"event", "start"}, {"jobs", records.size()}, {"queued", queue_.size()}});
+  committer_ = std::thread([this] { commit(); });
   for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { work(); });
 }
 
@@ -220,7 +227,6 @@ void JobService::run(const std::string& id) {
   };
   try {
     const RunOutcome outcome = runner_(store_.input(id), control);
-    store_.put_results(id, outcome.files);
     {
       const std::lock_guard lock(mutex_);
       for (const auto& [stage, ms] : outcome.stage_ms) {
@@ -229,7 +235,7 @@ void JobService::run(const std::string& id) {
         ++count;
       }
     }
-    finish(id, JobState::succeeded, std::nullopt);
+    finish(id, JobState::succeeded, std::nullopt, &outcome.files);
   } catch (const JobStopped&) {
     bool shutting_down = false;
     {
@@ -250,20 +256,53 @@ void JobService::run(const std::string& id) {
   }
 }
 
-void JobService::finish(const std::string& id, JobState state, std::optional<JobError> error) {
+void JobService::finish(const std::string& id, JobState state, std::optional<JobError> error, const ResultFiles* files) {
   JobRecord record;
   {
     const std::lock_guard lock(mutex_);
-    JobRecord& r = jobs_.at(id).record;
-    r.state = state;
-    r.stage = to_string(state);
-    if (state == JobState::succeeded) r.progress = 1.0;
-    r.finished_at_ms = unix_ms();
-    r.error = std::move(error);
-    record = r;
+    record = jobs_.at(id).record;
   }
-  store_.update(record);
-  log_transition(record);
+  record.state = state;
+  record.stage = to_string(state);
+  if (state == JobState::succeeded) record.progress = 1.0;
+  record.finished_at_ms = unix_ms();
+  record.error = std::move(error);
+  if (files) {
+    store_.finish(record, *files, false);
+  } else {
+    store_.update(record, false);
+  }
+  {
+    const std::lock_guard lock(mutex_);
+    uncommitted_.push_back(std::move(record));
+  }
+  commit_wake_.notify_one();
+}
+
+void JobService::commit() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    commit_wake_.wait(lock, [this] { return workers_stopped_ || !uncommitted_.empty(); });
+    if (uncommitted_.empty()) return;
+    std::vector<JobRecord> batch;
+    batch.swap(uncommitted_);
+    lock.unlock();
+    try {
+      store_.sync();
+    } catch (const std::exception& error) {
+      // The disk refused: nothing is published, and the flush is tried again in a second.
+      log_.write({{"event", "store-error"}, {"detail", error.what()}});
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      lock.lock();
+      uncommitted_.insert(uncommitted_.begin(), batch.begin(), batch.end());
+      continue;
+    }
+    lock.lock();
+    for (const JobRecord& record : batch) jobs_.at(record.id).record = record;
+    lock.unlock();
+    for (const JobRecord& record : batch) log_transition(record);
+    lock.lock();
+  }
 }
 
 void JobService::log_transition(const JobRecord& record) {

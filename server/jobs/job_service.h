@@ -98,7 +98,12 @@ class JobService {
   };
   void work();
   void run(const std::string& id);
-  void finish(const std::string& id, JobState state, std::optional<JobError> error);
+  // Writes the final record (with the outputs of a job that succeeded) and hands it to the committer;
+  // the worker goes on to its next job without waiting for the flush.
+  void finish(const std::string& id, JobState state, std::optional<JobError> error, const ResultFiles* files = nullptr);
+  // Flushes the store for every final record written since its last flush, then publishes them: a
+  // job reads as final only once that is durable, and one flush serves the jobs of all workers.
+  void commit();
   void log_transition(const JobRecord& record);
   static std::string new_id(std::int64_t created_at_ms);
 
@@ -121,6 +126,10 @@ class JobService {
   std::atomic<std::int64_t> last_expiry_ms_{0};
   bool stopping_ = false;
   std::vector<std::thread> workers_;
+  std::vector<JobRecord> uncommitted_;  // final records written, not yet flushed
+  std::condition_variable commit_wake_;
+  bool workers_stopped_ = false;  // the committer ends once they are and nothing is left to commit
+  std::thread committer_;
 };
 
 // The creation time an id carries (ids start with it), so that an unknown id can be told "expired"

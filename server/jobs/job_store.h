@@ -22,7 +22,10 @@ class JobStore {
   // durable = false: the change may be lost in a crash, for changes whose loss is harmless (a job
   // marked running that is lost comes back queued and runs again).
   virtual void update(const JobRecord& record, bool durable = true) = 0;
-  virtual void put_results(const std::string& id, const ResultFiles& files) = 0;
+  // A job that succeeded: its outputs and its final record, written together (durable as update()).
+  virtual void finish(const JobRecord& record, const ResultFiles& files, bool durable = true) = 0;
+  // Makes every change written so far durable, the ones written with durable = false included.
+  virtual void sync() = 0;
   virtual std::optional<std::string> result(const std::string& id, const std::string& kind) const = 0;
   virtual JobInput input(const std::string& id) const = 0;
   virtual std::vector<JobRecord> load_all() = 0;  // every job kept; drops what a crash left half-written

@@ -44,13 +44,15 @@ wait_idle() {
     sleep 0.05
   done
 }
-core_ms() {  # mean core time per finished job: the stages' sums over the jobs counted
-  curl -s "$url/metrics" | awk '/^flatcut_stage_seconds_sum/ { s += $2 } /^flatcut_stage_seconds_count\{stage="load"\}/ { n = $2 } END { printf "%.3f", 1000 * s / n }'
-}
 
-for _ in $(seq 50); do curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs"; done
-wait_idle
-per_job=$(core_ms)
+# Core time per job once caches are warm: the stage sums over 200 jobs after 50 of warm-up.
+stage_sums() { curl -s "$url/metrics" | awk '/^flatcut_stage_seconds_sum/ { s += $2 } /^flatcut_stage_seconds_count\{stage="load"\}/ { n = $2 } END { print s, n }'; }
+submit_quietly() { for _ in $(seq "$1"); do curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs"; done; wait_idle; }
+submit_quietly 50
+read -r sum0 count0 <<< "$(stage_sums)"
+submit_quietly 200
+read -r sum1 count1 <<< "$(stage_sums)"
+per_job=$(python3 -c "print(f'{1000 * ($sum1 - $sum0) / ($count1 - $count0):.3f}')")
 
 cat > "$script" <<LUA
 wrk.method = "POST"
@@ -66,7 +68,7 @@ done_jobs=$(curl -s "$url/metrics" | awk '/^flatcut_stage_seconds_count\{stage="
 python3 - "$start" "$submitted" "$finished" "$per_job" "$workers" "$done_jobs" <<'PY'
 import sys
 start, submitted, finished, per_job, workers, done = map(float, sys.argv[1:])
-jobs = done - 50
+jobs = done - 250
 rate = jobs / (finished - start)
 ceiling = workers * 1000 / per_job
 print(f"core time per job {per_job:.2f} ms; {jobs:.0f} jobs submitted in {submitted - start:.2f} s, all done in {finished - start:.2f} s")

@@ -17,11 +17,13 @@
 #include "core/io/mesh_reader.h"
 #include "flatcut.pb.h"
 #include "server_process.h"
+#include "temporary_folder.h"
 
 namespace flatcut {
 namespace {
 
 using testing::ServerProcess;
+using testing::TemporaryFolder;
 
 struct Reply {
   int status = 0;
@@ -75,23 +77,6 @@ std::string patch_json(double lift = 0.3) {
   }
   return nlohmann::json{{"mesh", {{"vertices", vertices}, {"faces", faces}}}}.dump();
 }
-
-// A data folder of its own for each test, removed when the test ends.
-class TemporaryFolder {
- public:
-  explicit TemporaryFolder(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() / ("flatcutd-test-" + std::to_string(::getpid()) + "-" + name)) {
-    std::filesystem::remove_all(path_);
-  }
-  ~TemporaryFolder() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  operator const std::filesystem::path&() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 // Polls the job until it is final (or `timeout`); returns its last status.
 nlohmann::json wait_for(const ServerProcess& server, const std::string& id, std::chrono::seconds timeout = std::chrono::seconds(180)) {
