@@ -50,10 +50,10 @@ void print_help() {
                "options:\n";
   for (const Setting& s : settings) {
     std::cout << "  " << s.flag << " VALUE";
-    for (std::size_t pad = std::string(s.flag).size(); pad < 18; ++pad) std::cout << ' ';
-    std::cout << s.help << "\n" << "                          env " << s.variable << ", default '" << s.fallback << "'\n";
+    for (std::size_t pad = std::string(s.flag).size(); pad < 20; ++pad) std::cout << ' ';
+    std::cout << s.help << "\n" << "                            env " << s.variable << ", default '" << s.fallback << "'\n";
   }
-  std::cout << "  --help                  this text\n";
+  std::cout << "  --help                    this text\n";
 }
 
 struct Config {
