@@ -1,0 +1,112 @@
+// Types of flatcut.js, the flatcut service's client for browsers and Node.js 20.
+
+export type ResultFormat = "json" | "protobuf" | "svg" | "obj" | "dxf";
+export type MeshFormat = "obj" | "off" | "ply" | "stl";
+export type JobState = "queued" | "running" | "succeeded" | "failed" | "cancelled";
+export type MeshBytes = string | ArrayBuffer | ArrayBufferView | Blob;
+
+export declare const FORMATS: Readonly<Record<ResultFormat, string>>;
+export declare const MESH_TYPES: Readonly<Record<MeshFormat, string>>;
+
+/** Cutting and flattening parameters; README lists each with its range. */
+export interface Params {
+  strategy?: "curvature" | "flips" | "auto";
+  units?: string;
+  max_flip_cuts?: number;
+  epsilon_ratio?: number;
+  epsilon?: number;
+  map?: "adaptive" | "basic" | "exact";
+  strict?: boolean;
+  max_iterations?: number;
+  unfold_iterations?: number;
+  injective_fallback?: boolean;
+}
+
+export interface JobStatus {
+  id: string;
+  state: JobState;
+  progress: number;
+  stage: string;
+  created_at: string;
+  started_at?: string | null;
+  finished_at?: string | null;
+  attempts?: number;
+  error?: { code: string; detail: string } | null;
+  links?: { self: string; result: string };
+}
+
+export interface JobPage {
+  jobs: JobStatus[];
+  next: string | null;
+}
+
+/** The result document (format "flatcut.result/1"); README describes every field. */
+export interface ResultDocument {
+  format: "flatcut.result/1";
+  input: Record<string, unknown> & { faces: number; vertices: number; file_faces: number };
+  params: Params & Record<string, unknown>;
+  curvature: Record<string, unknown>;
+  seams: {
+    length: number;
+    edges: [number, number][];
+    paths: { vertex: number; vertices: number[]; reason: string; kappa: number }[];
+    descent_fallbacks: number;
+  };
+  pattern: {
+    units: string;
+    vertices: [number, number][];
+    faces: [number, number, number][];
+    piece: number[];
+    pieces: Record<string, number>[];
+    source_vertex: number[];
+    source_face: number[];
+  };
+  metrics: {
+    area_distortion: number;
+    edge_length_distortion: number;
+    max_edge_strain: number;
+    flipped_triangles: number;
+    stretch_l2: number;
+    stretch_linf: number;
+    face_area_ratio: number[];
+    face_max_strain: number[];
+    seam_sides: Record<string, unknown>[];
+  };
+  flattening: Record<string, unknown>;
+  timings_ms: Record<string, number>;
+}
+
+export declare class FlatcutError extends Error {
+  /** HTTP status; 0 when the service could not be reached. */
+  status: number;
+  /** The service's stable code: "invalid-mesh", "queue-full", ... */
+  code: string;
+  detail: string;
+  /** The whole problem+json document. */
+  problem: Record<string, unknown>;
+}
+
+export declare class JobFailed extends FlatcutError {
+  job: JobStatus;
+}
+
+export interface CallOptions {
+  signal?: AbortSignal;
+}
+
+export declare class FlatcutClient {
+  constructor(baseUrl?: string, options?: { apiKey?: string; retries?: number; fetch?: typeof fetch });
+  submitFile(data: MeshBytes, format: MeshFormat, params?: Params, options?: CallOptions & { idempotencyKey?: string }): Promise<JobStatus>;
+  submitArrays(vertices: number[][], faces: number[][], params?: Params, options?: CallOptions & { idempotencyKey?: string }): Promise<JobStatus>;
+  flattenFile(data: MeshBytes, format: MeshFormat, params?: Params, options?: CallOptions & { as?: "json" }): Promise<ResultDocument>;
+  flattenFile(data: MeshBytes, format: MeshFormat, params: Params, options: CallOptions & { as: "svg" | "obj" | "dxf" }): Promise<string>;
+  status(id: string, options?: CallOptions): Promise<JobStatus>;
+  /** Rejects with JobFailed for failed or cancelled jobs, with the signal's reason when it aborts. */
+  wait(id: string, options?: CallOptions & { onProgress?: (status: JobStatus) => void; pollMs?: number }): Promise<JobStatus>;
+  result(id: string, format?: "json", options?: CallOptions): Promise<ResultDocument>;
+  result(id: string, format: "svg" | "obj" | "dxf", options?: CallOptions): Promise<string>;
+  result(id: string, format: "protobuf", options?: CallOptions): Promise<Uint8Array>;
+  cancel(id: string, options?: CallOptions): Promise<JobStatus>;
+  list(options?: CallOptions & { state?: JobState; limit?: number; after?: string }): Promise<JobPage>;
+  jobs(options?: CallOptions & { state?: JobState }): AsyncGenerator<JobStatus, void, undefined>;
+}
