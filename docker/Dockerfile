@@ -1,0 +1,30 @@
+# flatcutd in two stages. The build stage runs the same install script and build commands as CI and
+# README's first command (tests/clients/compose_file_test.py checks that it runs nothing else); the
+# runtime stage holds flatcutd, the flatcut tool and the Debian libraries they link, as a non-root user.
+# From the repository root:  docker build -f docker/Dockerfile -t flatcut .   (or: docker compose up)
+FROM debian:12 AS build
+WORKDIR /src
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN bash scripts/install-deps.sh
+COPY . .
+RUN cmake --preset release && cmake --build --preset release
+
+FROM debian:12-slim AS runtime
+# The shared libraries of flatcutd and flatcut (the test checks this list against ldd), curl for the
+# health check.
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends libcpprest2.10 libopenmesh1 libprotobuf32 libssl3 libbrotli1 zlib1g curl \
+ && rm -rf /var/lib/apt/lists/*
+RUN useradd --system --uid 10001 --home-dir /var/lib/flatcut flatcut \
+ && mkdir -p /var/lib/flatcut/data && chown -R flatcut:flatcut /var/lib/flatcut
+COPY --from=build /src/build/bin/flatcutd /src/build/bin/flatcut /usr/local/bin/
+USER flatcut
+WORKDIR /var/lib/flatcut
+# Listen on every interface inside the container; publish the port (or put the proxy) in front.
+ENV FLATCUT_ADDR=0.0.0.0 FLATCUT_PORT=8080 FLATCUT_DATA_DIR=/var/lib/flatcut/data
+VOLUME /var/lib/flatcut/data
+EXPOSE 8080
+HEALTHCHECK --interval=10s --timeout=3s --start-period=15s --retries=3 CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
+# SIGTERM drains: new jobs get 503, running ones get FLATCUT_SHUTDOWN_GRACE_S, queued ones stay on disk.
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["flatcutd"]
