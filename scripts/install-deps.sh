@@ -17,6 +17,8 @@ packages=(
   python3
   librsvg2-bin python3-ezdxf  # tests read the SVG and DXF patterns back with real readers
   curl wrk                    # the service's curl session and its load benchmark
+  nodejs                      # the JS client's tests (node --test)
+  nginx python3-yaml          # the deployment's proxy, run for real, and the compose file's test
 )
 
 missing=()

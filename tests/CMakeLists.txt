@@ -48,6 +48,20 @@ add_dependencies(flatcutd_test flatcutd)
 if(FLATCUT_SANITIZE)
   target_compile_options(flatcutd_test PRIVATE -fno-sanitize=vptr)  # cpprestsdk, as in server/CMakeLists.txt
 endif()
+# The clients, the curl scripts and the deployment files, each against a real flatcutd on loopback.
+# Debian's python3 (ezdxf and yaml come from Debian packages); node for the JS client.
+find_program(FLATCUT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+find_program(FLATCUT_NODE NAMES node nodejs REQUIRED)
+find_program(FLATCUT_NGINX NAMES nginx PATHS /usr/sbin /usr/bin REQUIRED)
+set(with_server ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/with_server.py $<TARGET_FILE:flatcutd> --workers 1 --)
+add_test(NAME python_client COMMAND ${with_server} ${FLATCUT_PYTHON3} -m unittest -v test_flatcut_client
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/clients/python)
+add_test(NAME js_client COMMAND ${with_server} ${FLATCUT_NODE} --test ${PROJECT_SOURCE_DIR}/clients/js/)
+add_test(NAME curl_scripts COMMAND ${with_server} ${CMAKE_CURRENT_SOURCE_DIR}/clients/curl_scripts_test.sh)
+add_test(NAME compose_file COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/compose_file_test.py $<TARGET_FILE:flatcutd>)
+add_test(NAME nginx_proxy COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/nginx_proxy_test.py $<TARGET_FILE:flatcutd> ${FLATCUT_NGINX})
+set_tests_properties(python_client js_client curl_scripts nginx_proxy PROPERTIES TIMEOUT 300)
+
 add_dependencies(cli_info_test flatcut)
 add_dependencies(cli_cut_test flatcut)
 add_dependencies(cli_flatten_test flatcut)
