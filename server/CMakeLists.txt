@@ -30,6 +30,7 @@ add_library(flatcut_service
   api/strict_json.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
   http/cpprest_listener.cpp
+  http/http_message.cpp
   jobs/file_job_store.cpp
   jobs/job.cpp
   jobs/job_service.cpp

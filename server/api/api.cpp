@@ -10,6 +10,7 @@
 #include "server/api/openapi_document.h"
 #include "server/api/problem.h"
 #include "server/api/result_files.h"
+#include "server/codec/hex.h"
 
 namespace flatcut::api {
 
@@ -65,9 +66,8 @@ std::string sha256_hex(const std::string& bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
   EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);
-  static const char* const alphabet = "0123456789abcdef";
   std::string out;
-  for (unsigned int i = 0; i < length; ++i) out += alphabet[digest[i] >> 4], out += alphabet[digest[i] & 15];
+  for (unsigned int i = 0; i < length; ++i) codec::append_hex(out, digest[i], 2);
   return out;
 }
 

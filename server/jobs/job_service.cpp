@@ -7,24 +7,19 @@
 #include <exception>
 #include <random>
 
+#include "server/codec/hex.h"
+
 namespace flatcut::jobs {
-
-namespace {
-
-std::string hex(std::uint64_t value, int digits) {
-  static const char* const alphabet = "0123456789abcdef";
-  std::string out(static_cast<std::size_t>(digits), '0');
-  for (int i = digits - 1; i >= 0; --i, value >>= 4) out[static_cast<std::size_t>(i)] = alphabet[value & 15];
-  return out;
-}
-
-}  // namespace
 
 // Ids are 12 hex digits of the creation time in milliseconds, '-', 16 random hex digits: they sort by
 // age and cannot be guessed.
 std::string JobService::new_id(std::int64_t created_at_ms) {
   static thread_local std::mt19937_64 random{std::random_device{}()};
-  return hex(static_cast<std::uint64_t>(created_at_ms), 12) + "-" + hex(random(), 16);
+  std::string id;
+  codec::append_hex(id, static_cast<std::uint64_t>(created_at_ms), 12);
+  id += '-';
+  codec::append_hex(id, random(), 16);
+  return id;
 }
 
 std::optional<std::int64_t> created_at_of_id(const std::string& id) {
