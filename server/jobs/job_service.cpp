@@ -1,5 +1,6 @@
 #include "server/jobs/job_service.h"
 
+#include <pthread.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -172,6 +173,7 @@ void JobService::work() {
   // Workers are batch work; the threads answering HTTP requests are not. A lower priority lets a status
   // request preempt a running job instead of waiting out its time slice.
   ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
+  ::pthread_setname_np(::pthread_self(), "flatcut-worker");  // as top -H and perf show it
   for (;;) {
     std::string id;
     {
@@ -275,6 +277,7 @@ void JobService::finish(const std::string& id, JobState state, std::optional<Job
 }
 
 void JobService::commit() {
+  ::pthread_setname_np(::pthread_self(), "flatcut-commit");
   std::unique_lock lock(mutex_);
   for (;;) {
     commit_wake_.wait(lock, [this] { return workers_stopped_ || !uncommitted_.empty(); });
