@@ -25,7 +25,7 @@ TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedTriangle) {
   EXPECT_LE(result.flip_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_flip_cuts));
 }
 
-// All of the developer set but turbineblade.ply (199k triangles, five minutes: README has its figures).
+// All of the developer set but turbineblade.ply (199k triangles, two minutes: README has its figures).
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, RealMeshFlatten,
                          ::testing::Values("cow.obj", "spot.obj", "fertility.off", "camelhead.off", "snail.obj",
                                            "hemisphere.off", "cylinder.obj", "beetle.off", "nefertiti.off", "tshirt.obj",
