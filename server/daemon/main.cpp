@@ -30,6 +30,7 @@ const Setting settings[] = {
     {"--addr", "FLATCUT_ADDR", "127.0.0.1", "address to listen on (0.0.0.0 for every interface)"},
     {"--port", "FLATCUT_PORT", "8080", "TCP port"},
     {"--workers", "FLATCUT_WORKERS", "0", "worker threads running jobs (0: one per core)"},
+    {"--http-threads", "FLATCUT_HTTP_THREADS", "0", "threads answering requests (0: two per core, plus one per --workers)"},
     {"--queue-max", "FLATCUT_QUEUE_MAX", "1000", "queued jobs at most; more are refused with 429"},
     {"--max-body-mb", "FLATCUT_MAX_BODY_MB", "64", "largest request body, in MiB (413 above)"},
     {"--max-faces", "FLATCUT_MAX_FACES", "2000000", "most faces in a mesh (413 above)"},
@@ -129,6 +130,10 @@ int serve(const Config& config) {
   api_options.sync_timeout = std::chrono::seconds(number(config, "--sync-timeout-s", 1, 3600));
   api_options.sync_slots = service_options.workers;
   const auto grace = std::chrono::seconds(number(config, "--shutdown-grace-s", 0, 3600));
+  // Synchronous flattens (POST /v1/flatten) run on these threads, so each slot gets one of its own.
+  const auto http_threads = number(config, "--http-threads", 0, 1024);
+  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  http::CpprestListener::use_threads(http_threads > 0 ? http_threads : 2 * cores + static_cast<std::size_t>(api_options.sync_slots));
   const auto port = number(config, "--port", 1, 65535);
 
   jobs::JsonLog log(std::cerr);

@@ -2,6 +2,7 @@
 
 #include <cpprest/http_listener.h>
 #include <cpprest/uri.h>
+#include <pplx/threadpool.h>
 
 #include <functional>
 #include <thread>
@@ -74,6 +75,8 @@ struct CpprestListener::Impl {
   listener::http_listener listener;
   explicit Impl(const std::string& address) : listener(address) {}
 };
+
+void CpprestListener::use_threads(std::size_t count) { crossplat::threadpool::initialize_with_threads(count); }
 
 CpprestListener::CpprestListener(const std::string& address, ListenerLimits limits, Handler handler, RefusalWriter refuse)
     : impl_(std::make_unique<Impl>(address)), in_flight_(std::make_shared<std::atomic<std::size_t>>(0)) {

@@ -32,6 +32,11 @@ using RefusalWriter = std::function<HttpResponse(int status, const std::string& 
 
 class CpprestListener {
  public:
+  // Sizes cpprestsdk's thread pool, one per process, which every listener shares. Its default of 40
+  // threads made each request cost about 30 % more CPU here (hand-offs between idle threads) than 4 to
+  // 6. Call once, before the first listener; without it the pool keeps cpprestsdk's default.
+  static void use_threads(std::size_t count);
+
   // address: "http://127.0.0.1:8080". Opens at once; throws std::runtime_error if it cannot listen.
   CpprestListener(const std::string& address, ListenerLimits limits, Handler handler, RefusalWriter refuse);
   ~CpprestListener();
