@@ -11,6 +11,7 @@ services:
     image: flatcut:latest
     environment:
       FLATCUT_WORKERS: "0"              # one per core
+      FLATCUT_HTTP_THREADS: "0"         # two per core, plus one per worker
       FLATCUT_QUEUE_MAX: "1000"
       FLATCUT_MAX_BODY_MB: "64"
       FLATCUT_MAX_FACES: "2000000"
