@@ -7,6 +7,7 @@ add_library(flatcut_core
   algorithms/open_along_seams.cpp
   algorithms/pattern_layout.cpp
   algorithms/pattern_metrics.cpp
+  algorithms/planar_solver.cpp
   algorithms/seam_path.cpp
   algorithms/spring_flattening.cpp
   algorithms/symmetric_dirichlet.cpp

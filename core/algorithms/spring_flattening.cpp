@@ -1,16 +1,16 @@
 #include "core/algorithms/spring_flattening.h"
 
-#include <Eigen/QR>
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
+#include <limits>
 #include <optional>
 #include <queue>
 #include <unordered_map>
+#include <utility>
 
+#include "core/algorithms/planar_solver.h"
 #include "core/algorithms/symmetric_dirichlet.h"
 #include "core/mesh/vector_math.h"
 
@@ -34,6 +34,9 @@ Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
 // As-rigid-as-possible steps that untangle the neighbourhood of flipped triangles.
 constexpr int untangle_iterations = 300;
 
+// In the maps from vertices to unknowns: a vertex held where it is.
+constexpr std::uint32_t held = std::numeric_limits<std::uint32_t>::max();
+
 class PieceSolver {
  public:
   PieceSolver(const OpenedMesh& opened, std::span<const Vec3> positions, const std::vector<std::uint32_t>& faces,
@@ -46,6 +49,14 @@ class PieceSolver {
   // Section 4.3: triangles placed one by one, then the spring system relaxed.
   PieceFlattening flatten(std::vector<Vec2>& uv) {
     place_triangles();
+    unfold(options_.unfold_iterations);
+    return relax_all(uv);
+  }
+
+  // The same from the piece's layout in `start` instead of the placement.
+  PieceFlattening flatten_from(std::span<const Vec2> start, std::vector<Vec2>& uv) {
+    for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = start[global_[i]];
+    for (std::uint32_t f : faces_) mark_placed(f);
     unfold(options_.unfold_iterations);
     return relax_all(uv);
   }
@@ -130,14 +141,14 @@ class PieceSolver {
   // `uv` with every free vertex at the weighted average of its neighbours and the others held: Tutte's
   // embedding of the free part inside the held part (one sparse solve).
   std::vector<Vec2> averaged(std::vector<Vec2> uv, const std::vector<bool>& is_free) const {
-    std::vector<Eigen::Index> unknown(global_.size(), -1);
-    Eigen::Index count = 0;
+    std::vector<std::uint32_t> unknown(global_.size(), held);
+    std::uint32_t count = 0;
     for (std::size_t v = 0; v < global_.size(); ++v) {
       if (is_free[v]) unknown[v] = count++;
     }
     if (count == 0) return uv;
-    std::vector<Eigen::Triplet<double>> triplets;
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
+    std::vector<PlanarSolver::Entry> entries;
+    std::vector<Vec2> rhs(count, {0.0, 0.0});
     for (const auto& face : local_faces_) {
       for (int k = 0; k < 3; ++k) {
         // Each directed face edge i -> j adds j to i's neighbours; interior edges come from both faces,
@@ -145,23 +156,21 @@ class PieceSolver {
         // weights stay positive, which is all the embedding theorem needs.
         const std::uint32_t i = face[static_cast<std::size_t>(k)], j = face[static_cast<std::size_t>((k + 1) % 3)];
         for (const auto& [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
-          if (unknown[a] < 0) continue;
-          triplets.emplace_back(unknown[a], unknown[a], 1.0);
-          if (unknown[b] >= 0) {
-            triplets.emplace_back(unknown[a], unknown[b], -1.0);
+          if (unknown[a] == held) continue;
+          entries.push_back({unknown[a], unknown[a], 1.0});
+          if (unknown[b] != held) {
+            entries.push_back({unknown[a], unknown[b], -1.0});
           } else {
-            rhs(unknown[a], 0) += uv[b][0];
-            rhs(unknown[a], 1) += uv[b][1];
+            rhs[unknown[a]][0] += uv[b][0];
+            rhs[unknown[a]][1] += uv[b][1];
           }
         }
       }
     }
-    Eigen::SparseMatrix<double> laplacian(count, count);
-    laplacian.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
-    const Eigen::MatrixXd solution = solver.solve(rhs);
+    PlanarSolver solver(count, entries);
+    solver.solve_in_place(rhs);
     for (std::size_t v = 0; v < global_.size(); ++v) {
-      if (unknown[v] >= 0) uv[v] = {solution(unknown[v], 0), solution(unknown[v], 1)};
+      if (unknown[v] != held) uv[v] = rhs[unknown[v]];
     }
     return uv;
   }
@@ -169,7 +178,7 @@ class PieceSolver {
   // Frees the vertices within a few rings of the flipped triangles and unfolds them by
   // as-rigid-as-possible steps, the rest of the piece held (a rotation never mirrors, so each freed
   // triangle is pulled towards its unflipped shape). The rings double until no triangle is flipped;
-  // false once the whole piece was free and flips remain.
+  // false once they would free more than half of the piece and flips remain.
   bool untangle() {
     const std::size_t n = global_.size();
     std::vector<std::vector<std::uint32_t>> neighbours(n);
@@ -178,10 +187,11 @@ class PieceSolver {
     }
     std::vector<std::uint32_t> front;
     std::vector<bool> is_free(n, false);
+    std::size_t free_count = 0;
     for (const auto& face : local_faces_) {
       if (signed_area_of(local_uv_, face) > 0.0) continue;
       for (std::uint32_t v : face) {
-        if (!is_free[v]) is_free[v] = true, front.push_back(v);
+        if (!is_free[v]) is_free[v] = true, front.push_back(v), ++free_count;
       }
     }
     const std::vector<Vec2> start = local_uv_;
@@ -193,11 +203,15 @@ class PieceSolver {
         std::vector<std::uint32_t> next;
         for (std::uint32_t v : front) {
           for (std::uint32_t w : neighbours[v]) {
-            if (!is_free[w]) is_free[w] = true, next.push_back(w);
+            if (!is_free[w]) is_free[w] = true, next.push_back(w), ++free_count;
           }
         }
         front.swap(next);
       }
+      // Past half the piece a local untangling saves nothing over re-embedding the whole piece, and
+      // where the smaller rings failed the larger ones rarely succeed (on the cow none did, each
+      // attempt costing more than the whole re-embedding).
+      if (2 * free_count > n) break;
       local_uv_ = start;
       unfold(untangle_iterations, is_free);
       untangled = !any_flipped(local_uv_);
@@ -220,8 +234,8 @@ class PieceSolver {
 
   // The same on the free vertices only, the others held where they are.
   void unfold(int iterations, const std::vector<bool>& is_free) {
-    std::vector<Eigen::Index> unknown(global_.size(), -1);
-    Eigen::Index n = 0;
+    std::vector<std::uint32_t> unknown(global_.size(), held);
+    std::uint32_t n = 0;
     for (std::size_t v = 0; v < global_.size(); ++v) {
       if (is_free[v]) unknown[v] = n++;
     }
@@ -245,31 +259,30 @@ class PieceSolver {
         flat[f].weight[static_cast<std::size_t>(k)] = std::max(0.5 * (ux * vx + uy * vy) / std::max(cross, 1e-300), 1e-3);
       }
     }
-    std::vector<Eigen::Triplet<double>> triplets;
+    std::vector<PlanarSolver::Entry> entries;
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
       for (int k = 0; k < 3; ++k) {
-        const Eigen::Index i = unknown[local_faces_[f][static_cast<std::size_t>(k)]];
-        const Eigen::Index j = unknown[local_faces_[f][static_cast<std::size_t>((k + 1) % 3)]];
+        const std::uint32_t i = unknown[local_faces_[f][static_cast<std::size_t>(k)]];
+        const std::uint32_t j = unknown[local_faces_[f][static_cast<std::size_t>((k + 1) % 3)]];
         const double w = flat[f].weight[static_cast<std::size_t>(k)];
-        if (i >= 0) triplets.emplace_back(i, i, w);
-        if (j >= 0) triplets.emplace_back(j, j, w);
-        if (i >= 0 && j >= 0) {
-          triplets.emplace_back(i, j, -w);
-          triplets.emplace_back(j, i, -w);
+        if (i != held) entries.push_back({i, i, w});
+        if (j != held) entries.push_back({j, j, w});
+        if (i != held && j != held) {
+          entries.push_back({i, j, -w});
+          entries.push_back({j, i, -w});
         }
       }
     }
-    Eigen::SparseMatrix<double> laplacian(n, n);
-    laplacian.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
-    if (solver.info() != Eigen::Success) return;
-    Eigen::MatrixXd rhs(n, 2);
+    PlanarSolver solver(n, entries);
+    if (!solver.ok()) return;
+    std::vector<Vec2> rhs(n), trial(global_.size());
     for (int iteration = 0; iteration < iterations; ++iteration) {
-      rhs.setZero();
+      std::fill(rhs.begin(), rhs.end(), Vec2{0.0, 0.0});
       for (std::size_t f = 0; f < local_faces_.size(); ++f) {
         const auto& c = local_faces_[f];
-        if (unknown[c[0]] < 0 && unknown[c[1]] < 0 && unknown[c[2]] < 0) continue;
-        // Best rotation: from the weighted covariance of the face's edges, flat copy against current.
+        if (unknown[c[0]] == held && unknown[c[1]] == held && unknown[c[2]] == held) continue;
+        // Best rotation, from the weighted covariance of the face's edges (flat copy against current):
+        // its cosine and sine are (a + d, cc - b) normalised.
         double a = 0, b = 0, cc = 0, d = 0;
         for (int k = 0; k < 3; ++k) {
           const auto kk = static_cast<std::size_t>(k), next = static_cast<std::size_t>((k + 1) % 3);
@@ -278,26 +291,23 @@ class PieceSolver {
           const double ux = local_uv_[c[kk]][0] - local_uv_[c[next]][0], uy = local_uv_[c[kk]][1] - local_uv_[c[next]][1];
           a += w * ux * ex, b += w * ux * ey, cc += w * uy * ex, d += w * uy * ey;
         }
-        const double angle = std::atan2(cc - b, a + d);
-        const double cs = std::cos(angle), sn = std::sin(angle);
+        const double length = std::sqrt((a + d) * (a + d) + (cc - b) * (cc - b));
+        const double cs = length > 0 ? (a + d) / length : 1.0, sn = length > 0 ? (cc - b) / length : 0.0;
         for (int k = 0; k < 3; ++k) {
           const auto kk = static_cast<std::size_t>(k), next = static_cast<std::size_t>((k + 1) % 3);
           const double w = flat[f].weight[kk];
           const double ex = flat[f].corner[kk][0] - flat[f].corner[next][0], ey = flat[f].corner[kk][1] - flat[f].corner[next][1];
           const double rx = w * (cs * ex - sn * ey), ry = w * (sn * ex + cs * ey);
-          const Eigen::Index i = unknown[c[kk]], j = unknown[c[next]];
-          if (i >= 0) rhs(i, 0) += rx, rhs(i, 1) += ry;
-          if (j >= 0) rhs(j, 0) -= rx, rhs(j, 1) -= ry;
+          const std::uint32_t i = unknown[c[kk]], j = unknown[c[next]];
+          if (i != held) rhs[i][0] += rx, rhs[i][1] += ry;
+          if (j != held) rhs[j][0] -= rx, rhs[j][1] -= ry;
           // A held end's side of the Laplacian moves to the right-hand side.
-          if (i < 0 && j >= 0) rhs(j, 0) += w * local_uv_[c[kk]][0], rhs(j, 1) += w * local_uv_[c[kk]][1];
-          if (j < 0 && i >= 0) rhs(i, 0) += w * local_uv_[c[next]][0], rhs(i, 1) += w * local_uv_[c[next]][1];
+          if (i == held && j != held) rhs[j][0] += w * local_uv_[c[kk]][0], rhs[j][1] += w * local_uv_[c[kk]][1];
+          if (j == held && i != held) rhs[i][0] += w * local_uv_[c[next]][0], rhs[i][1] += w * local_uv_[c[next]][1];
         }
       }
-      const Eigen::MatrixXd solution = solver.solve(rhs);
-      std::vector<Vec2> trial = local_uv_;
-      for (std::size_t v = 0; v < global_.size(); ++v) {
-        if (unknown[v] >= 0) trial[v] = {solution(unknown[v], 0), solution(unknown[v], 1)};
-      }
+      solver.solve_in_place(rhs);
+      for (std::size_t v = 0; v < global_.size(); ++v) trial[v] = unknown[v] != held ? rhs[unknown[v]] : local_uv_[v];
       if (keep_orientation_ && !step_without_flips(trial)) return;
       local_uv_.swap(trial);
     }
@@ -466,7 +476,7 @@ class PieceSolver {
   // linear solve with the springs' graph Laplacian, factorised once; the first vertex stays put, as the
   // energy does not see translations). Neither step can raise the energy, so it decreases monotonically.
   void relax(PieceFlattening& report, int max_iterations) {
-    const auto n = static_cast<Eigen::Index>(global_.size());
+    const std::size_t n = global_.size();
     double current = report.initial_energy;
     report.final_energy = current;
     double rest_squares = 0.0;
@@ -477,88 +487,86 @@ class PieceSolver {
       report.converged = true;
       return;
     }
-    // Unknowns: vertices 1..n-1 (vertex 0 is pinned).
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(4 * springs_.size());
-    std::vector<bool> used(global_.size(), false);
+    // Unknown v - 1 for vertex v; vertex 0 is pinned.
+    std::vector<PlanarSolver::Entry> entries;
+    entries.reserve(4 * springs_.size());
+    std::vector<bool> used(n, false);
     for (const Spring& s : springs_) {
       used[s.a] = used[s.b] = true;
-      const Eigen::Index a = s.a, b = s.b;
-      if (a > 0) triplets.emplace_back(a - 1, a - 1, 1.0);
-      if (b > 0) triplets.emplace_back(b - 1, b - 1, 1.0);
-      if (a > 0 && b > 0) {
-        triplets.emplace_back(a - 1, b - 1, -1.0);
-        triplets.emplace_back(b - 1, a - 1, -1.0);
+      if (s.a > 0) entries.push_back({s.a - 1, s.a - 1, 1.0});
+      if (s.b > 0) entries.push_back({s.b - 1, s.b - 1, 1.0});
+      if (s.a > 0 && s.b > 0) {
+        entries.push_back({s.a - 1, s.b - 1, -1.0});
+        entries.push_back({s.b - 1, s.a - 1, -1.0});
       }
     }
     // Vertices no spring reaches yet (a partial system) keep their place.
-    for (Eigen::Index v = 1; v < n; ++v) {
-      if (!used[static_cast<std::size_t>(v)]) triplets.emplace_back(v - 1, v - 1, 1.0);
+    for (std::uint32_t v = 1; v < n; ++v) {
+      if (!used[v]) entries.push_back({v - 1, v - 1, 1.0});
     }
-    Eigen::SparseMatrix<double> laplacian(n - 1, n - 1);
-    laplacian.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
-    if (solver.info() != Eigen::Success) return;  // a disconnected system; keep the placement
+    PlanarSolver solver(n - 1, entries);
+    if (!solver.ok()) return;  // a disconnected system; keep the placement
     const Vec2 pinned = local_uv_[0];
-    // G: the local step (each spring's direction) and then the global one (the positions).
-    Eigen::MatrixXd rhs(n - 1, 2);
-    const auto local_global_step = [&](const std::vector<Vec2>& from) {
-      rhs.setZero();
-      for (Eigen::Index v = 1; v < n; ++v) {
-        if (!used[static_cast<std::size_t>(v)]) rhs.row(v - 1) << from[static_cast<std::size_t>(v)][0], from[static_cast<std::size_t>(v)][1];
-      }
+    std::vector<Vec2> next_uv(n), candidate(n);
+    // G: the local step (each spring's direction) and then the global one (the positions), from
+    // local_uv_ into next_uv.
+    const auto local_global_step = [&] {
+      next_uv[0] = pinned;
+      Vec2* rhs = next_uv.data() + 1;
+      for (std::uint32_t v = 1; v < n; ++v) rhs[v - 1] = used[v] ? Vec2{0.0, 0.0} : local_uv_[v];
       for (const Spring& s : springs_) {
-        const Vec2& p = from[s.a];
-        const Vec2& q = from[s.b];
+        const Vec2& p = local_uv_[s.a];
+        const Vec2& q = local_uv_[s.b];
         const double length = distance(p, q);
         // A collapsed spring has no direction: any unit vector will do.
         const double tx = length > 0 ? (p[0] - q[0]) / length : 1.0, ty = length > 0 ? (p[1] - q[1]) / length : 0.0;
         const double fx = s.rest * tx, fy = s.rest * ty;
-        if (s.a > 0) rhs(s.a - 1, 0) += fx, rhs(s.a - 1, 1) += fy;
-        if (s.b > 0) rhs(s.b - 1, 0) -= fx, rhs(s.b - 1, 1) -= fy;
+        if (s.a > 0) rhs[s.a - 1][0] += fx, rhs[s.a - 1][1] += fy;
+        if (s.b > 0) rhs[s.b - 1][0] -= fx, rhs[s.b - 1][1] -= fy;
         // The pinned vertex's side of the Laplacian moves to the right-hand side.
-        if (s.a == 0 && s.b > 0) rhs(s.b - 1, 0) += pinned[0], rhs(s.b - 1, 1) += pinned[1];
-        if (s.b == 0 && s.a > 0) rhs(s.a - 1, 0) += pinned[0], rhs(s.a - 1, 1) += pinned[1];
+        if (s.a == 0 && s.b > 0) rhs[s.b - 1][0] += pinned[0], rhs[s.b - 1][1] += pinned[1];
+        if (s.b == 0 && s.a > 0) rhs[s.a - 1][0] += pinned[0], rhs[s.a - 1][1] += pinned[1];
       }
-      const Eigen::MatrixXd solution = solver.solve(rhs);
-      std::vector<Vec2> to = from;
-      for (Eigen::Index v = 1; v < n; ++v) to[static_cast<std::size_t>(v)] = {solution(v - 1, 0), solution(v - 1, 1)};
-      return to;
+      solver.solve_in_place(std::span<Vec2>(rhs, n - 1));
     };
-    const auto pack = [&](const std::vector<Vec2>& uv) {
-      Eigen::VectorXd x(2 * (n - 1));
-      for (Eigen::Index v = 1; v < n; ++v) x.segment<2>(2 * (v - 1)) << uv[static_cast<std::size_t>(v)][0], uv[static_cast<std::size_t>(v)][1];
-      return x;
+    // The unknowns of a layout as one vector (Vec2 is two packed doubles).
+    static_assert(sizeof(Vec2) == 2 * sizeof(double));
+    const auto unknowns = [n](std::vector<Vec2>& uv) {
+      return Eigen::Map<Eigen::VectorXd>(uv[1].data(), 2 * static_cast<Eigen::Index>(n - 1));
     };
     // Anderson acceleration of the fixed-point map x -> G(x) (Peng et al., "Anderson acceleration for
     // geometry optimization and physics simulation", SIGGRAPH 2018): the next iterate combines the last
     // few values of G so as to cancel their residuals G(x) - x, and it is kept only when its energy is
     // below that of the plain step G(x), so the energy still falls monotonically. Local-global alone
-    // converges linearly and slowly on curved pieces.
-    constexpr std::size_t history = 5;
-    std::deque<Eigen::VectorXd> g_changes, residual_changes;
-    Eigen::VectorXd previous_g, previous_residual;
+    // converges linearly and slowly on curved pieces. The last changes of G and of the residual are
+    // kept as columns of a ring; the small least-squares problem is solved by its normal equations.
+    constexpr Eigen::Index history = 5;
+    const Eigen::Index size = 2 * static_cast<Eigen::Index>(n - 1);
+    Eigen::MatrixXd g_changes(size, history), residual_changes(size, history);
+    Eigen::VectorXd previous_g(size), previous_residual(size), residual(size);
+    Eigen::Index stored = 0, oldest = 0;
     while (report.iterations < max_iterations) {
       ++report.iterations;
-      std::vector<Vec2> next_uv = local_global_step(local_uv_);
+      local_global_step();
       if (keep_orientation_ && !step_without_flips(next_uv)) break;  // blocked, not converged
       double next = energy(next_uv);
-      const Eigen::VectorXd g = pack(next_uv), residual = g - pack(local_uv_);
-      if (previous_g.size() > 0) {
-        g_changes.push_back(g - previous_g);
-        residual_changes.push_back(residual - previous_residual);
-        if (g_changes.size() > history) g_changes.pop_front(), residual_changes.pop_front();
+      const auto g = unknowns(next_uv);
+      residual = g - unknowns(local_uv_);
+      if (report.iterations > 1) {
+        const Eigen::Index column = stored < history ? stored++ : std::exchange(oldest, (oldest + 1) % history);
+        g_changes.col(column) = g - previous_g;
+        residual_changes.col(column) = residual - previous_residual;
       }
       previous_g = g;
       previous_residual = residual;
-      if (!g_changes.empty()) {
-        const auto m = static_cast<Eigen::Index>(g_changes.size());
-        Eigen::MatrixXd dg(g.size(), m), dr(g.size(), m);
-        for (Eigen::Index j = 0; j < m; ++j) dg.col(j) = g_changes[static_cast<std::size_t>(j)], dr.col(j) = residual_changes[static_cast<std::size_t>(j)];
-        const Eigen::VectorXd theta = dr.colPivHouseholderQr().solve(residual);
-        const Eigen::VectorXd accelerated = g - dg * theta;
-        std::vector<Vec2> candidate = next_uv;
-        for (Eigen::Index v = 1; v < n; ++v) candidate[static_cast<std::size_t>(v)] = {accelerated[2 * (v - 1)], accelerated[2 * (v - 1) + 1]};
+      if (stored > 0) {
+        const auto dg = g_changes.leftCols(stored), dr = residual_changes.leftCols(stored);
+        Eigen::MatrixXd normal = dr.transpose() * dr;
+        // A touch of regularisation for nearly parallel residual changes.
+        normal.diagonal().array() += 1e-12 * normal.trace() + std::numeric_limits<double>::min();
+        const Eigen::VectorXd theta = normal.ldlt().solve(dr.transpose() * residual);
+        candidate[0] = next_uv[0];
+        unknowns(candidate) = g - dg * theta;
         if (!(keep_orientation_ && any_flipped(candidate))) {
           const double candidate_energy = energy(candidate);
           if (candidate_energy < next) next_uv.swap(candidate), next = candidate_energy;
@@ -605,11 +613,13 @@ std::vector<std::vector<std::uint32_t>> faces_by_piece(const OpenedMesh& opened)
 
 }  // namespace
 
-Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options) {
+Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options,
+                          std::span<const Vec2> start) {
   Flattening result;
   result.uv.assign(opened.source_vertex.size(), {0.0, 0.0});
   for (const auto& faces : faces_by_piece(opened)) {
-    result.pieces.push_back(PieceSolver(opened, positions, faces, options).flatten(result.uv));
+    PieceSolver solver(opened, positions, faces, options);
+    result.pieces.push_back(start.empty() ? solver.flatten(result.uv) : solver.flatten_from(start, result.uv));
   }
   return result;
 }

@@ -42,8 +42,11 @@ struct Flattening {
 };
 
 // positions: 3D position per opened vertex. Each piece must be a disk (open_along_seams guarantees
-// it for the cuts of find_cut_graph). Deterministic.
-Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options = {});
+// it for the cuts of find_cut_graph). start: empty to place the triangles one by one, or a layout per
+// opened vertex to relax instead (the flip-cut rounds start from the previous pattern, carried over to
+// the mesh opened further). Deterministic.
+Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options = {},
+                          std::span<const Vec2> start = {});
 
 // Makes every piece of `flattening` free of flipped triangles, leaving the pieces that have none as they
 // are: the flipped triangles are untangled in place (their neighbourhood re-embedded by Tutte's method

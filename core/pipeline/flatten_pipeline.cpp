@@ -74,13 +74,14 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   result.cut = run_cut_job(soup, cut_options);
   const auto start = std::chrono::steady_clock::now();
   const MeshGraph& graph = result.cut.graph;
+  std::vector<Vec2> carried_over;  // the last pattern, per vertex of the mesh opened further
   for (;;) {
     // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
     control.checkpoint("flatten", 0.05 + 0.85 * static_cast<double>(result.flip_cuts) / std::max(1, options.max_flip_cuts));
     const OpenedMesh& opened = result.cut.opened;
     result.positions.clear();
     for (std::uint32_t v : opened.source_vertex) result.positions.push_back(graph.positions[v]);
-    result.flattening = flatten_pieces(opened, result.positions, options.flattening);
+    result.flattening = flatten_pieces(opened, result.positions, options.flattening, carried_over);
     result.metrics = measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv);
     const bool flip_cuts_wanted = options.strategy != CutStrategy::curvature;
     if (!flip_cuts_wanted || result.metrics.flipped_triangles == 0 ||
@@ -93,7 +94,13 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
                                             static_cast<std::size_t>(options.max_flip_cuts) - result.flip_cuts);
     if (added == 0) break;
     result.flip_cuts += added;
-    result.cut.opened = open_along_seams(graph, result.cut.cut.seam_edge);
+    OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
+    // Face k is face k in both openings: a new vertex copy starts where its face's corner was.
+    carried_over.assign(further.source_vertex.size(), {0.0, 0.0});
+    for (std::size_t f = 0; f < further.faces.size(); ++f) {
+      for (std::size_t k = 0; k < 3; ++k) carried_over[further.faces[f][k]] = result.flattening.uv[opened.faces[f][k]];
+    }
+    result.cut.opened = std::move(further);
   }
   if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {
     // Flip cuts could not clear every flip.

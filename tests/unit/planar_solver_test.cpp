@@ -1,0 +1,78 @@
+#include "core/algorithms/planar_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace flatcut {
+namespace {
+
+// The graph Laplacian of an n x n grid with diagonals, plus `shift` on the diagonal: symmetric
+// positive definite for shift > 0, the kind of matrix the flattening's global steps factorise.
+std::vector<PlanarSolver::Entry> grid_laplacian(std::uint32_t n, double shift) {
+  std::vector<PlanarSolver::Entry> entries;
+  const auto id = [n](std::uint32_t i, std::uint32_t j) { return i * n + j; };
+  const auto spring = [&](std::uint32_t a, std::uint32_t b, double weight) {
+    entries.push_back({a, a, weight});
+    entries.push_back({b, b, weight});
+    entries.push_back({a, b, -weight});
+    entries.push_back({b, a, -weight});
+  };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t j = 0; j < n; ++j) {
+      entries.push_back({id(i, j), id(i, j), shift});
+      if (j + 1 < n) spring(id(i, j), id(i, j + 1), 1.0 + 0.1 * i);
+      if (i + 1 < n) spring(id(i, j), id(i + 1, j), 2.0);
+      if (i + 1 < n && j + 1 < n) spring(id(i, j), id(i + 1, j + 1), 0.5 + 0.01 * j);
+    }
+  }
+  return entries;
+}
+
+TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
+  const std::uint32_t n = 30;
+  const auto entries = grid_laplacian(n, 1e-3);
+  PlanarSolver solver(n * n, entries);
+  ASSERT_TRUE(solver.ok());
+  EXPECT_EQ(solver.size(), n * n);
+  std::vector<Vec2> rhs(n * n);
+  for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = {std::sin(0.1 * static_cast<double>(i)), static_cast<double>(i % 7) - 3.0};
+  std::vector<Vec2> x = rhs;
+  solver.solve_in_place(x);
+  // A x, from the entries themselves.
+  std::vector<Vec2> product(rhs.size(), {0.0, 0.0});
+  for (const auto& e : entries) {
+    product[e.row][0] += e.value * x[e.col][0];
+    product[e.row][1] += e.value * x[e.col][1];
+  }
+  for (std::size_t i = 0; i < rhs.size(); ++i) {
+    EXPECT_NEAR(product[i][0], rhs[i][0], 1e-8) << "row " << i;
+    EXPECT_NEAR(product[i][1], rhs[i][1], 1e-8) << "row " << i;
+  }
+  // The factor is reused: a second right-hand side is solved as well.
+  std::vector<Vec2> again(rhs.size(), {1.0, -1.0});
+  const std::vector<Vec2> ones = again;
+  solver.solve_in_place(again);
+  std::vector<Vec2> second(rhs.size(), {0.0, 0.0});
+  for (const auto& e : entries) {
+    second[e.row][0] += e.value * again[e.col][0];
+    second[e.row][1] += e.value * again[e.col][1];
+  }
+  for (std::size_t i = 0; i < rhs.size(); ++i) EXPECT_NEAR(second[i][0], ones[i][0], 1e-8) << "row " << i;
+}
+
+TEST(PlanarSolver, ReportsAMatrixItCannotFactorise) {
+  // Row and column 1 are empty: the matrix is singular.
+  const std::vector<PlanarSolver::Entry> entries = {{0, 0, 2.0}, {2, 2, 1.0}};
+  EXPECT_FALSE(PlanarSolver(3, entries).ok());
+}
+
+TEST(PlanarSolver, AnEmptySystemIsSolved) {
+  PlanarSolver solver(0, {});
+  EXPECT_TRUE(solver.ok());
+  std::vector<Vec2> nothing;
+  solver.solve_in_place(nothing);
+}
+
+}  // namespace
+}  // namespace flatcut
