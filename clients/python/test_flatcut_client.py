@@ -3,7 +3,6 @@ one; ctest runs it with --workers 1, so that a second job waits in the queue). E
 the service made, not only that it answered."""
 
 import json
-import math
 import os
 import subprocess
 import sys
@@ -12,24 +11,15 @@ import unittest
 import uuid
 import xml.etree.ElementTree as ElementTree
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "clients"))
+from curved_patch import curved_patch  # noqa: E402
 from flatcut_client import Client, FlatcutError, JobFailed, WaitTimeout  # noqa: E402
 
-HERE = os.path.dirname(os.path.abspath(__file__))
 COW = os.path.join(HERE, "..", "..", "tests", "data", "cow.obj")
 COW_FACES = 5804
 URL = os.environ.get("FLATCUT_URL")
-
-
-def curved_patch(n=6):
-    """An n x n grid bent into a saddle-free bump: 2 n^2 triangles, no curvature candidates at the rim."""
-    vertices = [[i, j, 0.3 * math.sin(i * 0.5) * math.cos(j * 0.5)] for i in range(n + 1) for j in range(n + 1)]
-    faces = []
-    for i in range(n):
-        for j in range(n):
-            a = i * (n + 1) + j
-            faces += [[a, a + n + 1, a + n + 2], [a, a + n + 2, a + 1]]
-    return vertices, faces
 
 
 @unittest.skipUnless(URL, "FLATCUT_URL is not set (run through tests/clients/with_server.py)")

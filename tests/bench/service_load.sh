@@ -14,22 +14,12 @@ rounds=${2:-10}
 workers=2
 port=$((20000 + RANDOM % 20000))
 data=$(mktemp -d "${FLATCUT_BENCH_DIR:-/tmp}/flatcut-load.XXXXXX")
-body=$(mktemp)
+body=$(mktemp --suffix=.json)
 script=$(mktemp --suffix=.lua)
 trap 'kill $server 2>/dev/null || true; rm -rf "$data" "$body" "$script"' EXIT
 
 # A 6x6 curved patch (72 triangles), as JSON arrays.
-python3 - "$body" <<'PY'
-import json, math, sys
-n = 6
-vertices = [[i, j, 0.3 * math.sin(i * 0.5) * math.cos(j * 0.5)] for i in range(n + 1) for j in range(n + 1)]
-faces = []
-for i in range(n):
-    for j in range(n):
-        a = i * (n + 1) + j
-        faces += [[a, a + n + 1, a + n + 2], [a, a + n + 2, a + 1]]
-json.dump({"mesh": {"vertices": vertices, "faces": faces}}, open(sys.argv[1], "w"))
-PY
+python3 tests/clients/curved_patch.py 6 "$body"
 
 build/bin/flatcutd --port "$port" --data-dir "$data" --workers "$workers" --queue-max 1000000 --result-ttl-s 2 2>/dev/null &
 server=$!

@@ -18,18 +18,7 @@ assert r.tag.endswith("svg") and len(list(r.iter("{http://www.w3.org/2000/svg}pa
 [ -n "$id" ]
 
 # flatten.sh: a small patch, as JSON and as DXF.
-/usr/bin/python3 - "$work/patch.obj" <<'PY'
-import math, sys
-n = 4
-with open(sys.argv[1], "w") as f:
-    for i in range(n + 1):
-        for j in range(n + 1):
-            f.write(f"v {i} {j} {0.3 * math.sin(i * 0.5) * math.cos(j * 0.5)}\n")
-    for i in range(n):
-        for j in range(n):
-            a = i * (n + 1) + j + 1
-            f.write(f"f {a} {a + n + 1} {a + n + 2}\nf {a} {a + n + 2} {a + 1}\n")
-PY
+/usr/bin/python3 tests/clients/curved_patch.py 4 "$work/patch.obj"
 clients/curl/flatten.sh "$work/patch.obj" "$work/patch.json" json
 check 'import json, sys; d = json.load(open(sys.argv[1])); assert len(d["pattern"]["faces"]) == 32' "$work/patch.json"
 clients/curl/flatten.sh "$work/patch.obj" "$work/patch.dxf" dxf
