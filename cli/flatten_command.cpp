@@ -28,6 +28,7 @@ const char* const flatten_help =
     "  --max-flip-cuts N   flip cuts added at most (default 64)\n"
     "  --unfold-iterations N  as-rigid-as-possible steps before the spring relaxation (default 30)\n"
     "  --max-iterations N  local-global steps of the final spring relaxation (default 100)\n"
+    "  --round-iterations N  spring steps of each flip-cut round's flattening (default 25)\n"
     "  --no-injective-fallback  keep flips that flip cuts could not clear, instead of removing them\n"
     "                      (untangled in place, or Tutte's embedding relaxed without flipping)\n"
     "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n"
@@ -57,6 +58,8 @@ int run_flatten(std::span<char*> args) {
       options.flattening.unfold_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--max-flip-cuts") {
       options.max_flip_cuts = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
+    } else if (arg == "--round-iterations") {
+      options.round_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {
       (arg == "--svg" ? svg : arg == "--obj" ? obj : dxf) = option_value(args, i, "a file");
     } else if (arg == "--svg-strain") {

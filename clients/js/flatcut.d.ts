@@ -19,6 +19,7 @@ export interface Params {
   strict?: boolean;
   max_iterations?: number;
   unfold_iterations?: number;
+  round_iterations?: number;
   injective_fallback?: boolean;
 }
 

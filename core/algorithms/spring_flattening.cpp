@@ -31,8 +31,9 @@ Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
   return {a[0] + along * unit[0] - across * unit[1], a[1] + along * unit[1] + across * unit[0]};
 }
 
-// As-rigid-as-possible steps that untangle the neighbourhood of flipped triangles.
-constexpr int untangle_iterations = 300;
+// As-rigid-as-possible steps that untangle the neighbourhood of flipped triangles (300 gave the same
+// patterns on every mesh of the developer set that needs the final pass, and took 10 % longer).
+constexpr int untangle_iterations = 100;
 
 // In the maps from vertices to unknowns: a vertex held where it is.
 constexpr std::uint32_t held = std::numeric_limits<std::uint32_t>::max();
@@ -58,6 +59,15 @@ class PieceSolver {
     for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = start[global_[i]];
     for (std::uint32_t f : faces_) mark_placed(f);
     unfold(options_.unfold_iterations);
+    return relax_all(uv);
+  }
+
+  // The piece's layout in `uv` relaxed further, by steps that turn no triangle over unless some
+  // triangle is flipped already.
+  PieceFlattening relax_further(std::vector<Vec2>& uv) {
+    for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = uv[global_[i]];
+    for (std::uint32_t f : faces_) mark_placed(f);
+    keep_orientation_ = !any_flipped(local_uv_);
     return relax_all(uv);
   }
 
@@ -622,6 +632,19 @@ Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positi
     result.pieces.push_back(start.empty() ? solver.flatten(result.uv) : solver.flatten_from(start, result.uv));
   }
   return result;
+}
+
+void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                   const FlatteningOptions& options) {
+  const auto pieces = faces_by_piece(opened);
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    PieceFlattening& piece = flattening.pieces[p];
+    if (piece.converged) continue;
+    const PieceFlattening further = PieceSolver(opened, positions, pieces[p], options).relax_further(flattening.uv);
+    piece.final_energy = further.final_energy;
+    piece.iterations += further.iterations;
+    piece.converged = further.converged;
+  }
 }
 
 void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,

@@ -48,6 +48,13 @@ struct Flattening {
 Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options = {},
                           std::span<const Vec2> start = {});
 
+// Relaxes every piece of `flattening` that has not converged by up to options.max_iterations more
+// steps, which turn no triangle over in a piece that has no flipped one (so a pattern without flips
+// gains none). Adds to each piece's iterations and keeps its initial energy. The flatten job's last
+// step after flip-cut rounds that were relaxed only partly.
+void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                   const FlatteningOptions& options = {});
+
 // Makes every piece of `flattening` free of flipped triangles, leaving the pieces that have none as they
 // are: the flipped triangles are untangled in place (their neighbourhood re-embedded by Tutte's method
 // inside the rest, widened until the flips are gone), or, where a fold reaches the outline, the piece

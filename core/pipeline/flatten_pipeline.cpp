@@ -74,6 +74,10 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   result.cut = run_cut_job(soup, cut_options);
   const auto start = std::chrono::steady_clock::now();
   const MeshGraph& graph = result.cut.graph;
+  const bool flip_cuts_wanted = options.strategy != CutStrategy::curvature;
+  // Each round's relaxation only has to show where triangles flip.
+  FlatteningOptions round_options = options.flattening;
+  if (flip_cuts_wanted) round_options.max_iterations = std::min(options.round_iterations, round_options.max_iterations);
   std::vector<Vec2> carried_over;  // the last pattern, per vertex of the mesh opened further
   for (;;) {
     // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
@@ -81,9 +85,8 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     const OpenedMesh& opened = result.cut.opened;
     result.positions.clear();
     for (std::uint32_t v : opened.source_vertex) result.positions.push_back(graph.positions[v]);
-    result.flattening = flatten_pieces(opened, result.positions, options.flattening, carried_over);
+    result.flattening = flatten_pieces(opened, result.positions, round_options, carried_over);
     result.metrics = measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv);
-    const bool flip_cuts_wanted = options.strategy != CutStrategy::curvature;
     if (!flip_cuts_wanted || result.metrics.flipped_triangles == 0 ||
         result.flip_cuts >= static_cast<std::size_t>(options.max_flip_cuts)) {
       break;
@@ -102,7 +105,15 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     }
     result.cut.opened = std::move(further);
   }
-  if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {
+  const bool flips_removed_later = result.metrics.flipped_triangles > 0 && options.injective_fallback;
+  if (flip_cuts_wanted && !flips_removed_later) {
+    // The rounds' relaxations stopped early; the final pattern gets the whole allowance (the final
+    // pass relaxes the springs itself).
+    control.checkpoint("flatten", 0.9);
+    relax_further(result.cut.opened, result.positions, result.flattening, options.flattening);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
+  }
+  if (flips_removed_later) {
     // Flip cuts could not clear every flip.
     control.checkpoint("remove-flips", 0.9);
     remove_flips(result.cut.opened, result.positions, result.flattening, options.flattening);

@@ -24,7 +24,7 @@ const std::map<std::string, ParamType, std::less<>> param_types = {
     {"strategy", ParamType::string},        {"max_flip_cuts", ParamType::integer}, {"epsilon_ratio", ParamType::number},
     {"epsilon", ParamType::number},         {"map", ParamType::string},            {"strict", ParamType::boolean},
     {"units", ParamType::string},           {"max_iterations", ParamType::integer}, {"unfold_iterations", ParamType::integer},
-    {"injective_fallback", ParamType::boolean},
+    {"injective_fallback", ParamType::boolean}, {"round_iterations", ParamType::integer},
 };
 
 ApiError bad_type(const std::string& name, const char* wanted) {
@@ -111,6 +111,8 @@ void apply_params(const nlohmann::json& params, ParsedJob& job) {
       o.flattening.max_iterations = whole(name, value, 0, 100000);
     } else if (name == "unfold_iterations") {
       o.flattening.unfold_iterations = whole(name, value, 0, 100000);
+    } else if (name == "round_iterations") {
+      o.round_iterations = whole(name, value, 0, 100000);
     }
   }
 }

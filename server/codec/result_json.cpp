@@ -75,6 +75,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
   nlohmann::json document = cut_result_json(result.cut, options.cut);
   document["params"]["strategy"] = to_string(options.strategy);
   document["params"]["max_flip_cuts"] = options.max_flip_cuts;
+  document["params"]["round_iterations"] = options.round_iterations;
   document["params"]["hinge_springs"] = options.flattening.hinge_springs;
   document["params"]["max_iterations"] = options.flattening.max_iterations;
   document["params"]["relative_tolerance"] = options.flattening.relative_tolerance;

@@ -56,6 +56,34 @@ TEST(SpringFlattening, RelaxationLowersTheEnergyOfACurvedPatch) {
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
 }
 
+TEST(SpringFlattening, RelaxingFurtherLowersTheEnergyAndFlipsNothing) {
+  const testing::Soup bump = testing::height_field(16, 2.0, [](double x, double y) {
+    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
+  });
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  options.flattening.max_iterations = 2;  // stopped well before convergence
+  FlattenJobResult result = run_flatten_job(bump.polygon_soup(), options);
+  ASSERT_EQ(result.flattening.pieces.size(), 1u);
+  const PieceFlattening stopped = result.flattening.pieces[0];
+  ASSERT_FALSE(stopped.converged);
+  options.flattening.max_iterations = 100;
+  relax_further(result.cut.opened, result.positions, result.flattening, options.flattening);
+  const PieceFlattening& relaxed = result.flattening.pieces[0];
+  EXPECT_LT(relaxed.final_energy, stopped.final_energy);
+  EXPECT_EQ(relaxed.initial_energy, stopped.initial_energy);
+  EXPECT_GT(relaxed.iterations, stopped.iterations);
+  EXPECT_TRUE(relaxed.converged);
+  const PatternMetrics metrics = measure_pattern(result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
+                                                 result.flattening.uv);
+  EXPECT_EQ(metrics.flipped_triangles, 0u);
+  // A converged piece is left as it is.
+  const std::vector<Vec2> before = result.flattening.uv;
+  relax_further(result.cut.opened, result.positions, result.flattening, options.flattening);
+  EXPECT_EQ(result.flattening.uv, before);
+  EXPECT_EQ(result.flattening.pieces[0].iterations, relaxed.iterations);
+}
+
 TEST(SpringFlattening, PiecesAreLaidOutSideBySideWithoutOverlap) {
   testing::Soup two = testing::cone(4, 12, 1.0, 0.5);
   testing::Soup other = testing::cone(4, 12, 1.0, 0.5);
