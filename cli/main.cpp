@@ -9,6 +9,7 @@
 #include "cli/flatten_command.h"
 #include "cli/info_command.h"
 #include "cli/mesh_arguments.h"
+#include "core/pipeline/heap_policy.h"
 
 namespace {
 
@@ -25,6 +26,7 @@ constexpr const char* usage =
 
 int main(int argc, char** argv) {
   using namespace flatcut::cli;
+  flatcut::keep_freed_memory_for_reuse();
   std::span<char*> args(argv + 1, static_cast<std::size_t>(argc > 0 ? argc - 1 : 0));
   if (args.empty()) {
     std::cerr << usage;

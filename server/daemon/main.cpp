@@ -1,6 +1,5 @@
 // flatcutd: the HTTP/JSON service. Flags override the environment, which overrides the defaults;
 // --help lists them all.
-#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 
@@ -10,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/pipeline/heap_policy.h"
 #include "server/api/api.h"
 #include "server/api/problem.h"
 #include "server/http/cpprest_listener.h"
@@ -102,10 +102,6 @@ std::vector<std::string> comma_list(const std::string& text) {
 }
 
 int serve(const Config& config) {
-  // Jobs allocate and free large arrays; keeping the heap (instead of returning it to the kernel each
-  // time) halves the intake's time and stops RSS from swinging.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   // Signals go to the main thread only, which waits for them below.
   sigset_t signals;
   sigemptyset(&signals);
@@ -165,6 +161,8 @@ int serve(const Config& config) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Also halves the intake's time in the service and keeps RSS from swinging.
+  flatcut::keep_freed_memory_for_reuse();
   try {
     return serve(read_config(argc, argv));
   } catch (const std::invalid_argument& error) {

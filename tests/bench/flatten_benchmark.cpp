@@ -6,6 +6,7 @@
 
 #include "core/io/mesh_reader.h"
 #include "core/pipeline/flatten_pipeline.h"
+#include "core/pipeline/heap_policy.h"
 #include "subdivide.h"
 
 namespace {
@@ -37,4 +38,9 @@ void BM_CutAndFlatten(benchmark::State& state) {
 BENCHMARK(BM_CutAndFlatten)
     ->Args({0, 0})->Args({0, 2})->Args({1, 2})->Args({2, 2})->Args({3, 2})->Args({4, 2})->Args({5, 2})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  flatcut::keep_freed_memory_for_reuse();  // as the tool and the service do
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}
