@@ -62,12 +62,14 @@ class PieceSolver {
     return relax_all(uv);
   }
 
-  // The piece's layout in `uv` relaxed further, by steps that turn no triangle over unless some
-  // triangle is flipped already.
-  PieceFlattening relax_further(std::vector<Vec2>& uv) {
+  // The piece's layout in `uv` relaxed further, by steps that turn no triangle over if none is
+  // flipped; with flipped triangles by free steps, or not at all unless `with_flips`.
+  std::optional<PieceFlattening> relax_further(std::vector<Vec2>& uv, bool with_flips) {
     for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = uv[global_[i]];
+    const bool flipped = any_flipped(local_uv_);
+    if (flipped && !with_flips) return std::nullopt;
     for (std::uint32_t f : faces_) mark_placed(f);
-    keep_orientation_ = !any_flipped(local_uv_);
+    keep_orientation_ = !flipped;
     return relax_all(uv);
   }
 
@@ -635,15 +637,16 @@ Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positi
 }
 
 void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
-                   const FlatteningOptions& options) {
+                   const FlatteningOptions& options, bool pieces_with_flips) {
   const auto pieces = faces_by_piece(opened);
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     PieceFlattening& piece = flattening.pieces[p];
     if (piece.converged) continue;
-    const PieceFlattening further = PieceSolver(opened, positions, pieces[p], options).relax_further(flattening.uv);
-    piece.final_energy = further.final_energy;
-    piece.iterations += further.iterations;
-    piece.converged = further.converged;
+    const auto further = PieceSolver(opened, positions, pieces[p], options).relax_further(flattening.uv, pieces_with_flips);
+    if (!further) continue;
+    piece.final_energy = further->final_energy;
+    piece.iterations += further->iterations;
+    piece.converged = further->converged;
   }
 }
 

@@ -49,11 +49,12 @@ Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positi
                           std::span<const Vec2> start = {});
 
 // Relaxes every piece of `flattening` that has not converged by up to options.max_iterations more
-// steps, which turn no triangle over in a piece that has no flipped one (so a pattern without flips
-// gains none). Adds to each piece's iterations and keeps its initial energy. The flatten job's last
-// step after flip-cut rounds that were relaxed only partly.
+// steps: in a piece with no flipped triangle, steps that turn none over (so it gains none); a piece
+// with flipped triangles by free steps, or, unless `pieces_with_flips`, not at all (remove_flips()
+// relaxes those itself). Adds to each piece's iterations and keeps its initial energy. The flatten
+// job's step after flip-cut rounds that were relaxed only partly.
 void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
-                   const FlatteningOptions& options = {});
+                   const FlatteningOptions& options = {}, bool pieces_with_flips = true);
 
 // Makes every piece of `flattening` free of flipped triangles, leaving the pieces that have none as they
 // are: the flipped triangles are untangled in place (their neighbourhood re-embedded by Tutte's method

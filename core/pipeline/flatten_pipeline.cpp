@@ -105,15 +105,14 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     }
     result.cut.opened = std::move(further);
   }
-  const bool flips_removed_later = result.metrics.flipped_triangles > 0 && options.injective_fallback;
-  if (flip_cuts_wanted && !flips_removed_later) {
+  if (flip_cuts_wanted) {
     // The rounds' relaxations stopped early; the final pattern gets the whole allowance (the final
-    // pass relaxes the springs itself).
+    // pass below relaxes the pieces it unflips itself).
     control.checkpoint("flatten", 0.9);
-    relax_further(result.cut.opened, result.positions, result.flattening, options.flattening);
+    relax_further(result.cut.opened, result.positions, result.flattening, options.flattening, !options.injective_fallback);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
   }
-  if (flips_removed_later) {
+  if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {
     // Flip cuts could not clear every flip.
     control.checkpoint("remove-flips", 0.9);
     remove_flips(result.cut.opened, result.positions, result.flattening, options.flattening);

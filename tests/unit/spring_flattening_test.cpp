@@ -84,6 +84,22 @@ TEST(SpringFlattening, RelaxingFurtherLowersTheEnergyAndFlipsNothing) {
   EXPECT_EQ(result.flattening.pieces[0].iterations, relaxed.iterations);
 }
 
+TEST(SpringFlattening, RelaxingFurtherLeavesFlippedPiecesToTheFinalPassWhenAsked) {
+  const testing::Soup bump = testing::height_field(8, 2.0, [](double x, double y) { return 0.3 * x * y; });
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  options.flattening.max_iterations = 1;
+  FlattenJobResult result = run_flatten_job(bump.polygon_soup(), options);
+  ASSERT_FALSE(result.flattening.pieces[0].converged);
+  for (Vec2& q : result.flattening.uv) q[1] = -q[1];  // mirrored: every triangle flipped
+  const std::vector<Vec2> mirrored = result.flattening.uv;
+  options.flattening.max_iterations = 100;
+  relax_further(result.cut.opened, result.positions, result.flattening, options.flattening, false);
+  EXPECT_EQ(result.flattening.uv, mirrored);
+  relax_further(result.cut.opened, result.positions, result.flattening, options.flattening, true);
+  EXPECT_NE(result.flattening.uv, mirrored);
+}
+
 TEST(SpringFlattening, PiecesAreLaidOutSideBySideWithoutOverlap) {
   testing::Soup two = testing::cone(4, 12, 1.0, 0.5);
   testing::Soup other = testing::cone(4, 12, 1.0, 0.5);
