@@ -38,6 +38,17 @@ constexpr int untangle_iterations = 100;
 // In the maps from vertices to unknowns: a vertex held where it is.
 constexpr std::uint32_t held = std::numeric_limits<std::uint32_t>::max();
 
+// Adds weight w on the edge between unknowns i and j to a graph Laplacian; a held end adds nothing
+// (its side belongs to the right-hand side).
+void add_edge(std::vector<PlanarSolver::Entry>& entries, std::uint32_t i, std::uint32_t j, double w) {
+  if (i != held) entries.push_back({i, i, w});
+  if (j != held) entries.push_back({j, j, w});
+  if (i != held && j != held) {
+    entries.push_back({i, j, -w});
+    entries.push_back({j, i, -w});
+  }
+}
+
 class PieceSolver {
  public:
   PieceSolver(const OpenedMesh& opened, std::span<const Vec3> positions, const std::vector<std::uint32_t>& faces,
@@ -56,8 +67,7 @@ class PieceSolver {
 
   // The same from the piece's layout in `start` instead of the placement.
   PieceFlattening flatten_from(std::span<const Vec2> start, std::vector<Vec2>& uv) {
-    for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = start[global_[i]];
-    for (std::uint32_t f : faces_) mark_placed(f);
+    take_layout(start);
     unfold(options_.unfold_iterations);
     return relax_all(uv);
   }
@@ -65,10 +75,9 @@ class PieceSolver {
   // The piece's layout in `uv` relaxed further, by steps that turn no triangle over if none is
   // flipped; with flipped triangles by free steps, or not at all unless `with_flips`.
   std::optional<PieceFlattening> relax_further(std::vector<Vec2>& uv, bool with_flips) {
-    for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = uv[global_[i]];
+    take_layout(uv);
     const bool flipped = any_flipped(local_uv_);
     if (flipped && !with_flips) return std::nullopt;
-    for (std::uint32_t f : faces_) mark_placed(f);
     keep_orientation_ = !flipped;
     return relax_all(uv);
   }
@@ -79,20 +88,24 @@ class PieceSolver {
   // alone would stall); then the springs relaxed by steps that turn no triangle over. A piece with no
   // flips is left as it is.
   std::optional<PieceFlattening> remove_flips(std::vector<Vec2>& uv) {
-    for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = uv[global_[i]];
+    take_layout(uv);
     if (!any_flipped(local_uv_)) return std::nullopt;
     keep_orientation_ = true;
     if (!untangle()) {
       embed_in_circle();
       minimise_symmetric_dirichlet(local_faces_, rest_triangles(), local_uv_);
     }
-    for (std::uint32_t f : faces_) {
-      if (!in_placed_[f]) mark_placed(f);
-    }
     return relax_all(uv);
   }
 
  private:
+  // Starts from the piece's part of `uv` (per opened vertex) instead of placing the triangles: every
+  // face counts as placed, so that the springs cover the whole piece.
+  void take_layout(std::span<const Vec2> uv) {
+    for (std::size_t i = 0; i < global_.size(); ++i) local_uv_[i] = uv[global_[i]];
+    for (std::uint32_t f : faces_) mark_placed(f);
+  }
+
   PieceFlattening relax_all(std::vector<Vec2>& uv) {
     springs_ = springs_of(placed_order_);
     PieceFlattening report;
@@ -276,13 +289,7 @@ class PieceSolver {
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t i = unknown[local_faces_[f][static_cast<std::size_t>(k)]];
         const std::uint32_t j = unknown[local_faces_[f][static_cast<std::size_t>((k + 1) % 3)]];
-        const double w = flat[f].weight[static_cast<std::size_t>(k)];
-        if (i != held) entries.push_back({i, i, w});
-        if (j != held) entries.push_back({j, j, w});
-        if (i != held && j != held) {
-          entries.push_back({i, j, -w});
-          entries.push_back({j, i, -w});
-        }
+        add_edge(entries, i, j, flat[f].weight[static_cast<std::size_t>(k)]);
       }
     }
     PlanarSolver solver(n, entries);
@@ -503,14 +510,10 @@ class PieceSolver {
     std::vector<PlanarSolver::Entry> entries;
     entries.reserve(4 * springs_.size());
     std::vector<bool> used(n, false);
+    const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
     for (const Spring& s : springs_) {
       used[s.a] = used[s.b] = true;
-      if (s.a > 0) entries.push_back({s.a - 1, s.a - 1, 1.0});
-      if (s.b > 0) entries.push_back({s.b - 1, s.b - 1, 1.0});
-      if (s.a > 0 && s.b > 0) {
-        entries.push_back({s.a - 1, s.b - 1, -1.0});
-        entries.push_back({s.b - 1, s.a - 1, -1.0});
-      }
+      add_edge(entries, unknown(s.a), unknown(s.b), 1.0);
     }
     // Vertices no spring reaches yet (a partial system) keep their place.
     for (std::uint32_t v = 1; v < n; ++v) {
