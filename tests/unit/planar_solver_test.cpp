@@ -29,6 +29,16 @@ std::vector<PlanarSolver::Entry> grid_laplacian(std::uint32_t n, double shift) {
   return entries;
 }
 
+// A x, from the entries themselves.
+std::vector<Vec2> times(const std::vector<PlanarSolver::Entry>& entries, const std::vector<Vec2>& x) {
+  std::vector<Vec2> product(x.size(), {0.0, 0.0});
+  for (const auto& e : entries) {
+    product[e.row][0] += e.value * x[e.col][0];
+    product[e.row][1] += e.value * x[e.col][1];
+  }
+  return product;
+}
+
 TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
   const std::uint32_t n = 30;
   const auto entries = grid_laplacian(n, 1e-3);
@@ -39,12 +49,7 @@ TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
   for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = {std::sin(0.1 * static_cast<double>(i)), static_cast<double>(i % 7) - 3.0};
   std::vector<Vec2> x = rhs;
   solver.solve_in_place(x);
-  // A x, from the entries themselves.
-  std::vector<Vec2> product(rhs.size(), {0.0, 0.0});
-  for (const auto& e : entries) {
-    product[e.row][0] += e.value * x[e.col][0];
-    product[e.row][1] += e.value * x[e.col][1];
-  }
+  const std::vector<Vec2> product = times(entries, x);
   for (std::size_t i = 0; i < rhs.size(); ++i) {
     EXPECT_NEAR(product[i][0], rhs[i][0], 1e-8) << "row " << i;
     EXPECT_NEAR(product[i][1], rhs[i][1], 1e-8) << "row " << i;
@@ -53,11 +58,7 @@ TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
   std::vector<Vec2> again(rhs.size(), {1.0, -1.0});
   const std::vector<Vec2> ones = again;
   solver.solve_in_place(again);
-  std::vector<Vec2> second(rhs.size(), {0.0, 0.0});
-  for (const auto& e : entries) {
-    second[e.row][0] += e.value * again[e.col][0];
-    second[e.row][1] += e.value * again[e.col][1];
-  }
+  const std::vector<Vec2> second = times(entries, again);
   for (std::size_t i = 0; i < rhs.size(); ++i) EXPECT_NEAR(second[i][0], ones[i][0], 1e-8) << "row " << i;
 }
 
