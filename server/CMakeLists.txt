@@ -23,6 +23,7 @@ configure_file(api/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_d
 # Everything of the service but main(): the integration tests and flatcutd share it.
 add_library(flatcut_service
   api/api.cpp
+  api/array_envelope.cpp
   api/base64.cpp
   api/job_request.cpp
   api/problem.cpp

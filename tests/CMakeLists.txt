@@ -36,6 +36,7 @@ flatcut_test(pattern_files_test)
 flatcut_test(cli_info_test)
 flatcut_test(cli_cut_test)
 flatcut_test(cli_flatten_test)
+flatcut_test(array_envelope_test)
 flatcut_test(job_request_test)
 flatcut_test(file_job_store_test)
 

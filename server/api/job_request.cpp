@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/io/mesh_reader.h"
+#include "server/api/array_envelope.h"
 #include "server/api/base64.h"
 #include "server/api/problem.h"
 #include "server/api/strict_json.h"
@@ -173,6 +174,13 @@ PolygonSoup mesh_from_arrays(const nlohmann::json& mesh, const ReadLimits& limit
 }
 
 ParsedJob from_json_envelope(const std::string& body, const ReadLimits& limits) {
+  if (std::optional<ArrayEnvelope> arrays = read_array_envelope(body, limits)) {
+    ParsedJob job;
+    job.soup = std::move(arrays->soup);
+    if (arrays->params) apply_params(*arrays->params, job);
+    return job;
+  }
+  // Not the usual shape, or something in it is wrong: the document tree, to say what.
   const nlohmann::json envelope = parse_strict_json(body);
   if (!envelope.is_object()) throw ApiError(400, "invalid-envelope", "the body must be a JSON object {\"mesh\": ..., \"params\": ...}");
   for (const auto& [key, value] : envelope.items()) {
