@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Load benchmark of flatcutd with wrk: a real server on loopback, a small mesh.
-#  1. the workers' own core time per job, from the server's /metrics after a warm-up;
-#  2. job throughput: wrk submits for SECONDS, then every job is timed until finished, against
-#     workers x 1000 / core-ms-per-job;
+#  1. the workers' own core time per job, from the server's /metrics after a warm-up, with jobs sent
+#     one at a time so that nothing else runs beside them;
+#  2. job throughput: wrk submits for SECONDS, then every job is timed until finished (the last one's
+#     own finished_at), against workers x 1000 / core-ms-per-job;
 #  3. status latency (p50/p99) from wrk while both workers run cow jobs;
 #  4. memory: RSS over ROUNDS rounds of SECONDS of submissions, once their results have expired.
 # Usage: tests/bench/service_load.sh [SECONDS] [ROUNDS]   (after a Release build in build/); the data
@@ -27,17 +28,42 @@ until curl -sf "localhost:$port/healthz" >/dev/null; do sleep 0.1; done
 url="http://127.0.0.1:$port"
 
 metric() { curl -s "$url/metrics" | awk -v name="$1" '$1 == name { print $2 }'; }
+# Polls twice a second: the poller's curl and awk run at a higher priority than the nice-10 workers,
+# and polling 20 times a second took a sixth of a core from them.
 wait_idle() {
   while :; do
     q=$(metric flatcut_queue_depth); b=$(metric flatcut_workers_busy)
     [ "$q" = 0 ] && [ "$b" = 0 ] && break
-    sleep 0.05
+    sleep 0.5
   done
+}
+job_id() { python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])'; }
+# finished_at of a job, in seconds since the epoch.
+finished_at() {
+  curl -s "$url/v1/jobs/$1" | python3 -c '
+import datetime, json, sys
+stamp = json.load(sys.stdin)["finished_at"]
+print(datetime.datetime.strptime(stamp, "%Y-%m-%dT%H:%M:%S.%fZ").replace(tzinfo=datetime.timezone.utc).timestamp())'
 }
 
 # Core time per job once caches are warm: the stage sums over 200 jobs after 50 of warm-up.
 stage_sums() { curl -s "$url/metrics" | awk '/^flatcut_stage_seconds_sum/ { s += $2 } /^flatcut_stage_seconds_count\{stage="load"\}/ { n = $2 } END { print s, n }'; }
-submit_quietly() { for _ in $(seq "$1"); do curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs"; done; wait_idle; }
+# One job at a time on one kept-alive connection, 5 ms apart (a job takes about 1.5): no submission,
+# and no curl process starting, overlaps the job being timed.
+submit_quietly() {
+  python3 - "$port" "$body" "$1" <<'PY'
+import http.client, sys, time
+port, body, count = int(sys.argv[1]), open(sys.argv[2], "rb").read(), int(sys.argv[3])
+connection = http.client.HTTPConnection("127.0.0.1", port)
+for _ in range(count):
+    connection.request("POST", "/v1/jobs", body, {"Content-Type": "application/json"})
+    response = connection.getresponse()
+    response.read()
+    assert response.status == 202, response.status
+    time.sleep(0.005)
+PY
+  wait_idle
+}
 submit_quietly 50
 read -r sum0 count0 <<< "$(stage_sums)"
 submit_quietly 200
@@ -52,8 +78,11 @@ LUA
 start=$(date +%s.%N)
 wrk -t2 -c8 -d"${seconds}s" -s "$script" "$url/v1/jobs" > /dev/null
 submitted=$(date +%s.%N)
+# The queue is first in, first out: a job submitted after wrk's finishes last (give or take the one
+# the other worker runs), and its own finished_at ends the run, whenever the poller sees it.
+last=$(curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" | job_id)
 wait_idle
-finished=$(date +%s.%N)
+finished=$(finished_at "$last")
 done_jobs=$(curl -s "$url/metrics" | awk '/^flatcut_stage_seconds_count\{stage="load"\}/ { print $2 }')
 python3 - "$start" "$submitted" "$finished" "$per_job" "$workers" "$done_jobs" <<'PY'
 import sys
@@ -67,7 +96,7 @@ PY
 
 # Status latency while both workers run: eight cow jobs (about 1.4 s each), one job's status polled.
 for _ in $(seq 8); do curl -s -o /dev/null -H 'Expect:' -H 'Content-Type: model/obj' --data-binary @tests/data/cow.obj "$url/v1/jobs"; done
-id=$(curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+id=$(curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" | job_id)
 sleep 0.3
 echo "busy workers during the status run: $(metric flatcut_workers_busy)"
 wrk -t1 -c2 -d4s --latency "$url/v1/jobs/$id" | grep -E "Requests/sec|50%|99%"
