@@ -19,4 +19,9 @@ inline void keep_freed_memory_for_reuse() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
 }
 
+// Gives what keep_freed_memory_for_reuse() kept back to the kernel, from every heap: for a program that
+// runs for long, between bursts of work (the service calls it when its workers run out of jobs), so
+// that its memory follows what it holds rather than its busiest moment.
+inline void release_freed_memory() { malloc_trim(0); }
+
 }  // namespace flatcut

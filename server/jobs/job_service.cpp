@@ -8,6 +8,7 @@
 #include <exception>
 #include <random>
 
+#include "core/pipeline/heap_policy.h"
 #include "server/codec/hex.h"
 
 namespace flatcut::jobs {
@@ -185,12 +186,15 @@ void JobService::work() {
       ++running_;
     }
     run(id);
+    bool out_of_work = false;
     {
       const std::lock_guard lock(mutex_);
       --running_;
+      out_of_work = running_ == 0 && queue_.empty();
     }
     idle_.notify_all();
     expire_results();
+    if (out_of_work) release_freed_memory();
   }
 }
 

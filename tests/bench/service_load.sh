@@ -109,10 +109,11 @@ sleep 3; curl -s -o /dev/null "$url/healthz"
 before=$(rss)
 for r in $(seq "$rounds"); do
   wrk -t2 -c8 -d"${seconds}s" -s "$script" "$url/v1/jobs" > /dev/null
+  peak=$(metric flatcut_queue_depth)  # the queue is longest as wrk stops
   wait_idle
   sleep 2.5
   curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" > /dev/null  # a worker pass expires the old ones
   wait_idle
-  echo "round $r: RSS $(rss) KiB, jobs kept $(curl -s "$url/metrics" | awk '/^flatcut_jobs/ { s += $2 } END { print s }')"
+  echo "round $r: $peak jobs queued at the peak; RSS $(rss) KiB, jobs kept $(curl -s "$url/metrics" | awk '/^flatcut_jobs/ { s += $2 } END { print s }')"
 done
 echo "RSS before $before KiB, after $(rss) KiB"
