@@ -38,6 +38,7 @@ flatcut_test(cli_cut_test)
 flatcut_test(cli_flatten_test)
 flatcut_test(array_envelope_test)
 flatcut_test(job_request_test)
+flatcut_test(result_proto_test)
 flatcut_test(file_job_store_test)
 
 # Integration tests of the real flatcutd, driven over loopback HTTP.

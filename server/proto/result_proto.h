@@ -1,6 +1,8 @@
-// The result document as a protobuf flatcut.v1.Result (proto/flatcut.proto): the JSON document read
-// into the message by protobuf's own JSON mapping, after flattening its nested number arrays, so that
-// the two forms cannot drift apart (a field the proto lacks is an error, and a test).
+// The result document as a protobuf flatcut.v1.Result (proto/flatcut.proto), filled from the JSON document
+// by walking it against the message's descriptor, so that the two forms cannot drift apart: a member the
+// proto lacks, or of another type, is an error (and a test). It gives the message protobuf's own JSON
+// mapping gives for the same document, whose text round trip (dump, then protobuf's JSON parser) cost
+// more than cutting and flattening a small mesh.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,7 +11,7 @@
 
 namespace flatcut::proto {
 
-// Throws std::runtime_error naming the field when the document does not fit the schema.
+// Throws std::runtime_error naming the member when the document does not fit the schema.
 std::string encode_result(const nlohmann::json& document);
 
 }  // namespace flatcut::proto
