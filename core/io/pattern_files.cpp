@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cfloat>
-#include <cstdio>
+#include <charconv>
 #include <vector>
 
 namespace flatcut {
@@ -44,10 +44,10 @@ Outline outline_of(const PatternView& pattern) {
   return outline;
 }
 
+// As printf's %.9g writes it (the standard defines to_chars' general form so), without printf's cost.
 std::string number(double value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.9g", value);
-  return text;
+  return {text, std::to_chars(text, text + sizeof text, value, std::chars_format::general, 9).ptr};
 }
 
 }  // namespace
