@@ -10,9 +10,10 @@ std::int64_t unix_ms() {
 
 void JsonLog::write(nlohmann::json line) {
   line["ts"] = unix_ms();
-  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  // The newline goes with the line: on unbuffered stderr each insertion is a write(2) of its own.
+  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
   const std::lock_guard lock(mutex_);
-  out_ << text << '\n';
+  out_ << text;
   out_.flush();
 }
 
