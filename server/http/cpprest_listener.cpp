@@ -46,13 +46,13 @@ void discard_body(const web::http::http_request& request) {
   (*next)();
 }
 
-void send(web::http::http_request& request, const HttpResponse& answer) {
+void send(web::http::http_request& request, HttpResponse answer) {
   web::http::http_response response(static_cast<web::http::status_code>(answer.status));
   std::string content_type = "application/octet-stream";
   for (const auto& [name, value] : answer.headers) {
     if (name == "content-type") content_type = value;
   }
-  response.set_body(std::string(answer.body), content_type);
+  response.set_body(std::move(answer.body), content_type);  // a result file can be megabytes: not copied
   for (const auto& [name, value] : answer.headers) {
     if (name != "content-type") response.headers().add(canonical_name(name), value);
   }
@@ -113,7 +113,7 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
         HttpResponse refusal = refuse(411, "length-required", "send the body with a Content-Length header (chunked uploads are not accepted)");
         refusal.headers["connection"] = "close";
         discard_body(request);
-        send(request, refusal);
+        send(request, std::move(refusal));
         return;
       }
       if (request.headers().content_length() > limits.max_body_bytes) {
@@ -121,7 +121,7 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
                                       "the body has " + *length + " bytes; the limit is " + std::to_string(limits.max_body_bytes));
         refusal.headers["connection"] = "close";
         discard_body(request);
-        send(request, refusal);
+        send(request, std::move(refusal));
         return;
       }
     }
@@ -139,7 +139,7 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
       } catch (const std::exception& error) {
         answer = refuse(500, "internal-error", error.what());
       }
-      send(request, answer);
+      send(request, std::move(answer));
     });
   };
   impl_->listener.support(serve);
