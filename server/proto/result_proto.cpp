@@ -34,46 +34,27 @@ double real_number(const nlohmann::json& value, const std::string& path) {
 
 void fill(const nlohmann::json& object, Message& message, const std::string& path);
 
-void add(const nlohmann::json& value, Message& message, const FieldDescriptor& field, const std::string& path) {
+// Sets a singular field, or appends to a repeated one, from one JSON value of the field's type.
+void put(const nlohmann::json& value, Message& message, const FieldDescriptor& field, const std::string& path) {
   const auto* r = message.GetReflection();
+  const bool repeated = field.is_repeated();
+  const auto store = [&](auto set, auto add, auto number) { (r->*(repeated ? add : set))(&message, &field, number); };
+  using google::protobuf::Reflection;
   switch (field.cpp_type()) {
-    case FieldDescriptor::CPPTYPE_DOUBLE: r->AddDouble(&message, &field, real_number(value, path)); break;
-    case FieldDescriptor::CPPTYPE_FLOAT: r->AddFloat(&message, &field, static_cast<float>(real_number(value, path))); break;
-    case FieldDescriptor::CPPTYPE_INT32: r->AddInt32(&message, &field, whole_number<std::int32_t>(value, path)); break;
-    case FieldDescriptor::CPPTYPE_INT64: r->AddInt64(&message, &field, whole_number<std::int64_t>(value, path)); break;
-    case FieldDescriptor::CPPTYPE_UINT32: r->AddUInt32(&message, &field, whole_number<std::uint32_t>(value, path)); break;
-    case FieldDescriptor::CPPTYPE_UINT64: r->AddUInt64(&message, &field, whole_number<std::uint64_t>(value, path)); break;
+    case FieldDescriptor::CPPTYPE_DOUBLE: return store(&Reflection::SetDouble, &Reflection::AddDouble, real_number(value, path));
+    case FieldDescriptor::CPPTYPE_FLOAT:
+      return store(&Reflection::SetFloat, &Reflection::AddFloat, static_cast<float>(real_number(value, path)));
+    case FieldDescriptor::CPPTYPE_INT32: return store(&Reflection::SetInt32, &Reflection::AddInt32, whole_number<std::int32_t>(value, path));
+    case FieldDescriptor::CPPTYPE_INT64: return store(&Reflection::SetInt64, &Reflection::AddInt64, whole_number<std::int64_t>(value, path));
+    case FieldDescriptor::CPPTYPE_UINT32: return store(&Reflection::SetUInt32, &Reflection::AddUInt32, whole_number<std::uint32_t>(value, path));
+    case FieldDescriptor::CPPTYPE_UINT64: return store(&Reflection::SetUInt64, &Reflection::AddUInt64, whole_number<std::uint64_t>(value, path));
     case FieldDescriptor::CPPTYPE_BOOL:
       if (!value.is_boolean()) refuse(path, "is not true or false");
-      r->AddBool(&message, &field, value.get<bool>());
-      break;
+      return store(&Reflection::SetBool, &Reflection::AddBool, value.get<bool>());
     case FieldDescriptor::CPPTYPE_STRING:
       if (!value.is_string()) refuse(path, "is not a string");
-      r->AddString(&message, &field, value.get<std::string>());
-      break;
-    case FieldDescriptor::CPPTYPE_MESSAGE: fill(value, *r->AddMessage(&message, &field), path); break;
-    default: refuse(path, "has a type the result schema does not use");
-  }
-}
-
-void set(const nlohmann::json& value, Message& message, const FieldDescriptor& field, const std::string& path) {
-  const auto* r = message.GetReflection();
-  switch (field.cpp_type()) {
-    case FieldDescriptor::CPPTYPE_DOUBLE: r->SetDouble(&message, &field, real_number(value, path)); break;
-    case FieldDescriptor::CPPTYPE_FLOAT: r->SetFloat(&message, &field, static_cast<float>(real_number(value, path))); break;
-    case FieldDescriptor::CPPTYPE_INT32: r->SetInt32(&message, &field, whole_number<std::int32_t>(value, path)); break;
-    case FieldDescriptor::CPPTYPE_INT64: r->SetInt64(&message, &field, whole_number<std::int64_t>(value, path)); break;
-    case FieldDescriptor::CPPTYPE_UINT32: r->SetUInt32(&message, &field, whole_number<std::uint32_t>(value, path)); break;
-    case FieldDescriptor::CPPTYPE_UINT64: r->SetUInt64(&message, &field, whole_number<std::uint64_t>(value, path)); break;
-    case FieldDescriptor::CPPTYPE_BOOL:
-      if (!value.is_boolean()) refuse(path, "is not true or false");
-      r->SetBool(&message, &field, value.get<bool>());
-      break;
-    case FieldDescriptor::CPPTYPE_STRING:
-      if (!value.is_string()) refuse(path, "is not a string");
-      r->SetString(&message, &field, value.get<std::string>());
-      break;
-    case FieldDescriptor::CPPTYPE_MESSAGE: fill(value, *r->MutableMessage(&message, &field), path); break;
+      return store(&Reflection::SetString, &Reflection::AddString, value.get<std::string>());
+    case FieldDescriptor::CPPTYPE_MESSAGE: return fill(value, repeated ? *r->AddMessage(&message, &field) : *r->MutableMessage(&message, &field), path);
     default: refuse(path, "has a type the result schema does not use");
   }
 }
@@ -87,16 +68,16 @@ void fill(const nlohmann::json& object, Message& message, const std::string& pat
     if (!field) refuse(member, "is not a field of " + descriptor->full_name());
     if (value.is_null()) continue;  // as in protobuf's JSON mapping: the field stays unset
     if (!field->is_repeated()) {
-      set(value, message, *field, member);
+      put(value, message, *field, member);
       continue;
     }
     if (!value.is_array()) refuse(member, "is not an array");
     for (const auto& element : value) {
       // Pairs and triples ([[a, b], ...]) go into a repeated number field row after row.
       if (element.is_array() && field->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) {
-        for (const auto& number : element) add(number, message, *field, member);
+        for (const auto& number : element) put(number, message, *field, member);
       } else {
-        add(element, message, *field, member);
+        put(element, message, *field, member);
       }
     }
   }
