@@ -35,6 +35,13 @@ Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
 // patterns on every mesh of the developer set that needs the final pass, and took 10 % longer).
 constexpr int untangle_iterations = 100;
 
+// Relaxations that keep orientation also keep each triangle's 2D area above this share of its 3D area.
+// The spring energy does not see areas: bounded by orientation alone, its steps crushed triangles to
+// slivers at the edge of folds (one of the cow's pattern was stretched 1.3 million times, beetle's 16
+// million). 0.05, 0.1 and 0.25 all bound the stretch (L-infinity 4-24 on cow, spot, Vase, beetle);
+// 0.1 costs the least area distortion (cow 0.0633 -> 0.0643, beetle and spot as before).
+constexpr double min_area_ratio = 0.1;
+
 // In the maps from vertices to unknowns: a vertex held where it is.
 constexpr std::uint32_t held = std::numeric_limits<std::uint32_t>::max();
 
@@ -125,6 +132,7 @@ class PieceSolver {
     for (std::uint32_t f : faces_) {
       const auto& c = opened_.faces[f];
       local_faces_.push_back({local(c[0]), local(c[1]), local(c[2])});
+      rest_area_.push_back(0.5 * doubled_area(position(c[0]), position(c[1]), position(c[2])));
     }
   }
 
@@ -327,7 +335,7 @@ class PieceSolver {
       }
       solver.solve_in_place(rhs);
       for (std::size_t v = 0; v < global_.size(); ++v) trial[v] = unknown[v] != held ? rhs[unknown[v]] : local_uv_[v];
-      if (keep_orientation_ && !step_without_flips(trial)) return;
+      if (keep_orientation_ && !step_keeping_shapes(trial)) return;
       local_uv_.swap(trial);
     }
   }
@@ -344,12 +352,22 @@ class PieceSolver {
     return rest;
   }
 
-  // Shortens the step from the current layout to `trial` until no triangle turns over (the current
-  // layout has none); false if even a millionth of it would.
-  bool step_without_flips(std::vector<Vec2>& trial) const {
+  // Whether going from the current layout (no flipped triangle) to `trial` keeps every triangle's 2D
+  // area above min_area_ratio of its 3D area, or, for one already below, from shrinking further.
+  bool keeps_shapes(const std::vector<Vec2>& trial) const {
+    for (std::size_t f = 0; f < local_faces_.size(); ++f) {
+      const double area = signed_area_of(trial, local_faces_[f]);
+      if (area <= 0.0 || area < std::min(signed_area_of(local_uv_, local_faces_[f]), min_area_ratio * rest_area_[f])) return false;
+    }
+    return true;
+  }
+
+  // Shortens the step from the current layout to `trial` until it keeps every triangle's shape
+  // (keeps_shapes); false if even a millionth of it would not.
+  bool step_keeping_shapes(std::vector<Vec2>& trial) const {
     const std::vector<Vec2> target = trial;
     double fraction = 1.0;
-    while (any_flipped(trial)) {
+    while (!keeps_shapes(trial)) {
       fraction /= 2;
       if (fraction < 1e-6) return false;
       for (std::size_t v = 0; v < trial.size(); ++v) {
@@ -563,7 +581,7 @@ class PieceSolver {
     while (report.iterations < max_iterations) {
       ++report.iterations;
       local_global_step();
-      if (keep_orientation_ && !step_without_flips(next_uv)) break;  // blocked, not converged
+      if (keep_orientation_ && !step_keeping_shapes(next_uv)) break;  // blocked, not converged
       double next = energy(next_uv);
       const auto g = unknowns(next_uv);
       residual = g - unknowns(local_uv_);
@@ -582,7 +600,7 @@ class PieceSolver {
         const Eigen::VectorXd theta = normal.ldlt().solve(dr.transpose() * residual);
         candidate[0] = next_uv[0];
         unknowns(candidate) = g - dg * theta;
-        if (!(keep_orientation_ && any_flipped(candidate))) {
+        if (!(keep_orientation_ && !keeps_shapes(candidate))) {
           const double candidate_energy = energy(candidate);
           if (candidate_energy < next) next_uv.swap(candidate), next = candidate_energy;
         }
@@ -606,11 +624,12 @@ class PieceSolver {
   std::span<const Vec3> positions_;
   const std::vector<std::uint32_t>& faces_;
   const FlatteningOptions& options_;
-  bool keep_orientation_ = false;  // refuse any step that turns a triangle over
+  bool keep_orientation_ = false;  // refuse any step that turns a triangle over or crushes it (keeps_shapes)
   std::unordered_map<std::uint32_t, std::uint32_t> local_;  // opened vertex -> local id
   std::vector<std::uint32_t> global_;                       // local id -> opened vertex
   std::vector<Vec2> local_uv_;
   std::vector<std::array<std::uint32_t, 3>> local_faces_;  // the piece's faces in local ids
+  std::vector<double> rest_area_;                          // per local face, its 3D area
   std::vector<Spring> springs_;              // of the system being relaxed
   std::vector<bool> in_placed_;              // per opened face
   std::vector<std::uint32_t> placed_order_;  // faces of the piece in the order they were placed

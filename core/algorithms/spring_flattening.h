@@ -49,7 +49,8 @@ Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positi
                           std::span<const Vec2> start = {});
 
 // Relaxes every piece of `flattening` that has not converged by up to options.max_iterations more
-// steps: in a piece with no flipped triangle, steps that turn none over (so it gains none); a piece
+// steps: in a piece with no flipped triangle, steps that turn none over (so it gains none) and shrink
+// none below a tenth of its 3D area (so none is crushed to a sliver); a piece
 // with flipped triangles by free steps, or, unless `pieces_with_flips`, not at all (remove_flips()
 // relaxes those itself). Adds to each piece's iterations and keeps its initial energy. The flatten
 // job's step after flip-cut rounds that were relaxed only partly.
@@ -57,10 +58,11 @@ void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Fl
                    const FlatteningOptions& options = {}, bool pieces_with_flips = true);
 
 // Makes every piece of `flattening` free of flipped triangles, leaving the pieces that have none as they
-// are: the flipped triangles are untangled in place (their neighbourhood re-embedded by Tutte's method
-// inside the rest, widened until the flips are gone), or, where a fold reaches the outline, the piece
-// starts again from Tutte's embedding in a circle; then the springs are relaxed by steps that turn no
-// triangle over. The flatten job's final pass when flip cuts leave flips behind.
+// are: the flipped triangles are untangled in place (their neighbourhood relaxed as rigidly as
+// possible with the rest held, widened until the flips are gone), or, failing that, the piece starts
+// again from Tutte's embedding in a circle relaxed by the symmetric Dirichlet energy; then the springs
+// are relaxed by steps as relax_further() takes them. The flatten job's final pass when flip cuts
+// leave flips behind.
 void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
                   const FlatteningOptions& options = {});
 

@@ -1,5 +1,5 @@
-// The whole flatten job on the real meshes: no flipped triangle in any final pattern, and the paper's
-// Fig. 8 claim (cuts lower the distortion) on the cow.
+// The whole flatten job on the real meshes: no flipped or crushed triangle in any final pattern, and
+// the paper's Fig. 8 claim (cuts lower the distortion) on the cow.
 #include "core/pipeline/flatten_pipeline.h"
 
 #include <gtest/gtest.h>
@@ -15,13 +15,18 @@ std::filesystem::path shared_mesh(const char* name) { return std::filesystem::pa
 
 class RealMeshFlatten : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedTriangle) {
+TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedOrCrushedTriangle) {
   const auto path = shared_mesh(GetParam());
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no developer mesh set at " << FLATCUT_SHARED_MESHES;
   const FlattenJobResult result = run_flatten_job(read_mesh_file(path));
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
   // Every one of these lands well below xatlas's 0.11 on the cow; 0.2 leaves room for the cut to vary.
   EXPECT_LT(result.metrics.area_distortion, 0.2);
+  // No triangle crushed to a sliver (relaxations that keep orientation also keep a share of each
+  // area): every one of these lands at L2 stretch <= 1.05 and L-infinity <= 35; when only
+  // orientation bounded them, the cow reached 4,772 and 1.3 million.
+  EXPECT_LT(result.metrics.stretch_l2, 1.1);
+  EXPECT_LT(result.metrics.stretch_linf, 100.0);
   EXPECT_LE(result.flip_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_flip_cuts));
 }
 
