@@ -89,6 +89,16 @@ class PieceSolver {
     return relax_all(uv);
   }
 
+  // After flatten() or flatten_from(): a piece with no flipped triangle relaxed on by up to
+  // `iterations` steps that keep orientation and shapes, reusing the factorised spring system.
+  void relax_on(PieceFlattening& report, int iterations, std::vector<Vec2>& uv) {
+    if (any_flipped(local_uv_)) return;
+    keep_orientation_ = true;
+    report.converged = false;
+    relax(report, report.iterations + iterations);
+    for (std::size_t i = 0; i < global_.size(); ++i) uv[global_[i]] = local_uv_[i];
+  }
+
   // From the piece's layout in `uv`, a layout with no flipped triangle: the flipped ones untangled in
   // place, or, failing that, Tutte's embedding in a circle relaxed by the symmetric Dirichlet energy
   // (whose barrier lets it leave the crowded embedding without flipping anything, where the springs
@@ -114,7 +124,7 @@ class PieceSolver {
   }
 
   PieceFlattening relax_all(std::vector<Vec2>& uv) {
-    springs_ = springs_of(placed_order_);
+    set_springs(springs_of(placed_order_));
     PieceFlattening report;
     report.initial_energy = energy(local_uv_);
     relax(report, options_.max_iterations);
@@ -456,7 +466,7 @@ class PieceSolver {
         queue.push(neighbour);
       }
       if (placed_order_.size() >= next_relaxation && placed_order_.size() < faces_.size()) {
-        springs_ = springs_of(placed_order_);
+        set_springs(springs_of(placed_order_));
         PieceFlattening partial;
         partial.initial_energy = energy(local_uv_);
         relax(partial, options_.partial_iterations);
@@ -507,6 +517,30 @@ class PieceSolver {
     return total;
   }
 
+  // The global step's matrix for springs_: their graph Laplacian, unknown v - 1 for vertex v (vertex 0
+  // is pinned); a vertex that no spring reaches yet (a partial system) keeps its place.
+  void factorise_springs() {
+    const std::size_t n = global_.size();
+    std::vector<PlanarSolver::Entry> entries;
+    entries.reserve(4 * springs_.size());
+    spring_used_.assign(n, false);
+    const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
+    for (const Spring& s : springs_) {
+      spring_used_[s.a] = spring_used_[s.b] = true;
+      add_edge(entries, unknown(s.a), unknown(s.b), 1.0);
+    }
+    for (std::uint32_t v = 1; v < n; ++v) {
+      if (!spring_used_[v]) entries.push_back({v - 1, v - 1, 1.0});
+    }
+    spring_system_.emplace(n - 1, entries);
+  }
+
+  // Sets the springs to relax; their system is factorised when first needed.
+  void set_springs(std::vector<Spring> springs) {
+    springs_ = std::move(springs);
+    spring_system_.reset();
+  }
+
   // Local-global minimisation of eq. 4. Each spring's term 1/2 (|P_a P_b| - d)^2 equals the least
   // value of 1/2 |P_a - P_b - d t|^2 over unit directions t, so the energy is minimised alternately over
   // the directions (local: t = (P_a - P_b) / |P_a - P_b|) and over the positions (global: one sparse
@@ -514,7 +548,7 @@ class PieceSolver {
   // energy does not see translations). Neither step can raise the energy, so it decreases monotonically.
   void relax(PieceFlattening& report, int max_iterations) {
     const std::size_t n = global_.size();
-    double current = report.initial_energy;
+    double current = energy(local_uv_);
     report.final_energy = current;
     double rest_squares = 0.0;
     for (const Spring& s : springs_) rest_squares += s.rest * s.rest;
@@ -524,21 +558,10 @@ class PieceSolver {
       report.converged = true;
       return;
     }
-    // Unknown v - 1 for vertex v; vertex 0 is pinned.
-    std::vector<PlanarSolver::Entry> entries;
-    entries.reserve(4 * springs_.size());
-    std::vector<bool> used(n, false);
-    const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
-    for (const Spring& s : springs_) {
-      used[s.a] = used[s.b] = true;
-      add_edge(entries, unknown(s.a), unknown(s.b), 1.0);
-    }
-    // Vertices no spring reaches yet (a partial system) keep their place.
-    for (std::uint32_t v = 1; v < n; ++v) {
-      if (!used[v]) entries.push_back({v - 1, v - 1, 1.0});
-    }
-    PlanarSolver solver(n - 1, entries);
-    if (!solver.ok()) return;  // a disconnected system; keep the placement
+    if (!spring_system_) factorise_springs();
+    if (!spring_system_->ok()) return;  // a disconnected system; keep the placement
+    PlanarSolver& solver = *spring_system_;
+    const std::vector<bool>& used = spring_used_;
     const Vec2 pinned = local_uv_[0];
     std::vector<Vec2> next_uv(n), candidate(n);
     // G: the local step (each spring's direction) and then the global one (the positions), from
@@ -631,6 +654,8 @@ class PieceSolver {
   std::vector<std::array<std::uint32_t, 3>> local_faces_;  // the piece's faces in local ids
   std::vector<double> rest_area_;                          // per local face, its 3D area
   std::vector<Spring> springs_;              // of the system being relaxed
+  std::optional<PlanarSolver> spring_system_;  // their global step's factorised matrix, once needed
+  std::vector<bool> spring_used_;              // per vertex: reached by a spring
   std::vector<bool> in_placed_;              // per opened face
   std::vector<std::uint32_t> placed_order_;  // faces of the piece in the order they were placed
 };
@@ -648,12 +673,23 @@ std::vector<std::vector<std::uint32_t>> faces_by_piece(const OpenedMesh& opened)
 }  // namespace
 
 Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options,
-                          std::span<const Vec2> start) {
+                          std::span<const Vec2> start, std::span<const std::optional<PieceFlattening>> settled,
+                          int further_iterations) {
   Flattening result;
   result.uv.assign(opened.source_vertex.size(), {0.0, 0.0});
-  for (const auto& faces : faces_by_piece(opened)) {
-    PieceSolver solver(opened, positions, faces, options);
-    result.pieces.push_back(start.empty() ? solver.flatten(result.uv) : solver.flatten_from(start, result.uv));
+  const auto pieces = faces_by_piece(opened);
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    if (p < settled.size() && settled[p]) {
+      for (std::uint32_t f : pieces[p]) {
+        for (std::uint32_t v : opened.faces[f]) result.uv[v] = start[v];
+      }
+      result.pieces.push_back(*settled[p]);
+      continue;
+    }
+    PieceSolver solver(opened, positions, pieces[p], options);
+    PieceFlattening report = start.empty() ? solver.flatten(result.uv) : solver.flatten_from(start, result.uv);
+    if (further_iterations > 0 && !report.converged) solver.relax_on(report, further_iterations, result.uv);
+    result.pieces.push_back(report);
   }
   return result;
 }

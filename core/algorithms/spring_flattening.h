@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -44,9 +45,14 @@ struct Flattening {
 // positions: 3D position per opened vertex. Each piece must be a disk (open_along_seams guarantees
 // it for the cuts of find_cut_graph). start: empty to place the triangles one by one, or a layout per
 // opened vertex to relax instead (the flip-cut rounds start from the previous pattern, carried over to
-// the mesh opened further). Deterministic.
+// the mesh opened further). settled: per piece (may be shorter or empty), a report to keep with the
+// piece's layout in `start` unchanged (the rounds pass the pieces that no flip cut has touched since
+// they were relaxed to the end). further_iterations: a piece that ends with no flipped triangle and
+// has not converged is relaxed on by up to this many steps as relax_further() takes them, with the
+// factorisation it already has (relax_further() would factorise again). Deterministic.
 Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options = {},
-                          std::span<const Vec2> start = {});
+                          std::span<const Vec2> start = {}, std::span<const std::optional<PieceFlattening>> settled = {},
+                          int further_iterations = 0);
 
 // Relaxes every piece of `flattening` that has not converged by up to options.max_iterations more
 // steps: in a piece with no flipped triangle, steps that turn none over (so it gains none) and shrink

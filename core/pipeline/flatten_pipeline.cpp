@@ -78,14 +78,18 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   // Each round's relaxation only has to show where triangles flip.
   FlatteningOptions round_options = options.flattening;
   if (flip_cuts_wanted) round_options.max_iterations = std::min(options.round_iterations, round_options.max_iterations);
+  // A piece that ends its round with no flip gets no flip cut, so it is relaxed to the end at once,
+  // with its factorisation, and kept as it is by the later rounds.
+  const int further_iterations = flip_cuts_wanted ? options.flattening.max_iterations : 0;
   std::vector<Vec2> carried_over;  // the last pattern, per vertex of the mesh opened further
+  std::vector<std::optional<PieceFlattening>> settled;  // per piece of the mesh opened further
   for (;;) {
     // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
     control.checkpoint("flatten", 0.05 + 0.85 * static_cast<double>(result.flip_cuts) / std::max(1, options.max_flip_cuts));
     const OpenedMesh& opened = result.cut.opened;
     result.positions.clear();
     for (std::uint32_t v : opened.source_vertex) result.positions.push_back(graph.positions[v]);
-    result.flattening = flatten_pieces(opened, result.positions, round_options, carried_over);
+    result.flattening = flatten_pieces(opened, result.positions, round_options, carried_over, settled, further_iterations);
     result.metrics = measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv);
     if (!flip_cuts_wanted || result.metrics.flipped_triangles == 0 ||
         result.flip_cuts >= static_cast<std::size_t>(options.max_flip_cuts)) {
@@ -103,13 +107,24 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     for (std::size_t f = 0; f < further.faces.size(); ++f) {
       for (std::size_t k = 0; k < 3; ++k) carried_over[further.faces[f][k]] = result.flattening.uv[opened.faces[f][k]];
     }
+    // Flip cuts start in flipped faces and end on their own piece's rim, so a piece with no flip is
+    // one piece of the mesh opened further, as it was.
+    std::vector<bool> piece_flipped(opened.pieces.size(), false);
+    for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+      if (result.metrics.face_flipped[f]) piece_flipped[opened.piece[f]] = true;
+    }
+    settled.assign(further.pieces.size(), std::nullopt);
+    for (std::size_t f = 0; f < further.faces.size(); ++f) {
+      const std::uint32_t was = opened.piece[f];
+      if (!piece_flipped[was]) settled[further.piece[f]] = result.flattening.pieces[was];
+    }
     result.cut.opened = std::move(further);
   }
-  if (flip_cuts_wanted) {
-    // The rounds' relaxations stopped early; the final pattern gets the whole allowance (the final
-    // pass below relaxes the pieces it unflips itself).
+  if (flip_cuts_wanted && !options.injective_fallback && result.metrics.flipped_triangles > 0) {
+    // The rounds stopped relaxing the pieces with flips early; with no final pass to relax them, the
+    // whole allowance goes to them here.
     control.checkpoint("flatten", 0.9);
-    relax_further(result.cut.opened, result.positions, result.flattening, options.flattening, !options.injective_fallback);
+    relax_further(result.cut.opened, result.positions, result.flattening, options.flattening);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
   }
   if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {

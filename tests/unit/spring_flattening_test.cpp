@@ -100,6 +100,62 @@ TEST(SpringFlattening, RelaxingFurtherLeavesFlippedPiecesToTheFinalPassWhenAsked
   EXPECT_NE(result.flattening.uv, mirrored);
 }
 
+TEST(SpringFlattening, FurtherIterationsGiveWhatRelaxingFurtherGives) {
+  // A piece relaxed on at once with its own factorisation ends where relax_further() takes it.
+  const testing::Soup bump = testing::height_field(16, 2.0, [](double x, double y) {
+    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
+  });
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  const FlattenJobResult job = run_flatten_job(bump.polygon_soup(), options);
+  FlatteningOptions round;
+  round.max_iterations = 2;  // stopped well before convergence
+  Flattening later = flatten_pieces(job.cut.opened, job.positions, round);
+  ASSERT_FALSE(later.pieces[0].converged);
+  relax_further(job.cut.opened, job.positions, later);
+  const Flattening at_once = flatten_pieces(job.cut.opened, job.positions, round, {}, {}, 100);
+  // The same steps but for the order of the springs' sums.
+  const PieceFlattening &a = at_once.pieces[0], &b = later.pieces[0];
+  EXPECT_TRUE(a.converged);
+  EXPECT_TRUE(b.converged);
+  EXPECT_GT(a.iterations, 2);
+  EXPECT_EQ(a.initial_energy, b.initial_energy);
+  EXPECT_NEAR(a.final_energy, b.final_energy, 1e-4 * b.final_energy);
+  double farthest = 0.0;
+  for (std::size_t v = 0; v < at_once.uv.size(); ++v) farthest = std::max(farthest, distance(at_once.uv[v], later.uv[v]));
+  EXPECT_LT(farthest, 1e-3);  // the patch is 2 units across
+}
+
+TEST(SpringFlattening, SettledPiecesAreKeptAsTheyAre) {
+  testing::Soup two = testing::cone(4, 12, 1.0, 0.5);
+  testing::Soup other = testing::cone(4, 12, 1.0, 0.5);
+  for (auto& v : other.vertices) v[2] += 10;
+  two.append(other);
+  const FlattenJobResult job = flatten(two, CutStrategy::curvature);
+  ASSERT_EQ(job.cut.opened.pieces.size(), 2u);
+  // Start from a layout whose piece 1 is squashed: it is relaxed again, piece 0 is kept.
+  std::vector<Vec2> start = job.flattening.uv;
+  for (std::size_t f = 0; f < job.cut.opened.faces.size(); ++f) {
+    if (job.cut.opened.piece[f] != 1) continue;
+    for (std::uint32_t v : job.cut.opened.faces[f]) start[v] = {job.flattening.uv[v][0], 0.5 * job.flattening.uv[v][1]};
+  }
+  PieceFlattening kept;
+  kept.iterations = 12345;  // a report that only the settled piece can carry
+  const std::vector<std::optional<PieceFlattening>> settled = {kept, std::nullopt};
+  const Flattening result = flatten_pieces(job.cut.opened, job.positions, {}, start, settled);
+  ASSERT_EQ(result.pieces.size(), 2u);
+  EXPECT_EQ(result.pieces[0].iterations, 12345);
+  EXPECT_NE(result.pieces[1].iterations, 12345);
+  for (std::size_t f = 0; f < job.cut.opened.faces.size(); ++f) {
+    for (std::uint32_t v : job.cut.opened.faces[f]) {
+      if (job.cut.opened.piece[f] == 0) {
+        EXPECT_EQ(result.uv[v], start[v]) << "vertex " << v;
+      }
+    }
+  }
+  EXPECT_NE(result.uv, start);
+}
+
 TEST(SpringFlattening, PiecesAreLaidOutSideBySideWithoutOverlap) {
   testing::Soup two = testing::cone(4, 12, 1.0, 0.5);
   testing::Soup other = testing::cone(4, 12, 1.0, 0.5);
