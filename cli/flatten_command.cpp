@@ -99,7 +99,7 @@ int run_flatten(std::span<char*> args) {
     std::cerr << mesh.path << ": " << result.cut.cut.seams.size() << " seams (" << result.flip_cuts << " from flips), "
               << result.cut.opened.pieces.size() << " pieces; area distortion " << m.area_distortion
               << ", edge-length distortion " << m.edge_length_distortion << ", " << m.flipped_triangles
-              << " flipped triangles; " << result.cut.timings.total << " ms\n";
+              << " flipped triangles, " << m.outline_crossings << " outline crossings; " << result.cut.timings.total << " ms\n";
     return exit_ok;
   } catch (const Error& error) {
     std::cerr << "flatcut: " << mesh.path << ": " << error.what() << '\n';

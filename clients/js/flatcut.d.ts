@@ -69,6 +69,7 @@ export interface ResultDocument {
     flipped_triangles: number;
     stretch_l2: number;
     stretch_linf: number;
+    outline_crossings: number;  // pairs of outline edges of one piece that cross: 0 = no overlap
     face_area_ratio: number[];
     face_max_strain: number[];
     seam_sides: Record<string, unknown>[];

@@ -2,10 +2,74 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {
+namespace {
+
+// Whether segments ab and cd cross at a point inside both (touching or overlapping along a line does
+// not count: outline edges meet their neighbours at shared corners).
+bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const auto side = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+    return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
+  };
+  const double c_side = side(a, b, c), d_side = side(a, b, d), a_side = side(c, d, a), b_side = side(c, d, b);
+  return ((c_side > 0 && d_side < 0) || (c_side < 0 && d_side > 0)) && ((a_side > 0 && b_side < 0) || (a_side < 0 && b_side > 0));
+}
+
+// Pairs of outline edges of the same piece that cross, found through a uniform grid of cells the size
+// of the mean outline edge: each edge is tested against those sharing a cell with it, and a pair is
+// counted in the first cell that both cover.
+std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Vec2> uv) {
+  struct Edge {
+    std::uint32_t a, b, piece;
+    std::int64_t x0, y0, x1, y1;  // the cells its bounding box covers
+  };
+  const TriMesh& mesh = opened.topology;
+  std::vector<Edge> edges;
+  double length_sum = 0.0;
+  for (auto e : mesh.edges()) {
+    if (!e.is_boundary()) continue;
+    const auto inner = e.h0().face().is_valid() ? e.h0() : e.h1();
+    edges.push_back({static_cast<std::uint32_t>(e.v0().idx()), static_cast<std::uint32_t>(e.v1().idx()),
+                     opened.piece[static_cast<std::size_t>(inner.face().idx())], 0, 0, 0, 0});
+    length_sum += distance(uv[edges.back().a], uv[edges.back().b]);
+  }
+  if (edges.size() < 2 || !(length_sum > 0)) return 0;
+  const double cell = length_sum / static_cast<double>(edges.size());
+  const auto cell_of = [cell](double x) { return static_cast<std::int64_t>(std::floor(x / cell)); };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  const auto key = [](std::int64_t x, std::int64_t y) {
+    return (static_cast<std::uint64_t>(x) << 32) ^ (static_cast<std::uint64_t>(y) & 0xffffffffu);
+  };
+  for (std::uint32_t i = 0; i < edges.size(); ++i) {
+    Edge& e = edges[i];
+    e.x0 = cell_of(std::min(uv[e.a][0], uv[e.b][0])), e.x1 = cell_of(std::max(uv[e.a][0], uv[e.b][0]));
+    e.y0 = cell_of(std::min(uv[e.a][1], uv[e.b][1])), e.y1 = cell_of(std::max(uv[e.a][1], uv[e.b][1]));
+    for (std::int64_t x = e.x0; x <= e.x1; ++x) {
+      for (std::int64_t y = e.y0; y <= e.y1; ++y) cells[key(x, y)].push_back(i);
+    }
+  }
+  std::size_t crossings = 0;
+  for (const auto& [where, members] : cells) {
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      const Edge& e = edges[members[i]];
+      for (std::size_t j = i + 1; j < members.size(); ++j) {
+        const Edge& g = edges[members[j]];
+        if (e.piece != g.piece || e.a == g.a || e.a == g.b || e.b == g.a || e.b == g.b) continue;
+        if (key(std::max(e.x0, g.x0), std::max(e.y0, g.y0)) != where) continue;  // counted in another cell
+        if (segments_cross(uv[e.a], uv[e.b], uv[g.a], uv[g.b])) ++crossings;
+      }
+    }
+  }
+  return crossings;
+}
+
+}  // namespace
+
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                                std::span<const Vec3> positions, std::span<const Vec2> uv) {
   PatternMetrics metrics;
@@ -68,6 +132,7 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
     }
   }
   metrics.edge_length_distortion = length_total > 0 ? length_error / length_total : 0.0;
+  metrics.outline_crossings = count_outline_crossings(opened, uv);
 
   // Seam sides: an edge a -> b of a seam has a face on each side; the face that runs a -> b is on the
   // left. Its opened copies of a and b give that side's 2D length.

@@ -6,6 +6,9 @@
 //   stretch_l2, stretch_linf: Sander et al. (2001) texture stretch of the map from the pattern to the
 //     surface, at true scale (1 for an isometry): per face the singular values G >= g of its Jacobian,
 //     L2 = sqrt(sum (G^2 + g^2)/2 * A_3D / sum A_3D), Linf = max G.
+//   outline_crossings      = pairs of outline (boundary) edges of the same piece that cross in the
+//     pattern: a piece with none lies in the plane without overlapping itself, which no flipped
+//     triangle does not imply (a flap can fold over the rest with every triangle kept positive).
 // plus per-face area ratio A_2D / A_3D and maximum edge strain (for heat maps), and for every seam the
 // 2D lengths of its two sides, which a sewer joins.
 #pragma once
@@ -34,6 +37,7 @@ struct PatternMetrics {
   std::size_t flipped_triangles = 0;
   double stretch_l2 = 0.0;
   double stretch_linf = 0.0;
+  std::size_t outline_crossings = 0;
   std::vector<double> face_area_ratio;   // per face
   std::vector<double> face_max_strain;   // per face
   std::vector<bool> face_flipped;        // per face

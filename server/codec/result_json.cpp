@@ -93,6 +93,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
                          {"flipped_triangles", m.flipped_triangles},
                          {"stretch_l2", m.stretch_l2},
                          {"stretch_linf", std::isfinite(m.stretch_linf) ? nlohmann::json(m.stretch_linf) : nlohmann::json(nullptr)},
+                         {"outline_crossings", m.outline_crossings},
                          {"face_area_ratio", m.face_area_ratio},
                          {"face_max_strain", m.face_max_strain},
                          {"seam_sides", seam_sides}};

@@ -1,5 +1,6 @@
 // `flatcut flatten`: the metrics it writes are what their definitions give on the pattern it writes,
-// recomputed here from the file alone, and the cuts lower the distortion (the paper's Fig. 8).
+// recomputed here from the file alone (outline crossings included), and the cuts lower the distortion
+// (the paper's Fig. 8).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <unistd.h>
 #include <set>
 
@@ -66,6 +68,44 @@ TEST(CliFlatten, ReportedMetricsAreRecomputedFromTheFile) {
   EXPECT_EQ(doc["metrics"]["flipped_triangles"].get<std::size_t>(), flipped);
   EXPECT_EQ(flipped, 0u);
   EXPECT_EQ(doc["pattern"]["units"], "mm");
+}
+
+TEST(CliFlatten, OutlineCrossingsAreRecomputedFromTheFile) {
+  // The cow's pattern, whose flaps lie over the rest in places (README): every pair of outline edges
+  // of one piece, tested by brute force.
+  const nlohmann::json doc = flatten_document(std::string(FLATCUT_TEST_DATA) + "/cow.obj", "");
+  const auto& faces = doc["pattern"]["faces"];
+  const auto& piece = doc["pattern"]["piece"];
+  const auto& uv = doc["pattern"]["vertices"];
+  std::map<std::pair<std::size_t, std::size_t>, std::pair<int, std::size_t>> edge_uses;  // uses, piece
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+      auto& use = edge_uses[{std::min(a, b), std::max(a, b)}];
+      ++use.first;
+      use.second = piece[f];
+    }
+  }
+  std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::size_t>> outline;
+  for (const auto& [edge, use] : edge_uses) {
+    if (use.first == 1) outline.push_back({edge, use.second});
+  }
+  const auto point = [&](std::size_t v) { return std::pair{uv[v][0].get<double>(), uv[v][1].get<double>()}; };
+  const auto side = [](std::pair<double, double> p, std::pair<double, double> q, std::pair<double, double> r) {
+    return (q.first - p.first) * (r.second - p.second) - (q.second - p.second) * (r.first - p.first);
+  };
+  std::size_t crossings = 0;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    for (std::size_t j = i + 1; j < outline.size(); ++j) {
+      const auto [e, e_piece] = outline[i];
+      const auto [g, g_piece] = outline[j];
+      if (e_piece != g_piece || e.first == g.first || e.first == g.second || e.second == g.first || e.second == g.second) continue;
+      const double c = side(point(e.first), point(e.second), point(g.first)), d = side(point(e.first), point(e.second), point(g.second));
+      const double a = side(point(g.first), point(g.second), point(e.first)), b = side(point(g.first), point(g.second), point(e.second));
+      if (c * d < 0 && a * b < 0) ++crossings;
+    }
+  }
+  EXPECT_EQ(doc["metrics"]["outline_crossings"].get<std::size_t>(), crossings);
 }
 
 TEST(CliFlatten, CutsLowerTheHemispheresDistortion) {
