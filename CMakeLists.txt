@@ -34,6 +34,7 @@ if(FLATCUT_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(OpenMesh REQUIRED)
 
 add_subdirectory(core)

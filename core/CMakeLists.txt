@@ -29,4 +29,7 @@ add_library(flatcut_core
 )
 target_include_directories(flatcut_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen flatcut_warnings)
+# Large sparse systems are factorised by CHOLMOD's supernodal Cholesky, whose dense blocks run on the
+# system's BLAS (OpenBLAS from install-deps.sh).
+find_package(CHOLMOD REQUIRED)
+target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD flatcut_warnings)

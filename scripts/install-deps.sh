@@ -8,6 +8,7 @@ packages=(
   build-essential cmake git pkg-config
   libopenmesh-dev           # halfedge topology of the cleaned mesh
   libeigen3-dev             # sparse solvers for flattening
+  libsuitesparse-dev libopenblas-dev  # CHOLMOD's supernodal Cholesky on BLAS, for the large pieces
   libcpprest-dev libssl-dev # the HTTP service
   zlib1g-dev                # CRC-32 of the job store's entries
   nlohmann-json3-dev        # JSON documents at the edges (CLI, server)

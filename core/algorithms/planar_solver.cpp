@@ -1,12 +1,40 @@
 #include "core/algorithms/planar_solver.h"
 
+#include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include <dlfcn.h>
+
+#include <mutex>
+
 namespace flatcut {
+namespace {
+
+// From this many unknowns on, CHOLMOD's supernodal factorisation (dense blocks on BLAS) beats Eigen's
+// simplicial one. Measured on the whole flatten job of the subdivided hemisphere, everything
+// factorised one way or the other: 29k unknowns 1.5-1.8 s simplicial against 2.3-2.8 s supernodal,
+// 115k unknowns 10.9 against 10.5 s, 460k unknowns 96-125 against 62 s.
+constexpr std::size_t supernodal_from = 200000;
+
+// A job runs on one worker thread, beside the others: the solver must not start threads of its own.
+// CHOLMOD runs some loops on OpenMP threads and OpenBLAS its dense blocks on pthreads; whichever of
+// them the process has loaded is told to stay on the calling thread (looked up by name, so that
+// another BLAS, or a CHOLMOD built without OpenMP, works as well).
+void keep_solver_on_the_calling_thread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetInt = void (*)(int);
+    if (void* set = dlsym(RTLD_DEFAULT, "omp_set_max_active_levels")) reinterpret_cast<SetInt>(set)(0);  // no parallel region
+    if (void* set = dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) reinterpret_cast<SetInt>(set)(1);
+  });
+}
+
+}  // namespace
 
 struct PlanarSolver::Factor {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> simplicial;  // below supernodal_from unknowns
+  std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>> supernodal;  // from it on
 };
 
 PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) : factor_(std::make_unique<Factor>()) {
@@ -15,8 +43,16 @@ PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) : fact
   for (const Entry& e : entries) triplets.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
   Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   matrix.setFromTriplets(triplets.begin(), triplets.end());
-  factor_->ldlt.compute(matrix);
-  ok_ = n == 0 || factor_->ldlt.info() == Eigen::Success;
+  if (n >= supernodal_from) {
+    keep_solver_on_the_calling_thread();
+    factor_->supernodal = std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>>();
+    factor_->supernodal->cholmod().print = 0;  // a refusal is ok() == false, not a line on stderr
+    factor_->supernodal->compute(matrix);
+    ok_ = factor_->supernodal->info() == Eigen::Success;
+  } else {
+    factor_->simplicial.compute(matrix);
+    ok_ = n == 0 || factor_->simplicial.info() == Eigen::Success;
+  }
   permuted_.resize(n);
 }
 
@@ -27,7 +63,16 @@ PlanarSolver& PlanarSolver::operator=(PlanarSolver&&) noexcept = default;
 void PlanarSolver::solve_in_place(std::span<Vec2> x) {
   const std::size_t n = permuted_.size();
   if (n == 0) return;
-  const auto& ldlt = factor_->ldlt;
+  if (factor_->supernodal) {
+    // CHOLMOD solves both columns in one pass over its factor.
+    static_assert(sizeof(Vec2) == 2 * sizeof(double));
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+    Eigen::Map<Rows> rows(x[0].data(), static_cast<Eigen::Index>(n), 2);
+    const Eigen::MatrixX2d solution = factor_->supernodal->solve(Eigen::MatrixX2d(rows));
+    rows = solution;
+    return;
+  }
+  const auto& ldlt = factor_->simplicial;
   // A = P^T L D L^T P with L unit lower triangular, its strictly lower part stored by columns.
   const auto& lower = ldlt.matrixL().nestedExpression();
   const int* column_start = lower.outerIndexPtr();

@@ -20,8 +20,10 @@ class PlanarSolver {
     double value;  // entries at the same place are summed
   };
 
-  // entries: of an n x n symmetric matrix, both triangles given. Factorised by LDL^T in a
-  // fill-reducing (approximate minimum degree) order; ok() tells whether that succeeded.
+  // entries: of an n x n symmetric matrix, both triangles given. Factorised in a fill-reducing order:
+  // by Eigen's simplicial LDL^T (approximate minimum degree) below 200,000 unknowns, by CHOLMOD's
+  // supernodal LL^T from there on (its dense blocks on BLAS pay off once the factor has large ones);
+  // ok() tells whether that succeeded (the supernodal one needs the matrix positive definite).
   PlanarSolver(std::size_t n, std::span<const Entry> entries);
   ~PlanarSolver();
   PlanarSolver(PlanarSolver&&) noexcept;

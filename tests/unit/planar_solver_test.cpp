@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace flatcut {
@@ -60,6 +61,30 @@ TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
   solver.solve_in_place(again);
   const std::vector<Vec2> second = times(entries, again);
   for (std::size_t i = 0; i < rhs.size(); ++i) EXPECT_NEAR(second[i][0], ones[i][0], 1e-8) << "row " << i;
+}
+
+TEST(PlanarSolver, SolvesALargeSystemByTheSupernodalFactorisation) {
+  // 202,500 unknowns: past the size from which CHOLMOD factorises.
+  const std::uint32_t n = 450;
+  const auto entries = grid_laplacian(n, 1e-3);
+  PlanarSolver solver(n * n, entries);
+  ASSERT_TRUE(solver.ok());
+  std::vector<Vec2> rhs(n * n);
+  for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = {std::cos(0.01 * static_cast<double>(i)), static_cast<double>(i % 5) - 2.0};
+  std::vector<Vec2> x = rhs;
+  solver.solve_in_place(x);
+  const std::vector<Vec2> product = times(entries, x);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < rhs.size(); ++i) {
+    worst = std::max({worst, std::abs(product[i][0] - rhs[i][0]), std::abs(product[i][1] - rhs[i][1])});
+  }
+  EXPECT_LT(worst, 1e-8);
+}
+
+TEST(PlanarSolver, ReportsALargeMatrixItCannotFactorise) {
+  // Indefinite (a negative shift): the supernodal Cholesky refuses it.
+  const std::uint32_t n = 450;
+  EXPECT_FALSE(PlanarSolver(n * n, grid_laplacian(n, -1e-3)).ok());
 }
 
 TEST(PlanarSolver, ReportsAMatrixItCannotFactorise) {
