@@ -24,12 +24,15 @@ void BM_CutAndFlatten(benchmark::State& state) {
   FlattenJobOptions options;
   options.strategy = static_cast<CutStrategy>(state.range(1));
   std::size_t faces = 0;
+  double area_distortion = 0.0;
   for (auto _ : state) {
     const FlattenJobResult result = run_flatten_job(soup, options);
     faces = result.cut.opened.faces.size();
+    area_distortion = result.metrics.area_distortion;
     benchmark::DoNotOptimize(result.flattening.uv.data());
   }
   state.counters["triangles"] = static_cast<double>(faces);
+  state.counters["area_distortion"] = area_distortion;  // so that a faster run shows what it gave up
 }
 
 }  // namespace
