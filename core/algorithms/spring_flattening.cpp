@@ -96,7 +96,7 @@ class PieceSolver {
     keep_orientation_ = true;
     report.converged = false;
     relax(report, report.iterations + iterations);
-    for (std::size_t i = 0; i < global_.size(); ++i) uv[global_[i]] = local_uv_[i];
+    put_layout(uv);
   }
 
   // From the piece's layout in `uv`, a layout with no flipped triangle: the flipped ones untangled in
@@ -123,12 +123,16 @@ class PieceSolver {
     for (std::uint32_t f : faces_) mark_placed(f);
   }
 
+  // The piece's layout into `uv` (per opened vertex); take_layout() the other way.
+  void put_layout(std::vector<Vec2>& uv) const {
+    for (std::size_t i = 0; i < global_.size(); ++i) uv[global_[i]] = local_uv_[i];
+  }
+
   PieceFlattening relax_all(std::vector<Vec2>& uv) {
     set_springs(springs_of(placed_order_));
     PieceFlattening report;
-    report.initial_energy = energy(local_uv_);
     relax(report, options_.max_iterations);
-    for (std::size_t i = 0; i < global_.size(); ++i) uv[global_[i]] = local_uv_[i];
+    put_layout(uv);
     return report;
   }
 
@@ -468,7 +472,6 @@ class PieceSolver {
       if (placed_order_.size() >= next_relaxation && placed_order_.size() < faces_.size()) {
         set_springs(springs_of(placed_order_));
         PieceFlattening partial;
-        partial.initial_energy = energy(local_uv_);
         relax(partial, options_.partial_iterations);
         next_relaxation = 2 * placed_order_.size();
       }
@@ -549,6 +552,7 @@ class PieceSolver {
   void relax(PieceFlattening& report, int max_iterations) {
     const std::size_t n = global_.size();
     double current = energy(local_uv_);
+    if (report.iterations == 0) report.initial_energy = current;  // a report that has taken no step yet
     report.final_energy = current;
     double rest_squares = 0.0;
     for (const Spring& s : springs_) rest_squares += s.rest * s.rest;

@@ -116,7 +116,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     settled.assign(further.pieces.size(), std::nullopt);
     for (std::size_t f = 0; f < further.faces.size(); ++f) {
       const std::uint32_t was = opened.piece[f];
-      if (!piece_flipped[was]) settled[further.piece[f]] = result.flattening.pieces[was];
+      if (!piece_flipped[was] && !settled[further.piece[f]]) settled[further.piece[f]] = result.flattening.pieces[was];
     }
     result.cut.opened = std::move(further);
   }
