@@ -61,8 +61,9 @@ class PieceSolver {
   PieceSolver(const OpenedMesh& opened, std::span<const Vec3> positions, const std::vector<std::uint32_t>& faces,
               const FlatteningOptions& options)
       : opened_(opened), positions_(positions), faces_(faces), options_(options) {
-    number_vertices();
     in_placed_.assign(opened_.faces.size(), false);
+    order_placement();
+    number_vertices();
   }
 
   // Section 4.3: triangles placed one by one, then the spring system relaxed.
@@ -129,16 +130,19 @@ class PieceSolver {
   }
 
   PieceFlattening relax_all(std::vector<Vec2>& uv) {
-    set_springs(springs_of(placed_order_));
+    set_springs(springs_of(placed_order_), global_.size());
     PieceFlattening report;
     relax(report, options_.max_iterations);
     put_layout(uv);
     return report;
   }
 
+  // Local ids in the order the placement reaches the vertices: the seed face's corners 0, 1, 2, then
+  // each face's new corner. So the placed vertices are always the first ones, a partial spring system
+  // covers just them, and the vertex every relaxation pins (0) is placed first.
   void number_vertices() {
-    for (std::uint32_t f : faces_) {
-      for (std::uint32_t v : opened_.faces[f]) {
+    for (const Placement& step : placement_) {
+      for (std::uint32_t v : opened_.faces[step.face]) {
         if (local_.emplace(v, static_cast<std::uint32_t>(global_.size())).second) global_.push_back(v);
       }
     }
@@ -431,46 +435,51 @@ class PieceSolver {
     return deepest;
   }
 
-  // Triangles placed one by one, breadth first across uncut edges from the deepest face, each new
-  // corner where its two 3D edge lengths put it, on the side that keeps the face counter-clockwise.
-  // As in the energy model, the partial spring system is relaxed as it grows (whenever the placed
-  // faces have doubled), so that the front carries no accumulated strain when it closes.
+  // The order of the placement: breadth first across uncut edges from the deepest face, each face
+  // with the halfedge (its own) of the edge it is placed across.
+  void order_placement() {
+    const TriMesh& mesh = opened_.topology;
+    std::vector<bool> reached(opened_.faces.size(), false);
+    const std::uint32_t seed = deepest_face();
+    placement_.push_back({seed, OpenMesh::HalfedgeHandle()});
+    reached[seed] = true;
+    for (std::size_t next = 0; next < placement_.size(); ++next) {
+      for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(placement_[next].face)))) {
+        const auto neighbour = h.opp().face();
+        if (!neighbour.is_valid() || reached[static_cast<std::size_t>(neighbour.idx())]) continue;
+        reached[static_cast<std::size_t>(neighbour.idx())] = true;
+        placement_.push_back({static_cast<std::uint32_t>(neighbour.idx()), h.opp()});
+      }
+    }
+  }
+
+  // Triangles placed one by one in the placement's order, each new corner where its two 3D edge
+  // lengths put it, on the side that keeps the face counter-clockwise. As in the energy model, the
+  // partial spring system is relaxed as it grows (whenever the placed faces have doubled), so that the
+  // front carries no accumulated strain when it closes.
   void place_triangles() {
     const TriMesh& mesh = opened_.topology;
-    std::vector<bool> placed(global_.size(), false);
-    std::queue<OpenMesh::FaceHandle> queue;
-    const std::uint32_t seed = deepest_face();
-    const auto first = opened_.faces[seed];
-    local_uv_[local(first[0])] = {0.0, 0.0};
-    local_uv_[local(first[1])] = {distance(position(first[0]), position(first[1])), 0.0};
-    local_uv_[local(first[2])] = apex_left_of(local_uv_[local(first[0])], local_uv_[local(first[1])],
-                                              distance(position(first[0]), position(first[2])),
-                                              distance(position(first[1]), position(first[2])));
-    for (std::uint32_t v : first) placed[local(v)] = true;
-    mark_placed(seed);
-    queue.push(OpenMesh::FaceHandle(static_cast<int>(seed)));
+    const auto first = opened_.faces[placement_[0].face];
+    local_uv_[0] = {0.0, 0.0};
+    local_uv_[1] = {distance(position(first[0]), position(first[1])), 0.0};
+    local_uv_[2] = apex_left_of(local_uv_[0], local_uv_[1], distance(position(first[0]), position(first[2])),
+                                distance(position(first[1]), position(first[2])));
+    std::uint32_t placed_vertices = 3;
+    mark_placed(placement_[0].face);
     std::size_t next_relaxation = 64;
-    while (!queue.empty()) {
-      const auto face = mesh.face_handle(queue.front().idx());
-      queue.pop();
-      for (auto h : mesh.fh_range(face)) {
-        const auto neighbour = mesh.opposite_face_handle(h);
-        if (!neighbour.is_valid() || in_placed_[static_cast<std::size_t>(neighbour.idx())]) continue;
-        // In the neighbour, the shared edge runs b -> a and its far corner c follows.
-        const auto opposite = mesh.opposite_halfedge_handle(h);
-        const auto b = static_cast<std::uint32_t>(mesh.from_vertex_handle(opposite).idx());
-        const auto a = static_cast<std::uint32_t>(mesh.to_vertex_handle(opposite).idx());
-        const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(opposite)).idx());
-        if (!placed[local(c)]) {
-          local_uv_[local(c)] = apex_left_of(local_uv_[local(b)], local_uv_[local(a)], distance(position(b), position(c)),
-                                             distance(position(a), position(c)));
-          placed[local(c)] = true;
-        }
-        mark_placed(static_cast<std::uint32_t>(neighbour.idx()));
-        queue.push(neighbour);
+    for (std::size_t k = 1; k < placement_.size(); ++k) {
+      // The face's edge b -> a is shared with a placed face; its far corner c follows.
+      const OpenMesh::HalfedgeHandle across = placement_[k].across;
+      const auto b = static_cast<std::uint32_t>(mesh.from_vertex_handle(across).idx());
+      const auto a = static_cast<std::uint32_t>(mesh.to_vertex_handle(across).idx());
+      const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(across)).idx());
+      if (local(c) == placed_vertices) {  // not placed yet: the next local id (number_vertices)
+        local_uv_[placed_vertices++] = apex_left_of(local_uv_[local(b)], local_uv_[local(a)], distance(position(b), position(c)),
+                                                    distance(position(a), position(c)));
       }
+      mark_placed(placement_[k].face);
       if (placed_order_.size() >= next_relaxation && placed_order_.size() < faces_.size()) {
-        set_springs(springs_of(placed_order_));
+        set_springs(springs_of(placed_order_), placed_vertices);
         PieceFlattening partial;
         relax(partial, options_.partial_iterations);
         next_relaxation = 2 * placed_order_.size();
@@ -520,27 +529,21 @@ class PieceSolver {
     return total;
   }
 
-  // The global step's matrix for springs_: their graph Laplacian, unknown v - 1 for vertex v (vertex 0
-  // is pinned); a vertex that no spring reaches yet (a partial system) keeps its place.
+  // The global step's matrix for springs_: their graph Laplacian over the system's vertices, unknown
+  // v - 1 for vertex v (vertex 0 is pinned).
   void factorise_springs() {
-    const std::size_t n = global_.size();
     std::vector<PlanarSolver::Entry> entries;
     entries.reserve(4 * springs_.size());
-    spring_used_.assign(n, false);
     const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
-    for (const Spring& s : springs_) {
-      spring_used_[s.a] = spring_used_[s.b] = true;
-      add_edge(entries, unknown(s.a), unknown(s.b), 1.0);
-    }
-    for (std::uint32_t v = 1; v < n; ++v) {
-      if (!spring_used_[v]) entries.push_back({v - 1, v - 1, 1.0});
-    }
-    spring_system_.emplace(n - 1, entries);
+    for (const Spring& s : springs_) add_edge(entries, unknown(s.a), unknown(s.b), 1.0);
+    spring_system_.emplace(system_size_ - 1, entries);
   }
 
-  // Sets the springs to relax; their system is factorised when first needed.
-  void set_springs(std::vector<Spring> springs) {
+  // Sets the springs to relax, which join the first `system_size` vertices (all of them reached); their
+  // system is factorised when first needed.
+  void set_springs(std::vector<Spring> springs, std::size_t system_size) {
     springs_ = std::move(springs);
+    system_size_ = system_size;
     spring_system_.reset();
   }
 
@@ -550,7 +553,7 @@ class PieceSolver {
   // linear solve with the springs' graph Laplacian, factorised once; the first vertex stays put, as the
   // energy does not see translations). Neither step can raise the energy, so it decreases monotonically.
   void relax(PieceFlattening& report, int max_iterations) {
-    const std::size_t n = global_.size();
+    const std::size_t n = system_size_;
     double current = energy(local_uv_);
     if (report.iterations == 0) report.initial_energy = current;  // a report that has taken no step yet
     report.final_energy = current;
@@ -563,17 +566,17 @@ class PieceSolver {
       return;
     }
     if (!spring_system_) factorise_springs();
-    if (!spring_system_->ok()) return;  // a disconnected system; keep the placement
+    if (!spring_system_->ok()) return;  // not positive definite: keep the layout
     PlanarSolver& solver = *spring_system_;
-    const std::vector<bool>& used = spring_used_;
     const Vec2 pinned = local_uv_[0];
-    std::vector<Vec2> next_uv(n), candidate(n);
+    // Whole layouts, so that the vertices past the system (not placed yet) keep their places.
+    std::vector<Vec2> next_uv = local_uv_, candidate = local_uv_;
     // G: the local step (each spring's direction) and then the global one (the positions), from
     // local_uv_ into next_uv.
     const auto local_global_step = [&] {
       next_uv[0] = pinned;
       Vec2* rhs = next_uv.data() + 1;
-      for (std::uint32_t v = 1; v < n; ++v) rhs[v - 1] = used[v] ? Vec2{0.0, 0.0} : local_uv_[v];
+      std::fill(rhs, rhs + (n - 1), Vec2{0.0, 0.0});
       for (const Spring& s : springs_) {
         const Vec2& p = local_uv_[s.a];
         const Vec2& q = local_uv_[s.b];
@@ -625,7 +628,6 @@ class PieceSolver {
         // A touch of regularisation for nearly parallel residual changes.
         normal.diagonal().array() += 1e-12 * normal.trace() + std::numeric_limits<double>::min();
         const Eigen::VectorXd theta = normal.ldlt().solve(dr.transpose() * residual);
-        candidate[0] = next_uv[0];
         unknowns(candidate) = g - dg * theta;
         if (!(keep_orientation_ && !keeps_shapes(candidate))) {
           const double candidate_energy = energy(candidate);
@@ -658,8 +660,15 @@ class PieceSolver {
   std::vector<std::array<std::uint32_t, 3>> local_faces_;  // the piece's faces in local ids
   std::vector<double> rest_area_;                          // per local face, its 3D area
   std::vector<Spring> springs_;              // of the system being relaxed
+  std::size_t system_size_ = 0;              // the first this many vertices, which springs_ join
   std::optional<PlanarSolver> spring_system_;  // their global step's factorised matrix, once needed
-  std::vector<bool> spring_used_;              // per vertex: reached by a spring
+  // The placement's order of the piece's faces, each with its halfedge of the edge it is placed across
+  // (none for the seed face).
+  struct Placement {
+    std::uint32_t face;
+    OpenMesh::HalfedgeHandle across;
+  };
+  std::vector<Placement> placement_;
   std::vector<bool> in_placed_;              // per opened face
   std::vector<std::uint32_t> placed_order_;  // faces of the piece in the order they were placed
 };
