@@ -11,11 +11,12 @@
 namespace flatcut {
 namespace {
 
-// From this many unknowns on, CHOLMOD's supernodal factorisation (dense blocks on BLAS) beats Eigen's
-// simplicial one. Measured on the whole flatten job of the subdivided hemisphere, everything
-// factorised one way or the other: 29k unknowns 1.5-1.8 s simplicial against 2.3-2.8 s supernodal,
-// 115k unknowns 10.9 against 10.5 s, 460k unknowns 96-125 against 62 s.
-constexpr std::size_t supernodal_from = 200000;
+// From this many unknowns on, CHOLMOD factorises (supernodal where the factor is dense enough to pay
+// for it, by CHOLMOD's own flops-per-entry rule), below it Eigen's simplicial factorisation: whole
+// flatten jobs, back to back, with CHOLMOD from 30,000 against from 200,000: hemisphere 230k 11.0
+// against 13.4 s, turbineblade 29.6 against 35.2 s, 921.6k even; from 5,000 the camelhead (11k) and
+// beetle (19k) took 15-25 % longer, their pieces' factors being too sparse for CHOLMOD's set-up.
+constexpr std::size_t cholmod_from = 30000;
 
 // A job runs on one worker thread, beside the others: the solver must not start threads of its own.
 // CHOLMOD runs some loops on OpenMP threads and OpenBLAS its dense blocks on pthreads; whichever of
@@ -30,58 +31,92 @@ void keep_solver_on_the_calling_thread() {
   });
 }
 
-}  // namespace
-
-struct PlanarSolver::Factor {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> simplicial;  // below supernodal_from unknowns
-  std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>> supernodal;  // from it on
+// CHOLMOD's workspace and factor, released on every path out.
+struct Cholmod {
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  Cholmod() { cholmod_start(&common); }
+  Cholmod(const Cholmod&) = delete;
+  Cholmod& operator=(const Cholmod&) = delete;
+  ~Cholmod() {
+    cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
 };
 
-PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) : factor_(std::make_unique<Factor>()) {
+bool factorise_by_eigen(const Eigen::SparseMatrix<double>& matrix, PlanarSolver::Factor& factor) {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(matrix);
+  if (ldlt.info() != Eigen::Success) return false;
+  // A = P^T L D L^T P with L unit lower triangular, its strictly lower part stored by columns.
+  const auto& lower = ldlt.matrixL().nestedExpression();
+  const auto n = static_cast<std::size_t>(matrix.rows());
+  factor.column_start.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + n + 1);
+  factor.row.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
+  factor.value.assign(lower.valuePtr(), lower.valuePtr() + lower.nonZeros());
+  const Eigen::VectorXd d = ldlt.vectorD();  // a copy, not a view
+  factor.diagonal.assign(d.begin(), d.end());
+  factor.pivot.resize(n);
+  const auto& order = ldlt.permutationP().indices();
+  for (std::size_t i = 0; i < n; ++i) factor.pivot[static_cast<std::size_t>(order[static_cast<Eigen::Index>(i)])] = static_cast<int>(i);
+  return true;
+}
+
+bool factorise_by_cholmod(Eigen::SparseMatrix<double>& matrix, PlanarSolver::Factor& factor) {
+  keep_solver_on_the_calling_thread();
+  Cholmod cholmod;
+  cholmod.common.print = 0;  // a refusal is ok() == false, not a line on stdout
+  cholmod_sparse upper = Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(matrix));
+  upper.stype = 1;  // symmetric, read from its upper triangle
+  const auto n = static_cast<std::size_t>(matrix.rows());
+  cholmod.factor = cholmod_analyze(&upper, &cholmod.common);
+  if (cholmod.factor == nullptr || !cholmod_factorize(&upper, cholmod.factor, &cholmod.common) ||
+      cholmod.common.status != CHOLMOD_OK || cholmod.factor->minor != n) {
+    return false;
+  }
+  // As a simplicial L D L^T packed by columns (each column's pivot first), copied without the zeros
+  // that supernodes carry, for the solve's own loop: CHOLMOD's supernodal solve calls BLAS once per
+  // supernode, which made the flip-cut rounds' many solves slower than their factorisations.
+  if (!cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, cholmod.factor, &cholmod.common)) return false;
+  const int* start = static_cast<const int*>(cholmod.factor->p);
+  const int* row = static_cast<const int*>(cholmod.factor->i);
+  const double* value = static_cast<const double*>(cholmod.factor->x);
+  const int* perm = static_cast<const int*>(cholmod.factor->Perm);
+  factor.column_start.assign(1, 0);
+  factor.diagonal.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    factor.diagonal[j] = value[start[j]];
+    for (int p = start[j] + 1; p < start[j + 1]; ++p) {
+      if (value[p] == 0.0) continue;
+      factor.row.push_back(row[p]);
+      factor.value.push_back(value[p]);
+    }
+    factor.column_start.push_back(static_cast<int>(factor.row.size()));
+  }
+  factor.pivot.assign(perm, perm + n);
+  return true;
+}
+
+}  // namespace
+
+PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) {
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(entries.size());
   for (const Entry& e : entries) triplets.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
   Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   matrix.setFromTriplets(triplets.begin(), triplets.end());
-  if (n >= supernodal_from) {
-    keep_solver_on_the_calling_thread();
-    factor_->supernodal = std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>>();
-    factor_->supernodal->cholmod().print = 0;  // a refusal is ok() == false, not a line on stderr
-    factor_->supernodal->compute(matrix);
-    ok_ = factor_->supernodal->info() == Eigen::Success;
-  } else {
-    factor_->simplicial.compute(matrix);
-    ok_ = n == 0 || factor_->simplicial.info() == Eigen::Success;
-  }
-  permuted_.resize(n);
+  ok_ = n == 0 || (n < cholmod_from ? factorise_by_eigen(matrix, factor_) : factorise_by_cholmod(matrix, factor_));
+  permuted_.resize(ok_ ? n : 0);
 }
-
-PlanarSolver::~PlanarSolver() = default;
-PlanarSolver::PlanarSolver(PlanarSolver&&) noexcept = default;
-PlanarSolver& PlanarSolver::operator=(PlanarSolver&&) noexcept = default;
 
 void PlanarSolver::solve_in_place(std::span<Vec2> x) {
   const std::size_t n = permuted_.size();
-  if (n == 0) return;
-  if (factor_->supernodal) {
-    // CHOLMOD solves both columns in one pass over its factor.
-    static_assert(sizeof(Vec2) == 2 * sizeof(double));
-    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-    Eigen::Map<Rows> rows(x[0].data(), static_cast<Eigen::Index>(n), 2);
-    const Eigen::MatrixX2d solution = factor_->supernodal->solve(Eigen::MatrixX2d(rows));
-    rows = solution;
-    return;
-  }
-  const auto& ldlt = factor_->simplicial;
-  // A = P^T L D L^T P with L unit lower triangular, its strictly lower part stored by columns.
-  const auto& lower = ldlt.matrixL().nestedExpression();
-  const int* column_start = lower.outerIndexPtr();
-  const int* row = lower.innerIndexPtr();
-  const double* value = lower.valuePtr();
-  const auto diagonal = ldlt.vectorD();
-  const auto& order = ldlt.permutationP().indices();
-  for (std::size_t i = 0; i < n; ++i) permuted_[static_cast<std::size_t>(order[static_cast<Eigen::Index>(i)])] = x[i];
+  const int* column_start = factor_.column_start.data();
+  const int* row = factor_.row.data();
+  const double* value = factor_.value.data();
+  const int* pivot = factor_.pivot.data();
+  const double* diagonal = factor_.diagonal.data();
   Vec2* y = permuted_.data();
+  for (std::size_t k = 0; k < n; ++k) y[k] = x[static_cast<std::size_t>(pivot[k])];
   for (std::size_t j = 0; j < n; ++j) {  // L y' = y
     const Vec2 yj = y[j];
     for (int p = column_start[j]; p < column_start[j + 1]; ++p) {
@@ -91,9 +126,8 @@ void PlanarSolver::solve_in_place(std::span<Vec2> x) {
     }
   }
   for (std::size_t j = 0; j < n; ++j) {  // D y' = y
-    const double d = diagonal[static_cast<Eigen::Index>(j)];
-    y[j][0] /= d;
-    y[j][1] /= d;
+    y[j][0] /= diagonal[j];
+    y[j][1] /= diagonal[j];
   }
   for (std::size_t j = n; j-- > 0;) {  // L^T y' = y
     Vec2 yj = y[j];
@@ -104,7 +138,7 @@ void PlanarSolver::solve_in_place(std::span<Vec2> x) {
     }
     y[j] = yj;
   }
-  for (std::size_t i = 0; i < n; ++i) x[i] = permuted_[static_cast<std::size_t>(order[static_cast<Eigen::Index>(i)])];
+  for (std::size_t k = 0; k < n; ++k) x[static_cast<std::size_t>(pivot[k])] = y[k];
 }
 
 }  // namespace flatcut

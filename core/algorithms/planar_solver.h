@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <span>
 #include <vector>
 
@@ -15,19 +14,25 @@ namespace flatcut {
 
 class PlanarSolver {
  public:
+  // L D L^T of the matrix with its unknowns permuted, L unit lower triangular: column j's entries
+  // below the diagonal are [column_start[j], column_start[j + 1]) of row and value.
+  struct Factor {
+    std::vector<int> column_start, row;
+    std::vector<double> value, diagonal;
+    std::vector<int> pivot;  // the unknown that the k-th pivot eliminates
+  };
+
   struct Entry {
     std::uint32_t row, col;
     double value;  // entries at the same place are summed
   };
 
   // entries: of an n x n symmetric matrix, both triangles given. Factorised in a fill-reducing order:
-  // by Eigen's simplicial LDL^T (approximate minimum degree) below 200,000 unknowns, by CHOLMOD's
-  // supernodal LL^T from there on (its dense blocks on BLAS pay off once the factor has large ones);
-  // ok() tells whether that succeeded (the supernodal one needs the matrix positive definite).
+  // by Eigen's simplicial LDL^T (approximate minimum degree) below 30,000 unknowns, by CHOLMOD from
+  // there on (supernodal LL^T, its dense blocks on BLAS, where the factor is dense enough to pay for
+  // them, else simplicial); ok() tells whether that succeeded (CHOLMOD needs the matrix positive
+  // definite).
   PlanarSolver(std::size_t n, std::span<const Entry> entries);
-  ~PlanarSolver();
-  PlanarSolver(PlanarSolver&&) noexcept;
-  PlanarSolver& operator=(PlanarSolver&&) noexcept;
 
   bool ok() const { return ok_; }
   std::size_t size() const { return permuted_.size(); }
@@ -36,9 +41,8 @@ class PlanarSolver {
   void solve_in_place(std::span<Vec2> x);
 
  private:
-  struct Factor;  // Eigen's, kept out of this header
-  std::unique_ptr<Factor> factor_;
   bool ok_ = false;
+  Factor factor_;
   std::vector<Vec2> permuted_;  // the right-hand side in the factor's order
 };
 

@@ -63,9 +63,9 @@ TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
   for (std::size_t i = 0; i < rhs.size(); ++i) EXPECT_NEAR(second[i][0], ones[i][0], 1e-8) << "row " << i;
 }
 
-TEST(PlanarSolver, SolvesALargeSystemByTheSupernodalFactorisation) {
-  // 202,500 unknowns: past the size from which CHOLMOD factorises.
-  const std::uint32_t n = 450;
+TEST(PlanarSolver, SolvesALargeSystemFactorisedByCholmod) {
+  // 40,000 unknowns: past the size from which CHOLMOD factorises.
+  const std::uint32_t n = 200;
   const auto entries = grid_laplacian(n, 1e-3);
   PlanarSolver solver(n * n, entries);
   ASSERT_TRUE(solver.ok());
@@ -82,8 +82,8 @@ TEST(PlanarSolver, SolvesALargeSystemByTheSupernodalFactorisation) {
 }
 
 TEST(PlanarSolver, ReportsALargeMatrixItCannotFactorise) {
-  // Indefinite (a negative shift): the supernodal Cholesky refuses it.
-  const std::uint32_t n = 450;
+  // Indefinite (a negative shift): CHOLMOD's Cholesky refuses it.
+  const std::uint32_t n = 200;
   EXPECT_FALSE(PlanarSolver(n * n, grid_laplacian(n, -1e-3)).ok());
 }
 
