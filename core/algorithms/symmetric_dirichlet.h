@@ -20,7 +20,12 @@ namespace flatcut {
 
 struct SymmetricDirichletOptions {
   int max_iterations = 100;          // reweighted steps
-  double relative_tolerance = 1e-4;  // stop once a step lowers the energy by less than this fraction
+  // Stop once a step lowers the energy by less than this fraction. The flatten job's final pass relaxes
+  // the springs from where this stops, by steps that crush no triangle, which a loose start blocks:
+  // over five placements of each mesh (the first partial relaxation after 48 to 80 faces), 1e-5 against 1e-4 gave the cow 0.059-0.069 area distortion
+  // against 0.065-0.119, camelhead 0.035-0.046 against 0.042-0.101, Vase 0.060-0.072 against
+  // 0.068-0.095, for about 2.5 times the steps (the cow's job 0.33 -> 0.51 s).
+  double relative_tolerance = 1e-5;
 };
 
 struct SymmetricDirichletReport {
