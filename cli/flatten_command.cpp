@@ -19,8 +19,9 @@ namespace flatcut::cli {
 const char* const flatten_help =
     "usage: flatcut flatten MESH -o RESULT.json [options]\n"
     "Cuts MESH (as 'flatcut cut' does), flattens every piece by the spring-mass energy model, adds cuts\n"
-    "from flipped triangles while any remain (strategy auto or flips), lays the pieces out side by side\n"
-    "at true scale and writes the result document with pattern.vertices and metrics.\n"
+    "from flipped triangles while any remain (strategy auto or flips), splits pieces that overlap\n"
+    "themselves, lays the pieces out side by side at true scale and writes the result document with\n"
+    "pattern.vertices and metrics.\n"
     "options:\n"
     "  -o, --output FILE   where to write the result document ('-' for standard output; required)\n"
     "  --strategy S        curvature (section 4.2 cuts only), flips (disk cuts, then cuts from flipped\n"
@@ -29,6 +30,8 @@ const char* const flatten_help =
     "  --unfold-iterations N  as-rigid-as-possible steps before the spring relaxation (default 30)\n"
     "  --max-iterations N  local-global steps of the final spring relaxation (default 100)\n"
     "  --round-iterations N  spring steps of each flip-cut round's flattening (default 25)\n"
+    "  --max-overlap-cuts N  pieces split where they overlap themselves, at most (default 32; 0 keeps\n"
+    "                      the overlaps)\n"
     "  --no-injective-fallback  keep flips that flip cuts could not clear, instead of removing them\n"
     "                      (untangled in place, or Tutte's embedding relaxed without flipping)\n"
     "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n"
@@ -58,6 +61,8 @@ int run_flatten(std::span<char*> args) {
       options.flattening.unfold_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--max-flip-cuts") {
       options.max_flip_cuts = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
+    } else if (arg == "--max-overlap-cuts") {
+      options.max_overlap_cuts = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--round-iterations") {
       options.round_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {
@@ -96,7 +101,8 @@ int run_flatten(std::span<char*> args) {
       }
     }
     const PatternMetrics& m = result.metrics;
-    std::cerr << mesh.path << ": " << result.cut.cut.seams.size() << " seams (" << result.flip_cuts << " from flips), "
+    std::cerr << mesh.path << ": " << result.cut.cut.seams.size() << " seams (" << result.flip_cuts << " from flips, "
+              << result.overlap_cuts << " splitting overlaps), "
               << result.cut.opened.pieces.size() << " pieces; area distortion " << m.area_distortion
               << ", edge-length distortion " << m.edge_length_distortion << ", " << m.flipped_triangles
               << " flipped triangles, " << m.outline_crossings << " outline crossings; " << result.cut.timings.total << " ms\n";

@@ -5,6 +5,7 @@ add_library(flatcut_core
   algorithms/distance_map.cpp
   algorithms/gaussian_curvature.cpp
   algorithms/open_along_seams.cpp
+  algorithms/overlap_split.cpp
   algorithms/pattern_layout.cpp
   algorithms/pattern_metrics.cpp
   algorithms/planar_solver.cpp

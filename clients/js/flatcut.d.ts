@@ -21,6 +21,7 @@ export interface Params {
   unfold_iterations?: number;
   round_iterations?: number;
   injective_fallback?: boolean;
+  max_overlap_cuts?: number;
 }
 
 export interface JobStatus {
@@ -74,7 +75,7 @@ export interface ResultDocument {
     face_max_strain: number[];
     seam_sides: Record<string, unknown>[];
   };
-  flattening: Record<string, unknown>;
+  flattening: Record<string, unknown> & { flip_cuts: number; injective_pass: boolean; overlap_cuts: number };
   timings_ms: Record<string, number>;
 }
 

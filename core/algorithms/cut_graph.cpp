@@ -19,6 +19,7 @@ const char* to_string(SeamReason reason) {
     case SeamReason::loop_join: return "loop_join";
     case SeamReason::handle: return "handle";
     case SeamReason::flip: return "flip";
+    case SeamReason::overlap: return "overlap";
   }
   return "unknown";
 }

@@ -21,6 +21,7 @@ enum class SeamReason {
   loop_join,    // the shortest cut joining two boundary loops, by the map B' of one loop (section 4.4)
   handle,       // a shortest non-contractible loop through the cuts, one per handle generator
   flip,         // from a region of flipped triangles after a flattening, through it to the cut (section 4.4)
+  overlap,      // across a piece whose pattern overlaps itself, rim to rim, splitting it (overlap_split.h)
 };
 
 const char* to_string(SeamReason reason);

@@ -715,6 +715,7 @@ void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Fl
     if (piece.converged) continue;
     const auto further = PieceSolver(opened, positions, pieces[p], options).relax_further(flattening.uv, pieces_with_flips);
     if (!further) continue;
+    if (piece.iterations == 0) piece.initial_energy = further->initial_energy;  // a fresh report: its layout's energy
     piece.final_energy = further->final_energy;
     piece.iterations += further->iterations;
     piece.converged = further->converged;

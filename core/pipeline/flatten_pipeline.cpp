@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/algorithms/overlap_split.h"
+
 namespace flatcut {
 
 const char* to_string(CutStrategy strategy) {
@@ -62,6 +64,58 @@ std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, cons
   return added;
 }
 
+// The 3D position of every opened vertex.
+std::vector<Vec3> opened_positions(const MeshGraph& graph, const OpenedMesh& opened) {
+  std::vector<Vec3> positions;
+  positions.reserve(opened.source_vertex.size());
+  for (std::uint32_t v : opened.source_vertex) positions.push_back(graph.positions[v]);
+  return positions;
+}
+
+// Splits the pieces of a pattern with no flipped triangle that overlap themselves, then relaxes the
+// halves apart by steps that turn no triangle over, until no piece overlaps itself (no outline edges
+// cross: a flip-free disk whose outline is simple lies flat) or max_overlap_cuts are made.
+void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& options, FlattenJobResult& result) {
+  while (result.metrics.outline_crossings > 0 && result.overlap_cuts < static_cast<std::size_t>(options.max_overlap_cuts)) {
+    const OpenedMesh& opened = result.cut.opened;
+    const CutGraph before = result.cut.cut;
+    const std::size_t added = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
+                                               static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts);
+    if (added == 0) break;
+    OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
+    const bool all_disks = std::all_of(further.pieces.begin(), further.pieces.end(),
+                                       [](const ComponentInfo& p) { return p.euler_characteristic == 1 && p.boundary_loops == 1; });
+    if (!all_disks) {  // cannot happen for rim-to-rim cuts; the pattern is kept rather than broken
+      result.cut.cut = before;
+      break;
+    }
+    // Face k is face k in both openings; a piece that was not split keeps its report, the halves of a
+    // split one start afresh from their part of its layout.
+    Flattening next;
+    next.uv.assign(further.source_vertex.size(), {0.0, 0.0});
+    for (std::size_t f = 0; f < further.faces.size(); ++f) {
+      for (std::size_t k = 0; k < 3; ++k) next.uv[further.faces[f][k]] = result.flattening.uv[opened.faces[f][k]];
+    }
+    std::vector<std::uint32_t> became(opened.pieces.size(), UINT32_MAX);
+    std::vector<bool> split(opened.pieces.size(), false);
+    for (std::size_t f = 0; f < further.faces.size(); ++f) {
+      std::uint32_t& piece = became[opened.piece[f]];
+      if (piece == UINT32_MAX) piece = further.piece[f];
+      if (piece != further.piece[f]) split[opened.piece[f]] = true;
+    }
+    next.pieces.assign(further.pieces.size(), PieceFlattening{});
+    for (std::size_t f = 0; f < further.faces.size(); ++f) {
+      if (!split[opened.piece[f]]) next.pieces[further.piece[f]] = result.flattening.pieces[opened.piece[f]];
+    }
+    result.positions = opened_positions(graph, further);
+    relax_further(further, result.positions, next, options.flattening);
+    result.cut.opened = std::move(further);
+    result.flattening = std::move(next);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
+    result.overlap_cuts += added;
+  }
+}
+
 }  // namespace
 
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options) {
@@ -87,8 +141,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
     control.checkpoint("flatten", 0.05 + 0.85 * static_cast<double>(result.flip_cuts) / std::max(1, options.max_flip_cuts));
     const OpenedMesh& opened = result.cut.opened;
-    result.positions.clear();
-    for (std::uint32_t v : opened.source_vertex) result.positions.push_back(graph.positions[v]);
+    result.positions = opened_positions(graph, opened);
     result.flattening = flatten_pieces(opened, result.positions, round_options, carried_over, settled, further_iterations);
     result.metrics = measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv);
     if (!flip_cuts_wanted || result.metrics.flipped_triangles == 0 ||
@@ -133,6 +186,10 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     remove_flips(result.cut.opened, result.positions, result.flattening, options.flattening);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
     result.injective_pass = true;
+  }
+  if (result.metrics.flipped_triangles == 0) {
+    control.checkpoint("split-overlaps", 0.94);
+    split_overlapping_pieces(graph, options, result);
   }
   control.checkpoint("layout", 0.98);
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);

@@ -1,5 +1,5 @@
 // A flatten job end to end: the cut job, then spring-mass flattening, flip cuts (section 4.4) while
-// flipped triangles remain, layout and metrics.
+// flipped triangles remain, splits of pieces that overlap themselves, layout and metrics.
 #pragma once
 
 #include <optional>
@@ -33,6 +33,8 @@ struct FlattenJobOptions {
   // whole allowance every round) made the cow's job 1.5 times slower and its pattern no better.
   int round_iterations = 25;
   bool injective_fallback = true;  // remove_flips() on the final pattern if flips remain
+  // Pieces split where their pattern overlaps itself (overlap_split.h), at most; 0 keeps the overlaps.
+  int max_overlap_cuts = 32;
   const JobControl* control = nullptr;  // progress and stopping; none by default
 };
 
@@ -43,6 +45,7 @@ struct FlattenJobResult {
   PatternMetrics metrics;
   std::size_t flip_cuts = 0;
   bool injective_pass = false;      // flips remained after the flip cuts; the final pass kept orientation
+  std::size_t overlap_cuts = 0;     // pieces split because they overlapped themselves
   double flatten_ms = 0.0;          // flattening, flip cuts and layout
 };
 

@@ -26,6 +26,7 @@ const std::map<std::string, ParamType, std::less<>> param_types = {
     {"epsilon", ParamType::number},         {"map", ParamType::string},            {"strict", ParamType::boolean},
     {"units", ParamType::string},           {"max_iterations", ParamType::integer}, {"unfold_iterations", ParamType::integer},
     {"injective_fallback", ParamType::boolean}, {"round_iterations", ParamType::integer},
+    {"max_overlap_cuts", ParamType::integer},
 };
 
 ApiError bad_type(const std::string& name, const char* wanted) {
@@ -114,6 +115,8 @@ void apply_params(const nlohmann::json& params, ParsedJob& job) {
       o.flattening.unfold_iterations = whole(name, value, 0, 100000);
     } else if (name == "round_iterations") {
       o.round_iterations = whole(name, value, 0, 100000);
+    } else if (name == "max_overlap_cuts") {
+      o.max_overlap_cuts = whole(name, value, 0, 1024);
     }
   }
 }

@@ -76,6 +76,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
   document["params"]["strategy"] = to_string(options.strategy);
   document["params"]["max_flip_cuts"] = options.max_flip_cuts;
   document["params"]["round_iterations"] = options.round_iterations;
+  document["params"]["max_overlap_cuts"] = options.max_overlap_cuts;
   document["params"]["hinge_springs"] = options.flattening.hinge_springs;
   document["params"]["max_iterations"] = options.flattening.max_iterations;
   document["params"]["relative_tolerance"] = options.flattening.relative_tolerance;
@@ -102,7 +103,10 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
     pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
                       {"iterations", piece.iterations}, {"converged", piece.converged}});
   }
-  document["flattening"] = {{"pieces", pieces}, {"flip_cuts", result.flip_cuts}, {"injective_pass", result.injective_pass}};
+  document["flattening"] = {{"pieces", pieces},
+                            {"flip_cuts", result.flip_cuts},
+                            {"injective_pass", result.injective_pass},
+                            {"overlap_cuts", result.overlap_cuts}};
   document["timings_ms"]["flatten"] = result.flatten_ms;
   document["timings_ms"]["total"] = result.cut.timings.total;
   return document;

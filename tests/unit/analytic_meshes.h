@@ -102,6 +102,22 @@ inline Soup open_cylinder(int rings, int sides, double radius, double height) {
   return soup;
 }
 
+// A flat strip [0, length] x [0, width] in the plane z = 0, `segments` quads long and one wide.
+inline Soup strip(int segments, double length, double width) {
+  Soup soup;
+  for (int i = 0; i <= segments; ++i) {
+    const double s = length * i / segments;
+    soup.add({s, 0.0, 0.0});
+    soup.add({s, width, 0.0});
+  }
+  for (int i = 0; i < segments; ++i) {
+    const std::int64_t a = 2 * i, b = 2 * i + 1, c = 2 * i + 2, d = 2 * i + 3;
+    soup.faces.push_back({a, c, d});
+    soup.faces.push_back({a, d, b});
+  }
+  return soup;
+}
+
 // A torus of `rings` x `sides` quads, genus 1.
 inline Soup torus(int rings, int sides, double major, double minor) {
   Soup soup;

@@ -58,6 +58,28 @@ TEST(FlattenPipeline, CutsLowerTheCowsDistortion) {
   EXPECT_LT(cut.metrics.edge_length_distortion, 0.25 * uncut.metrics.edge_length_distortion);
 }
 
+TEST(FlattenPipeline, SplitsTheCowWhereItsPatternOverlapsItself) {
+  const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
+  FlattenJobOptions keep_overlaps;
+  keep_overlaps.max_overlap_cuts = 0;
+  const FlattenJobResult one_piece = run_flatten_job(cow, keep_overlaps);
+  const FlattenJobResult split = run_flatten_job(cow);
+  ASSERT_EQ(one_piece.cut.opened.pieces.size(), 1u);
+  EXPECT_EQ(one_piece.overlap_cuts, 0u);
+  ASSERT_GT(one_piece.metrics.outline_crossings, 0u);
+  EXPECT_GE(split.overlap_cuts, 1u);
+  EXPECT_EQ(split.cut.opened.pieces.size(), 1 + split.overlap_cuts);  // each split makes one more piece
+  EXPECT_LT(split.metrics.outline_crossings, one_piece.metrics.outline_crossings);
+  EXPECT_EQ(split.metrics.flipped_triangles, 0u);
+  std::size_t overlap_seams = 0;
+  for (const Seam& seam : split.cut.cut.seams) overlap_seams += seam.reason == SeamReason::overlap ? 1 : 0;
+  EXPECT_GE(overlap_seams, split.overlap_cuts);
+  // No crumbs: every piece keeps at least 32 faces.
+  for (const auto& piece : split.cut.opened.pieces) EXPECT_GE(piece.faces, 32u);
+  // The halves are relaxed apart, not left as they were cut.
+  EXPECT_LE(split.metrics.area_distortion, one_piece.metrics.area_distortion * 1.05);
+}
+
 TEST(FlattenPipeline, CurvatureStrategyMakesNoFlipCuts) {
   const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
   FlattenJobOptions options;

@@ -35,12 +35,13 @@ std::string cow_obj() {
 
 TEST(JobRequest, JsonArraysWithParameters) {
   const ParsedJob job = parse_job_request(
-      json_input(std::string(R"({"mesh": )") + triangle_pair + R"(, "params": {"strategy": "curvature", "units": "cm", "max_flip_cuts": 3, "strict": true}})"),
+      json_input(std::string(R"({"mesh": )") + triangle_pair + R"(, "params": {"strategy": "curvature", "units": "cm", "max_flip_cuts": 3, "max_overlap_cuts": 0, "strict": true}})"),
       ReadLimits{});
   EXPECT_EQ(job.soup.vertex_count(), 4u);
   EXPECT_EQ(job.soup.polygon_count(), 2u);
   EXPECT_EQ(job.options.strategy, CutStrategy::curvature);
   EXPECT_EQ(job.options.max_flip_cuts, 3);
+  EXPECT_EQ(job.options.max_overlap_cuts, 0);
   EXPECT_EQ(job.options.cut.intake.mode, IntakeMode::strict);
   EXPECT_EQ(job.units, "cm");
 }
@@ -109,6 +110,8 @@ TEST(JobRequest, ParameterErrorsNameTheParameter) {
   EXPECT_EQ(refusal(with(R"({"max_flip_cuts": 1e12})")), std::make_pair(400, std::string("invalid-parameter-type")));
   EXPECT_EQ(refusal(with(R"({"max_flip_cuts": 100000})")), std::make_pair(422, std::string("invalid-parameter")));
   EXPECT_EQ(refusal(with(R"({"max_flip_cuts": -1})")), std::make_pair(422, std::string("invalid-parameter")));
+  EXPECT_EQ(refusal(with(R"({"max_overlap_cuts": 2000})")), std::make_pair(422, std::string("invalid-parameter")));
+  EXPECT_EQ(refusal(with(R"({"max_overlap_cuts": true})")), std::make_pair(400, std::string("invalid-parameter-type")));
   EXPECT_EQ(refusal(with(R"({"epsilon_ratio": 0})")), std::make_pair(422, std::string("invalid-parameter")));
   EXPECT_EQ(refusal(with(R"({"strategy": "best"})")), std::make_pair(422, std::string("invalid-parameter")));
   EXPECT_EQ(refusal(with(R"({"units": ""})")), std::make_pair(422, std::string("invalid-parameter")));

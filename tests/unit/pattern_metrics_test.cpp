@@ -14,25 +14,9 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-// A strip [0, length] x [0, width] in the plane z = 0, `segments` quads long and one wide.
-testing::Soup strip(int segments, double length, double width) {
-  testing::Soup soup;
-  for (int i = 0; i <= segments; ++i) {
-    const double s = length * i / segments;
-    soup.add({s, 0.0, 0.0});
-    soup.add({s, width, 0.0});
-  }
-  for (int i = 0; i < segments; ++i) {
-    const std::int64_t a = 2 * i, b = 2 * i + 1, c = 2 * i + 2, d = 2 * i + 3;
-    soup.faces.push_back({a, c, d});
-    soup.faces.push_back({a, d, b});
-  }
-  return soup;
-}
-
 class OutlineCrossings : public ::testing::Test {
  protected:
-  OutlineCrossings() : job(run_cut_job(strip(240, 3 * pi, 0.2).polygon_soup())) {
+  OutlineCrossings() : job(run_cut_job(testing::strip(240, 3 * pi, 0.2).polygon_soup())) {
     for (std::uint32_t v : job.opened.source_vertex) positions.push_back(job.graph.positions[v]);
   }
 
