@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <optional>
 #include <queue>
 #include <tuple>
 #include <unordered_map>
@@ -101,104 +100,18 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(const Ope
   return pairs;
 }
 
-// Maximum flow by Dinic's algorithm on an undirected graph (each edge its capacity both ways).
-class MaxFlow {
- public:
-  explicit MaxFlow(std::size_t nodes) : first_(nodes, -1), level_(nodes), next_arc_(nodes) {}
-
-  void add_edge(std::uint32_t a, std::uint32_t b, double capacity) {
-    arcs_.push_back({b, capacity, first_[a]});
-    first_[a] = static_cast<std::int64_t>(arcs_.size() - 1);
-    arcs_.push_back({a, capacity, first_[b]});
-    first_[b] = static_cast<std::int64_t>(arcs_.size() - 1);
-  }
-
-  // Arcs with no more than `negligible` capacity left count as full (rounding would otherwise leave
-  // slivers of capacity to push through, step after step).
-  void run(std::uint32_t source, std::uint32_t sink, double negligible) {
-    negligible_ = negligible;
-    while (levels_from(source, sink)) {
-      for (std::size_t v = 0; v < first_.size(); ++v) next_arc_[v] = first_[v];
-      while (push(source, sink, std::numeric_limits<double>::infinity()) > negligible_) {
-      }
-    }
-  }
-
-  // After run(): the nodes the source still reaches through arcs with capacity left (its side of a
-  // minimum cut).
-  std::vector<bool> source_side(std::uint32_t source) const {
-    std::vector<bool> reached(first_.size(), false);
-    std::vector<std::uint32_t> stack = {source};
-    reached[source] = true;
-    while (!stack.empty()) {
-      const std::uint32_t v = stack.back();
-      stack.pop_back();
-      for (std::int64_t a = first_[v]; a >= 0; a = arcs_[static_cast<std::size_t>(a)].next) {
-        const Arc& arc = arcs_[static_cast<std::size_t>(a)];
-        if (arc.capacity > negligible_ && !reached[arc.to]) reached[arc.to] = true, stack.push_back(arc.to);
-      }
-    }
-    return reached;
-  }
-
- private:
-  struct Arc {
-    std::uint32_t to;
-    double capacity;  // left
-    std::int64_t next;
-  };
-
-  bool levels_from(std::uint32_t source, std::uint32_t sink) {
-    std::fill(level_.begin(), level_.end(), -1);
-    std::queue<std::uint32_t> queue;
-    level_[source] = 0;
-    queue.push(source);
-    while (!queue.empty()) {
-      const std::uint32_t v = queue.front();
-      queue.pop();
-      for (std::int64_t a = first_[v]; a >= 0; a = arcs_[static_cast<std::size_t>(a)].next) {
-        const Arc& arc = arcs_[static_cast<std::size_t>(a)];
-        if (arc.capacity > negligible_ && level_[arc.to] < 0) level_[arc.to] = level_[v] + 1, queue.push(arc.to);
-      }
-    }
-    return level_[sink] >= 0;
-  }
-
-  double push(std::uint32_t v, std::uint32_t sink, double limit) {
-    if (v == sink) return limit;
-    for (std::int64_t& a = next_arc_[v]; a >= 0; a = arcs_[static_cast<std::size_t>(a)].next) {
-      Arc& arc = arcs_[static_cast<std::size_t>(a)];
-      if (arc.capacity <= negligible_ || level_[arc.to] != level_[v] + 1) continue;
-      const double pushed = push(arc.to, sink, std::min(limit, arc.capacity));
-      if (pushed > negligible_) {
-        arc.capacity -= pushed;
-        arcs_[static_cast<std::size_t>(a ^ 1)].capacity += pushed;  // arcs come in pairs
-        return pushed;
-      }
-    }
-    return 0.0;
-  }
-
-  std::vector<std::int64_t> first_;
-  std::vector<Arc> arcs_;
-  std::vector<int> level_;
-  std::vector<std::int64_t> next_arc_;
-  double negligible_ = 0.0;
-};
-
 class PieceSplitter {
  public:
-  PieceSplitter(const MeshGraph& graph, CutGraph& cut, const std::vector<bool>& overlapping) : graph_(graph), cut_(cut) {
-    // The faces' graph across uncut edges, and the faces and vertices on a piece's rim.
+  PieceSplitter(const MeshGraph& graph, const OpenedMesh& opened, CutGraph& cut, const std::vector<bool>& overlapping)
+      : graph_(graph), opened_(opened), cut_(cut) {
+    // The faces' graph across uncut edges, and the faces on a piece's rim.
     neighbours_.resize(graph.face_count());
     rim_face_.assign(graph.face_count(), false);
-    rim_vertex_ = graph.boundary_vertex;
     for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
       const auto [f, g] = graph.edge_faces[e];
       if (graph.boundary_edge[e] || cut.seam_edge[e]) {
         if (f != no_face) rim_face_[f] = true;
         if (g != no_face) rim_face_[g] = true;
-        if (cut.seam_edge[e]) rim_vertex_[graph.edges[e][0]] = rim_vertex_[graph.edges[e][1]] = true;
         continue;
       }
       neighbours_[f].push_back({g, e});
@@ -226,37 +139,35 @@ class PieceSplitter {
   std::uint32_t region(std::uint32_t face) const { return region_[face]; }
   std::size_t region_size(std::uint32_t id) const { return region_size_[id]; }
 
-  // Splits the piece that holds faces f and g (across the cut as it is now) between their overlapping
-  // regions, or between the two faces if one region holds both; false, changing nothing, if they are
-  // apart already or it cannot, or if either part would keep fewer than smallest_part faces or a
-  // hundredth of the piece.
+  // Splits the piece of faces f and g between their overlapping regions, or between the two faces if
+  // one region holds both; false, changing nothing, if it cannot, or if either part would keep fewer
+  // than smallest_part faces or a hundredth of the piece.
   bool split_between(std::uint32_t f, std::uint32_t g) {
-    const std::vector<std::uint32_t> piece = faces_joined_to(f);
-    std::vector<bool> in_piece(graph_.face_count(), false), in_s(graph_.face_count(), false), in_t(graph_.face_count(), false);
-    for (std::uint32_t a : piece) {
-      in_piece[a] = true;
+    const std::uint32_t piece = opened_.piece[f];
+    std::vector<bool> in_s(graph_.face_count(), false), in_t(graph_.face_count(), false);
+    std::size_t piece_faces = 0;
+    for (std::uint32_t a = 0; a < graph_.face_count(); ++a) {
+      if (opened_.piece[a] != piece) continue;
+      ++piece_faces;
       in_s[a] = region_[f] != region_[g] && region_[a] == region_[f];
       in_t[a] = region_[f] != region_[g] && region_[a] == region_[g];
     }
-    if (!in_piece[g]) return false;
     in_s[f] = in_t[g] = true;
     if (!extend_to_rim(in_s, in_t) || !extend_to_rim(in_t, in_s)) return false;
-    const std::vector<bool> side = minimum_cut_side(piece, in_s, in_t);
-    const auto on_side = static_cast<std::size_t>(std::count(side.begin(), side.end(), true));
-    if (std::min(on_side, piece.size() - on_side) < std::max(smallest_part, piece.size() / 100)) return false;
-    std::vector<std::uint32_t> cut_edges;
-    for (std::uint32_t a = 0; a < side.size(); ++a) {
-      if (!side[a]) continue;
-      for (const auto& [b, e] : neighbours_[a]) {
-        if (!side[b]) cut_edges.push_back(e);
-      }
+    const std::vector<std::uint32_t> path = shortest_separating_path(piece, in_s, in_t);
+    if (path.empty()) return false;
+    std::vector<bool> cut_edge(graph_.edge_count(), false);
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) cut_edge[graph_.edge_between(path[i], path[i + 1])] = true;
+    const std::vector<bool> with_f = faces_joined(f, cut_edge);
+    const auto kept = static_cast<std::size_t>(std::count(with_f.begin(), with_f.end(), true));
+    if (with_f[g] || std::min(kept, piece_faces - kept) < std::max(smallest_part, piece_faces / 100)) return false;
+    for (std::uint32_t e = 0; e < graph_.edge_count(); ++e) {
+      if (cut_edge[e]) cut_.seam_edge[e] = true;
     }
-    std::vector<Seam> seams = rim_to_rim_paths(cut_edges);
-    if (seams.empty()) return false;
-    for (Seam& seam : seams) {
-      for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) cut_.seam_edge[graph_.edge_between(seam.vertices[i], seam.vertices[i + 1])] = true;
-      cut_.seams.push_back(std::move(seam));
-    }
+    Seam seam;
+    seam.reason = SeamReason::overlap;
+    seam.vertices = path;
+    cut_.seams.push_back(std::move(seam));
     return true;
   }
 
@@ -291,89 +202,115 @@ class PieceSplitter {
     return false;
   }
 
-  // The faces joined to `face` across uncut edges, in the order they are reached.
-  std::vector<std::uint32_t> faces_joined_to(std::uint32_t face) const {
+  // Per face: whether it is joined to `face` across edges neither cut nor in `cut_edge`.
+  std::vector<bool> faces_joined(std::uint32_t face, const std::vector<bool>& cut_edge) const {
     std::vector<bool> reached(graph_.face_count(), false);
-    std::vector<std::uint32_t> faces = {face};
+    std::vector<std::uint32_t> stack = {face};
     reached[face] = true;
-    for (std::size_t next = 0; next < faces.size(); ++next) {
-      for (const auto& [b, e] : neighbours_[faces[next]]) {
-        if (!reached[b]) reached[b] = true, faces.push_back(b);
-      }
-    }
-    return faces;
-  }
-
-  // The faces on s's side of a minimum cut between s and t through `faces` (a piece), each uncut edge
-  // costing its 3D length.
-  std::vector<bool> minimum_cut_side(const std::vector<std::uint32_t>& faces, const std::vector<bool>& in_s,
-                                     const std::vector<bool>& in_t) const {
-    std::vector<std::uint32_t> local(graph_.face_count(), no_face);
-    for (std::uint32_t k = 0; k < faces.size(); ++k) local[faces[k]] = k;
-    const auto source = static_cast<std::uint32_t>(faces.size()), sink = source + 1;
-    MaxFlow flow(faces.size() + 2);
-    double total = 0.0;
-    for (std::uint32_t a : faces) {
+    while (!stack.empty()) {
+      const std::uint32_t a = stack.back();
+      stack.pop_back();
       for (const auto& [b, e] : neighbours_[a]) {
-        if (a < b) flow.add_edge(local[a], local[b], graph_.edge_length[e]), total += graph_.edge_length[e];
+        if (!reached[b] && !cut_edge[e]) reached[b] = true, stack.push_back(b);
       }
     }
-    const double unbounded = 2 * total + 1;
-    for (std::uint32_t a : faces) {
-      if (in_s[a]) flow.add_edge(source, local[a], unbounded);
-      if (in_t[a]) flow.add_edge(local[a], sink, unbounded);
-    }
-    flow.run(source, sink, 1e-12 * total);
-    const std::vector<bool> reached = flow.source_side(source);
-    std::vector<bool> side(graph_.face_count(), false);
-    for (std::uint32_t a : faces) side[a] = reached[local[a]];
-    return side;
+    return reached;
   }
 
-  // The cut edges as seams, each from a rim vertex to the next one along them; none if some of them do
-  // not lie on such a path (a loop, which would leave a piece that is no disk).
-  std::vector<Seam> rim_to_rim_paths(const std::vector<std::uint32_t>& edges) const {
-    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> at;  // vertex -> its cut edges
-    for (std::uint32_t e : edges) at[graph_.edges[e][0]].push_back(e), at[graph_.edges[e][1]].push_back(e);
-    std::unordered_map<std::uint32_t, bool> used;
-    std::vector<Seam> seams;
-    std::vector<std::uint32_t> starts;
-    for (const auto& [v, incident] : at) {
-      if (rim_vertex_[v]) starts.push_back(v);
-    }
-    std::sort(starts.begin(), starts.end());  // deterministic
-    for (std::uint32_t start : starts) {
-      for (;;) {
-        Seam seam;
-        seam.reason = SeamReason::overlap;
-        seam.vertices = {start};
-        for (std::uint32_t v = start;;) {
-          std::uint32_t step = no_edge;
-          for (std::uint32_t e : at[v]) {
-            if (!used[e]) {
-              step = e;
-              break;
-            }
-          }
-          if (step == no_edge) break;
-          used[step] = true;
-          v = graph_.edges[step][0] == v ? graph_.edges[step][1] : graph_.edges[step][0];
-          seam.vertices.push_back(v);
-          if (rim_vertex_[v]) break;
-        }
-        if (seam.vertices.size() == 1) break;  // no edge left at start
-        if (!rim_vertex_[seam.vertices.back()]) return {};
-        seams.push_back(std::move(seam));
+  // The shortest cut between s and t, both joined to the piece's rim (a disk): by planar duality, the
+  // shortest path along the piece's inner edges from one stretch of the rim between their contacts to
+  // the other, crossing neither (no edge between two of s's faces or two of t's) and touching the rim
+  // only at its ends. Mesh vertices, from end to end; empty if s and t meet the rim alternately (no
+  // single cut parts them) or nothing joins the two stretches.
+  std::vector<std::uint32_t> shortest_separating_path(std::uint32_t piece, const std::vector<bool>& in_s,
+                                                      const std::vector<bool>& in_t) const {
+    const TriMesh& mesh = opened_.topology;
+    // The rim, its edges in order around the piece, each marked by the part its face is in.
+    OpenMesh::SmartHalfedgeHandle start;
+    for (auto h : mesh.halfedges()) {
+      if (h.is_boundary() && opened_.piece[static_cast<std::size_t>(h.opp().face().idx())] == piece) {
+        start = h;
+        break;
       }
     }
-    if (std::any_of(edges.begin(), edges.end(), [&](std::uint32_t e) { return !used[e]; })) return {};
-    return seams;
+    if (!start.is_valid()) return {};
+    enum Mark : std::uint8_t { neither, s_part, t_part };
+    std::vector<OpenMesh::SmartHalfedgeHandle> rim;
+    std::vector<Mark> mark;
+    for (auto h = start; rim.empty() || h != start; h = h.next()) {
+      const auto face = static_cast<std::size_t>(h.opp().face().idx());
+      rim.push_back(h);
+      mark.push_back(in_s[face] ? s_part : in_t[face] ? t_part : neither);
+    }
+    // Rotate so that the rim starts with an edge of s; then it must run s..., t..., with the stretches
+    // between them (edges of neither, possibly none) once on each side.
+    const auto first_s = std::find(mark.begin(), mark.end(), s_part);
+    if (first_s == mark.end() || std::find(mark.begin(), mark.end(), t_part) == mark.end()) return {};
+    const auto shift = first_s - mark.begin();
+    std::rotate(rim.begin(), rim.begin() + shift, rim.end());
+    std::rotate(mark.begin(), mark.begin() + shift, mark.end());
+    // Contacts in order, neither-edges skipped: s to t and t to s once each.
+    std::vector<Mark> contacts;
+    for (Mark m : mark) {
+      if (m != neither && (contacts.empty() || contacts.back() != m)) contacts.push_back(m);
+    }
+    if (contacts.size() > 1 && contacts.front() == contacts.back()) contacts.pop_back();
+    if (contacts.size() != 2) return {};
+    // The two stretches: the vertices from the last s edge to the first t edge, and from the last t
+    // edge back to the first s edge (h runs from h.from() to h.to() along the rim).
+    std::size_t last_s = 0, first_t = 0, last_t = 0;
+    for (std::size_t k = 0; k < mark.size(); ++k) {
+      if (mark[k] == s_part && first_t == 0) last_s = k;
+      if (mark[k] == t_part && first_t == 0) first_t = k;
+      if (mark[k] == t_part) last_t = k;
+    }
+    std::vector<std::int8_t> stretch(mesh.n_vertices(), -1);  // 0 or 1: on that stretch of the rim
+    for (std::size_t k = last_s; k < first_t; ++k) stretch[static_cast<std::size_t>(rim[k].to().idx())] = 0;
+    for (std::size_t k = last_t; k < rim.size(); ++k) stretch[static_cast<std::size_t>(rim[k].to().idx())] = 1;
+    // Dijkstra from stretch 0 to stretch 1 over the piece's inner edges.
+    const auto length = [&](std::uint32_t a, std::uint32_t b) {
+      return distance(graph_.positions[opened_.source_vertex[a]], graph_.positions[opened_.source_vertex[b]]);
+    };
+    std::vector<double> dist(mesh.n_vertices(), std::numeric_limits<double>::infinity());
+    std::vector<std::uint32_t> from(mesh.n_vertices(), UINT32_MAX);
+    using Entry = std::pair<double, std::uint32_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    for (std::uint32_t v = 0; v < mesh.n_vertices(); ++v) {
+      if (stretch[v] == 0) dist[v] = 0.0, queue.push({0.0, v});
+    }
+    std::uint32_t reached = UINT32_MAX;
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (d > dist[v]) continue;
+      if (stretch[v] == 1) {
+        reached = v;
+        break;
+      }
+      const auto vertex = mesh.vertex_handle(static_cast<int>(v));
+      // Only a start may lie on the rim; the path leaves it and meets it again at its end.
+      if (stretch[v] != 0 && mesh.is_boundary(vertex)) continue;
+      for (auto h : mesh.voh_range(vertex)) {
+        if (h.edge().is_boundary()) continue;
+        const auto f = static_cast<std::size_t>(h.face().idx()), g = static_cast<std::size_t>(h.opp().face().idx());
+        if ((in_s[f] && in_s[g]) || (in_t[f] && in_t[g])) continue;  // it would part s or t itself
+        const auto w = static_cast<std::uint32_t>(h.to().idx());
+        if (stretch[w] == 0) continue;
+        const double through = d + length(v, w);
+        if (through < dist[w]) dist[w] = through, from[w] = v, queue.push({through, w});
+      }
+    }
+    if (reached == UINT32_MAX) return {};
+    std::vector<std::uint32_t> path;
+    for (std::uint32_t v = reached; v != UINT32_MAX; v = from[v]) path.push_back(opened_.source_vertex[v]);
+    return path;
   }
 
   const MeshGraph& graph_;
+  const OpenedMesh& opened_;
   CutGraph& cut_;
   std::vector<std::vector<Neighbour>> neighbours_;  // per face, across uncut edges
-  std::vector<bool> rim_face_, rim_vertex_;
+  std::vector<bool> rim_face_;
   std::vector<std::uint32_t> region_;     // per face: its region of overlapping faces, or no_face
   std::vector<std::size_t> region_size_;  // per region: its faces
 };
@@ -391,7 +328,7 @@ std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, s
   const auto pairs = overlapping_pairs(opened, uv);
   std::vector<bool> overlapping(opened.faces.size(), false);
   for (const auto& [f, g] : pairs) overlapping[f] = overlapping[g] = true;
-  std::optional<PieceSplitter> splitter(std::in_place, graph, cut, overlapping);
+  PieceSplitter splitter(graph, opened, cut, overlapping);
   // One candidate per pair of overlapping regions (its first pair of faces), the largest overlaps of
   // each piece first.
   struct Candidate {
@@ -401,8 +338,8 @@ std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, s
   };
   std::map<std::pair<std::uint32_t, std::uint32_t>, Candidate> by_regions;
   for (const auto& [f, g] : pairs) {
-    const std::uint32_t r = splitter->region(f), q = splitter->region(g);
-    const std::size_t faces = splitter->region_size(r) + (r != q ? splitter->region_size(q) : 0);
+    const std::uint32_t r = splitter.region(f), q = splitter.region(g);
+    const std::size_t faces = splitter.region_size(r) + (r != q ? splitter.region_size(q) : 0);
     by_regions.try_emplace({std::min(r, q), std::max(r, q)}, Candidate{opened.piece[f], faces, f, g});
   }
   std::vector<Candidate> candidates;
@@ -410,16 +347,15 @@ std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, s
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return std::tie(a.piece, b.faces, a.f, a.g) < std::tie(b.piece, a.faces, b.f, b.g);
   });
-  // Several splits of a piece on one layout save rounds of relaxing; the splitter is rebuilt on the cut
-  // after each, so that the next one works on the piece's parts.
   std::vector<int> attempts(opened.pieces.size(), 0);
+  std::vector<bool> split(opened.pieces.size(), false);
   std::size_t count = 0;
   for (const Candidate& c : candidates) {
     if (count == budget) break;
-    if (attempts[c.piece]++ == max_attempts_per_piece) continue;
-    if (!splitter->split_between(c.f, c.g)) continue;
-    ++count;
-    splitter.emplace(graph, cut, overlapping);
+    // One split per piece and layout (the opened mesh describes the pieces before this call's cuts);
+    // its other overlaps wait for the halves' own layouts.
+    if (split[c.piece] || attempts[c.piece]++ == max_attempts_per_piece) continue;
+    if (splitter.split_between(c.f, c.g)) split[c.piece] = true, ++count;
   }
   return count;
 }

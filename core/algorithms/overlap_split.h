@@ -1,10 +1,10 @@
 // Splitting pieces that overlap themselves. A pattern with no flipped triangle can still lay a flap of
 // a piece over another part of the same piece (the cut's flaps swing round as they relax), and such a
 // piece cannot be cut from one sheet of cloth. The split is a seam across the piece, from its rim to
-// its rim, that separates the two overlapping parts by the shortest cut: the minimum cut between them
-// in the graph of the piece's faces, each uncut edge weighted by its 3D length. Both parts are first
-// extended to the rim (by the fewest faces), so that the cut runs rim to rim and both halves stay
-// disks. Not in the paper, whose flattening stops at no flipped triangle.
+// its rim, that separates the two overlapping parts by the shortest cut: both parts are first extended
+// to the rim (by the fewest faces), and the cut is then the shortest path along the piece's edges
+// between the two stretches of rim that lie between them (the minimum cut between them, by planar
+// duality), so both halves stay disks. Not in the paper, whose flattening stops at no flipped triangle.
 #pragma once
 
 #include <cstdint>
@@ -23,10 +23,10 @@ namespace flatcut {
 // which it shares no vertex (uv: 2D per opened vertex, every face counter-clockwise).
 std::vector<bool> overlapping_faces(const OpenedMesh& opened, std::span<const Vec2> uv);
 
-// Splits the pieces of `opened` that overlap themselves in `uv`: for the largest pairs of overlapping
-// regions of each piece (a few per piece, all on this layout), adds the seams that separate them
-// (reason `overlap`), at most `budget` splits, and returns how many it made. A pair is left as it is
-// when its regions cannot both reach the rim apart or a part would keep too few faces.
+// Splits the pieces of `opened` that overlap themselves in `uv`, each once, between the largest pair of
+// its overlapping regions that can be parted (a few are tried): adds the seam (reason `overlap`), at
+// most `budget` of them, and returns how many. A pair is left as it is when its regions cannot both
+// reach the rim apart, meet the rim alternately, or a part would keep too few faces.
 std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const Vec2> uv, CutGraph& cut,
                              std::size_t budget);
 
