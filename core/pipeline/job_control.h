@@ -15,8 +15,8 @@ class JobStopped : public Error {
 };
 
 struct JobControl {
-  // Called at each checkpoint with the stage's name ("cut", "flatten", "remove-flips", "layout") and the
-  // job's estimated fraction done, in [0, 1]. May be empty.
+  // Called at each checkpoint with the stage's name ("cut", "flatten", "remove-flips", "split-overlaps",
+  // "layout") and the job's estimated fraction done, in [0, 1]. May be empty.
   std::function<void(std::string_view stage, double fraction)> on_progress;
   // Polled at each checkpoint; true stops the job. May be empty.
   std::function<bool()> stop_requested;
