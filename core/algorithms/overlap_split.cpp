@@ -21,7 +21,7 @@ using Triangle = std::array<Vec2, 3>;
 // crumbs of one to nine triangles (the t-shirt came out in 25 pieces, 19 of them such crumbs).
 constexpr std::size_t smallest_part = 32;
 
-// Pairs of overlapping regions tried per piece and layout.
+// Pairs of overlapping layers tried per piece and layout.
 constexpr int max_attempts_per_piece = 4;
 
 // Whether an edge of t (counter-clockwise) has all of u on its outer side, up to a billionth of its
@@ -102,8 +102,11 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(const Ope
 
 class PieceSplitter {
  public:
-  PieceSplitter(const MeshGraph& graph, const OpenedMesh& opened, CutGraph& cut, const std::vector<bool>& overlapping)
+  PieceSplitter(const MeshGraph& graph, const OpenedMesh& opened, CutGraph& cut,
+                std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs)
       : graph_(graph), opened_(opened), cut_(cut) {
+    std::vector<bool> overlapping(graph.face_count(), false);
+    for (const auto& [f, g] : pairs) overlapping[f] = overlapping[g] = true;
     // The faces' graph across uncut edges, and the faces on a piece's rim.
     neighbours_.resize(graph.face_count());
     rim_face_.assign(graph.face_count(), false);
@@ -117,31 +120,49 @@ class PieceSplitter {
       neighbours_[f].push_back({g, e});
       neighbours_[g].push_back({f, e});
     }
-    // The regions of overlapping faces joined across uncut edges.
-    region_.assign(graph.face_count(), no_face);
+    // Faces that overlap each other lie in different sheets of the pattern, so they are coloured apart,
+    // breadth first over the pairs (a face under two sheets keeps its first colour). A layer is then a
+    // region of overlapping faces of one colour joined across uncut edges: what one split separates.
+    std::vector<std::vector<std::uint32_t>> over(graph.face_count());
+    for (const auto& [f, g] : pairs) over[f].push_back(g), over[g].push_back(f);
+    std::vector<std::int8_t> sheet(graph.face_count(), -1);
     for (std::uint32_t seed = 0; seed < graph.face_count(); ++seed) {
-      if (!overlapping[seed] || region_[seed] != no_face) continue;
-      const auto id = static_cast<std::uint32_t>(region_size_.size());
-      region_size_.push_back(0);
+      if (!overlapping[seed] || sheet[seed] >= 0) continue;
+      std::queue<std::uint32_t> queue;
+      sheet[seed] = 0;
+      queue.push(seed);
+      while (!queue.empty()) {
+        const std::uint32_t a = queue.front();
+        queue.pop();
+        for (std::uint32_t b : over[a]) {
+          if (sheet[b] < 0) sheet[b] = static_cast<std::int8_t>(1 - sheet[a]), queue.push(b);
+        }
+      }
+    }
+    layer_.assign(graph.face_count(), no_face);
+    for (std::uint32_t seed = 0; seed < graph.face_count(); ++seed) {
+      if (!overlapping[seed] || layer_[seed] != no_face) continue;
+      const auto id = static_cast<std::uint32_t>(layer_size_.size());
+      layer_size_.push_back(0);
       std::vector<std::uint32_t> stack = {seed};
-      region_[seed] = id;
+      layer_[seed] = id;
       while (!stack.empty()) {
         const std::uint32_t a = stack.back();
         stack.pop_back();
-        ++region_size_[id];
+        ++layer_size_[id];
         for (const auto& [b, e] : neighbours_[a]) {
-          if (overlapping[b] && region_[b] == no_face) region_[b] = id, stack.push_back(b);
+          if (overlapping[b] && layer_[b] == no_face && sheet[b] == sheet[seed]) layer_[b] = id, stack.push_back(b);
         }
       }
     }
   }
 
-  std::uint32_t region(std::uint32_t face) const { return region_[face]; }
-  std::size_t region_size(std::uint32_t id) const { return region_size_[id]; }
+  std::uint32_t layer(std::uint32_t face) const { return layer_[face]; }
+  std::size_t layer_size(std::uint32_t id) const { return layer_size_[id]; }
 
-  // Splits the piece of faces f and g between their overlapping regions, or between the two faces if
-  // one region holds both; false, changing nothing, if it cannot, or if either part would keep fewer
-  // than smallest_part faces or a hundredth of the piece.
+  // Splits the piece of faces f and g between their layers (between the two faces, if one layer
+  // holds both); false, changing nothing, if it cannot, or if either part would keep fewer than
+  // smallest_part faces or a hundredth of the piece.
   bool split_between(std::uint32_t f, std::uint32_t g) {
     const std::uint32_t piece = opened_.piece[f];
     std::vector<bool> in_s(graph_.face_count(), false), in_t(graph_.face_count(), false);
@@ -149,8 +170,8 @@ class PieceSplitter {
     for (std::uint32_t a = 0; a < graph_.face_count(); ++a) {
       if (opened_.piece[a] != piece) continue;
       ++piece_faces;
-      in_s[a] = region_[f] != region_[g] && region_[a] == region_[f];
-      in_t[a] = region_[f] != region_[g] && region_[a] == region_[g];
+      in_s[a] = layer_[f] != layer_[g] && layer_[a] == layer_[f];
+      in_t[a] = layer_[f] != layer_[g] && layer_[a] == layer_[g];
     }
     in_s[f] = in_t[g] = true;
     if (!extend_to_rim(in_s, in_t) || !extend_to_rim(in_t, in_s)) return false;
@@ -311,8 +332,8 @@ class PieceSplitter {
   CutGraph& cut_;
   std::vector<std::vector<Neighbour>> neighbours_;  // per face, across uncut edges
   std::vector<bool> rim_face_;
-  std::vector<std::uint32_t> region_;     // per face: its region of overlapping faces, or no_face
-  std::vector<std::size_t> region_size_;  // per region: its faces
+  std::vector<std::uint32_t> layer_;     // per face: its layer of overlapping faces, or no_face
+  std::vector<std::size_t> layer_size_;  // per layer: its faces
 };
 
 }  // namespace
@@ -326,24 +347,22 @@ std::vector<bool> overlapping_faces(const OpenedMesh& opened, std::span<const Ve
 std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const Vec2> uv, CutGraph& cut,
                              std::size_t budget) {
   const auto pairs = overlapping_pairs(opened, uv);
-  std::vector<bool> overlapping(opened.faces.size(), false);
-  for (const auto& [f, g] : pairs) overlapping[f] = overlapping[g] = true;
-  PieceSplitter splitter(graph, opened, cut, overlapping);
-  // One candidate per pair of overlapping regions (its first pair of faces), the largest overlaps of
-  // each piece first.
+  PieceSplitter splitter(graph, opened, cut, pairs);
+  // One candidate per pair of overlapping layers (its first pair of faces), the largest of each piece
+  // first.
   struct Candidate {
     std::uint32_t piece;
-    std::size_t faces;  // in its regions
+    std::size_t faces;  // in its layers
     std::uint32_t f, g;
   };
-  std::map<std::pair<std::uint32_t, std::uint32_t>, Candidate> by_regions;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, Candidate> by_layers;
   for (const auto& [f, g] : pairs) {
-    const std::uint32_t r = splitter.region(f), q = splitter.region(g);
-    const std::size_t faces = splitter.region_size(r) + (r != q ? splitter.region_size(q) : 0);
-    by_regions.try_emplace({std::min(r, q), std::max(r, q)}, Candidate{opened.piece[f], faces, f, g});
+    const std::uint32_t r = splitter.layer(f), q = splitter.layer(g);
+    const std::size_t faces = splitter.layer_size(r) + (r != q ? splitter.layer_size(q) : 0);
+    by_layers.try_emplace({std::min(r, q), std::max(r, q)}, Candidate{opened.piece[f], faces, f, g});
   }
   std::vector<Candidate> candidates;
-  for (const auto& [regions, candidate] : by_regions) candidates.push_back(candidate);
+  for (const auto& [layers, candidate] : by_layers) candidates.push_back(candidate);
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return std::tie(a.piece, b.faces, a.f, a.g) < std::tie(b.piece, a.faces, b.f, b.g);
   });
