@@ -105,7 +105,8 @@ int run_flatten(std::span<char*> args) {
               << result.overlap_cuts << " splitting overlaps), "
               << result.cut.opened.pieces.size() << " pieces; area distortion " << m.area_distortion
               << ", edge-length distortion " << m.edge_length_distortion << ", " << m.flipped_triangles
-              << " flipped triangles, " << m.outline_crossings << " outline crossings; " << result.cut.timings.total << " ms\n";
+              << " flipped triangles, " << m.outline_crossings << " outline crossings, overlap share " << m.overlap_share << "; "
+              << result.cut.timings.total << " ms\n";
     return exit_ok;
   } catch (const Error& error) {
     std::cerr << "flatcut: " << mesh.path << ": " << error.what() << '\n';

@@ -8,6 +8,7 @@ add_library(flatcut_core
   algorithms/overlap_split.cpp
   algorithms/pattern_layout.cpp
   algorithms/pattern_metrics.cpp
+  algorithms/pattern_overlaps.cpp
   algorithms/planar_solver.cpp
   algorithms/seam_path.cpp
   algorithms/spring_flattening.cpp

@@ -71,6 +71,7 @@ export interface ResultDocument {
     stretch_l2: number;
     stretch_linf: number;
     outline_crossings: number;  // pairs of outline edges of one piece that cross: 0 = no overlap
+    overlap_share: number;  // of the pattern's area, the part lying over another part of its piece
     face_area_ratio: number[];
     face_max_strain: number[];
     seam_sides: Record<string, unknown>[];

@@ -19,10 +19,6 @@
 
 namespace flatcut {
 
-// Per face of the opened mesh: whether its interior overlaps that of a face of the same piece with
-// which it shares no vertex (uv: 2D per opened vertex, every face counter-clockwise).
-std::vector<bool> overlapping_faces(const OpenedMesh& opened, std::span<const Vec2> uv);
-
 // Splits the pieces of `opened` that overlap themselves in `uv`, each once, between the largest pair of
 // its overlapping layers that can be parted (a few are tried): adds the seam (reason `overlap`), at
 // most `budget` of them, and returns how many. A layer is a region of overlapping faces joined across

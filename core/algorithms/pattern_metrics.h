@@ -9,6 +9,8 @@
 //   outline_crossings      = pairs of outline (boundary) edges of the same piece that cross in the
 //     pattern: a piece with none lies in the plane without overlapping itself, which no flipped
 //     triangle does not imply (a flap can fold over the rest with every triangle kept positive).
+//   overlap_share          = sum over pairs of faces of one piece that share no vertex of the area
+//     they share in the pattern, / sum |A_2D|: how much of the pattern lies over itself.
 // plus per-face area ratio A_2D / A_3D and maximum edge strain (for heat maps), and for every seam the
 // 2D lengths of its two sides, which a sewer joins.
 #pragma once
@@ -38,6 +40,7 @@ struct PatternMetrics {
   double stretch_l2 = 0.0;
   double stretch_linf = 0.0;
   std::size_t outline_crossings = 0;
+  double overlap_share = 0.0;
   std::vector<double> face_area_ratio;   // per face
   std::vector<double> face_max_strain;   // per face
   std::vector<bool> face_flipped;        // per face

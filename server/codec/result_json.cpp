@@ -95,6 +95,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
                          {"stretch_l2", m.stretch_l2},
                          {"stretch_linf", std::isfinite(m.stretch_linf) ? nlohmann::json(m.stretch_linf) : nlohmann::json(nullptr)},
                          {"outline_crossings", m.outline_crossings},
+                         {"overlap_share", m.overlap_share},
                          {"face_area_ratio", m.face_area_ratio},
                          {"face_max_strain", m.face_max_strain},
                          {"seam_sides", seam_sides}};

@@ -11,6 +11,7 @@
 
 #include "core/algorithms/cut_graph.h"
 #include "core/mesh/intake.h"
+#include "core/mesh/vector_math.h"
 #include "core/mesh/polygon_soup.h"
 #include "core/pipeline/cut_pipeline.h"
 
@@ -116,6 +117,14 @@ inline Soup strip(int segments, double length, double width) {
     soup.faces.push_back({a, d, b});
   }
   return soup;
+}
+
+// Where the strip's point (s, t) goes when the strip is laid along a spiral: angle s, radius growing by
+// 0.1 a turn, its width running inwards so that every triangle stays counter-clockwise. A strip 0.2
+// wide and 1.5 turns long runs over itself for half a turn: its ends lie over its middle.
+inline Vec2 on_spiral(double s, double t) {
+  const double radius = 1.2 - t + 0.1 * s / (2 * std::numbers::pi);
+  return {radius * std::cos(s), radius * std::sin(s)};
 }
 
 // A torus of `rings` x `sides` quads, genus 1.

@@ -1,10 +1,12 @@
 // `flatcut flatten`: the metrics it writes are what their definitions give on the pattern it writes,
-// recomputed here from the file alone (outline crossings included), and the cuts lower the distortion
-// (the paper's Fig. 8).
+// recomputed here from the file alone (outline crossings and overlap share included), and the cuts
+// lower the distortion (the paper's Fig. 8).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -106,6 +108,56 @@ TEST(CliFlatten, OutlineCrossingsAreRecomputedFromTheFile) {
     }
   }
   EXPECT_EQ(doc["metrics"]["outline_crossings"].get<std::size_t>(), crossings);
+}
+
+TEST(CliFlatten, OverlapShareIsRecomputedFromTheFile) {
+  // The cow's pattern: every pair of faces of one piece that share no vertex, their triangles
+  // intersected by clipping one against the other's three edges, by brute force.
+  const nlohmann::json doc = flatten_document(std::string(FLATCUT_TEST_DATA) + "/cow.obj", "");
+  const auto& faces = doc["pattern"]["faces"];
+  const auto& piece = doc["pattern"]["piece"];
+  const auto& uv = doc["pattern"]["vertices"];
+  using Point = std::array<double, 2>;
+  const auto corner = [&](std::size_t f, std::size_t k) { return Point{uv[faces[f][k].get<std::size_t>()][0].get<double>(), uv[faces[f][k].get<std::size_t>()][1].get<double>()}; };
+  const auto cross = [](Point p, Point q, Point r) { return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]); };
+  std::vector<std::array<Point, 3>> triangle(faces.size());
+  std::vector<std::array<double, 4>> box(faces.size());
+  double total = 0.0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t k = 0; k < 3; ++k) triangle[f][k] = corner(f, k);
+    const auto& t = triangle[f];
+    box[f] = {std::min({t[0][0], t[1][0], t[2][0]}), std::max({t[0][0], t[1][0], t[2][0]}),
+              std::min({t[0][1], t[1][1], t[2][1]}), std::max({t[0][1], t[1][1], t[2][1]})};
+    total += 0.5 * std::abs(cross(t[0], t[1], t[2]));
+  }
+  double shared = 0.0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t g = f + 1; g < faces.size(); ++g) {
+      if (piece[f] != piece[g] || box[f][1] <= box[g][0] || box[g][1] <= box[f][0] || box[f][3] <= box[g][2] || box[g][3] <= box[f][2]) continue;
+      bool shares_vertex = false;
+      for (std::size_t i = 0; i < 3; ++i) {
+        for (std::size_t j = 0; j < 3; ++j) shares_vertex = shares_vertex || faces[f][i] == faces[g][j];
+      }
+      if (shares_vertex) continue;
+      std::vector<Point> polygon(triangle[f].begin(), triangle[f].end());
+      for (std::size_t k = 0; k < 3 && !polygon.empty(); ++k) {
+        const Point p = triangle[g][k], q = triangle[g][(k + 1) % 3];
+        std::vector<Point> kept;
+        for (std::size_t i = 0; i < polygon.size(); ++i) {
+          const Point a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+          const double sa = cross(p, q, a), sb = cross(p, q, b);
+          if (sa >= 0) kept.push_back(a);
+          if ((sa >= 0) != (sb >= 0)) kept.push_back({a[0] + sa / (sa - sb) * (b[0] - a[0]), a[1] + sa / (sa - sb) * (b[1] - a[1])});
+        }
+        polygon = kept;
+      }
+      double twice = 0.0;
+      for (std::size_t i = 0; i < polygon.size(); ++i) twice += polygon[i][0] * polygon[(i + 1) % polygon.size()][1] - polygon[i][1] * polygon[(i + 1) % polygon.size()][0];
+      shared += 0.5 * std::abs(twice);
+    }
+  }
+  EXPECT_GT(shared, 0.0);  // README: small overlaps are left
+  EXPECT_NEAR(doc["metrics"]["overlap_share"].get<double>(), shared / total, 1e-9);
 }
 
 TEST(CliFlatten, CutsLowerTheHemispheresDistortion) {

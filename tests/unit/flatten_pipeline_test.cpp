@@ -70,6 +70,9 @@ TEST(FlattenPipeline, SplitsTheCowWhereItsPatternOverlapsItself) {
   EXPECT_GE(split.overlap_cuts, 1u);
   EXPECT_EQ(split.cut.opened.pieces.size(), 1 + split.overlap_cuts);  // each split makes one more piece
   EXPECT_LT(split.metrics.outline_crossings, one_piece.metrics.outline_crossings);
+  // The area lying over itself falls from 5 % of the pattern to under half a percent (README).
+  EXPECT_GT(one_piece.metrics.overlap_share, 0.02);
+  EXPECT_LT(split.metrics.overlap_share, 0.2 * one_piece.metrics.overlap_share);
   EXPECT_EQ(split.metrics.flipped_triangles, 0u);
   std::size_t overlap_seams = 0;
   for (const Seam& seam : split.cut.cut.seams) overlap_seams += seam.reason == SeamReason::overlap ? 1 : 0;

@@ -2,6 +2,7 @@
 // (every triangle counter-clockwise) has its ends over its middle; the shortest split is one edge
 // across the strip, after which neither half overlaps itself in the same layout.
 #include "core/algorithms/overlap_split.h"
+#include "core/algorithms/pattern_overlaps.h"
 
 #include <gtest/gtest.h>
 
@@ -17,12 +18,6 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 constexpr double width = 0.2;
 
-// Angle s, radius growing by 0.1 a turn: the strip runs over itself for half a turn.
-Vec2 on_spiral(double s, double t) {
-  const double radius = 1.2 - t + 0.1 * s / (2 * pi);
-  return {radius * std::cos(s), radius * std::sin(s)};
-}
-
 class OverlapSplit : public ::testing::Test {
  protected:
   OverlapSplit() : job(run_cut_job(testing::strip(240, 3 * pi, width).polygon_soup())) {}
@@ -36,26 +31,10 @@ class OverlapSplit : public ::testing::Test {
   CutJobResult job;
 };
 
-TEST_F(OverlapSplit, FindsTheFacesThatOverlap) {
-  const auto straight = overlapping_faces(job.opened, layout(job.opened, [](double s, double t) { return Vec2{s, t}; }));
-  EXPECT_EQ(std::count(straight.begin(), straight.end(), true), 0);
-  const auto spiral = overlapping_faces(job.opened, layout(job.opened, on_spiral));
-  // Overlapping faces lie in the first half turn and in the last one, and nowhere between.
-  std::size_t first = 0, last = 0;
-  for (std::uint32_t f = 0; f < spiral.size(); ++f) {
-    if (!spiral[f]) continue;
-    const double s = job.graph.positions[job.graph.faces[f][0]][0];
-    EXPECT_TRUE(s < pi + 0.1 || s > 2 * pi - 0.1) << "face " << f << " at s = " << s;
-    (s < 1.5 * pi ? first : last) += 1;
-  }
-  EXPECT_GT(first, 10u);
-  EXPECT_GT(last, 10u);
-}
-
 TEST_F(OverlapSplit, SplitsAcrossTheStripByOneEdge) {
   CutGraph cut = job.cut;
   const std::size_t seams_before = cut.seams.size();
-  ASSERT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, on_spiral), cut, 8), 1u);
+  ASSERT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, testing::on_spiral), cut, 8), 1u);
   ASSERT_EQ(cut.seams.size(), seams_before + 1);
   const Seam& seam = cut.seams.back();
   EXPECT_EQ(seam.reason, SeamReason::overlap);
@@ -72,7 +51,7 @@ TEST_F(OverlapSplit, SplitsAcrossTheStripByOneEdge) {
     EXPECT_EQ(piece.euler_characteristic, 1);
     EXPECT_EQ(piece.boundary_loops, 1u);
   }
-  const auto overlapping = overlapping_faces(split, layout(split, on_spiral));
+  const auto overlapping = overlapping_faces(split, layout(split, testing::on_spiral));
   EXPECT_EQ(std::count(overlapping.begin(), overlapping.end(), true), 0);
 }
 
@@ -81,7 +60,7 @@ TEST_F(OverlapSplit, LeavesAPieceThatLiesFlat) {
   EXPECT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, [](double s, double t) { return Vec2{s, t}; }), cut, 8), 0u);
   EXPECT_EQ(cut.seams.size(), job.cut.seams.size());
   // Nor does it split anything with no budget.
-  EXPECT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, on_spiral), cut, 0), 0u);
+  EXPECT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, testing::on_spiral), cut, 0), 0u);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// Outline crossings: a flat strip laid out straight has none; laid along a spiral of one and a half
-// turns, every triangle keeps its orientation but the strip's ends lie over its middle.
+// Outline crossings and overlap share: a flat strip laid out straight has none; laid along a spiral of
+// one and a half turns, every triangle keeps its orientation but the strip's ends lie over its middle.
 #include "core/algorithms/pattern_metrics.h"
 
 #include <gtest/gtest.h>
@@ -43,19 +43,22 @@ TEST_F(OutlineCrossings, NoneWhereThePieceLiesFlat) {
   });
   EXPECT_EQ(bent.flipped_triangles, 0u);
   EXPECT_EQ(bent.outline_crossings, 0u);
+  EXPECT_EQ(straight.overlap_share, 0.0);
+  EXPECT_EQ(bent.overlap_share, 0.0);
 }
 
 TEST_F(OutlineCrossings, CountedWhereThePieceOverlapsItselfWithoutAFlip) {
-  // Angle s, radius growing by 0.1 a turn: the strip (0.2 wide) runs over itself for half a turn.
-  const PatternMetrics spiral = measure([](double s, double t) {
-    const double radius = 1.2 - t + 0.1 * s / (2 * pi);
-    return Vec2{radius * std::cos(s), radius * std::sin(s)};
-  });
+  const PatternMetrics spiral = measure(testing::on_spiral);
   EXPECT_EQ(spiral.flipped_triangles, 0u);
   // The start's end edge (radius 1 to 1.2) crosses the inner rim of the second turn (radius 1.1 at
   // angle 2 pi), and the finish's end edge (1.15 to 1.35 at 3 pi) the outer rim of the first turn
   // (1.25 at pi): one crossing each, nothing else meets.
   EXPECT_EQ(spiral.outline_crossings, 2u);
+  // The first half turn (radii 1 to 1.2, growing by 0.05) lies under the last one (1.1 to 1.3): a band
+  // 0.1 wide, the integral of 0.1 (1.15 + 0.1 s / 2 pi) over s in [0, pi], 0.36913, of the strip's
+  // 0.2 (1.1 + 0.1 s / 2 pi) over [0, 3 pi], 2.21478: a share of exactly 1/6 (the chords of 240
+  // segments move it by far less than the tolerance).
+  EXPECT_NEAR(spiral.overlap_share, 1.0 / 6.0, 0.002);
 }
 
 }  // namespace
