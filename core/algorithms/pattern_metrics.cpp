@@ -72,7 +72,7 @@ std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Ve
 }  // namespace
 
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
-                               std::span<const Vec3> positions, std::span<const Vec2> uv) {
+                               std::span<const Vec3> positions, std::span<const Vec2> uv, bool with_overlap_share) {
   PatternMetrics metrics;
   const std::size_t face_count = opened.faces.size();
   metrics.face_area_ratio.resize(face_count);
@@ -134,13 +134,15 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   }
   metrics.edge_length_distortion = length_total > 0 ? length_error / length_total : 0.0;
   metrics.outline_crossings = count_outline_crossings(opened, uv);
-  double area_2d_total = 0.0;
-  for (const auto& c : opened.faces) {
-    area_2d_total += 0.5 * std::abs((uv[c[1]][0] - uv[c[0]][0]) * (uv[c[2]][1] - uv[c[0]][1]) -
-                                    (uv[c[1]][1] - uv[c[0]][1]) * (uv[c[2]][0] - uv[c[0]][0]));
+  if (with_overlap_share) {
+    double area_2d_total = 0.0;
+    for (const auto& c : opened.faces) {
+      area_2d_total += 0.5 * std::abs((uv[c[1]][0] - uv[c[0]][0]) * (uv[c[2]][1] - uv[c[0]][1]) -
+                                      (uv[c[1]][1] - uv[c[0]][1]) * (uv[c[2]][0] - uv[c[0]][0]));
+    }
+    const double shared = shared_area(opened, uv, overlapping_face_pairs(opened, uv));
+    metrics.overlap_share = area_2d_total > 0 ? shared / area_2d_total : 0.0;
   }
-  const double shared = shared_area(opened, uv, overlapping_face_pairs(opened, uv));
-  metrics.overlap_share = area_2d_total > 0 ? shared / area_2d_total : 0.0;
 
   // Seam sides: an edge a -> b of a seam has a face on each side; the face that runs a -> b is on the
   // left. Its opened copies of a and b give that side's 2D length.

@@ -48,8 +48,10 @@ struct PatternMetrics {
 };
 
 // positions: 3D per opened vertex; uv: 2D per opened vertex. graph and cut: the mesh the opened mesh
-// came from and its seams.
+// came from and its seams. with_overlap_share false leaves overlap_share at 0: the search for
+// overlapping faces was a tenth of the cow's job when every flip-cut round, which looks only at
+// flips, measured it.
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
-                               std::span<const Vec3> positions, std::span<const Vec2> uv);
+                               std::span<const Vec3> positions, std::span<const Vec2> uv, bool with_overlap_share = true);
 
 }  // namespace flatcut

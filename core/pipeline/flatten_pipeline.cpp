@@ -111,7 +111,7 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
     relax_further(further, result.positions, next, options.flattening);
     result.cut.opened = std::move(further);
     result.flattening = std::move(next);
-    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
     result.overlap_cuts += added;
   }
 }
@@ -143,7 +143,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     const OpenedMesh& opened = result.cut.opened;
     result.positions = opened_positions(graph, opened);
     result.flattening = flatten_pieces(opened, result.positions, round_options, carried_over, settled, further_iterations);
-    result.metrics = measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv);
+    result.metrics = measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv, false);
     if (!flip_cuts_wanted || result.metrics.flipped_triangles == 0 ||
         result.flip_cuts >= static_cast<std::size_t>(options.max_flip_cuts)) {
       break;
@@ -178,13 +178,13 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     // whole allowance goes to them here.
     control.checkpoint("flatten", 0.9);
     relax_further(result.cut.opened, result.positions, result.flattening, options.flattening);
-    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
   }
   if (result.metrics.flipped_triangles > 0 && options.injective_fallback) {
     // Flip cuts could not clear every flip.
     control.checkpoint("remove-flips", 0.9);
     remove_flips(result.cut.opened, result.positions, result.flattening, options.flattening);
-    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
     result.injective_pass = true;
   }
   if (result.metrics.flipped_triangles == 0) {
@@ -192,6 +192,8 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     split_overlapping_pieces(graph, options, result);
   }
   control.checkpoint("layout", 0.98);
+  // The final pattern's metrics in full; the pieces' layout moves each rigidly, which changes none.
+  result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
   result.flatten_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.cut.timings.total += result.flatten_ms;
