@@ -1,12 +1,10 @@
 #include "core/algorithms/overlap_split.h"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <map>
 #include <queue>
 #include <tuple>
-#include <unordered_map>
 #include <utility>
 
 #include "core/algorithms/pattern_overlaps.h"
