@@ -31,7 +31,7 @@ add_library(flatcut_core
 )
 target_include_directories(flatcut_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-# Large sparse systems are factorised by CHOLMOD's supernodal Cholesky, whose dense blocks run on the
+# Sparse systems from 30,000 unknowns are factorised by CHOLMOD (supernodal where it pays), whose dense blocks run on the
 # system's BLAS (OpenBLAS from install-deps.sh).
 find_package(CHOLMOD REQUIRED)
 target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD flatcut_warnings)

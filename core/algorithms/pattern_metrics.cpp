@@ -78,7 +78,7 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   metrics.face_area_ratio.resize(face_count);
   metrics.face_max_strain.assign(face_count, 0.0);
   metrics.face_flipped.assign(face_count, false);
-  double area_3d_total = 0.0, area_error = 0.0, l2_sum = 0.0;
+  double area_3d_total = 0.0, area_2d_total = 0.0, area_error = 0.0, l2_sum = 0.0;
   for (std::size_t f = 0; f < face_count; ++f) {
     const auto& c = opened.faces[f];
     const Vec3 &p0 = positions[c[0]], &p1 = positions[c[1]], &p2 = positions[c[2]];
@@ -90,6 +90,7 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
     metrics.flipped_triangles += metrics.face_flipped[f] ? 1 : 0;
     const double area_2d = std::abs(signed_area_2d);
     area_3d_total += area_3d;
+    area_2d_total += area_2d;
     area_error += std::abs(area_2d - area_3d);
     metrics.face_area_ratio[f] = area_3d > 0 ? area_2d / area_3d : 0.0;
     // Sander's stretch: the Jacobian of pattern -> surface, S_s and S_t (columns), from the 2D corners.
@@ -135,11 +136,6 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   metrics.edge_length_distortion = length_total > 0 ? length_error / length_total : 0.0;
   metrics.outline_crossings = count_outline_crossings(opened, uv);
   if (with_overlap_share) {
-    double area_2d_total = 0.0;
-    for (const auto& c : opened.faces) {
-      area_2d_total += 0.5 * std::abs((uv[c[1]][0] - uv[c[0]][0]) * (uv[c[2]][1] - uv[c[0]][1]) -
-                                      (uv[c[1]][1] - uv[c[0]][1]) * (uv[c[2]][0] - uv[c[0]][0]));
-    }
     const double shared = shared_area(opened, uv, overlapping_face_pairs(opened, uv));
     metrics.overlap_share = area_2d_total > 0 ? shared / area_2d_total : 0.0;
   }

@@ -35,11 +35,10 @@ bool triangles_overlap(const Triangle& t, const Triangle& u) {
   return !separated_by_an_edge_of(t, u) && !separated_by_an_edge_of(u, t);
 }
 
-// The pairs (f, g), f < g, of faces of one piece that share no vertex and overlap, in order, found
-// through a uniform grid of cells the size of the mean 2D edge; a pair is tested in the first cell
-// both faces' bounding boxes cover.
 }  // namespace
 
+// Through a uniform grid of cells the size of the mean 2D edge: a pair is tested in the first cell
+// both faces' bounding boxes cover.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_face_pairs(const OpenedMesh& opened, std::span<const Vec2> uv) {
   const std::size_t face_count = opened.faces.size();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;

@@ -59,8 +59,8 @@ Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positi
 // none below a tenth of its 3D area (so none is crushed to a sliver); a piece
 // with flipped triangles by free steps, or, unless `pieces_with_flips`, not at all (remove_flips()
 // relaxes those itself). Adds to each piece's iterations and keeps its initial energy (a report with no
-// iteration yet takes its layout's). The flatten
-// job's step after flip-cut rounds that were relaxed only partly.
+// iteration yet takes its layout's). The flatten job's step after flip-cut rounds that were relaxed
+// only partly, and for the halves of a piece split where it overlapped itself.
 void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
                    const FlatteningOptions& options = {}, bool pieces_with_flips = true);
 
