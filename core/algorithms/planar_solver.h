@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "core/algorithms/huge_page_allocator.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {
@@ -17,9 +18,9 @@ class PlanarSolver {
   // L D L^T of the matrix with its unknowns permuted, L unit lower triangular: column j's entries
   // below the diagonal are [column_start[j], column_start[j + 1]) of row and value.
   struct Factor {
-    std::vector<int> column_start, row;
-    std::vector<double> value, diagonal;
-    std::vector<int> pivot;  // the unknown that the k-th pivot eliminates
+    HugePageVector<int> column_start, row;
+    HugePageVector<double> value, diagonal;
+    HugePageVector<int> pivot;  // the unknown that the k-th pivot eliminates
   };
 
   struct Entry {

@@ -40,6 +40,20 @@ std::vector<Vec2> times(const std::vector<PlanarSolver::Entry>& entries, const s
   return product;
 }
 
+// The largest residual |A x - b| of the solver's solution x for a varied right-hand side b.
+double worst_residual(PlanarSolver& solver, const std::vector<PlanarSolver::Entry>& entries) {
+  std::vector<Vec2> rhs(solver.size());
+  for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = {std::cos(0.01 * static_cast<double>(i)), static_cast<double>(i % 5) - 2.0};
+  std::vector<Vec2> x = rhs;
+  solver.solve_in_place(x);
+  const std::vector<Vec2> product = times(entries, x);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < rhs.size(); ++i) {
+    worst = std::max({worst, std::abs(product[i][0] - rhs[i][0]), std::abs(product[i][1] - rhs[i][1])});
+  }
+  return worst;
+}
+
 TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
   const std::uint32_t n = 30;
   const auto entries = grid_laplacian(n, 1e-3);
@@ -64,21 +78,30 @@ TEST(PlanarSolver, SolvesBothCoordinatesOfAGridLaplacian) {
 }
 
 TEST(PlanarSolver, SolvesALargeSystemFactorisedByCholmod) {
-  // 40,000 unknowns: past the size from which CHOLMOD factorises.
+  // 40,000 unknowns of a grid: past the size from which CHOLMOD factorises, in supernodes.
   const std::uint32_t n = 200;
   const auto entries = grid_laplacian(n, 1e-3);
   PlanarSolver solver(n * n, entries);
   ASSERT_TRUE(solver.ok());
-  std::vector<Vec2> rhs(n * n);
-  for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = {std::cos(0.01 * static_cast<double>(i)), static_cast<double>(i % 5) - 2.0};
-  std::vector<Vec2> x = rhs;
-  solver.solve_in_place(x);
-  const std::vector<Vec2> product = times(entries, x);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < rhs.size(); ++i) {
-    worst = std::max({worst, std::abs(product[i][0] - rhs[i][0]), std::abs(product[i][1] - rhs[i][1])});
+  EXPECT_LT(worst_residual(solver, entries), 1e-8);
+}
+
+TEST(PlanarSolver, SolvesALargeChainFactorisedByCholmodSimplicially) {
+  // 40,000 unknowns in a chain: too sparse a factor for CHOLMOD's supernodes, so its simplicial branch.
+  const std::uint32_t n = 40000;
+  std::vector<PlanarSolver::Entry> entries;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    entries.push_back({i, i, 1e-3});
+    if (i + 1 == n) continue;
+    const double weight = 1.0 + 0.5 * std::sin(0.001 * i);
+    entries.push_back({i, i, weight});
+    entries.push_back({i + 1, i + 1, weight});
+    entries.push_back({i, i + 1, -weight});
+    entries.push_back({i + 1, i, -weight});
   }
-  EXPECT_LT(worst, 1e-8);
+  PlanarSolver solver(n, entries);
+  ASSERT_TRUE(solver.ok());
+  EXPECT_LT(worst_residual(solver, entries), 1e-8);
 }
 
 TEST(PlanarSolver, ReportsALargeMatrixItCannotFactorise) {

@@ -1,0 +1,41 @@
+// Large arrays in transparent huge pages. A page fault on this VM costs microseconds, and each
+// factorisation of a large piece writes hundreds of megabytes of fresh memory: on the 230k-triangle
+// hemisphere the job took 363,000 faults in 4 KiB pages, most of them in the factorisations, and
+// about a fifth of its time. The kernel gives 2 MiB pages only where asked (Debian's default is
+// `madvise`), hence the advice; the factor's arrays and CHOLMOD's own allocations take it.
+#pragma once
+
+#include <cstddef>
+#include <new>
+#include <vector>
+
+namespace flatcut {
+
+// Asks for huge pages across the whole 2 MiB pages inside [block, block + bytes), if the block is
+// large enough to hold some; before the block is first written, so that its faults come 2 MiB at a
+// time. Harmless where the kernel has no huge pages to give.
+void advise_huge_pages(void* block, std::size_t bytes);
+
+// For std::vector: operator new and delete, with advise_huge_pages() on each allocation.
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}
+  T* allocate(std::size_t count) {
+    void* block = ::operator new(count * sizeof(T));
+    advise_huge_pages(block, count * sizeof(T));
+    return static_cast<T*>(block);
+  }
+  void deallocate(T* block, std::size_t) { ::operator delete(block); }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
+};
+
+template <class T>
+using HugePageVector = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace flatcut
