@@ -4,7 +4,7 @@ add_library(flatcut_core
   algorithms/cut_graph.cpp
   algorithms/distance_map.cpp
   algorithms/gaussian_curvature.cpp
-  algorithms/huge_page_allocator.cpp
+  algorithms/huge_pages.cpp
   algorithms/open_along_seams.cpp
   algorithms/overlap_split.cpp
   algorithms/pattern_layout.cpp

@@ -1,15 +1,16 @@
 #include "core/algorithms/planar_solver.h"
 
+#include "core/algorithms/huge_pages.h"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
 #include <dlfcn.h>
 
-#include <algorithm>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
-#include <numeric>
 
 namespace flatcut {
 namespace {
@@ -56,7 +57,7 @@ void set_up_cholmod() {
   });
 }
 
-// CHOLMOD's workspace and factor, released on every path out.
+// CHOLMOD's workspace and factor, released with it.
 struct Cholmod {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
@@ -69,91 +70,89 @@ struct Cholmod {
   }
 };
 
-bool factorise_by_eigen(const Eigen::SparseMatrix<double>& matrix, PlanarSolver::Factor& factor) {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(matrix);
-  if (ldlt.info() != Eigen::Success) return false;
+}  // namespace
+
+// The factor where the library left it, read by the solve's own loop: L's column k (k-th pivot) has
+// `below` entries under its diagonal, values from values[value_start] in rows from rows[row_start].
+// A supernodal factor's columns share their rows (one dense block per supernode), so the solve reads
+// an index per row of a supernode, not per entry; CHOLMOD's own supernodal solve calls BLAS once per
+// supernode, which made the flip-cut rounds' many solves slower than their factorisations, and
+// copying the factor into one layout first touched it all again (on large meshes, a tenth of the job
+// in page faults).
+struct PlanarSolver::Factor {
+  struct Column {
+    int value_start, row_start, below;
+  };
+  bool is_ll = false;          // L L^T, L's diagonal in `diagonal`; else L D L^T, L unit, D in `diagonal`
+  std::vector<Column> columns;
+  std::vector<double> diagonal;
+  std::vector<int> pivot;      // the unknown that the k-th pivot eliminates
+  const int* rows = nullptr;
+  const double* values = nullptr;
+  // Whichever library holds the storage.
+  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> eigen;
+  std::unique_ptr<Cholmod> cholmod;
+};
+
+namespace {
+
+std::shared_ptr<PlanarSolver::Factor> factorise_by_eigen(const Eigen::SparseMatrix<double>& matrix) {
+  auto factor = std::make_shared<PlanarSolver::Factor>();
+  factor->eigen = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(matrix);
+  const auto& ldlt = *factor->eigen;
+  if (ldlt.info() != Eigen::Success) return nullptr;
   // A = P^T L D L^T P with L unit lower triangular, its strictly lower part stored by columns.
   const auto& lower = ldlt.matrixL().nestedExpression();
   const auto n = static_cast<std::size_t>(matrix.rows());
-  factor.column_start.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + n + 1);
-  factor.row.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
-  factor.value.assign(lower.valuePtr(), lower.valuePtr() + lower.nonZeros());
-  const Eigen::VectorXd d = ldlt.vectorD();  // a copy, not a view
-  factor.diagonal.assign(d.begin(), d.end());
-  factor.pivot.resize(n);
+  const int* start = lower.outerIndexPtr();
+  factor->rows = lower.innerIndexPtr();
+  factor->values = lower.valuePtr();
+  factor->columns.resize(n);
+  for (std::size_t j = 0; j < n; ++j) factor->columns[j] = {start[j], start[j], start[j + 1] - start[j]};
+  const Eigen::VectorXd d = ldlt.vectorD();  // a copy, not a view: taken once
+  factor->diagonal.assign(d.begin(), d.end());
+  factor->pivot.resize(n);
   const auto& order = ldlt.permutationP().indices();
-  for (std::size_t i = 0; i < n; ++i) factor.pivot[static_cast<std::size_t>(order[static_cast<Eigen::Index>(i)])] = static_cast<int>(i);
-  return true;
+  for (std::size_t i = 0; i < n; ++i) factor->pivot[static_cast<std::size_t>(order[static_cast<Eigen::Index>(i)])] = static_cast<int>(i);
+  return factor;
 }
 
-// One column of a CHOLMOD factor: its pivot entry, then `below` entries under it.
-struct FactorColumn {
-  double pivot;
-  const int* rows;
-  const double* values;
-  int below;
-};
-
-// The columns of a CHOLMOD factor as a unit lower triangular L and a diagonal D, without the zeros
-// that supernodes carry. From L L^T (is_ll), D is the squared pivots and each column is divided by its
-// pivot. Counted first, so that each array is written once, at its final size.
-void copy_columns(const std::vector<FactorColumn>& columns, bool is_ll, PlanarSolver::Factor& factor) {
-  const std::size_t n = columns.size();
-  factor.column_start.assign(n + 1, 0);
-  for (std::size_t j = 0; j < n; ++j) {
-    const FactorColumn& c = columns[j];
-    factor.column_start[j + 1] = static_cast<int>(std::count_if(c.values, c.values + c.below, [](double v) { return v != 0.0; }));
-  }
-  std::partial_sum(factor.column_start.begin(), factor.column_start.end(), factor.column_start.begin());
-  factor.row.resize(static_cast<std::size_t>(factor.column_start[n]));
-  factor.value.resize(factor.row.size());
-  factor.diagonal.resize(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const FactorColumn& c = columns[j];
-    factor.diagonal[j] = is_ll ? c.pivot * c.pivot : c.pivot;
-    const double scale = is_ll ? 1.0 / c.pivot : 1.0;
-    auto out = static_cast<std::size_t>(factor.column_start[j]);
-    for (int k = 0; k < c.below; ++k) {
-      if (c.values[k] == 0.0) continue;
-      factor.row[out] = c.rows[k];
-      factor.value[out++] = c.values[k] * scale;
-    }
-  }
-}
-
-// A supernodal factor's columns: supernode s holds columns super[s] .. super[s + 1] - 1 of L L^T as
-// one dense block by columns, its rows s[pi[s]] .. (the columns' own rows first), from x[px[s]] on.
-std::vector<FactorColumn> supernodal_columns(const cholmod_factor& factor) {
-  const int* super = static_cast<const int*>(factor.super);
-  const int* pi = static_cast<const int*>(factor.pi);
-  const int* px = static_cast<const int*>(factor.px);
-  const int* rows = static_cast<const int*>(factor.s);
-  const double* x = static_cast<const double*>(factor.x);
-  std::vector<FactorColumn> columns(factor.n);
-  for (std::size_t s = 0; s < factor.nsuper; ++s) {
+// Supernode s holds columns super[s] .. super[s + 1] - 1 of L L^T as one dense block by columns, its
+// rows s[pi[s]] .. (the columns' own rows first), from x[px[s]] on.
+void read_supernodes(const cholmod_factor& supernodal, PlanarSolver::Factor& factor) {
+  const int* super = static_cast<const int*>(supernodal.super);
+  const int* pi = static_cast<const int*>(supernodal.pi);
+  const int* px = static_cast<const int*>(supernodal.px);
+  factor.is_ll = true;
+  factor.rows = static_cast<const int*>(supernodal.s);
+  factor.values = static_cast<const double*>(supernodal.x);
+  for (std::size_t s = 0; s < supernodal.nsuper; ++s) {
     const int height = pi[s + 1] - pi[s];
     for (int j = super[s]; j < super[s + 1]; ++j) {
       const int own = j - super[s];  // the pivot's place in its column
-      const double* column = x + px[s] + static_cast<std::ptrdiff_t>(own) * height;
-      columns[static_cast<std::size_t>(j)] = {column[own], rows + pi[s] + own + 1, column + own + 1, height - own - 1};
+      const int column = px[s] + own * height;
+      factor.diagonal[static_cast<std::size_t>(j)] = factor.values[column + own];
+      factor.columns[static_cast<std::size_t>(j)] = {column + own + 1, pi[s] + own + 1, height - own - 1};
     }
   }
-  return columns;
 }
 
-// A simplicial factor's columns, packed L D L^T (each column's pivot first).
-std::vector<FactorColumn> simplicial_columns(const cholmod_factor& factor) {
-  const int* start = static_cast<const int*>(factor.p);
-  const int* rows = static_cast<const int*>(factor.i);
-  const double* x = static_cast<const double*>(factor.x);
-  std::vector<FactorColumn> columns(factor.n);
-  for (std::size_t j = 0; j < factor.n; ++j) columns[j] = {x[start[j]], rows + start[j] + 1, x + start[j] + 1, start[j + 1] - start[j] - 1};
-  return columns;
+// A packed simplicial L D L^T: column j from p[j], its pivot first.
+void read_simplicial(const cholmod_factor& simplicial, PlanarSolver::Factor& factor) {
+  const int* start = static_cast<const int*>(simplicial.p);
+  factor.rows = static_cast<const int*>(simplicial.i);
+  factor.values = static_cast<const double*>(simplicial.x);
+  for (std::size_t j = 0; j < simplicial.n; ++j) {
+    factor.diagonal[j] = factor.values[start[j]];
+    factor.columns[j] = {start[j] + 1, start[j] + 1, start[j + 1] - start[j] - 1};
+  }
 }
 
-bool factorise_by_cholmod(Eigen::SparseMatrix<double>& matrix, PlanarSolver::Factor& factor) {
+std::shared_ptr<PlanarSolver::Factor> factorise_by_cholmod(Eigen::SparseMatrix<double>& matrix) {
   set_up_cholmod();
-  Cholmod cholmod;
+  auto factor = std::make_shared<PlanarSolver::Factor>();
+  factor->cholmod = std::make_unique<Cholmod>();
+  Cholmod& cholmod = *factor->cholmod;
   cholmod.common.print = 0;  // a refusal is ok() == false, not a line on stdout
   cholmod_sparse upper = Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(matrix));
   upper.stype = 1;  // symmetric, read from its upper triangle
@@ -161,65 +160,82 @@ bool factorise_by_cholmod(Eigen::SparseMatrix<double>& matrix, PlanarSolver::Fac
   cholmod.factor = cholmod_analyze(&upper, &cholmod.common);
   if (cholmod.factor == nullptr || !cholmod_factorize(&upper, cholmod.factor, &cholmod.common) ||
       cholmod.common.status != CHOLMOD_OK || cholmod.factor->minor != n) {
-    return false;
+    return nullptr;
   }
-  // Copied for the solve's own loop: CHOLMOD's supernodal solve calls BLAS once per supernode, which
-  // made the flip-cut rounds' many solves slower than their factorisations. A supernodal factor is
-  // read as it is: converting it to CHOLMOD's simplicial form first, and growing the copy entry by entry,
-  // touched three times the factor's memory (on large meshes, a tenth of the job in page faults).
+  factor->columns.resize(n);
+  factor->diagonal.resize(n);
   if (cholmod.factor->is_super) {
-    copy_columns(supernodal_columns(*cholmod.factor), true, factor);
+    read_supernodes(*cholmod.factor, *factor);
   } else {
-    // CHOLMOD's choice where supernodes would not pay; packed first, as simplicial_columns() reads it.
-    if (!cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, cholmod.factor, &cholmod.common)) return false;
-    copy_columns(simplicial_columns(*cholmod.factor), false, factor);
+    // CHOLMOD's choice where supernodes would not pay; packed L D L^T first, as read_simplicial() reads it.
+    if (!cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, cholmod.factor, &cholmod.common)) return nullptr;
+    read_simplicial(*cholmod.factor, *factor);
   }
   const int* perm = static_cast<const int*>(cholmod.factor->Perm);
-  factor.pivot.assign(perm, perm + n);
-  return true;
+  factor->pivot.assign(perm, perm + n);
+  return factor;
 }
 
-}  // namespace
-
-PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) {
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(entries.size());
-  for (const Entry& e : entries) triplets.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
-  Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  matrix.setFromTriplets(triplets.begin(), triplets.end());
-  ok_ = n == 0 || (n < cholmod_from ? factorise_by_eigen(matrix, factor_) : factorise_by_cholmod(matrix, factor_));
-  permuted_.resize(ok_ ? n : 0);
-}
-
-void PlanarSolver::solve_in_place(std::span<Vec2> x) {
-  const std::size_t n = permuted_.size();
-  const int* column_start = factor_.column_start.data();
-  const int* row = factor_.row.data();
-  const double* value = factor_.value.data();
-  const int* pivot = factor_.pivot.data();
-  const double* diagonal = factor_.diagonal.data();
-  Vec2* y = permuted_.data();
-  for (std::size_t k = 0; k < n; ++k) y[k] = x[static_cast<std::size_t>(pivot[k])];
-  for (std::size_t j = 0; j < n; ++j) {  // L y' = y
+// The three triangular passes on y (the right-hand side in pivot order). L L^T: L y' = y, L^T y = y',
+// dividing by L's diagonal in each; L D L^T: the same with a unit L and a pass dividing by D between.
+template <bool is_ll>
+void solve_permuted(const PlanarSolver::Factor& factor, Vec2* y) {
+  const std::size_t n = factor.columns.size();
+  const PlanarSolver::Factor::Column* columns = factor.columns.data();
+  const double* diagonal = factor.diagonal.data();
+  for (std::size_t j = 0; j < n; ++j) {
+    if constexpr (is_ll) y[j][0] /= diagonal[j], y[j][1] /= diagonal[j];
     const Vec2 yj = y[j];
-    for (int p = column_start[j]; p < column_start[j + 1]; ++p) {
+    const double* value = factor.values + columns[j].value_start;
+    const int* row = factor.rows + columns[j].row_start;
+    for (int p = 0; p < columns[j].below; ++p) {
       Vec2& yi = y[row[p]];
       yi[0] -= value[p] * yj[0];
       yi[1] -= value[p] * yj[1];
     }
   }
-  for (std::size_t j = 0; j < n; ++j) {  // D y' = y
-    y[j][0] /= diagonal[j];
-    y[j][1] /= diagonal[j];
+  if constexpr (!is_ll) {
+    for (std::size_t j = 0; j < n; ++j) y[j][0] /= diagonal[j], y[j][1] /= diagonal[j];
   }
-  for (std::size_t j = n; j-- > 0;) {  // L^T y' = y
+  for (std::size_t j = n; j-- > 0;) {
     Vec2 yj = y[j];
-    for (int p = column_start[j]; p < column_start[j + 1]; ++p) {
+    const double* value = factor.values + columns[j].value_start;
+    const int* row = factor.rows + columns[j].row_start;
+    for (int p = 0; p < columns[j].below; ++p) {
       const Vec2& yi = y[row[p]];
       yj[0] -= value[p] * yi[0];
       yj[1] -= value[p] * yi[1];
     }
+    if constexpr (is_ll) yj[0] /= diagonal[j], yj[1] /= diagonal[j];
     y[j] = yj;
+  }
+}
+
+}  // namespace
+
+PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) {
+  if (n == 0) {
+    factor_ = std::make_shared<Factor>();
+    return;
+  }
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(entries.size());
+  for (const Entry& e : entries) triplets.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
+  Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  matrix.setFromTriplets(triplets.begin(), triplets.end());
+  factor_ = n < cholmod_from ? factorise_by_eigen(matrix) : factorise_by_cholmod(matrix);
+  permuted_.resize(factor_ ? n : 0);
+}
+
+void PlanarSolver::solve_in_place(std::span<Vec2> x) {
+  const std::size_t n = permuted_.size();
+  const int* pivot = factor_->pivot.data();
+  Vec2* y = permuted_.data();
+  for (std::size_t k = 0; k < n; ++k) y[k] = x[static_cast<std::size_t>(pivot[k])];
+  if (factor_->is_ll) {
+    solve_permuted<true>(*factor_, y);
+  } else {
+    solve_permuted<false>(*factor_, y);
   }
   for (std::size_t k = 0; k < n; ++k) x[static_cast<std::size_t>(pivot[k])] = y[k];
 }

@@ -5,24 +5,16 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
-#include "core/algorithms/huge_page_allocator.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {
 
 class PlanarSolver {
  public:
-  // L D L^T of the matrix with its unknowns permuted, L unit lower triangular: column j's entries
-  // below the diagonal are [column_start[j], column_start[j + 1]) of row and value.
-  struct Factor {
-    HugePageVector<int> column_start, row;
-    HugePageVector<double> value, diagonal;
-    HugePageVector<int> pivot;  // the unknown that the k-th pivot eliminates
-  };
-
   struct Entry {
     std::uint32_t row, col;
     double value;  // entries at the same place are summed
@@ -35,15 +27,16 @@ class PlanarSolver {
   // definite).
   PlanarSolver(std::size_t n, std::span<const Entry> entries);
 
-  bool ok() const { return ok_; }
+  bool ok() const { return factor_ != nullptr; }
   std::size_t size() const { return permuted_.size(); }
 
   // x: the right-hand side on entry (size() values), the solution on return. Requires ok().
   void solve_in_place(std::span<Vec2> x);
 
+  struct Factor;  // the factorising library's own storage, read in place (planar_solver.cpp)
+
  private:
-  bool ok_ = false;
-  Factor factor_;
+  std::shared_ptr<const Factor> factor_;
   std::vector<Vec2> permuted_;  // the right-hand side in the factor's order
 };
 

@@ -1,4 +1,4 @@
-#include "core/algorithms/huge_page_allocator.h"
+#include "core/algorithms/huge_pages.h"
 
 #include <sys/mman.h>
 
