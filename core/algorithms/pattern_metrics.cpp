@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 
+#include "core/algorithms/grid_pairs.h"
 #include "core/algorithms/pattern_overlaps.h"
 #include "core/mesh/vector_math.h"
 
@@ -21,51 +21,32 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
   return ((c_side > 0 && d_side < 0) || (c_side < 0 && d_side > 0)) && ((a_side > 0 && b_side < 0) || (a_side < 0 && b_side > 0));
 }
 
-// Pairs of outline edges of the same piece that cross, found through a uniform grid of cells the size
-// of the mean outline edge: each edge is tested against those sharing a cell with it, and a pair is
-// counted in the first cell that both cover.
+// Pairs of outline edges of the same piece that cross; the candidates from a grid of cells the size of
+// the mean outline edge.
 std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Vec2> uv) {
   struct Edge {
     std::uint32_t a, b, piece;
-    std::int64_t x0, y0, x1, y1;  // the cells its bounding box covers
   };
   const TriMesh& mesh = opened.topology;
   std::vector<Edge> edges;
+  std::vector<PlaneBox> boxes;
   double length_sum = 0.0;
   for (auto e : mesh.edges()) {
     if (!e.is_boundary()) continue;
     const auto inner = e.h0().face().is_valid() ? e.h0() : e.h1();
-    edges.push_back({static_cast<std::uint32_t>(e.v0().idx()), static_cast<std::uint32_t>(e.v1().idx()),
-                     opened.piece[static_cast<std::size_t>(inner.face().idx())], 0, 0, 0, 0});
-    length_sum += distance(uv[edges.back().a], uv[edges.back().b]);
+    const Edge& edge = edges.emplace_back(Edge{static_cast<std::uint32_t>(e.v0().idx()), static_cast<std::uint32_t>(e.v1().idx()),
+                                               opened.piece[static_cast<std::size_t>(inner.face().idx())]});
+    const Vec2 &p = uv[edge.a], &q = uv[edge.b];
+    boxes.push_back({std::min(p[0], q[0]), std::min(p[1], q[1]), std::max(p[0], q[0]), std::max(p[1], q[1])});
+    length_sum += distance(p, q);
   }
   if (edges.size() < 2 || !(length_sum > 0)) return 0;
-  const double cell = length_sum / static_cast<double>(edges.size());
-  const auto cell_of = [cell](double x) { return static_cast<std::int64_t>(std::floor(x / cell)); };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
-  const auto key = [](std::int64_t x, std::int64_t y) {
-    return (static_cast<std::uint64_t>(x) << 32) ^ (static_cast<std::uint64_t>(y) & 0xffffffffu);
-  };
-  for (std::uint32_t i = 0; i < edges.size(); ++i) {
-    Edge& e = edges[i];
-    e.x0 = cell_of(std::min(uv[e.a][0], uv[e.b][0])), e.x1 = cell_of(std::max(uv[e.a][0], uv[e.b][0]));
-    e.y0 = cell_of(std::min(uv[e.a][1], uv[e.b][1])), e.y1 = cell_of(std::max(uv[e.a][1], uv[e.b][1]));
-    for (std::int64_t x = e.x0; x <= e.x1; ++x) {
-      for (std::int64_t y = e.y0; y <= e.y1; ++y) cells[key(x, y)].push_back(i);
-    }
-  }
   std::size_t crossings = 0;
-  for (const auto& [where, members] : cells) {
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      const Edge& e = edges[members[i]];
-      for (std::size_t j = i + 1; j < members.size(); ++j) {
-        const Edge& g = edges[members[j]];
-        if (e.piece != g.piece || e.a == g.a || e.a == g.b || e.b == g.a || e.b == g.b) continue;
-        if (key(std::max(e.x0, g.x0), std::max(e.y0, g.y0)) != where) continue;  // counted in another cell
-        if (segments_cross(uv[e.a], uv[e.b], uv[g.a], uv[g.b])) ++crossings;
-      }
-    }
-  }
+  for_each_pair_sharing_a_cell(boxes, length_sum / static_cast<double>(edges.size()), [&](std::uint32_t i, std::uint32_t j) {
+    const Edge &e = edges[i], &g = edges[j];
+    if (e.piece != g.piece || e.a == g.a || e.a == g.b || e.b == g.a || e.b == g.b) return;
+    if (segments_cross(uv[e.a], uv[e.b], uv[g.a], uv[g.b])) ++crossings;
+  });
   return crossings;
 }
 

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <unordered_map>
+
+#include "core/algorithms/grid_pairs.h"
 
 namespace flatcut {
 namespace {
@@ -37,52 +38,32 @@ bool triangles_overlap(const Triangle& t, const Triangle& u) {
 
 }  // namespace
 
-// Through a uniform grid of cells the size of the mean 2D edge: a pair is tested in the first cell
-// both faces' bounding boxes cover.
+// Candidates from a grid of cells the size of the mean 2D edge.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_face_pairs(const OpenedMesh& opened, std::span<const Vec2> uv) {
   const std::size_t face_count = opened.faces.size();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   if (face_count < 2) return pairs;
   double length_sum = 0.0;
-  for (const auto& c : opened.faces) length_sum += distance(uv[c[0]], uv[c[1]]) + distance(uv[c[1]], uv[c[2]]) + distance(uv[c[2]], uv[c[0]]);
-  if (!(length_sum > 0)) return pairs;
-  const double cell = length_sum / static_cast<double>(3 * face_count);
-  const auto cell_of = [cell](double x) { return static_cast<std::int64_t>(std::floor(x / cell)); };
-  const auto key = [](std::int64_t x, std::int64_t y) {
-    return (static_cast<std::uint64_t>(x) << 32) ^ (static_cast<std::uint64_t>(y) & 0xffffffffu);
-  };
-  struct Box {
-    std::int64_t x0, y0, x1, y1;
-  };
-  std::vector<Box> boxes(face_count);
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
-  for (std::uint32_t f = 0; f < face_count; ++f) {
+  std::vector<PlaneBox> boxes(face_count);
+  for (std::size_t f = 0; f < face_count; ++f) {
     const auto& c = opened.faces[f];
+    length_sum += distance(uv[c[0]], uv[c[1]]) + distance(uv[c[1]], uv[c[2]]) + distance(uv[c[2]], uv[c[0]]);
     const auto [x_low, x_high] = std::minmax({uv[c[0]][0], uv[c[1]][0], uv[c[2]][0]});
     const auto [y_low, y_high] = std::minmax({uv[c[0]][1], uv[c[1]][1], uv[c[2]][1]});
-    boxes[f] = {cell_of(x_low), cell_of(y_low), cell_of(x_high), cell_of(y_high)};
-    for (std::int64_t x = boxes[f].x0; x <= boxes[f].x1; ++x) {
-      for (std::int64_t y = boxes[f].y0; y <= boxes[f].y1; ++y) cells[key(x, y)].push_back(f);
-    }
+    boxes[f] = {x_low, y_low, x_high, y_high};
   }
+  if (!(length_sum > 0)) return pairs;
   const auto triangle = [&](std::uint32_t f) {
     const auto& c = opened.faces[f];
     return Triangle{uv[c[0]], uv[c[1]], uv[c[2]]};
   };
-  for (const auto& [where, members] : cells) {
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      const std::uint32_t f = members[i];
-      for (std::size_t j = i + 1; j < members.size(); ++j) {
-        const std::uint32_t g = members[j];
-        if (opened.piece[f] != opened.piece[g]) continue;
-        if (key(std::max(boxes[f].x0, boxes[g].x0), std::max(boxes[f].y0, boxes[g].y0)) != where) continue;
-        const auto& a = opened.faces[f];
-        const auto& b = opened.faces[g];
-        if (std::any_of(a.begin(), a.end(), [&](std::uint32_t v) { return v == b[0] || v == b[1] || v == b[2]; })) continue;
-        if (triangles_overlap(triangle(f), triangle(g))) pairs.emplace_back(std::min(f, g), std::max(f, g));
-      }
-    }
-  }
+  for_each_pair_sharing_a_cell(boxes, length_sum / static_cast<double>(3 * face_count), [&](std::uint32_t f, std::uint32_t g) {
+    if (opened.piece[f] != opened.piece[g]) return;
+    const auto& a = opened.faces[f];
+    const auto& b = opened.faces[g];
+    if (std::any_of(a.begin(), a.end(), [&](std::uint32_t v) { return v == b[0] || v == b[1] || v == b[2]; })) return;
+    if (triangles_overlap(triangle(f), triangle(g))) pairs.emplace_back(f, g);
+  });
   std::sort(pairs.begin(), pairs.end());
   return pairs;
 }
