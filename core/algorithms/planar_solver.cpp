@@ -9,7 +9,10 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <memory>
+#include <numeric>
+#include <utility>
 #include <mutex>
 
 namespace flatcut {
@@ -154,11 +157,11 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_cholmod(Eigen::SparseMatrix<d
   factor->cholmod = std::make_unique<Cholmod>();
   Cholmod& cholmod = *factor->cholmod;
   cholmod.common.print = 0;  // a refusal is ok() == false, not a line on stdout
-  cholmod_sparse upper = Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(matrix));
-  upper.stype = 1;  // symmetric, read from its upper triangle
+  cholmod_sparse lower = Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(matrix));
+  lower.stype = -1;  // symmetric, given by its lower triangle
   const auto n = static_cast<std::size_t>(matrix.rows());
-  cholmod.factor = cholmod_analyze(&upper, &cholmod.common);
-  if (cholmod.factor == nullptr || !cholmod_factorize(&upper, cholmod.factor, &cholmod.common) ||
+  cholmod.factor = cholmod_analyze(&lower, &cholmod.common);
+  if (cholmod.factor == nullptr || !cholmod_factorize(&lower, cholmod.factor, &cholmod.common) ||
       cholmod.common.status != CHOLMOD_OK || cholmod.factor->minor != n) {
     return nullptr;
   }
@@ -183,12 +186,15 @@ void solve_permuted(const PlanarSolver::Factor& factor, Vec2* y) {
   const std::size_t n = factor.columns.size();
   const PlanarSolver::Factor::Column* columns = factor.columns.data();
   const double* diagonal = factor.diagonal.data();
+  const double* values = factor.values;
+  const int* rows = factor.rows;
   for (std::size_t j = 0; j < n; ++j) {
     if constexpr (is_ll) y[j][0] /= diagonal[j], y[j][1] /= diagonal[j];
     const Vec2 yj = y[j];
-    const double* value = factor.values + columns[j].value_start;
-    const int* row = factor.rows + columns[j].row_start;
-    for (int p = 0; p < columns[j].below; ++p) {
+    const auto [value_start, row_start, below] = columns[j];
+    const double* value = values + value_start;
+    const int* row = rows + row_start;
+    for (int p = 0; p < below; ++p) {
       Vec2& yi = y[row[p]];
       yi[0] -= value[p] * yj[0];
       yi[1] -= value[p] * yj[1];
@@ -199,9 +205,10 @@ void solve_permuted(const PlanarSolver::Factor& factor, Vec2* y) {
   }
   for (std::size_t j = n; j-- > 0;) {
     Vec2 yj = y[j];
-    const double* value = factor.values + columns[j].value_start;
-    const int* row = factor.rows + columns[j].row_start;
-    for (int p = 0; p < columns[j].below; ++p) {
+    const auto [value_start, row_start, below] = columns[j];
+    const double* value = values + value_start;
+    const int* row = rows + row_start;
+    for (int p = 0; p < below; ++p) {
       const Vec2& yi = y[row[p]];
       yj[0] -= value[p] * yi[0];
       yj[1] -= value[p] * yi[1];
@@ -211,6 +218,44 @@ void solve_permuted(const PlanarSolver::Factor& factor, Vec2* y) {
   }
 }
 
+// The lower triangle of the matrix by columns, each column's rows in order and repeated entries
+// summed: all that either factorisation reads, assembled in two passes over the entries (through
+// Eigen's triplets, the whole matrix was copied three times, a twentieth of a large job).
+Eigen::SparseMatrix<double> lower_triangle(std::size_t n, std::span<const PlanarSolver::Entry> entries) {
+  std::vector<int> start(n + 1, 0);
+  for (const auto& e : entries) {
+    if (e.row >= e.col) ++start[e.col + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::pair<int, double>> by_column(static_cast<std::size_t>(start[n]));  // row, value
+  std::vector<int> next(start.begin(), start.end() - 1);
+  for (const auto& e : entries) {
+    if (e.row >= e.col) by_column[static_cast<std::size_t>(next[e.col]++)] = {static_cast<int>(e.row), e.value};
+  }
+  Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  matrix.resizeNonZeros(static_cast<Eigen::Index>(by_column.size()));  // an upper bound until the sums
+  int* outer = matrix.outerIndexPtr();
+  int* inner = matrix.innerIndexPtr();
+  double* value = matrix.valuePtr();
+  int kept = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    outer[j] = kept;
+    const auto first = by_column.begin() + start[j], last = by_column.begin() + start[j + 1];
+    std::sort(first, last, [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto it = first; it != last; ++it) {
+      if (kept > outer[j] && inner[kept - 1] == it->first) {
+        value[kept - 1] += it->second;
+      } else {
+        inner[kept] = it->first;
+        value[kept++] = it->second;
+      }
+    }
+  }
+  outer[n] = kept;
+  matrix.resizeNonZeros(kept);
+  return matrix;
+}
+
 }  // namespace
 
 PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) {
@@ -218,11 +263,7 @@ PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) {
     factor_ = std::make_shared<Factor>();
     return;
   }
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(entries.size());
-  for (const Entry& e : entries) triplets.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
-  Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  matrix.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SparseMatrix<double> matrix = lower_triangle(n, entries);
   factor_ = n < cholmod_from ? factorise_by_eigen(matrix) : factorise_by_cholmod(matrix);
   permuted_.resize(factor_ ? n : 0);
 }
