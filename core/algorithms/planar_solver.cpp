@@ -1,19 +1,19 @@
 #include "core/algorithms/planar_solver.h"
 
-#include "core/algorithms/huge_pages.h"
-
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
 #include <dlfcn.h>
 
-#include <cstdlib>
 #include <algorithm>
+#include <cstdlib>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <utility>
-#include <mutex>
+
+#include "core/algorithms/huge_pages.h"
 
 namespace flatcut {
 namespace {
@@ -60,7 +60,7 @@ void set_up_cholmod() {
   });
 }
 
-// CHOLMOD's workspace and factor, released with it.
+// CHOLMOD's workspace and factor, released together.
 struct Cholmod {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
@@ -76,12 +76,11 @@ struct Cholmod {
 }  // namespace
 
 // The factor where the library left it, read by the solve's own loop: L's column k (k-th pivot) has
-// `below` entries under its diagonal, values from values[value_start] in rows from rows[row_start].
-// A supernodal factor's columns share their rows (one dense block per supernode), so the solve reads
-// an index per row of a supernode, not per entry; CHOLMOD's own supernodal solve calls BLAS once per
-// supernode, which made the flip-cut rounds' many solves slower than their factorisations, and
-// copying the factor into one layout first touched it all again (on large meshes, a tenth of the job
-// in page faults).
+// `below` entries under its diagonal, values from values[value_start] in rows from rows[row_start]
+// (a supernode's columns are one dense block whose rows are stored once for all of them). CHOLMOD's
+// own supernodal solve calls BLAS once per supernode, which made the flip-cut rounds' many solves
+// slower than their factorisations; copying the factor into one layout touched all of it again (on
+// large meshes, a tenth of the job in page faults).
 struct PlanarSolver::Factor {
   struct Column {
     int value_start, row_start, below;
