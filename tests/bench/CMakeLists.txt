@@ -7,3 +7,5 @@ target_compile_definitions(cut_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCU
 add_executable(flatten_benchmark flatten_benchmark.cpp)
 target_link_libraries(flatten_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
 target_compile_definitions(flatten_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
+add_executable(solver_benchmark solver_benchmark.cpp)
+target_link_libraries(solver_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
