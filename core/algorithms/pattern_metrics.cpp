@@ -14,10 +14,8 @@ namespace {
 // Whether segments ab and cd cross at a point inside both (touching or overlapping along a line does
 // not count: outline edges meet their neighbours at shared corners).
 bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const auto side = [](const Vec2& p, const Vec2& q, const Vec2& r) {
-    return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
-  };
-  const double c_side = side(a, b, c), d_side = side(a, b, d), a_side = side(c, d, a), b_side = side(c, d, b);
+  const double c_side = doubled_signed_area(a, b, c), d_side = doubled_signed_area(a, b, d);
+  const double a_side = doubled_signed_area(c, d, a), b_side = doubled_signed_area(c, d, b);
   return ((c_side > 0 && d_side < 0) || (c_side < 0 && d_side > 0)) && ((a_side > 0 && b_side < 0) || (a_side < 0 && b_side > 0));
 }
 
@@ -59,19 +57,18 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   metrics.face_area_ratio.resize(face_count);
   metrics.face_max_strain.assign(face_count, 0.0);
   metrics.face_flipped.assign(face_count, false);
-  double area_3d_total = 0.0, area_2d_total = 0.0, area_error = 0.0, l2_sum = 0.0;
+  double area_3d_total = 0.0, area_error = 0.0, l2_sum = 0.0;
   for (std::size_t f = 0; f < face_count; ++f) {
     const auto& c = opened.faces[f];
     const Vec3 &p0 = positions[c[0]], &p1 = positions[c[1]], &p2 = positions[c[2]];
     const Vec3 e1 = minus(p1, p0), e2 = minus(p2, p0);
     const double area_3d = 0.5 * doubled_area(p0, p1, p2);
     const Vec2 &q0 = uv[c[0]], &q1 = uv[c[1]], &q2 = uv[c[2]];
-    const double signed_area_2d = 0.5 * ((q1[0] - q0[0]) * (q2[1] - q0[1]) - (q1[1] - q0[1]) * (q2[0] - q0[0]));
+    const double signed_area_2d = 0.5 * doubled_signed_area(q0, q1, q2);
     metrics.face_flipped[f] = signed_area_2d <= 0.0;
     metrics.flipped_triangles += metrics.face_flipped[f] ? 1 : 0;
     const double area_2d = std::abs(signed_area_2d);
     area_3d_total += area_3d;
-    area_2d_total += area_2d;
     area_error += std::abs(area_2d - area_3d);
     metrics.face_area_ratio[f] = area_3d > 0 ? area_2d / area_3d : 0.0;
     // Sander's stretch: the Jacobian of pattern -> surface, S_s and S_t (columns), from the 2D corners.
@@ -116,10 +113,7 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   }
   metrics.edge_length_distortion = length_total > 0 ? length_error / length_total : 0.0;
   metrics.outline_crossings = count_outline_crossings(opened, uv);
-  if (with_overlap_share) {
-    const double shared = shared_area(opened, uv, overlapping_face_pairs(opened, uv));
-    metrics.overlap_share = area_2d_total > 0 ? shared / area_2d_total : 0.0;
-  }
+  if (with_overlap_share) metrics.overlap_share = overlap_share(opened, uv);
 
   // Seam sides: an edge a -> b of a seam has a face on each side; the face that runs a -> b is on the
   // left. Its opened copies of a and b give that side's 2D length.

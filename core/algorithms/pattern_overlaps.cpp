@@ -78,7 +78,7 @@ namespace {
 
 // The part of convex polygon `polygon` on the left of the line p -> q (Sutherland-Hodgman, one edge).
 std::vector<Vec2> clipped_left_of(const std::vector<Vec2>& polygon, const Vec2& p, const Vec2& q) {
-  const auto side = [&](const Vec2& r) { return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]); };
+  const auto side = [&](const Vec2& r) { return doubled_signed_area(p, q, r); };
   std::vector<Vec2> kept;
   for (std::size_t i = 0; i < polygon.size(); ++i) {
     const Vec2& a = polygon[i];
@@ -116,6 +116,12 @@ double shared_area(const OpenedMesh& opened, std::span<const Vec2> uv,
     total += polygon.size() >= 3 ? polygon_area(polygon) : 0.0;
   }
   return total;
+}
+
+double overlap_share(const OpenedMesh& opened, std::span<const Vec2> uv) {
+  double area = 0.0;
+  for (const auto& c : opened.faces) area += 0.5 * std::abs(doubled_signed_area(uv[c[0]], uv[c[1]], uv[c[2]]));
+  return area > 0 ? shared_area(opened, uv, overlapping_face_pairs(opened, uv)) / area : 0.0;
 }
 
 }  // namespace flatcut

@@ -24,4 +24,8 @@ std::vector<bool> overlapping_faces(const OpenedMesh& opened, std::span<const Ve
 double shared_area(const OpenedMesh& opened, std::span<const Vec2> uv,
                    std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs);
 
+// The metric overlap_share: the area shared by overlapping_face_pairs() over the pattern's area (the
+// sum of |A_2D| over faces); 0 for a pattern of no area.
+double overlap_share(const OpenedMesh& opened, std::span<const Vec2> uv);
+
 }  // namespace flatcut

@@ -399,8 +399,7 @@ class PieceSolver {
   }
 
   static double signed_area_of(const std::vector<Vec2>& uv, const std::array<std::uint32_t, 3>& face) {
-    const Vec2 &a = uv[face[0]], &b = uv[face[1]], &c = uv[face[2]];
-    return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    return 0.5 * doubled_signed_area(uv[face[0]], uv[face[1]], uv[face[2]]);
   }
 
   bool any_flipped(const std::vector<Vec2>& uv) const {

@@ -25,5 +25,10 @@ inline double distance(const Vec2& a, const Vec2& b) {
 }
 // Twice the area of triangle (a, b, c).
 inline double doubled_area(const Vec3& a, const Vec3& b, const Vec3& c) { return norm(cross(minus(b, a), minus(c, a))); }
+// Twice the signed area of plane triangle (a, b, c): positive when it runs counter-clockwise, that is,
+// when c lies left of a -> b.
+inline double doubled_signed_area(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
 
 }  // namespace flatcut

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/algorithms/overlap_split.h"
+#include "core/algorithms/pattern_overlaps.h"
 
 namespace flatcut {
 
@@ -192,8 +193,9 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     split_overlapping_pieces(graph, options, result);
   }
   control.checkpoint("layout", 0.98);
-  // The final pattern's metrics in full; the pieces' layout moves each rigidly, which changes none.
-  result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv);
+  // Every measurement above was of the final pattern but for its overlap share, which they leave out;
+  // the pieces' layout moves each rigidly, which changes no metric.
+  result.metrics.overlap_share = overlap_share(result.cut.opened, result.flattening.uv);
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
   result.flatten_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.cut.timings.total += result.flatten_ms;
