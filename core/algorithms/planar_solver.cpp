@@ -75,19 +75,26 @@ struct Cholmod {
 
 }  // namespace
 
-// The factor where the library left it, read by the solve's own loop: L's column k (k-th pivot) has
-// `below` entries under its diagonal, values from values[value_start] in rows from rows[row_start]
-// (a supernode's columns are one dense block whose rows are stored once for all of them). CHOLMOD's
-// own supernodal solve calls BLAS once per supernode, which made the flip-cut rounds' many solves
-// slower than their factorisations; copying the factor into one layout touched all of it again (on
-// large meshes, a tenth of the job in page faults).
+// The factor where the library left it, read by the solve's own loops. CHOLMOD's own supernodal solve
+// calls BLAS once per supernode, which made the flip-cut rounds' many solves slower than their
+// factorisations; copying the factor into one layout touched all of it again (on large meshes, a tenth
+// of the job in page faults).
 struct PlanarSolver::Factor {
+  // Simplicial L D L^T, L unit: column k (the k-th pivot) has `below` entries under its diagonal, values
+  // from values[value_start] in rows from rows[row_start]; D in `diagonal`.
   struct Column {
     int value_start, row_start, below;
   };
-  bool is_ll = false;          // L L^T, L's diagonal in `diagonal`; else L D L^T, L unit, D in `diagonal`
   std::vector<Column> columns;
   std::vector<double> diagonal;
+  // Supernodal L L^T, if not empty: a supernode's `width` consecutive columns from first_column are one
+  // dense block by columns, `height` rows (its own columns' rows first, then the rows below them)
+  // stored once from rows[row_start], values from values[value_start].
+  struct Supernode {
+    int first_column, width, height, value_start, row_start;
+  };
+  std::vector<Supernode> supernodes;
+  int most_rows_below = 0;     // of any supernode: the solve's scratch
   std::vector<int> pivot;      // the unknown that the k-th pivot eliminates
   const int* rows = nullptr;
   const double* values = nullptr;
@@ -119,28 +126,24 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_eigen(const Eigen::SparseMatr
   return factor;
 }
 
-// Supernode s holds columns super[s] .. super[s + 1] - 1 of L L^T as one dense block by columns, its
-// rows s[pi[s]] .. (the columns' own rows first), from x[px[s]] on.
 void read_supernodes(const cholmod_factor& supernodal, PlanarSolver::Factor& factor) {
   const int* super = static_cast<const int*>(supernodal.super);
   const int* pi = static_cast<const int*>(supernodal.pi);
   const int* px = static_cast<const int*>(supernodal.px);
-  factor.is_ll = true;
   factor.rows = static_cast<const int*>(supernodal.s);
   factor.values = static_cast<const double*>(supernodal.x);
+  factor.supernodes.resize(supernodal.nsuper);
   for (std::size_t s = 0; s < supernodal.nsuper; ++s) {
-    const int height = pi[s + 1] - pi[s];
-    for (int j = super[s]; j < super[s + 1]; ++j) {
-      const int own = j - super[s];  // the pivot's place in its column
-      const int column = px[s] + own * height;
-      factor.diagonal[static_cast<std::size_t>(j)] = factor.values[column + own];
-      factor.columns[static_cast<std::size_t>(j)] = {column + own + 1, pi[s] + own + 1, height - own - 1};
-    }
+    const PlanarSolver::Factor::Supernode node{super[s], super[s + 1] - super[s], pi[s + 1] - pi[s], px[s], pi[s]};
+    factor.supernodes[s] = node;
+    factor.most_rows_below = std::max(factor.most_rows_below, node.height - node.width);
   }
 }
 
 // A packed simplicial L D L^T: column j from p[j], its pivot first.
 void read_simplicial(const cholmod_factor& simplicial, PlanarSolver::Factor& factor) {
+  factor.columns.resize(simplicial.n);
+  factor.diagonal.resize(simplicial.n);
   const int* start = static_cast<const int*>(simplicial.p);
   factor.rows = static_cast<const int*>(simplicial.i);
   factor.values = static_cast<const double*>(simplicial.x);
@@ -164,8 +167,6 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_cholmod(Eigen::SparseMatrix<d
       cholmod.common.status != CHOLMOD_OK || cholmod.factor->minor != n) {
     return nullptr;
   }
-  factor->columns.resize(n);
-  factor->diagonal.resize(n);
   if (cholmod.factor->is_super) {
     read_supernodes(*cholmod.factor, *factor);
   } else {
@@ -178,17 +179,14 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_cholmod(Eigen::SparseMatrix<d
   return factor;
 }
 
-// The three triangular passes on y (the right-hand side in pivot order). L L^T: L y' = y, L^T y = y',
-// dividing by L's diagonal in each; L D L^T: the same with a unit L and a pass dividing by D between.
-template <bool is_ll>
-void solve_permuted(const PlanarSolver::Factor& factor, Vec2* y) {
+// The three triangular passes of L D L^T on y (the right-hand side in pivot order): L y' = y, y'' =
+// D^-1 y', L^T y = y''.
+void solve_by_columns(const PlanarSolver::Factor& factor, Vec2* y) {
   const std::size_t n = factor.columns.size();
   const PlanarSolver::Factor::Column* columns = factor.columns.data();
-  const double* diagonal = factor.diagonal.data();
   const double* values = factor.values;
   const int* rows = factor.rows;
   for (std::size_t j = 0; j < n; ++j) {
-    if constexpr (is_ll) y[j][0] /= diagonal[j], y[j][1] /= diagonal[j];
     const Vec2 yj = y[j];
     const auto [value_start, row_start, below] = columns[j];
     const double* value = values + value_start;
@@ -199,9 +197,7 @@ void solve_permuted(const PlanarSolver::Factor& factor, Vec2* y) {
       yi[1] -= value[p] * yj[1];
     }
   }
-  if constexpr (!is_ll) {
-    for (std::size_t j = 0; j < n; ++j) y[j][0] /= diagonal[j], y[j][1] /= diagonal[j];
-  }
+  for (std::size_t j = 0; j < n; ++j) y[j][0] /= factor.diagonal[j], y[j][1] /= factor.diagonal[j];
   for (std::size_t j = n; j-- > 0;) {
     Vec2 yj = y[j];
     const auto [value_start, row_start, below] = columns[j];
@@ -212,8 +208,95 @@ void solve_permuted(const PlanarSolver::Factor& factor, Vec2* y) {
       yj[0] -= value[p] * yi[0];
       yj[1] -= value[p] * yi[1];
     }
-    if constexpr (is_ll) yj[0] /= diagonal[j], yj[1] /= diagonal[j];
     y[j] = yj;
+  }
+}
+
+// below += B own for a supernode's block B below its diagonal block (`rows` rows, `width` columns by
+// columns, `stride` apart) and its own columns' values: four columns per pass over the rows, so that
+// `below` is read and written once per four entries.
+void add_block_times(const double* block, int stride, int rows, int width, const Vec2* own, Vec2* below) {
+  int j = 0;
+  for (; j + 4 <= width; j += 4) {
+    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    const double* c1 = c + stride;
+    const double* c2 = c1 + stride;
+    const double* c3 = c2 + stride;
+    const Vec2 y0 = own[j], y1 = own[j + 1], y2 = own[j + 2], y3 = own[j + 3];
+    for (int r = 0; r < rows; ++r) {
+      below[r][0] += c[r] * y0[0] + c1[r] * y1[0] + c2[r] * y2[0] + c3[r] * y3[0];
+      below[r][1] += c[r] * y0[1] + c1[r] * y1[1] + c2[r] * y2[1] + c3[r] * y3[1];
+    }
+  }
+  for (; j < width; ++j) {
+    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    const Vec2 yj = own[j];
+    for (int r = 0; r < rows; ++r) below[r][0] += c[r] * yj[0], below[r][1] += c[r] * yj[1];
+  }
+}
+
+// own -= B^T below, the transpose of add_block_times(): four columns' sums per pass over the rows.
+void subtract_block_transpose_times(const double* block, int stride, int rows, int width, const Vec2* below, Vec2* own) {
+  int j = 0;
+  for (; j + 4 <= width; j += 4) {
+    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    const double* c1 = c + stride;
+    const double* c2 = c1 + stride;
+    const double* c3 = c2 + stride;
+    Vec2 s0{0, 0}, s1{0, 0}, s2{0, 0}, s3{0, 0};
+    for (int r = 0; r < rows; ++r) {
+      const Vec2 b = below[r];
+      s0[0] += c[r] * b[0], s0[1] += c[r] * b[1];
+      s1[0] += c1[r] * b[0], s1[1] += c1[r] * b[1];
+      s2[0] += c2[r] * b[0], s2[1] += c2[r] * b[1];
+      s3[0] += c3[r] * b[0], s3[1] += c3[r] * b[1];
+    }
+    own[j][0] -= s0[0], own[j][1] -= s0[1];
+    own[j + 1][0] -= s1[0], own[j + 1][1] -= s1[1];
+    own[j + 2][0] -= s2[0], own[j + 2][1] -= s2[1];
+    own[j + 3][0] -= s3[0], own[j + 3][1] -= s3[1];
+  }
+  for (; j < width; ++j) {
+    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    Vec2 sum{0, 0};
+    for (int r = 0; r < rows; ++r) sum[0] += c[r] * below[r][0], sum[1] += c[r] * below[r][1];
+    own[j][0] -= sum[0], own[j][1] -= sum[1];
+  }
+}
+
+// L y' = y, then L^T y = y', a supernode at a time: its diagonal block is solved densely in place
+// (its columns are consecutive pivots), and the rows below it go through `below`, gathered or
+// scattered once per supernode (their indices read once, not once per column), so that the inner
+// loops run over contiguous memory. The loop by columns read a row index and scattered into y per
+// entry.
+void solve_supernodal(const PlanarSolver::Factor& factor, Vec2* y, Vec2* below) {
+  for (const auto& node : factor.supernodes) {
+    Vec2* own = y + node.first_column;
+    const double* block = factor.values + node.value_start;
+    for (int j = 0; j < node.width; ++j) {
+      const double* column = block + static_cast<std::ptrdiff_t>(j) * node.height;
+      own[j][0] /= column[j], own[j][1] /= column[j];
+      for (int r = j + 1; r < node.width; ++r) own[r][0] -= column[r] * own[j][0], own[r][1] -= column[r] * own[j][1];
+    }
+    const int rows_below = node.height - node.width;
+    std::fill(below, below + rows_below, Vec2{0.0, 0.0});
+    add_block_times(block + node.width, node.height, rows_below, node.width, own, below);
+    const int* row = factor.rows + node.row_start + node.width;
+    for (int r = 0; r < rows_below; ++r) y[row[r]][0] -= below[r][0], y[row[r]][1] -= below[r][1];
+  }
+  for (auto node = factor.supernodes.rbegin(); node != factor.supernodes.rend(); ++node) {
+    Vec2* own = y + node->first_column;
+    const double* block = factor.values + node->value_start;
+    const int rows_below = node->height - node->width;
+    const int* row = factor.rows + node->row_start + node->width;
+    for (int r = 0; r < rows_below; ++r) below[r] = y[row[r]];
+    subtract_block_transpose_times(block + node->width, node->height, rows_below, node->width, below, own);
+    for (int j = node->width; j-- > 0;) {
+      const double* column = block + static_cast<std::ptrdiff_t>(j) * node->height;
+      Vec2 yj = own[j];
+      for (int r = j + 1; r < node->width; ++r) yj[0] -= column[r] * own[r][0], yj[1] -= column[r] * own[r][1];
+      own[j] = {yj[0] / column[j], yj[1] / column[j]};
+    }
   }
 }
 
@@ -272,10 +355,11 @@ void PlanarSolver::solve_in_place(std::span<Vec2> x) {
   const int* pivot = factor_->pivot.data();
   Vec2* y = permuted_.data();
   for (std::size_t k = 0; k < n; ++k) y[k] = x[static_cast<std::size_t>(pivot[k])];
-  if (factor_->is_ll) {
-    solve_permuted<true>(*factor_, y);
+  if (factor_->supernodes.empty()) {
+    solve_by_columns(*factor_, y);
   } else {
-    solve_permuted<false>(*factor_, y);
+    below_.resize(static_cast<std::size_t>(factor_->most_rows_below));
+    solve_supernodal(*factor_, y, below_.data());
   }
   for (std::size_t k = 0; k < n; ++k) x[static_cast<std::size_t>(pivot[k])] = y[k];
 }

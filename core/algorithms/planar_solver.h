@@ -38,6 +38,7 @@ class PlanarSolver {
  private:
   std::shared_ptr<const Factor> factor_;
   std::vector<Vec2> permuted_;  // the right-hand side in the factor's order
+  std::vector<Vec2> below_;     // a supernodal solve's scratch: the rows below one supernode
 };
 
 }  // namespace flatcut
