@@ -6,6 +6,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <vector>
 
 namespace flatcut {
 
@@ -13,5 +16,28 @@ namespace flatcut {
 // large enough to hold some; before the block is first written, so that its faults come 2 MiB at a
 // time. Harmless where the kernel has no huge pages to give.
 void advise_huge_pages(void* block, std::size_t bytes);
+
+// An allocator whose blocks take advise_huge_pages(), for the large working arrays the flattening
+// writes right after allocating them (a sparse system's springs, entries and assembled columns),
+// which otherwise took most of a large job's page faults.
+template <typename T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <typename U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    void* block = std::malloc(n * sizeof(T));
+    if (block == nullptr) throw std::bad_alloc();
+    advise_huge_pages(block, n * sizeof(T));
+    return static_cast<T*>(block);
+  }
+  void deallocate(T* block, std::size_t) noexcept { std::free(block); }
+  template <typename U>
+  bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+};
+
+template <typename T>
+using HugePageVector = std::vector<T, HugePageAllocator<T>>;
 
 }  // namespace flatcut

@@ -309,13 +309,15 @@ Eigen::SparseMatrix<double> lower_triangle(std::size_t n, std::span<const Planar
     if (e.row >= e.col) ++start[e.col + 1];
   }
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::pair<int, double>> by_column(static_cast<std::size_t>(start[n]));  // row, value
+  HugePageVector<std::pair<int, double>> by_column(static_cast<std::size_t>(start[n]));  // row, value
   std::vector<int> next(start.begin(), start.end() - 1);
   for (const auto& e : entries) {
     if (e.row >= e.col) by_column[static_cast<std::size_t>(next[e.col]++)] = {static_cast<int>(e.row), e.value};
   }
   Eigen::SparseMatrix<double> matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   matrix.resizeNonZeros(static_cast<Eigen::Index>(by_column.size()));  // an upper bound until the sums
+  advise_huge_pages(matrix.valuePtr(), by_column.size() * sizeof(double));
+  advise_huge_pages(matrix.innerIndexPtr(), by_column.size() * sizeof(int));
   int* outer = matrix.outerIndexPtr();
   int* inner = matrix.innerIndexPtr();
   double* value = matrix.valuePtr();

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/algorithms/huge_pages.h"
 #include "core/algorithms/planar_solver.h"
 #include "core/algorithms/symmetric_dirichlet.h"
 #include "core/mesh/vector_math.h"
@@ -21,6 +22,11 @@ struct Spring {
   std::uint32_t a, b;  // local vertex ids
   double rest;
 };
+
+// A large piece's springs and its systems' entries take hundreds of megabytes, written once as they
+// are allocated: in huge pages (huge_pages.h).
+using Springs = HugePageVector<Spring>;
+using Entries = HugePageVector<PlanarSolver::Entry>;
 
 // The point at distances (from_a, from_b) from a and b, on the left of a->b (counter-clockwise).
 Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
@@ -47,7 +53,7 @@ constexpr std::uint32_t held = std::numeric_limits<std::uint32_t>::max();
 
 // Adds weight w on the edge between unknowns i and j to a graph Laplacian; a held end adds nothing
 // (its side belongs to the right-hand side).
-void add_edge(std::vector<PlanarSolver::Entry>& entries, std::uint32_t i, std::uint32_t j, double w) {
+void add_edge(Entries& entries, std::uint32_t i, std::uint32_t j, double w) {
   if (i != held) entries.push_back({i, i, w});
   if (j != held) entries.push_back({j, j, w});
   if (i != held && j != held) {
@@ -198,7 +204,7 @@ class PieceSolver {
       if (is_free[v]) unknown[v] = count++;
     }
     if (count == 0) return uv;
-    std::vector<PlanarSolver::Entry> entries;
+    Entries entries;
     entries.reserve(12 * local_faces_.size());
     std::vector<Vec2> rhs(count, {0.0, 0.0});
     for (const auto& face : local_faces_) {
@@ -297,7 +303,7 @@ class PieceSolver {
       std::array<Vec2, 3> corner;
       std::array<double, 3> weight;  // of edge k -> k+1, from the angle at corner k+2
     };
-    std::vector<FlatFace> flat(local_faces_.size());
+    HugePageVector<FlatFace> flat(local_faces_.size());
     const std::vector<std::array<Vec2, 3>> rest = rest_triangles();
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
       flat[f].corner = rest[f];
@@ -311,7 +317,7 @@ class PieceSolver {
         flat[f].weight[static_cast<std::size_t>(k)] = std::max(0.5 * (ux * vx + uy * vy) / std::max(cross, 1e-300), 1e-3);
       }
     }
-    std::vector<PlanarSolver::Entry> entries;
+    Entries entries;
     entries.reserve(12 * local_faces_.size());  // grown instead, its copies were a sixth of a large job's page faults
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
       for (int k = 0; k < 3; ++k) {
@@ -495,9 +501,10 @@ class PieceSolver {
 
   // Springs of the faces in `faces` (all of them placed): every edge once, and a hinge spring across
   // every edge whose two faces are both in the set.
-  std::vector<Spring> springs_of(const std::vector<std::uint32_t>& faces) const {
+  Springs springs_of(const std::vector<std::uint32_t>& faces) const {
     const TriMesh& mesh = opened_.topology;
-    std::vector<Spring> springs;
+    Springs springs;
+    springs.reserve(3 * faces.size());  // about 3/2 edges and as many hinges per face
     for (std::uint32_t f : faces) {
       for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
         const auto from = static_cast<std::uint32_t>(mesh.from_vertex_handle(h).idx());
@@ -533,7 +540,7 @@ class PieceSolver {
   // The global step's matrix for springs_: their graph Laplacian over the system's vertices, unknown
   // v - 1 for vertex v (vertex 0 is pinned).
   void factorise_springs() {
-    std::vector<PlanarSolver::Entry> entries;
+    Entries entries;
     entries.reserve(4 * springs_.size());
     const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
     for (const Spring& s : springs_) add_edge(entries, unknown(s.a), unknown(s.b), 1.0);
@@ -542,7 +549,7 @@ class PieceSolver {
 
   // Sets the springs to relax, which join the first `system_size` vertices (all of them reached); their
   // system is factorised when first needed.
-  void set_springs(std::vector<Spring> springs, std::size_t system_size) {
+  void set_springs(Springs springs, std::size_t system_size) {
     springs_ = std::move(springs);
     system_size_ = system_size;
     spring_system_.reset();
@@ -606,7 +613,8 @@ class PieceSolver {
     // kept as columns of a ring; the small least-squares problem is solved by its normal equations.
     constexpr Eigen::Index history = 5;
     const Eigen::Index size = 2 * static_cast<Eigen::Index>(n - 1);
-    Eigen::MatrixXd g_changes(size, history), residual_changes(size, history);
+    HugePageVector<double> ring(2 * static_cast<std::size_t>(size * history));
+    Eigen::Map<Eigen::MatrixXd> g_changes(ring.data(), size, history), residual_changes(ring.data() + size * history, size, history);
     Eigen::VectorXd previous_g(size), previous_residual(size), residual(size);
     Eigen::Index stored = 0, oldest = 0;
     while (report.iterations < max_iterations) {
@@ -660,7 +668,7 @@ class PieceSolver {
   std::vector<Vec2> local_uv_;
   std::vector<std::array<std::uint32_t, 3>> local_faces_;  // the piece's faces in local ids
   std::vector<double> rest_area_;                          // per local face, its 3D area
-  std::vector<Spring> springs_;              // of the system being relaxed
+  Springs springs_;                          // of the system being relaxed
   std::size_t system_size_ = 0;              // the first this many vertices, which springs_ join
   std::optional<PlanarSolver> spring_system_;  // their global step's factorised matrix, once needed
   // The placement's order of the piece's faces, each with its halfedge of the edge it is placed across
