@@ -126,6 +126,7 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_eigen(const Eigen::SparseMatr
   return factor;
 }
 
+// CHOLMOD's supernode s: columns super[s] .. super[s + 1] - 1, rows from s[pi[s]], values from x[px[s]].
 void read_supernodes(const cholmod_factor& supernodal, PlanarSolver::Factor& factor) {
   const int* super = static_cast<const int*>(supernodal.super);
   const int* pi = static_cast<const int*>(supernodal.pi);
