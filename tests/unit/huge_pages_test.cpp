@@ -39,6 +39,7 @@ bool advised_for_huge_pages(const void* address) {
 }
 
 TEST(HugePages, AVectorOfSeveralHugePagesIsAdvisedAcrossThem) {
+  if (!std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled")) GTEST_SKIP() << "a kernel without transparent huge pages";
   HugePageVector<double> values(std::size_t{8} << 20);  // 64 MiB
   // The middle of the block lies inside a whole 2 MiB page of it, which the advice covers.
   EXPECT_TRUE(advised_for_huge_pages(values.data() + values.size() / 2));
