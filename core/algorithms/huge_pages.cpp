@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 
 #include <cstdint>
+#include <cstdlib>
 
 namespace flatcut {
 
@@ -13,6 +14,12 @@ void advise_huge_pages(void* block, std::size_t bytes) {
   const std::uintptr_t end = (start + bytes) & ~(huge_page - 1);
   if (first >= end) return;
   madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE);  // advice: a refusal changes nothing
+}
+
+void* malloc_in_huge_pages(std::size_t bytes) {
+  void* block = std::malloc(bytes);
+  if (block != nullptr) advise_huge_pages(block, bytes);
+  return block;
 }
 
 }  // namespace flatcut

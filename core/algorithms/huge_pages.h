@@ -2,7 +2,7 @@
 // factorisation of a large piece writes hundreds of megabytes of fresh memory: on the 230k-triangle
 // hemisphere the job took 363,000 faults in 4 KiB pages, most of them in the factorisations, and
 // about a fifth of its time. The kernel gives 2 MiB pages only where asked (Debian's default is
-// `madvise`), hence the advice, which CHOLMOD's allocations take.
+// `madvise`), hence the advice, which CHOLMOD's allocations and the flattening's large arrays take.
 #pragma once
 
 #include <cstddef>
@@ -17,6 +17,9 @@ namespace flatcut {
 // time. Harmless where the kernel has no huge pages to give.
 void advise_huge_pages(void* block, std::size_t bytes);
 
+// std::malloc's block with advise_huge_pages() on it; nullptr as std::malloc gives it.
+void* malloc_in_huge_pages(std::size_t bytes);
+
 // An allocator whose blocks take advise_huge_pages(), for the large working arrays the flattening
 // writes right after allocating them (a sparse system's springs, entries and assembled columns),
 // which otherwise took most of a large job's page faults.
@@ -27,9 +30,8 @@ struct HugePageAllocator {
   template <typename U>
   HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
   T* allocate(std::size_t n) {
-    void* block = std::malloc(n * sizeof(T));
+    void* block = malloc_in_huge_pages(n * sizeof(T));
     if (block == nullptr) throw std::bad_alloc();
-    advise_huge_pages(block, n * sizeof(T));
     return static_cast<T*>(block);
   }
   void deallocate(T* block, std::size_t) noexcept { std::free(block); }

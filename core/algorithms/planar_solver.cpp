@@ -25,12 +25,8 @@ namespace {
 // beetle (19k) took 15-25 % longer, their pieces' factors being too sparse for CHOLMOD's set-up.
 constexpr std::size_t cholmod_from = 30000;
 
-// CHOLMOD's allocations, its supernodal factor's the largest, with advise_huge_pages() on each.
-void* cholmod_malloc(std::size_t bytes) {
-  void* block = std::malloc(bytes);
-  if (block != nullptr) advise_huge_pages(block, bytes);
-  return block;
-}
+// CHOLMOD's allocations, its supernodal factor's the largest, with advise_huge_pages() on each
+// (malloc_in_huge_pages for its mallocs).
 void* cholmod_calloc(std::size_t count, std::size_t size) {
   void* block = std::calloc(count, size);
   if (block != nullptr) advise_huge_pages(block, count * size);
@@ -53,7 +49,7 @@ void set_up_cholmod() {
     using SetInt = void (*)(int);
     if (void* set = dlsym(RTLD_DEFAULT, "omp_set_max_active_levels")) reinterpret_cast<SetInt>(set)(0);  // no parallel region
     if (void* set = dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) reinterpret_cast<SetInt>(set)(1);
-    SuiteSparse_config.malloc_func = cholmod_malloc;
+    SuiteSparse_config.malloc_func = malloc_in_huge_pages;
     SuiteSparse_config.calloc_func = cholmod_calloc;
     SuiteSparse_config.realloc_func = cholmod_realloc;
     SuiteSparse_config.free_func = std::free;
