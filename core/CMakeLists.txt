@@ -3,6 +3,7 @@
 add_library(flatcut_core
   algorithms/cut_graph.cpp
   algorithms/distance_map.cpp
+  algorithms/foldover_untangling.cpp
   algorithms/gaussian_curvature.cpp
   algorithms/huge_pages.cpp
   algorithms/open_along_seams.cpp

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/algorithms/foldover_untangling.h"
 #include "core/algorithms/huge_pages.h"
 #include "core/algorithms/planar_solver.h"
 #include "core/algorithms/symmetric_dirichlet.h"
@@ -36,10 +37,6 @@ Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b) {
   const Vec2 unit{(b[0] - a[0]) / d, (b[1] - a[1]) / d};
   return {a[0] + along * unit[0] - across * unit[1], a[1] + along * unit[1] + across * unit[0]};
 }
-
-// As-rigid-as-possible steps that untangle the neighbourhood of flipped triangles (300 gave the same
-// patterns on every mesh of the developer set that needs the final pass, and took 10 % longer).
-constexpr int untangle_iterations = 100;
 
 // Relaxations that keep orientation also keep each triangle's 2D area above this share of its 3D area.
 // The spring energy does not see areas: bounded by orientation alone, its steps crushed triangles to
@@ -107,18 +104,20 @@ class PieceSolver {
   }
 
   // From the piece's layout in `uv`, a layout with no flipped triangle: the flipped ones untangled in
-  // place, or, failing that, Tutte's embedding in a circle relaxed by the symmetric Dirichlet energy
-  // (whose barrier lets it leave the crowded embedding without flipping anything, where the springs
-  // alone would stall); then the springs relaxed by steps that turn no triangle over. A piece with no
-  // flips is left as it is.
+  // place, or, failing that, Tutte's embedding in a circle; then relaxed by the symmetric Dirichlet
+  // energy, whose barrier keeps every triangle the right way round, and last the springs by steps
+  // that turn none over. A piece with no flips is left as it is.
+  // The symmetric Dirichlet energy does the relaxing because the springs' steps are soon blocked from
+  // either start (1 to 10 steps on the cow, camelhead and Vase): a triangle the untangling left below
+  // a tenth of its area may not shrink, and the springs' step shrinks some. From the untangled
+  // pattern it needs 14 to 20 steps, from Tutte's embedding 88 (the cow) or more.
   std::optional<PieceFlattening> remove_flips(std::vector<Vec2>& uv) {
     take_layout(uv);
     if (!any_flipped(local_uv_)) return std::nullopt;
     keep_orientation_ = true;
-    if (!untangle()) {
-      embed_in_circle();
-      minimise_symmetric_dirichlet(local_faces_, rest_triangles(), local_uv_);
-    }
+    const std::vector<std::array<Vec2, 3>> rest = rest_triangles();
+    if (!untangle(rest)) embed_in_circle();
+    minimise_symmetric_dirichlet(local_faces_, rest, local_uv_);
     return relax_all(uv);
   }
 
@@ -233,11 +232,10 @@ class PieceSolver {
     return uv;
   }
 
-  // Frees the vertices within a few rings of the flipped triangles and unfolds them by
-  // as-rigid-as-possible steps, the rest of the piece held (a rotation never mirrors, so each freed
-  // triangle is pulled towards its unflipped shape). The rings double until no triangle is flipped;
-  // false once they would free more than half of the piece and flips remain.
-  bool untangle() {
+  // Frees the vertices within a few rings of the flipped triangles and untangles them
+  // (untangle_foldovers), the rest of the piece held. The rings double until no triangle is flipped;
+  // false once they would free more than half of the piece and flips remain. rest: rest_triangles().
+  bool untangle(std::span<const std::array<Vec2, 3>> rest) {
     const std::size_t n = global_.size();
     std::vector<std::vector<std::uint32_t>> neighbours(n);
     for (const auto& face : local_faces_) {
@@ -253,8 +251,6 @@ class PieceSolver {
       }
     }
     const std::vector<Vec2> start = local_uv_;
-    const bool keep_orientation = keep_orientation_;
-    keep_orientation_ = false;  // the start has flips; no step could keep them all away
     bool untangled = false;
     for (int rings = 1, grown = 0; !untangled; rings *= 2) {
       for (; grown < rings && !front.empty(); ++grown) {
@@ -266,16 +262,12 @@ class PieceSolver {
         }
         front.swap(next);
       }
-      // Past half the piece a local untangling saves nothing over re-embedding the whole piece, and
-      // where the smaller rings failed the larger ones rarely succeed (on the cow none did, each
-      // attempt costing more than the whole re-embedding).
+      // Past half the piece a local untangling saves little over re-embedding the whole piece.
       if (2 * free_count > n) break;
       local_uv_ = start;
-      unfold(untangle_iterations, is_free);
-      untangled = !any_flipped(local_uv_);
+      untangled = untangle_foldovers(local_faces_, rest, is_free, local_uv_).untangled;
       if (front.empty()) break;  // the whole piece was free
     }
-    keep_orientation_ = keep_orientation;
     if (!untangled) local_uv_ = start;
     return untangled;
   }
@@ -285,18 +277,10 @@ class PieceSolver {
   // then the positions closest to all of them (global, cotangent Laplacian factorised once). The spring
   // energy, which does not see orientation, would keep a fold; this stage undoes folds first.
   void unfold(int iterations) {
-    std::vector<bool> is_free(global_.size(), true);
-    is_free[0] = false;  // the energy does not see translations
-    unfold(iterations, is_free);
-  }
-
-  // The same on the free vertices only, the others held where they are.
-  void unfold(int iterations, const std::vector<bool>& is_free) {
+    // Vertex 0 is held: the energy does not see translations.
     std::vector<std::uint32_t> unknown(global_.size(), held);
     std::uint32_t n = 0;
-    for (std::size_t v = 0; v < global_.size(); ++v) {
-      if (is_free[v]) unknown[v] = n++;
-    }
+    for (std::size_t v = 1; v < global_.size(); ++v) unknown[v] = n++;
     if (iterations <= 0 || n == 0) return;
     // Each face's corners in its own plane, and the cotangent weight of each of its edges.
     struct FlatFace {

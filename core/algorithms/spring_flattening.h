@@ -65,11 +65,11 @@ void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Fl
                    const FlatteningOptions& options = {}, bool pieces_with_flips = true);
 
 // Makes every piece of `flattening` free of flipped triangles, leaving the pieces that have none as they
-// are: the flipped triangles are untangled in place (their neighbourhood relaxed as rigidly as
-// possible with the rest held, widened until the flips are gone), or, failing that, the piece starts
-// again from Tutte's embedding in a circle relaxed by the symmetric Dirichlet energy; then the springs
-// are relaxed by steps as relax_further() takes them. The flatten job's final pass when flip cuts
-// leave flips behind.
+// are: the flipped triangles are untangled in place (untangle_foldovers on their neighbourhood with the
+// rest held, widened until the flips are gone), or, failing that, the piece starts again from Tutte's
+// embedding in a circle; the piece is then relaxed by the symmetric Dirichlet energy and last the
+// springs by steps as relax_further() takes them. The flatten job's final pass when flip cuts leave
+// flips behind.
 void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
                   const FlatteningOptions& options = {});
 

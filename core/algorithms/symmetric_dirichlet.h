@@ -5,8 +5,8 @@
 // locally injective mappings method of Rabinovich et al. (ACM TOG 36(2), 2017): each step solves a
 // reweighted least-squares problem (one sparse factorisation) and the line search never lets a
 // triangle's area reach 0. E grows without bound as a triangle degenerates, so from a layout with no
-// flipped triangle the result has none. The flatten job uses it to leave Tutte's embedding, which
-// has no flips but crowds the interior, when the spring layout folds where no cut helped.
+// flipped triangle the result has none. The flatten job's final pass relaxes with it the pattern whose
+// folds it has untangled, or Tutte's embedding (no flips, but a crowded interior) where that failed.
 #pragma once
 
 #include <array>
@@ -21,10 +21,12 @@ namespace flatcut {
 struct SymmetricDirichletOptions {
   int max_iterations = 100;          // reweighted steps
   // Stop once a step lowers the energy by less than this fraction. The flatten job's final pass relaxes
-  // the springs from where this stops, by steps that crush no triangle, which a loose start blocks:
-  // over five placements of each mesh (the first partial relaxation after 48 to 80 faces), 1e-5 against 1e-4 gave the cow 0.059-0.069 area distortion
-  // against 0.065-0.119, camelhead 0.035-0.046 against 0.042-0.101, Vase 0.060-0.072 against
-  // 0.068-0.095, for about 2.5 times the steps (the cow's job 0.33 -> 0.51 s).
+  // the springs from where this stops, by steps that crush no triangle, which a loose start blocks.
+  // From the untangled pattern, 1e-5 / 1e-4 / 1e-3 gave the cow 0.0572 / 0.0584 / 0.0591 area
+  // distortion, Vase 0.0598 / 0.0600 / 0.0616, camelhead 0.0343 / 0.0350 / 0.0355 (the cow 20 / 6 / 3
+  // steps). From Tutte's embedding, over five placements of each mesh, 1e-5 against 1e-4 gave the cow
+  // 0.059-0.069 against 0.065-0.119, camelhead 0.035-0.046 against 0.042-0.101, Vase 0.060-0.072 against
+  // 0.068-0.095, for about 2.5 times the steps.
   double relative_tolerance = 1e-5;
 };
 

@@ -100,6 +100,54 @@ TEST(SpringFlattening, RelaxingFurtherLeavesFlippedPiecesToTheFinalPassWhenAsked
   EXPECT_NE(result.flattening.uv, mirrored);
 }
 
+// A flattened 16 x 16 bump and its metrics, for the final pass's tests.
+FlattenJobResult flattened_bump() {
+  const testing::Soup bump = testing::height_field(16, 2.0, [](double x, double y) {
+    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
+  });
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  return run_flatten_job(bump.polygon_soup(), options);
+}
+
+std::size_t flipped_triangles(const FlattenJobResult& job) {
+  return measure_pattern(job.cut.graph, job.cut.cut, job.cut.opened, job.positions, job.flattening.uv).flipped_triangles;
+}
+
+TEST(SpringFlattening, RemovingFlipsUntanglesAFoldInPlace) {
+  FlattenJobResult job = flattened_bump();
+  ASSERT_EQ(job.flattening.pieces.size(), 1u);
+  ASSERT_EQ(flipped_triangles(job), 0u);
+  // One vertex near the middle pushed across its ring, past its neighbours: a local fold.
+  const std::vector<Vec2> flat = job.flattening.uv;
+  Vec2 centre = {0.0, 0.0};
+  for (const Vec2& q : flat) centre = {centre[0] + q[0] / static_cast<double>(flat.size()), centre[1] + q[1] / static_cast<double>(flat.size())};
+  std::size_t dragged = 0;
+  for (std::size_t v = 0; v < flat.size(); ++v) {
+    if (distance(flat[v], centre) < distance(flat[dragged], centre)) dragged = v;
+  }
+  job.flattening.uv[dragged][0] += 0.4;  // the bump's edges are about 0.125 long
+  ASSERT_GT(flipped_triangles(job), 0u);
+  remove_flips(job.cut.opened, job.positions, job.flattening);
+  EXPECT_EQ(flipped_triangles(job), 0u);
+  // Put back near where it was, and the pattern as a whole is the relaxed one again, not a new one.
+  EXPECT_LT(distance(job.flattening.uv[dragged], flat[dragged]), 0.05);
+  const PatternMetrics before = measure_pattern(job.cut.graph, job.cut.cut, job.cut.opened, job.positions, flat);
+  const PatternMetrics after = measure_pattern(job.cut.graph, job.cut.cut, job.cut.opened, job.positions, job.flattening.uv);
+  EXPECT_LT(after.area_distortion, 1.1 * before.area_distortion);
+}
+
+TEST(SpringFlattening, RemovingFlipsStartsAgainFromTutteWhenTheWholePieceIsMirrored) {
+  FlattenJobResult job = flattened_bump();
+  for (Vec2& q : job.flattening.uv) q[1] = -q[1];  // every triangle flipped: nothing to untangle locally
+  const std::size_t faces = job.cut.opened.faces.size();
+  ASSERT_EQ(flipped_triangles(job), faces);
+  remove_flips(job.cut.opened, job.positions, job.flattening);
+  EXPECT_EQ(flipped_triangles(job), 0u);
+  const PatternMetrics metrics = measure_pattern(job.cut.graph, job.cut.cut, job.cut.opened, job.positions, job.flattening.uv);
+  EXPECT_LT(metrics.area_distortion, 0.05);  // relaxed from the circle, not left crowded in it
+}
+
 TEST(SpringFlattening, FurtherIterationsGiveWhatRelaxingFurtherGives) {
   // A piece relaxed on at once with its own factorisation ends where relax_further() takes it.
   const testing::Soup bump = testing::height_field(16, 2.0, [](double x, double y) {

@@ -4,39 +4,12 @@
 
 #include <cmath>
 
+#include "planar_grid.h"
+
 namespace flatcut {
 namespace {
 
-// An n x n grid of unit squares split into counter-clockwise triangles; rest shapes are the grid's own.
-struct Grid {
-  int n;
-  std::vector<Vec2> points;
-  std::vector<std::array<std::uint32_t, 3>> faces;
-  std::vector<std::array<Vec2, 3>> rest;
-
-  explicit Grid(int size) : n(size) {
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; j <= n; ++j) points.push_back({static_cast<double>(i), static_cast<double>(j)});
-    }
-    const auto id = [this](int i, int j) { return static_cast<std::uint32_t>(i * (n + 1) + j); };
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-        faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-      }
-    }
-    for (const auto& f : faces) rest.push_back({points[f[0]], points[f[1]], points[f[2]]});
-  }
-
-  double min_signed_area(const std::vector<Vec2>& uv) const {
-    double least = 1e300;
-    for (const auto& f : faces) {
-      const Vec2 &a = uv[f[0]], &b = uv[f[1]], &c = uv[f[2]];
-      least = std::min(least, 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])));
-    }
-    return least;
-  }
-};
+using Grid = testing::PlanarGrid;
 
 TEST(SymmetricDirichlet, SquashedGridRelaxesToAnIsometry) {
   const Grid grid(8);
