@@ -215,15 +215,27 @@ UntanglingReport untangle_foldovers(std::span<const std::array<std::uint32_t, 3>
   // The paper's schedule (its reference code): eps0 halved every tenth round, and while faces are
   // flipped eps = sqrt(eps0^2 + 0.04 min_det^2), so that the barrier never sits between them and det > 0.
   double eps0 = 1e-3, previous = std::numeric_limits<double>::infinity();
+  double best_tangled = -std::numeric_limits<double>::infinity();
+  int stalled = 0;
   for (; report.rounds < options.max_rounds; ++report.rounds) {
     if (report.rounds > 0 && report.rounds % 10 == 0 && eps0 > 1e-10) eps0 /= 2;
     const double min_det = untangler.min_det();
     const double eps = min_det > 0 ? eps0 : std::sqrt(eps0 * eps0 + 0.04 * min_det * min_det);
     double value = 0.0;
     report.steps += untangler.minimise(x, eps, options.max_steps_per_round, longest_first_step, value);
+    if (untangler.min_det() <= 0) {
+      // Held vertices can make the fold impossible to open; then the least det J stops rising.
+      stalled = untangler.min_det() > best_tangled ? 0 : stalled + 1;
+      best_tangled = std::max(best_tangled, untangler.min_det());
+      if (stalled == options.max_stalled_rounds) {
+        ++report.rounds;
+        break;
+      }
+      continue;
+    }
     // Energies of different eps are compared, as the paper does: once nothing is flipped eps stays
     // put for ten rounds at a time, and a round that barely lowers the energy ends the search.
-    const bool settled = untangler.min_det() > 0 && std::abs(previous - value) < options.relative_tolerance * value;
+    const bool settled = std::abs(previous - value) < options.relative_tolerance * value;
     previous = value;
     if (settled) {
       ++report.rounds;

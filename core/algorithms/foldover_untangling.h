@@ -23,10 +23,15 @@ namespace flatcut {
 
 struct UntanglingOptions {
   double area_weight = 1.0 / 128;   // theta: the area term's share beside the shape term (the paper's value)
-  int max_rounds = 200;             // values of eps, each minimised for
+  int max_rounds = 100;             // values of eps, each minimised for
   int max_steps_per_round = 100;    // L-BFGS steps per value of eps
-  // Once no face is flipped, stop when a round lowers the energy by less than this fraction.
-  double relative_tolerance = 1e-5;
+  // While faces are flipped, give up after this many rounds in a row that do not raise the least
+  // det J (the cow's folds, where they can be opened, open in 2 or 3 rounds).
+  int max_stalled_rounds = 5;
+  // Once no face is flipped, stop when a round lowers the energy by less than this fraction. The flatten
+  // job relaxes the result further, so it need not be tight: 1e-3 and 1e-5 gave the cow, camelhead,
+  // Vase and beetle the same final patterns to 0.5 %, and 1e-5 took up to 28 more rounds.
+  double relative_tolerance = 1e-3;
 };
 
 struct UntanglingReport {

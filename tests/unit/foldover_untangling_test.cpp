@@ -81,17 +81,16 @@ TEST(FoldoverUntangling, FacesWithNoMovableCornerAreLeftAlone) {
 
 TEST(FoldoverUntangling, AHeldRimTurnedInsideOutCannotBeUntangledAndTheSearchEnds) {
   // The rim mirrored and held: whatever the interior does, the faces along the rim keep the wrong
-  // orientation. The search must give up within its caps and say so.
+  // orientation. The search must see that it has stalled, give up long before its cap and say so.
   const PlanarGrid grid(4);
   std::vector<Vec2> uv = grid.points;
   for (Vec2& p : uv) p[1] = -p[1];
-  UntanglingOptions options;
-  options.max_rounds = 20;
+  const UntanglingOptions options;
   const UntanglingReport report = untangle_foldovers(grid.faces, grid.rest, interior_of(grid), uv, options);
   EXPECT_FALSE(report.untangled);
   EXPECT_LE(report.min_det, 0.0);
-  EXPECT_LE(report.rounds, 20);
-  EXPECT_LE(report.steps, 20 * options.max_steps_per_round);
+  EXPECT_LT(report.rounds, options.max_rounds / 2);
+  EXPECT_LE(report.steps, report.rounds * options.max_steps_per_round);
 }
 
 }  // namespace
