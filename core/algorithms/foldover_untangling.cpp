@@ -216,7 +216,7 @@ UntanglingReport untangle_foldovers(std::span<const std::array<std::uint32_t, 3>
   // flipped eps = sqrt(eps0^2 + 0.04 min_det^2), so that the barrier never sits between them and det > 0.
   double eps0 = 1e-3, previous = std::numeric_limits<double>::infinity();
   double best_tangled = -std::numeric_limits<double>::infinity();
-  int stalled = 0;
+  int stalled = 0, tangled_rounds = 0;
   for (; report.rounds < options.max_rounds; ++report.rounds) {
     if (report.rounds > 0 && report.rounds % 10 == 0 && eps0 > 1e-10) eps0 /= 2;
     const double min_det = untangler.min_det();
@@ -224,10 +224,11 @@ UntanglingReport untangle_foldovers(std::span<const std::array<std::uint32_t, 3>
     double value = 0.0;
     report.steps += untangler.minimise(x, eps, options.max_steps_per_round, longest_first_step, value);
     if (untangler.min_det() <= 0) {
-      // Held vertices can make the fold impossible to open; then the least det J stops rising.
+      // Held vertices can make the fold impossible to open; then the least det J stops rising, or
+      // creeps up by too little to matter.
       stalled = untangler.min_det() > best_tangled ? 0 : stalled + 1;
       best_tangled = std::max(best_tangled, untangler.min_det());
-      if (stalled == options.max_stalled_rounds) {
+      if (stalled == options.max_stalled_rounds || ++tangled_rounds == options.max_tangled_rounds) {
         ++report.rounds;
         break;
       }
