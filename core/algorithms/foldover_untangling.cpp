@@ -134,14 +134,14 @@ class Untangler {
         for (std::size_t v = 0; v < n; ++v) direction[v] = -gradient[v] * steepest;
         slope = dot(gradient, direction);
       }
+      // The gradient comes with each trial: the first one is nearly always taken.
       double t = 1.0, next = value;
       for (int halvings = 0; halvings < 50; ++halvings, t /= 2) {
         for (std::size_t v = 0; v < n; ++v) trial[v] = x[v] + t * direction[v];
-        next = energy(trial, eps, none);
+        next = energy(trial, eps, next_gradient);
         if (next <= value + 1e-4 * t * slope) break;
       }
       if (!(next < value)) break;
-      next = energy(trial, eps, next_gradient);
       Pair pair{std::vector<double>(n), std::vector<double>(n), 0.0};
       for (std::size_t v = 0; v < n; ++v) {
         pair.s[v] = trial[v] - x[v];
@@ -204,14 +204,14 @@ UntanglingReport untangle_foldovers(std::span<const std::array<std::uint32_t, 3>
     report.min_det = std::numeric_limits<double>::infinity();
     return report;
   }
-  // The first step of each minimisation, along the gradient, moves no vertex further than a tenth of
-  // a mean edge.
+  // The first step of each minimisation, along the gradient, moves no coordinate further than a tenth
+  // of a mean edge.
   const double longest_first_step = 0.1 * edge_length / static_cast<double>(active.size());
   Untangler untangler(std::move(active), options.area_weight);
   std::vector<double> x(2 * vertex_of.size());
   for (std::size_t i = 0; i < vertex_of.size(); ++i) x[2 * i] = uv[vertex_of[i]][0], x[2 * i + 1] = uv[vertex_of[i]][1];
   std::vector<double> none;
-  untangler.energy(x, 1.0, none);
+  untangler.energy(x, 1.0, none);  // for the least det J of the start, which sets the first eps
   // The paper's schedule (its reference code): eps0 halved every tenth round, and while faces are
   // flipped eps = sqrt(eps0^2 + 0.04 min_det^2), so that the barrier never sits between them and det > 0.
   double eps0 = 1e-3, previous = std::numeric_limits<double>::infinity();
