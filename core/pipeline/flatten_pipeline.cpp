@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "core/algorithms/overlap_split.h"
 #include "core/algorithms/pattern_overlaps.h"
@@ -138,6 +139,12 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   const int further_iterations = flip_cuts_wanted ? options.flattening.max_iterations : 0;
   std::vector<Vec2> carried_over;  // the last pattern, per vertex of the mesh opened further
   std::vector<std::optional<PieceFlattening>> settled;  // per piece of the mesh opened further
+  // The time since `since`, which then moves to now.
+  const auto lap = [](std::chrono::steady_clock::time_point& since) {
+    const auto now = std::chrono::steady_clock::now();
+    return std::chrono::duration<double, std::milli>(now - std::exchange(since, now)).count();
+  };
+  auto since = start;
   for (;;) {
     // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
     control.checkpoint("flatten", 0.05 + 0.85 * static_cast<double>(result.flip_cuts) / std::max(1, options.max_flip_cuts));
@@ -174,6 +181,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     }
     result.cut.opened = std::move(further);
   }
+  result.flatten_timings.rounds = lap(since);
   if (flip_cuts_wanted && !options.injective_fallback && result.metrics.flipped_triangles > 0) {
     // The rounds stopped relaxing the pieces with flips early; with no final pass to relax them, the
     // whole allowance goes to them here.
@@ -188,16 +196,19 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
     result.injective_pass = true;
   }
+  result.flatten_timings.final_pass = lap(since);
   if (result.metrics.flipped_triangles == 0) {
     control.checkpoint("split-overlaps", 0.94);
     split_overlapping_pieces(graph, options, result);
   }
+  result.flatten_timings.overlap_splits = lap(since);
   control.checkpoint("layout", 0.98);
   // Every measurement above was of the final pattern but for its overlap share, which they leave out;
   // the pieces' layout moves each rigidly, which changes no metric.
   result.metrics.overlap_share = overlap_share(result.cut.opened, result.flattening.uv);
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
-  result.flatten_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.flatten_timings.layout = lap(since);
+  result.flatten_ms = std::chrono::duration<double, std::milli>(since - start).count();
   result.cut.timings.total += result.flatten_ms;
   return result;
 }

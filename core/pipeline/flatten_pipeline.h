@@ -38,6 +38,14 @@ struct FlattenJobOptions {
   const JobControl* control = nullptr;  // progress and stopping; none by default
 };
 
+// Milliseconds of wall time in the parts of the flatten job after the cut; flatten_ms is their whole.
+struct FlattenTimings {
+  double rounds = 0.0;          // the flattenings, one per round of flip cuts, and the cuts between them
+  double final_pass = 0.0;      // removing the flips the rounds left (or relaxing them on without it)
+  double overlap_splits = 0.0;  // splitting pieces that overlap themselves and relaxing the halves apart
+  double layout = 0.0;          // the overlap share, and the pieces turned and laid side by side
+};
+
 struct FlattenJobResult {
   CutJobResult cut;                 // seams (flip cuts included) and the opened mesh
   std::vector<Vec3> positions;      // 3D per opened vertex
@@ -47,6 +55,7 @@ struct FlattenJobResult {
   bool injective_pass = false;      // flips remained after the flip cuts; the final pass kept orientation
   std::size_t overlap_cuts = 0;     // pieces split because they overlapped themselves
   double flatten_ms = 0.0;          // flattening, flip cuts and layout
+  FlattenTimings flatten_timings;   // flatten_ms by part
 };
 
 // Throws what run_cut_job() throws for a refused mesh, and JobStopped when options.control asks.

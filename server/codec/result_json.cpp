@@ -109,6 +109,11 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
                             {"injective_pass", result.injective_pass},
                             {"overlap_cuts", result.overlap_cuts}};
   document["timings_ms"]["flatten"] = result.flatten_ms;
+  const FlattenTimings& parts = result.flatten_timings;
+  document["timings_ms"]["flatten_rounds"] = parts.rounds;
+  document["timings_ms"]["final_pass"] = parts.final_pass;
+  document["timings_ms"]["overlap_splits"] = parts.overlap_splits;
+  document["timings_ms"]["layout"] = parts.layout;
   document["timings_ms"]["total"] = result.cut.timings.total;
   return document;
 }

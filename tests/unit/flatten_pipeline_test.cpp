@@ -94,6 +94,17 @@ TEST(FlattenPipeline, CurvatureStrategyMakesNoFlipCuts) {
   EXPECT_TRUE(result.injective_pass);
 }
 
+TEST(FlattenPipeline, ItsPartsAddUpToTheFlatteningsTime) {
+  // The cow goes through every part: flip-cut rounds, the final pass, overlap splits, the layout.
+  const FlattenJobResult result = run_flatten_job(read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj"));
+  ASSERT_TRUE(result.injective_pass);
+  ASSERT_GT(result.overlap_cuts, 0u);
+  const FlattenTimings& parts = result.flatten_timings;
+  for (const double part : {parts.rounds, parts.final_pass, parts.overlap_splits, parts.layout}) EXPECT_GT(part, 0.0);
+  EXPECT_NEAR(parts.rounds + parts.final_pass + parts.overlap_splits + parts.layout, result.flatten_ms, 1e-9 * result.flatten_ms);
+  EXPECT_GE(result.cut.timings.total, result.flatten_ms);
+}
+
 TEST(FlattenPipeline, ReportsItsStagesAndStopsWhenAsked) {
   const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
   std::vector<std::string> stages;
