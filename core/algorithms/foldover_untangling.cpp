@@ -5,31 +5,25 @@
 #include <deque>
 #include <limits>
 
+#include "core/algorithms/face_frame.h"
+
 namespace flatcut {
 namespace {
 
 constexpr std::uint32_t fixed_corner = std::numeric_limits<std::uint32_t>::max();
 
-// A face with a movable corner. J = sum over corners k of p_k (x) gradient_k, p_k the corner's planar
-// position: its unknowns (x[2 unknown], x[2 unknown + 1]) or, for a fixed corner, `held`.
+// A face with a movable corner. J = sum over corners k of p_k (x) frame.gradient[k], p_k the corner's
+// planar position: its unknowns (x[2 unknown], x[2 unknown + 1]) or, for a fixed corner, `held`.
 struct ActiveFace {
   std::array<std::uint32_t, 3> unknown;
   std::array<Vec2, 3> held;
-  std::array<std::array<double, 2>, 3> gradient;
-  double area;
+  FaceFrame frame;
 };
 
 ActiveFace active_face(const std::array<std::uint32_t, 3>& face, const std::array<Vec2, 3>& rest,
                        const std::vector<std::uint32_t>& unknown_of, const std::vector<Vec2>& uv) {
   ActiveFace active;
-  const double e1x = rest[1][0] - rest[0][0], e1y = rest[1][1] - rest[0][1];
-  const double e2x = rest[2][0] - rest[0][0], e2y = rest[2][1] - rest[0][1];
-  const double det = e1x * e2y - e2x * e1y;
-  // The rows of the rest edge matrix's inverse are the gradients of corners 1 and 2.
-  active.gradient[1] = {e2y / det, -e2x / det};
-  active.gradient[2] = {-e1y / det, e1x / det};
-  active.gradient[0] = {-active.gradient[1][0] - active.gradient[2][0], -active.gradient[1][1] - active.gradient[2][1]};
-  active.area = 0.5 * det;
+  active.frame = frame_of(rest);
   for (std::size_t k = 0; k < 3; ++k) {
     active.unknown[k] = unknown_of[face[k]];
     active.held[k] = uv[face[k]];
@@ -64,8 +58,8 @@ class Untangler {
       std::array<std::array<double, 2>, 2> j{};
       for (std::size_t s = 0; s < 2; ++s) {
         for (std::size_t k = 0; k < 3; ++k) {
-          j[s][0] += p[k][s] * face.gradient[k][0];
-          j[s][1] += p[k][s] * face.gradient[k][1];
+          j[s][0] += p[k][s] * face.frame.gradient[k][0];
+          j[s][1] += p[k][s] * face.frame.gradient[k][1];
         }
       }
       const double det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -73,7 +67,7 @@ class Untangler {
       const double c = chi(det, eps);
       const double shape = (j[0][0] * j[0][0] + j[0][1] * j[0][1] + j[1][0] * j[1][0] + j[1][1] * j[1][1]) / c;
       const double area_term = (1 + det * det) / c;
-      total += face.area * ((1 - theta_) * shape + theta_ * area_term);
+      total += face.frame.area * ((1 - theta_) * shape + theta_ * area_term);
       if (!with_gradient) continue;
       const double dc = chi_derivative(det, eps);
       // d det / d J: row s of the cofactor matrix.
@@ -83,11 +77,11 @@ class Untangler {
         for (std::size_t c2 = 0; c2 < 2; ++c2) {
           const double d_shape = (2 * j[s][c2] - shape * dc * cofactor[s][c2]) / c;
           const double d_area = cofactor[s][c2] * (2 * det - area_term * dc) / c;
-          d_row[c2] = face.area * ((1 - theta_) * d_shape + theta_ * d_area);
+          d_row[c2] = face.frame.area * ((1 - theta_) * d_shape + theta_ * d_area);
         }
         for (std::size_t k = 0; k < 3; ++k) {
           if (face.unknown[k] == fixed_corner) continue;
-          gradient[2 * face.unknown[k] + s] += d_row[0] * face.gradient[k][0] + d_row[1] * face.gradient[k][1];
+          gradient[2 * face.unknown[k] + s] += d_row[0] * face.frame.gradient[k][0] + d_row[1] * face.frame.gradient[k][1];
         }
       }
     }
@@ -98,7 +92,8 @@ class Untangler {
 
   // Minimises E_eps from x by L-BFGS (Nocedal and Wright, algorithm 7.4, with a backtracking Armijo
   // search): at most max_steps steps, fewer once the gradient has fallen to a thousandth of its first
-  // size or no step lowers the energy. Returns the steps taken; x and `value` end at the last point.
+  // size or no step lowers the energy. Returns the steps taken; x, `value` and min_det_ end at the last
+  // point.
   int minimise(std::vector<double>& x, double eps, int max_steps, double longest_first_step, double& value) {
     constexpr std::size_t history = 8;
     struct Pair {
@@ -141,7 +136,10 @@ class Untangler {
         next = energy(trial, eps, next_gradient);
         if (next <= value + 1e-4 * t * slope) break;
       }
-      if (!(next < value)) break;
+      if (!(next < value)) {
+        energy(x, eps, none);  // min_det_ of the point it stays at, not of the trial refused
+        break;
+      }
       Pair pair{std::vector<double>(n), std::vector<double>(n), 0.0};
       for (std::size_t v = 0; v < n; ++v) {
         pair.s[v] = trial[v] - x[v];
@@ -157,7 +155,6 @@ class Untangler {
       gradient.swap(next_gradient);
       value = next;
     }
-    energy(x, eps, none);  // min_det_ of the point it ends at
     return steps;
   }
 

@@ -47,7 +47,8 @@ struct UntanglingReport {
 // faces: corner indices into uv; rest: each face's corners in its own plane, counter-clockwise in the
 // same corner order (the 3D triangle laid flat); movable: per vertex of uv, whether it may move. Only
 // the faces with a movable corner take part; the others are left as they are, whatever their
-// orientation. uv is changed in place (its movable vertices only) and keeps the best layout found.
+// orientation. uv is changed in place (its movable vertices only) and ends where the search stopped,
+// untangled or not.
 UntanglingReport untangle_foldovers(std::span<const std::array<std::uint32_t, 3>> faces,
                                     std::span<const std::array<Vec2, 3>> rest, const std::vector<bool>& movable,
                                     std::vector<Vec2>& uv, const UntanglingOptions& options = {});

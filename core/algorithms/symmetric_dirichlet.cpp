@@ -7,31 +7,12 @@
 #include <cmath>
 #include <limits>
 
+#include "core/algorithms/face_frame.h"
+
 namespace flatcut {
 namespace {
 
 using Mat2 = std::array<double, 4>;  // row-major 2x2
-
-// What each face needs, fixed by its rest triangle: J = sum over corners k of uv_k (x) G_k, so
-// J(s, c) = sum_k uv_k[s] * gradient[k][c].
-struct FaceFrame {
-  std::array<std::array<double, 2>, 3> gradient;
-  double area;
-};
-
-FaceFrame frame_of(const std::array<Vec2, 3>& rest) {
-  const double e1x = rest[1][0] - rest[0][0], e1y = rest[1][1] - rest[0][1];
-  const double e2x = rest[2][0] - rest[0][0], e2y = rest[2][1] - rest[0][1];
-  const double det = e1x * e2y - e2x * e1y;
-  // The inverse of the rest edge matrix [e1 e2]; its rows are the gradients of corners 1 and 2.
-  const Mat2 inverse = {e2y / det, -e2x / det, -e1y / det, e1x / det};
-  FaceFrame frame;
-  frame.gradient[1] = {inverse[0], inverse[1]};
-  frame.gradient[2] = {inverse[2], inverse[3]};
-  frame.gradient[0] = {-inverse[0] - inverse[2], -inverse[1] - inverse[3]};
-  frame.area = 0.5 * det;
-  return frame;
-}
 
 Mat2 jacobian(const FaceFrame& frame, const std::array<std::uint32_t, 3>& face, const std::vector<Vec2>& uv) {
   Mat2 j = {0, 0, 0, 0};
