@@ -14,6 +14,13 @@ FlattenJobResult flatten(const testing::Soup& soup, CutStrategy strategy = CutSt
   return run_flatten_job(soup.polygon_soup(), options);
 }
 
+// A 16 x 16 height field, 2 units across, with a Gaussian bump in the middle: curved everywhere.
+testing::Soup gaussian_bump() {
+  return testing::height_field(16, 2.0, [](double x, double y) {
+    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
+  });
+}
+
 TEST(SpringFlattening, OpenCylinderCutAlongAGeneratorFlattensIsometrically) {
   const FlattenJobResult result = flatten(testing::open_cylinder(8, 24, 1.0, 3.0));
   ASSERT_EQ(result.cut.opened.pieces.size(), 1u);
@@ -46,9 +53,7 @@ TEST(SpringFlattening, FlatPatchStaysCongruent) {
 }
 
 TEST(SpringFlattening, RelaxationLowersTheEnergyOfACurvedPatch) {
-  const FlattenJobResult result = flatten(testing::height_field(16, 2.0, [](double x, double y) {
-    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
-  }), CutStrategy::curvature);
+  const FlattenJobResult result = flatten(gaussian_bump(), CutStrategy::curvature);
   ASSERT_EQ(result.flattening.pieces.size(), 1u);
   const PieceFlattening& piece = result.flattening.pieces[0];
   EXPECT_LT(piece.final_energy, piece.initial_energy);
@@ -57,9 +62,7 @@ TEST(SpringFlattening, RelaxationLowersTheEnergyOfACurvedPatch) {
 }
 
 TEST(SpringFlattening, RelaxingFurtherLowersTheEnergyAndFlipsNothing) {
-  const testing::Soup bump = testing::height_field(16, 2.0, [](double x, double y) {
-    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
-  });
+  const testing::Soup bump = gaussian_bump();
   FlattenJobOptions options;
   options.strategy = CutStrategy::curvature;
   options.flattening.max_iterations = 2;  // stopped well before convergence
@@ -100,22 +103,12 @@ TEST(SpringFlattening, RelaxingFurtherLeavesFlippedPiecesToTheFinalPassWhenAsked
   EXPECT_NE(result.flattening.uv, mirrored);
 }
 
-// A flattened 16 x 16 bump and its metrics, for the final pass's tests.
-FlattenJobResult flattened_bump() {
-  const testing::Soup bump = testing::height_field(16, 2.0, [](double x, double y) {
-    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
-  });
-  FlattenJobOptions options;
-  options.strategy = CutStrategy::curvature;
-  return run_flatten_job(bump.polygon_soup(), options);
-}
-
 std::size_t flipped_triangles(const FlattenJobResult& job) {
   return measure_pattern(job.cut.graph, job.cut.cut, job.cut.opened, job.positions, job.flattening.uv).flipped_triangles;
 }
 
 TEST(SpringFlattening, RemovingFlipsUntanglesAFoldInPlace) {
-  FlattenJobResult job = flattened_bump();
+  FlattenJobResult job = flatten(gaussian_bump(), CutStrategy::curvature);
   ASSERT_EQ(job.flattening.pieces.size(), 1u);
   ASSERT_EQ(flipped_triangles(job), 0u);
   // One vertex near the middle pushed across its ring, past its neighbours: a local fold.
@@ -138,7 +131,7 @@ TEST(SpringFlattening, RemovingFlipsUntanglesAFoldInPlace) {
 }
 
 TEST(SpringFlattening, RemovingFlipsStartsAgainFromTutteWhenTheWholePieceIsMirrored) {
-  FlattenJobResult job = flattened_bump();
+  FlattenJobResult job = flatten(gaussian_bump(), CutStrategy::curvature);
   for (Vec2& q : job.flattening.uv) q[1] = -q[1];  // every triangle flipped: nothing to untangle locally
   const std::size_t faces = job.cut.opened.faces.size();
   ASSERT_EQ(flipped_triangles(job), faces);
@@ -150,9 +143,7 @@ TEST(SpringFlattening, RemovingFlipsStartsAgainFromTutteWhenTheWholePieceIsMirro
 
 TEST(SpringFlattening, FurtherIterationsGiveWhatRelaxingFurtherGives) {
   // A piece relaxed on at once with its own factorisation ends where relax_further() takes it.
-  const testing::Soup bump = testing::height_field(16, 2.0, [](double x, double y) {
-    return 0.5 * std::exp(-((x - 1) * (x - 1) + (y - 1) * (y - 1)));
-  });
+  const testing::Soup bump = gaussian_bump();
   FlattenJobOptions options;
   options.strategy = CutStrategy::curvature;
   const FlattenJobResult job = run_flatten_job(bump.polygon_soup(), options);
