@@ -6,6 +6,7 @@ add_library(flatcut_core
   algorithms/foldover_untangling.cpp
   algorithms/gaussian_curvature.cpp
   algorithms/huge_pages.cpp
+  algorithms/nested_dissection.cpp
   algorithms/open_along_seams.cpp
   algorithms/overlap_split.cpp
   algorithms/pattern_layout.cpp

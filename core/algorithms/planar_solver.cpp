@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "core/algorithms/huge_pages.h"
+#include "core/algorithms/nested_dissection.h"
 
 namespace flatcut {
 namespace {
@@ -159,7 +160,16 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_cholmod(Eigen::SparseMatrix<d
   cholmod_sparse lower = Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(matrix));
   lower.stype = -1;  // symmetric, given by its lower triangle
   const auto n = static_cast<std::size_t>(matrix.rows());
-  cholmod.factor = cholmod_analyze(&lower, &cholmod.common);
+  // CHOLMOD's own choice, which tries METIS on the larger systems, spent more time ordering them
+  // than factorising them (nested_dissection.h); the parts constrain CAMD, as CHOLMOD's own nested
+  // dissection has METIS's parts do.
+  const SymmetricPattern pattern{{matrix.outerIndexPtr(), n + 1}, {matrix.innerIndexPtr(), static_cast<std::size_t>(matrix.nonZeros())}};
+  std::vector<int> parts = nested_dissection_parts(pattern);
+  std::vector<int> order(n);
+  if (!cholmod_camd(&lower, nullptr, 0, parts.data(), order.data(), &cholmod.common)) return nullptr;
+  cholmod.common.nmethods = 1;
+  cholmod.common.method[0].ordering = CHOLMOD_GIVEN;
+  cholmod.factor = cholmod_analyze_p(&lower, order.data(), nullptr, 0, &cholmod.common);
   if (cholmod.factor == nullptr || !cholmod_factorize(&lower, cholmod.factor, &cholmod.common) ||
       cholmod.common.status != CHOLMOD_OK || cholmod.factor->minor != n) {
     return nullptr;
