@@ -31,7 +31,7 @@ class Dissection {
       }
     }
     part_.assign(n, -1);
-    state_.assign(n, {0, 0});
+    region_.assign(n, 0);
   }
 
   std::vector<int> run() && {
@@ -46,17 +46,19 @@ class Dissection {
   // holds at most about 70 % of its piece, so the recursion is at most about 2 log2(n) deep.
   void dissect(std::vector<int> region) {
     const int tag = ++last_region_;
-    for (int v : region) state_[static_cast<std::size_t>(v)].region = tag;
+    for (int v : region) region_[static_cast<std::size_t>(v)] = tag;
     for (int seed : region) {
-      if (part_[static_cast<std::size_t>(seed)] == -1) dissect_component(seed, tag);  // gives all its piece parts
+      // A search moves the piece it reaches to a region of its own, and each piece is given parts.
+      if (region_[static_cast<std::size_t>(seed)] == tag) dissect_component(seed, tag, region.size());
     }
   }
 
-  // The connected piece of region `tag` that holds `seed`.
-  void dissect_component(int seed, int tag) {
+  // The connected piece of region `tag` (of region_size vertices) that holds `seed`.
+  void dissect_component(int seed, int tag, std::size_t region_size) {
     std::vector<int> order;  // the piece in breadth-first order
+    order.reserve(region_size);
     std::vector<std::size_t> level_end;
-    search(seed, tag, order, level_end);
+    tag = search(seed, tag, order, level_end);
     if (order.size() > leaf_size_) {
       // Restarted from the least connected vertex of the last level, as George and Liu's
       // pseudo-peripheral vertex is found; their further restarts changed the factors here by under 1 %.
@@ -64,8 +66,9 @@ class Dissection {
       const auto far = std::min_element(order.begin() + static_cast<std::ptrdiff_t>(last_begin), order.end(),
                                         [&](int a, int b) { return degree(a) < degree(b); });
       std::vector<int> again;
+      again.reserve(order.size());
       std::vector<std::size_t> again_end;
-      search(*far, tag, again, again_end);
+      tag = search(*far, tag, again, again_end);
       if (again_end.size() > level_end.size()) order.swap(again), level_end.swap(again_end);
     }
     if (order.size() <= leaf_size_ || level_end.size() < 3) {
@@ -91,13 +94,14 @@ class Dissection {
     const auto begin = order.begin();
     std::vector<int> before(begin, begin + static_cast<std::ptrdiff_t>(level_end[separating - 1]));
     std::vector<int> after(begin + static_cast<std::ptrdiff_t>(level_end[separating]), order.end());
-    for (int w : after) searched(w) = -1;  // marks the next level's vertices (and the later ones)
+    const int after_tag = ++last_region_;  // marks the next level's vertices (and the later ones)
+    for (int w : after) region_[static_cast<std::size_t>(w)] = after_tag;
     std::vector<int> separator;
     for (std::size_t k = level_end[separating - 1]; k < level_end[separating]; ++k) {
       const int v = order[k];
       const auto vi = static_cast<std::size_t>(v);
       bool separates = false;
-      for (int p = start_[vi]; p < start_[vi + 1] && !separates; ++p) separates = searched(neighbour_[static_cast<std::size_t>(p)]) == -1;
+      for (int p = start_[vi]; p < start_[vi + 1] && !separates; ++p) separates = region_[static_cast<std::size_t>(neighbour_[static_cast<std::size_t>(p)])] == after_tag;
       (separates ? separator : before).push_back(v);
     }
     order = {};
@@ -107,13 +111,15 @@ class Dissection {
     for (int v : separator) give_part(v, part);
   }
 
-  // Breadth-first search of region `tag` from `from` over vertices without a part: `order` lists them
-  // level by level, level k ending at level_end[k].
-  void search(int from, int tag, std::vector<int>& order, std::vector<std::size_t>& level_end) {
-    const int mark = ++last_search_;
-    order.assign(1, from);
+  // Breadth-first search of region `tag` from `from`: `order` lists the piece it reaches level by
+  // level, level k ending at level_end[k]. The piece is moved to a new region, whose tag is returned
+  // (one array read per edge crossed: the searches are most of the dissection's time).
+  int search(int from, int tag, std::vector<int>& order, std::vector<std::size_t>& level_end) {
+    const int reached = ++last_region_;
+    order.clear();
+    order.push_back(from);
     level_end.clear();
-    searched(from) = mark;
+    region_[static_cast<std::size_t>(from)] = reached;
     for (std::size_t begin = 0; begin < order.size();) {
       const std::size_t end = order.size();
       for (std::size_t k = begin; k < end; ++k) {
@@ -121,33 +127,28 @@ class Dissection {
         for (int p = start_[v]; p < start_[v + 1]; ++p) {
           const int w = neighbour_[static_cast<std::size_t>(p)];
           const auto wi = static_cast<std::size_t>(w);
-          if (state_[wi].region != tag || state_[wi].search == mark) continue;
-          state_[wi].search = mark;
+          if (region_[wi] != tag) continue;
+          region_[wi] = reached;
           order.push_back(w);
         }
       }
       level_end.push_back(end);
       begin = end;
     }
+    return reached;
   }
 
   int degree(int v) const { return start_[static_cast<std::size_t>(v) + 1] - start_[static_cast<std::size_t>(v)]; }
-  int& searched(int v) { return state_[static_cast<std::size_t>(v)].search; }
   void give_part(int v, int part) {
     part_[static_cast<std::size_t>(v)] = part;
-    state_[static_cast<std::size_t>(v)].region = -1;
+    region_[static_cast<std::size_t>(v)] = -1;
   }
 
   std::size_t leaf_size_;
   std::vector<int> start_, neighbour_;  // adjacency lists
-  std::vector<int> part_;  // -1 until given
-  // Read together for every edge that a search crosses.
-  struct State {
-    int region;  // the region the vertex last joined, -1 once it has a part
-    int search;  // the search that last reached it
-  };
-  std::vector<State> state_;
-  int last_region_ = 0, last_search_ = 0, next_part_ = 0;
+  std::vector<int> part_;    // -1 until given
+  std::vector<int> region_;  // the region the vertex last joined, -1 once it has a part
+  int last_region_ = 0, next_part_ = 0;
 };
 
 }  // namespace
