@@ -1,11 +1,14 @@
-// The planar solver alone: factorising and solving the spring system of a triangulated n x n grid
-// (edge springs and the hinge springs across every interior edge, as the flattening builds it), so
-// that a change to the factorisation or the solve loop is measured without the rest of a job.
+// The planar solver alone: ordering, factorising and solving the spring system of a triangulated n x n
+// grid (edge springs and the hinge springs across every interior edge, as the flattening builds it),
+// so that a change to the ordering, the factorisation or the solve loop is measured without the rest
+// of a job.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
+#include "core/algorithms/nested_dissection.h"
 #include "core/algorithms/planar_solver.h"
 #include "core/pipeline/heap_policy.h"
 
@@ -37,6 +40,26 @@ std::vector<PlanarSolver::Entry> grid_springs(std::uint32_t n) {
   return entries;
 }
 
+// The nested dissection that orders CHOLMOD's factorisations, on the same grid's lower triangle.
+void BM_NestedDissection(benchmark::State& state) {
+  const auto n = static_cast<std::uint32_t>(state.range(0));
+  const std::size_t unknowns = std::size_t{n} * n - 1;
+  std::vector<std::pair<int, int>> lower;  // column, row
+  for (const auto& e : grid_springs(n)) {
+    if (e.row > e.col) lower.emplace_back(static_cast<int>(e.col), static_cast<int>(e.row));
+  }
+  std::sort(lower.begin(), lower.end());
+  lower.erase(std::unique(lower.begin(), lower.end()), lower.end());
+  std::vector<int> column_start(unknowns + 1, 0), rows;
+  for (const auto& [col, row] : lower) ++column_start[static_cast<std::size_t>(col) + 1], rows.push_back(row);
+  for (std::size_t j = 0; j < unknowns; ++j) column_start[j + 1] += column_start[j];
+  for (auto _ : state) {
+    const std::vector<int> parts = flatcut::nested_dissection_parts({column_start, rows});
+    benchmark::DoNotOptimize(parts.data());
+  }
+  state.counters["unknowns"] = static_cast<double>(unknowns);
+}
+
 void BM_Factorise(benchmark::State& state) {
   const auto n = static_cast<std::uint32_t>(state.range(0));
   const auto entries = grid_springs(n);
@@ -62,6 +85,7 @@ void BM_Solve(benchmark::State& state) {
 
 // 120^2 (Eigen's factorisation), 480^2 and 680^2 (CHOLMOD's; the last about the 921.6k hemisphere's
 // 462k unknowns).
+BENCHMARK(BM_NestedDissection)->Arg(480)->Arg(680)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Factorise)->Arg(120)->Arg(480)->Arg(680)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Solve)->Arg(120)->Arg(480)->Arg(680)->Unit(benchmark::kMillisecond);
 
