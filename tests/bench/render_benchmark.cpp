@@ -1,0 +1,69 @@
+// Rendering a finished job's result files, one format at a time, as a worker does after every job
+// (server/api/result_files.cpp): on the load benchmark's 6 x 6 patch, where rendering is a large share of
+// the job, and on the cow.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "core/io/mesh_reader.h"
+#include "core/io/pattern_files.h"
+#include "core/pipeline/flatten_pipeline.h"
+#include "server/codec/result_json.h"
+#include "server/proto/result_proto.h"
+
+namespace {
+
+using namespace flatcut;
+
+// The load benchmark's patch (tests/clients/curved_patch.py): an n x n grid bent into a bump.
+PolygonSoup curved_patch(int n) {
+  PolygonSoup soup;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) soup.positions.push_back({double(i), double(j), 0.3 * std::sin(i * 0.5) * std::cos(j * 0.5)});
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const std::int64_t a = i * (n + 1) + j;
+      for (const auto& face : {std::array{a, a + n + 1, a + n + 2}, std::array{a, a + n + 2, a + 1}}) {
+        soup.polygon_vertices.insert(soup.polygon_vertices.end(), face.begin(), face.end());
+        soup.polygon_offsets.push_back(soup.polygon_vertices.size());
+      }
+    }
+  }
+  return soup;
+}
+
+enum Format { json, protobuf, svg, obj, dxf };
+
+void BM_Render(benchmark::State& state) {
+  const PolygonSoup soup = state.range(1) == 0 ? curved_patch(6) : read_mesh_file(std::filesystem::path(FLATCUT_SHARED_MESHES) / "cow.obj");
+  const FlattenJobOptions options;
+  const FlattenJobResult result = run_flatten_job(soup, options);
+  const std::string units = "mm";
+  const nlohmann::json document = flatten_result_json(result, options, units);
+  const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, result.metrics, units};
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    std::string file;
+    switch (static_cast<Format>(state.range(0))) {
+      case json: file = flatten_result_json(result, options, units).dump(); break;
+      case protobuf: file = proto::encode_result(document); break;  // from the document, as the worker does
+      case svg: { std::ostringstream out; write_pattern_svg(out, pattern, true); file = out.str(); break; }
+      case obj: { std::ostringstream out; write_pattern_obj(out, pattern); file = out.str(); break; }
+      case dxf: { std::ostringstream out; write_pattern_dxf(out, pattern); file = out.str(); break; }
+    }
+    bytes = file.size();
+    benchmark::DoNotOptimize(file.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+  state.counters["triangles"] = static_cast<double>(result.cut.opened.faces.size());
+}
+
+}  // namespace
+
+// Arguments: format (0 JSON, 1 protobuf, 2 SVG with strain colours, 3 OBJ, 4 DXF), mesh (0 the patch, 1 the cow).
+BENCHMARK(BM_Render)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
