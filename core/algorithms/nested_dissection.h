@@ -1,13 +1,14 @@
 // Nested dissection of a sparse symmetric matrix's graph by breadth-first level structures (George
 // and Liu, "Computer Solution of Large Sparse Positive Definite Systems", 1981, ch. 8): a connected
-// part is searched from a pseudo-peripheral vertex and its median level, which every edge of the
+// part is searched from a pseudo-peripheral vertex, and one of its levels, which every edge of the
 // part crosses at most between neighbouring levels, separates the levels before it from those after
-// it; both sides are dissected in turn and the separator is eliminated after them.
+// it (the smallest level that leaves at least 30 % of the part on either side, else the median
+// vertex's); both sides are dissected in turn and the separator is eliminated after them.
 //
 // On the flattening's systems (a mesh's vertex graph, with or without the springs across each edge's
-// two triangles) its orders fill the factor about as little as METIS's, at a few per cent of the
-// cost: METIS took 3 s to order a 462,000-unknown spring system, a tenth of the whole 921,600-face
-// job.
+// two triangles), with CAMD within its parts, the factors came out 2-8 % larger than with METIS's
+// orders, found in a sixth of METIS's time or less: METIS took 3 s to order a 462,000-unknown spring
+// system, a tenth of the whole 921,600-face job, this 0.2-0.5 s.
 #pragma once
 
 #include <cstdint>
