@@ -446,8 +446,8 @@ class PieceSolver {
 
   // Triangles placed one by one in the placement's order, each new corner where its two 3D edge
   // lengths put it, on the side that keeps the face counter-clockwise. As in the energy model, the
-  // partial spring system is relaxed as it grows (whenever the placed faces have doubled), so that the
-  // front carries no accumulated strain when it closes.
+  // partial spring system is relaxed as it grows (whenever the placed faces have doubled, up to
+  // max_partial_vertices), so that the front carries no accumulated strain when it closes.
   void place_triangles() {
     const TriMesh& mesh = opened_.topology;
     const auto first = opened_.faces[placement_[0].face];
@@ -469,7 +469,8 @@ class PieceSolver {
                                                     distance(position(a), position(c)));
       }
       mark_placed(placement_[k].face);
-      if (placed_order_.size() >= next_relaxation && placed_order_.size() < faces_.size()) {
+      if (placed_order_.size() >= next_relaxation && placed_order_.size() < faces_.size() &&
+          placed_vertices < options_.max_partial_vertices) {
         set_springs(springs_of(placed_order_), placed_vertices);
         PieceFlattening partial;
         relax(partial, options_.partial_iterations);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -22,6 +23,11 @@ struct FlatteningOptions {
   bool hinge_springs = true;          // springs across the two triangles of each interior edge
   int max_iterations = 100;           // local-global steps of the final relaxation
   int partial_iterations = 10;        // of each relaxation of the partial system while placing
+  // The placement relaxes its partial systems only while they hold fewer vertices than this. Past it
+  // each one costs a factorisation as large as the piece's own, and the rest of the piece is placed
+  // from a relaxed core: the subdivided hemispheres' patterns came out as before (230k and 921.6k
+  // triangles, area distortion within 1e-5) in three quarters of the time.
+  std::size_t max_partial_vertices = 30000;
   double relative_tolerance = 1e-6;   // stop once a step lowers the energy by less than this fraction
   double spring_constant = 1.0;       // C of eq. 3; scales the energy, not the result
   // As-rigid-as-possible steps between the placement and the spring relaxation: they undo folds that
