@@ -1,7 +1,5 @@
 #include "core/algorithms/spring_flattening.h"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +8,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/algorithms/anderson_acceleration.h"
 #include "core/algorithms/foldover_untangling.h"
 #include "core/algorithms/huge_pages.h"
 #include "core/algorithms/planar_solver.h"
@@ -388,6 +387,13 @@ class PieceSolver {
     return true;
   }
 
+  // The unknowns of a layout's first `vertices` vertices but the pinned first one, as one array (Vec2 is
+  // two packed doubles).
+  static std::span<double> unknowns_of(std::vector<Vec2>& uv, std::size_t vertices) {
+    static_assert(sizeof(Vec2) == 2 * sizeof(double));
+    return {uv[1].data(), 2 * (vertices - 1)};
+  }
+
   static double signed_area_of(const std::vector<Vec2>& uv, const std::array<std::uint32_t, 3>& face) {
     return 0.5 * doubled_signed_area(uv[face[0]], uv[face[1]], uv[face[2]]);
   }
@@ -585,48 +591,18 @@ class PieceSolver {
       }
       solver.solve_in_place(std::span<Vec2>(rhs, n - 1));
     };
-    // The unknowns of a layout as one vector (Vec2 is two packed doubles).
-    static_assert(sizeof(Vec2) == 2 * sizeof(double));
-    const auto unknowns = [n](std::vector<Vec2>& uv) {
-      return Eigen::Map<Eigen::VectorXd>(uv[1].data(), 2 * static_cast<Eigen::Index>(n - 1));
-    };
-    // Anderson acceleration of the fixed-point map x -> G(x) (Peng et al., "Anderson acceleration for
-    // geometry optimization and physics simulation", SIGGRAPH 2018): the next iterate combines the last
-    // few values of G so as to cancel their residuals G(x) - x, and it is kept only when its energy is
-    // below that of the plain step G(x), so the energy still falls monotonically. Local-global alone
-    // converges linearly and slowly on curved pieces. The last changes of G and of the residual are
-    // kept as columns of a ring; the small least-squares problem is solved by its normal equations.
-    constexpr Eigen::Index history = 5;
-    const Eigen::Index size = 2 * static_cast<Eigen::Index>(n - 1);
-    HugePageVector<double> ring(2 * static_cast<std::size_t>(size * history));
-    Eigen::Map<Eigen::MatrixXd> g_changes(ring.data(), size, history), residual_changes(ring.data() + size * history, size, history);
-    Eigen::VectorXd previous_g(size), previous_residual(size), residual(size);
-    Eigen::Index stored = 0, oldest = 0;
+    // Anderson acceleration over the last 5 steps, its iterate kept only when its energy is below that
+    // of the plain step G(x), so the energy still falls monotonically.
+    AndersonAcceleration anderson(2 * (n - 1), 5);
     while (report.iterations < max_iterations) {
       ++report.iterations;
       local_global_step();
       if (keep_orientation_ && !step_keeping_shapes(next_uv)) break;  // blocked, not converged
       double next = energy(next_uv);
-      const auto g = unknowns(next_uv);
-      residual = g - unknowns(local_uv_);
-      if (report.iterations > 1) {
-        const Eigen::Index column = stored < history ? stored++ : std::exchange(oldest, (oldest + 1) % history);
-        g_changes.col(column) = g - previous_g;
-        residual_changes.col(column) = residual - previous_residual;
-      }
-      previous_g = g;
-      previous_residual = residual;
-      if (stored > 0) {
-        const auto dg = g_changes.leftCols(stored), dr = residual_changes.leftCols(stored);
-        Eigen::MatrixXd normal = dr.transpose() * dr;
-        // A touch of regularisation for nearly parallel residual changes.
-        normal.diagonal().array() += 1e-12 * normal.trace() + std::numeric_limits<double>::min();
-        const Eigen::VectorXd theta = normal.ldlt().solve(dr.transpose() * residual);
-        unknowns(candidate) = g - dg * theta;
-        if (!(keep_orientation_ && !keeps_shapes(candidate))) {
-          const double candidate_energy = energy(candidate);
-          if (candidate_energy < next) next_uv.swap(candidate), next = candidate_energy;
-        }
+      if (anderson.accelerate(unknowns_of(local_uv_, n), unknowns_of(next_uv, n), unknowns_of(candidate, n)) &&
+          !(keep_orientation_ && !keeps_shapes(candidate))) {
+        const double candidate_energy = energy(candidate);
+        if (candidate_energy < next) next_uv.swap(candidate), next = candidate_energy;
       }
       if (!(next < current)) {  // the directions were already optimal: a fixed point
         report.converged = true;
