@@ -5,7 +5,6 @@
 #include <limits>
 #include <optional>
 #include <queue>
-#include <unordered_map>
 #include <utility>
 
 #include "core/algorithms/anderson_acceleration.h"
@@ -64,6 +63,7 @@ class PieceSolver {
               const FlatteningOptions& options)
       : opened_(opened), positions_(positions), faces_(faces), options_(options) {
     in_placed_.assign(opened_.faces.size(), false);
+    local_.assign(opened_.source_vertex.size(), unnumbered);
     order_placement();
     number_vertices();
   }
@@ -147,7 +147,7 @@ class PieceSolver {
   void number_vertices() {
     for (const Placement& step : placement_) {
       for (std::uint32_t v : opened_.faces[step.face]) {
-        if (local_.emplace(v, static_cast<std::uint32_t>(global_.size())).second) global_.push_back(v);
+        if (local_[v] == unnumbered) local_[v] = static_cast<std::uint32_t>(global_.size()), global_.push_back(v);
       }
     }
     local_uv_.assign(global_.size(), {0.0, 0.0});
@@ -403,18 +403,19 @@ class PieceSolver {
                        [&](const auto& face) { return signed_area_of(uv, face) <= 0.0; });
   }
 
-  std::uint32_t local(std::uint32_t v) const { return local_.at(v); }
+  std::uint32_t local(std::uint32_t v) const { return local_[v]; }
   const Vec3& position(std::uint32_t v) const { return positions_[v]; }
 
   // The face farthest (in face steps) from the piece's boundary, so that the placement front grows
   // evenly outwards and closes last where the piece is open.
   std::uint32_t deepest_face() const {
     const TriMesh& mesh = opened_.topology;
-    std::unordered_map<std::uint32_t, std::uint32_t> depth;
+    constexpr std::uint32_t unreached = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> depth(opened_.faces.size(), unreached);
     std::queue<std::uint32_t> queue;
     for (std::uint32_t f : faces_) {
       for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
-        if (mesh.is_boundary(mesh.opposite_halfedge_handle(h)) && depth.emplace(f, 0).second) queue.push(f);
+        if (mesh.is_boundary(mesh.opposite_halfedge_handle(h)) && depth[f] == unreached) depth[f] = 0, queue.push(f);
       }
     }
     std::uint32_t deepest = faces_[0];
@@ -424,7 +425,8 @@ class PieceSolver {
       deepest = f;
       for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
         const auto g = mesh.opposite_face_handle(h);
-        if (g.is_valid() && depth.emplace(static_cast<std::uint32_t>(g.idx()), depth[f] + 1).second) {
+        if (g.is_valid() && depth[static_cast<std::size_t>(g.idx())] == unreached) {
+          depth[static_cast<std::size_t>(g.idx())] = depth[f] + 1;
           queue.push(static_cast<std::uint32_t>(g.idx()));
         }
       }
@@ -624,7 +626,10 @@ class PieceSolver {
   const std::vector<std::uint32_t>& faces_;
   const FlatteningOptions& options_;
   bool keep_orientation_ = false;  // refuse any step that turns a triangle over or crushes it (keeps_shapes)
-  std::unordered_map<std::uint32_t, std::uint32_t> local_;  // opened vertex -> local id
+  // Opened vertex -> local id, unnumbered off the piece. An array over all opened vertices: with a hash
+  // map here (and for the depths of deepest_face) the 921.6k hemisphere's set-up took 441 ms, now 126.
+  static constexpr std::uint32_t unnumbered = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> local_;
   std::vector<std::uint32_t> global_;                       // local id -> opened vertex
   std::vector<Vec2> local_uv_;
   std::vector<std::array<std::uint32_t, 3>> local_faces_;  // the piece's faces in local ids
