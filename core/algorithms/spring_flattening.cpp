@@ -276,76 +276,67 @@ class PieceSolver {
   // then the positions closest to all of them (global, cotangent Laplacian factorised once). The spring
   // energy, which does not see orientation, would keep a fold; this stage undoes folds first.
   void unfold(int iterations) {
-    // Vertex 0 is held: the energy does not see translations.
-    std::vector<std::uint32_t> unknown(global_.size(), held);
-    std::uint32_t n = 0;
-    for (std::size_t v = 1; v < global_.size(); ++v) unknown[v] = n++;
+    // Vertex 0 is held (the energy does not see translations); vertex v > 0 is unknown v - 1.
+    const auto n = static_cast<std::uint32_t>(global_.size() - 1);
     if (iterations <= 0 || n == 0) return;
-    // Each face's corners in its own plane, and the cotangent weight of each of its edges.
+    const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
+    // Each face's edges in its own plane, and their cotangent weights.
     struct FlatFace {
-      std::array<Vec2, 3> corner;
-      std::array<double, 3> weight;  // of edge k -> k+1, from the angle at corner k+2
+      std::array<Vec2, 3> edge;      // corner k - corner k+1 of the flat copy
+      std::array<double, 3> weight;  // of edge k, from the angle at corner k+2
     };
     HugePageVector<FlatFace> flat(local_faces_.size());
     const std::vector<std::array<Vec2, 3>> rest = rest_triangles();
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
-      flat[f].corner = rest[f];
-      for (int k = 0; k < 3; ++k) {
-        const Vec2& a = flat[f].corner[static_cast<std::size_t>(k)];
-        const Vec2& b = flat[f].corner[static_cast<std::size_t>((k + 1) % 3)];
-        const Vec2& o = flat[f].corner[static_cast<std::size_t>((k + 2) % 3)];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Vec2& a = rest[f][k];
+        const Vec2& b = rest[f][(k + 1) % 3];
+        const Vec2& o = rest[f][(k + 2) % 3];
+        flat[f].edge[k] = {a[0] - b[0], a[1] - b[1]};
         const double ux = a[0] - o[0], uy = a[1] - o[1], vx = b[0] - o[0], vy = b[1] - o[1];
         const double cross = std::abs(ux * vy - uy * vx);
         // Clamped at a small positive weight: obtuse angles would make the system indefinite.
-        flat[f].weight[static_cast<std::size_t>(k)] = std::max(0.5 * (ux * vx + uy * vy) / std::max(cross, 1e-300), 1e-3);
+        flat[f].weight[k] = std::max(0.5 * (ux * vx + uy * vy) / std::max(cross, 1e-300), 1e-3);
       }
     }
     Entries entries;
     entries.reserve(12 * local_faces_.size());  // grown instead, its copies were a sixth of a large job's page faults
     for (std::size_t f = 0; f < local_faces_.size(); ++f) {
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t i = unknown[local_faces_[f][static_cast<std::size_t>(k)]];
-        const std::uint32_t j = unknown[local_faces_[f][static_cast<std::size_t>((k + 1) % 3)]];
-        add_edge(entries, i, j, flat[f].weight[static_cast<std::size_t>(k)]);
+      for (std::size_t k = 0; k < 3; ++k) {
+        add_edge(entries, unknown(local_faces_[f][k]), unknown(local_faces_[f][(k + 1) % 3]), flat[f].weight[k]);
       }
     }
     PlanarSolver solver(n, entries);
     if (!solver.ok()) return;
-    std::vector<Vec2> rhs(n), trial(global_.size());
+    std::vector<Vec2> rhs(n);
     for (int iteration = 0; iteration < iterations; ++iteration) {
       std::fill(rhs.begin(), rhs.end(), Vec2{0.0, 0.0});
       for (std::size_t f = 0; f < local_faces_.size(); ++f) {
         const auto& c = local_faces_[f];
-        if (unknown[c[0]] == held && unknown[c[1]] == held && unknown[c[2]] == held) continue;
         // Best rotation, from the weighted covariance of the face's edges (flat copy against current):
         // its cosine and sine are (a + d, cc - b) normalised.
         double a = 0, b = 0, cc = 0, d = 0;
-        for (int k = 0; k < 3; ++k) {
-          const auto kk = static_cast<std::size_t>(k), next = static_cast<std::size_t>((k + 1) % 3);
-          const double w = flat[f].weight[kk];
-          const double ex = flat[f].corner[kk][0] - flat[f].corner[next][0], ey = flat[f].corner[kk][1] - flat[f].corner[next][1];
-          const double ux = local_uv_[c[kk]][0] - local_uv_[c[next]][0], uy = local_uv_[c[kk]][1] - local_uv_[c[next]][1];
+        for (std::size_t k = 0; k < 3; ++k) {
+          const double w = flat[f].weight[k], ex = flat[f].edge[k][0], ey = flat[f].edge[k][1];
+          const Vec2 &from = local_uv_[c[k]], &to = local_uv_[c[(k + 1) % 3]];
+          const double ux = from[0] - to[0], uy = from[1] - to[1];
           a += w * ux * ex, b += w * ux * ey, cc += w * uy * ex, d += w * uy * ey;
         }
         const double length = std::sqrt((a + d) * (a + d) + (cc - b) * (cc - b));
         const double cs = length > 0 ? (a + d) / length : 1.0, sn = length > 0 ? (cc - b) / length : 0.0;
-        for (int k = 0; k < 3; ++k) {
-          const auto kk = static_cast<std::size_t>(k), next = static_cast<std::size_t>((k + 1) % 3);
-          const double w = flat[f].weight[kk];
-          const double ex = flat[f].corner[kk][0] - flat[f].corner[next][0], ey = flat[f].corner[kk][1] - flat[f].corner[next][1];
+        for (std::size_t k = 0; k < 3; ++k) {
+          const double w = flat[f].weight[k], ex = flat[f].edge[k][0], ey = flat[f].edge[k][1];
           const double rx = w * (cs * ex - sn * ey), ry = w * (sn * ex + cs * ey);
-          const std::uint32_t i = unknown[c[kk]], j = unknown[c[next]];
-          if (i != held) rhs[i][0] += rx, rhs[i][1] += ry;
-          if (j != held) rhs[j][0] -= rx, rhs[j][1] -= ry;
-          // A held end's side of the Laplacian moves to the right-hand side.
-          if (i == held && j != held) rhs[j][0] += w * local_uv_[c[kk]][0], rhs[j][1] += w * local_uv_[c[kk]][1];
-          if (j == held && i != held) rhs[i][0] += w * local_uv_[c[next]][0], rhs[i][1] += w * local_uv_[c[next]][1];
+          const std::uint32_t from = c[k], to = c[(k + 1) % 3];
+          if (from > 0) rhs[from - 1][0] += rx, rhs[from - 1][1] += ry;
+          if (to > 0) rhs[to - 1][0] -= rx, rhs[to - 1][1] -= ry;
+          // The held vertex's side of the Laplacian moves to the right-hand side.
+          if (from == 0 && to > 0) rhs[to - 1][0] += w * local_uv_[from][0], rhs[to - 1][1] += w * local_uv_[from][1];
+          if (to == 0 && from > 0) rhs[from - 1][0] += w * local_uv_[to][0], rhs[from - 1][1] += w * local_uv_[to][1];
         }
       }
       solver.solve_in_place(rhs);
-      for (std::size_t v = 0; v < global_.size(); ++v) trial[v] = unknown[v] != held ? rhs[unknown[v]] : local_uv_[v];
-      if (keep_orientation_ && !step_keeping_shapes(trial)) return;
-      local_uv_.swap(trial);
+      std::copy(rhs.begin(), rhs.end(), local_uv_.begin() + 1);
     }
   }
 
