@@ -20,12 +20,9 @@ class AndersonAcceleration {
   AndersonAcceleration(std::size_t size, std::size_t history);
 
   // Records the step x -> g = G(x) and writes into `accelerated` the combination of the recorded
-  // values of G whose residuals cancel best (least squares). False on the first step after
-  // construction or reset(), which has no earlier step to combine with: `accelerated` is untouched.
+  // values of G whose residuals cancel best (least squares). False on the first step, which
+  // has no earlier step to combine with: `accelerated` is untouched.
   bool accelerate(std::span<const double> x, std::span<const double> g, std::span<double> accelerated);
-
-  // Forgets the recorded steps: after an accelerated iterate was refused, the next step starts over.
-  void reset() { steps_ = 0, stored_ = 0, oldest_ = 0; }
 
  private:
   std::size_t size_, history_;

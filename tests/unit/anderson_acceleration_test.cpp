@@ -56,8 +56,6 @@ TEST(AndersonAcceleration, FirstStepHasNothingToCombine) {
   EXPECT_FALSE(anderson.accelerate(x, g, accelerated));
   EXPECT_EQ(accelerated, (std::vector<double>{7, 7, 7}));
   EXPECT_TRUE(anderson.accelerate(g, g, accelerated));
-  anderson.reset();
-  EXPECT_FALSE(anderson.accelerate(x, g, accelerated));
 }
 
 TEST(AndersonAcceleration, ReachesTheFixedPointOfASlowContractionFarSooner) {
