@@ -113,7 +113,7 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   }
   metrics.edge_length_distortion = length_total > 0 ? length_error / length_total : 0.0;
   metrics.outline_crossings = count_outline_crossings(opened, uv);
-  if (with_overlap_share) metrics.overlap_share = overlap_share(opened, uv);
+  if (with_overlap_share) metrics.overlap_share = overlap_share_of(metrics, opened, uv);
 
   // Seam sides: an edge a -> b of a seam has a face on each side; the face that runs a -> b is on the
   // left. Its opened copies of a and b give that side's 2D length.
@@ -135,6 +135,11 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
     metrics.seam_sides.push_back(sides);
   }
   return metrics;
+}
+
+double overlap_share_of(const PatternMetrics& metrics, const OpenedMesh& opened, std::span<const Vec2> uv) {
+  if (metrics.flipped_triangles == 0 && metrics.outline_crossings == 0) return 0.0;
+  return overlap_share(opened, uv);
 }
 
 }  // namespace flatcut

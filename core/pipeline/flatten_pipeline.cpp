@@ -5,7 +5,6 @@
 #include <utility>
 
 #include "core/algorithms/overlap_split.h"
-#include "core/algorithms/pattern_overlaps.h"
 
 namespace flatcut {
 
@@ -205,7 +204,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   control.checkpoint("layout", 0.98);
   // Every measurement above was of the final pattern but for its overlap share, which they leave out;
   // the pieces' layout moves each rigidly, which changes no metric.
-  result.metrics.overlap_share = overlap_share(result.cut.opened, result.flattening.uv);
+  result.metrics.overlap_share = overlap_share_of(result.metrics, result.cut.opened, result.flattening.uv);
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
   result.flatten_timings.layout = lap(since);
   result.flatten_ms = std::chrono::duration<double, std::milli>(since - start).count();

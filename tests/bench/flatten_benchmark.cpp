@@ -39,6 +39,7 @@ void BM_CutAndFlatten(benchmark::State& state) {
   state.counters["rounds_ms"] = parts.rounds;
   state.counters["final_pass_ms"] = parts.final_pass;
   state.counters["splits_ms"] = parts.overlap_splits;
+  state.counters["layout_ms"] = parts.layout;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "analytic_meshes.h"
+#include "core/algorithms/pattern_overlaps.h"
 #include "core/pipeline/cut_pipeline.h"
 
 namespace flatcut {
@@ -20,10 +21,14 @@ class OutlineCrossings : public ::testing::Test {
     for (std::uint32_t v : job.opened.source_vertex) positions.push_back(job.graph.positions[v]);
   }
 
-  PatternMetrics measure(const std::function<Vec2(double, double)>& layout) const {
+  std::vector<Vec2> laid_out(const std::function<Vec2(double, double)>& layout) const {
     std::vector<Vec2> uv;
     for (const Vec3& p : positions) uv.push_back(layout(p[0], p[1]));
-    return measure_pattern(job.graph, job.cut, job.opened, positions, uv);
+    return uv;
+  }
+
+  PatternMetrics measure(const std::function<Vec2(double, double)>& layout) const {
+    return measure_pattern(job.graph, job.cut, job.opened, positions, laid_out(layout));
   }
 
   CutJobResult job;
@@ -59,6 +64,25 @@ TEST_F(OutlineCrossings, CountedWhereThePieceOverlapsItselfWithoutAFlip) {
   // 0.2 (1.1 + 0.1 s / 2 pi) over [0, 3 pi], 2.21478: a share of exactly 1/6 (the chords of 240
   // segments move it by far less than the tolerance).
   EXPECT_NEAR(spiral.overlap_share, 1.0 / 6.0, 0.002);
+}
+
+// overlap_share_of() searches only where flips or crossing outlines leave room for an overlap: where
+// it does not, the whole search finds none either; where it does, it is the search's figure.
+TEST_F(OutlineCrossings, OverlapShareSkipsTheSearchOnlyWhereItWouldFindNothing) {
+  const auto bent = laid_out([](double s, double t) {
+    const double angle = s / 2, radius = 1.2 - t;
+    return Vec2{radius * std::cos(angle), radius * std::sin(angle)};
+  });
+  const PatternMetrics bent_metrics = measure_pattern(job.graph, job.cut, job.opened, positions, bent, false);
+  ASSERT_EQ(bent_metrics.flipped_triangles + bent_metrics.outline_crossings, 0u);
+  EXPECT_EQ(overlap_share(job.opened, bent), 0.0);
+  EXPECT_EQ(overlap_share_of(bent_metrics, job.opened, bent), 0.0);
+
+  const auto spiral = laid_out(testing::on_spiral);
+  const PatternMetrics spiral_metrics = measure_pattern(job.graph, job.cut, job.opened, positions, spiral, false);
+  ASSERT_GT(spiral_metrics.outline_crossings, 0u);
+  EXPECT_GT(overlap_share(job.opened, spiral), 0.1);
+  EXPECT_EQ(overlap_share_of(spiral_metrics, job.opened, spiral), overlap_share(job.opened, spiral));
 }
 
 }  // namespace
