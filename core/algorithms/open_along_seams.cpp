@@ -33,12 +33,14 @@ OpenedMesh open_along_seams(const MeshGraph& graph, const std::vector<bool>& sea
   OpenedMesh opened;
   opened.faces.resize(face_count);
   std::vector<std::uint32_t> opened_of_root(3 * face_count, UINT32_MAX);
-  // Number opened vertices in order of their source vertex, so the result reads like the input.
-  std::vector<std::uint32_t> corners(3 * face_count);
-  std::iota(corners.begin(), corners.end(), 0u);
-  std::stable_sort(corners.begin(), corners.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return graph.faces[a / 3][a % 3] < graph.faces[b / 3][b % 3];
-  });
+  // Number opened vertices in order of their source vertex, so the result reads like the input: the
+  // corners by source vertex, in corner order for each (a counting sort).
+  std::vector<std::uint32_t> first_corner(graph.vertex_count() + 1, 0), corners(3 * face_count);
+  for (const auto& face : graph.faces) {
+    for (std::uint32_t v : face) ++first_corner[v + 1];
+  }
+  std::partial_sum(first_corner.begin(), first_corner.end(), first_corner.begin());
+  for (std::uint32_t c = 0; c < 3 * face_count; ++c) corners[first_corner[graph.faces[c / 3][c % 3]]++] = c;
   for (std::uint32_t c : corners) {
     const std::uint32_t root = wedges.find(c);
     if (opened_of_root[root] == UINT32_MAX) {
