@@ -26,16 +26,20 @@ void BM_CutAndFlatten(benchmark::State& state) {
   std::size_t faces = 0;
   double area_distortion = 0.0;
   FlattenTimings parts;
+  StageTimings stages;
   for (auto _ : state) {
     const FlattenJobResult result = run_flatten_job(soup, options);
     faces = result.cut.opened.faces.size();
     area_distortion = result.metrics.area_distortion;
     parts = result.flatten_timings;
+    stages = result.cut.timings;
     benchmark::DoNotOptimize(result.flattening.uv.data());
   }
   state.counters["triangles"] = static_cast<double>(faces);
   state.counters["area_distortion"] = area_distortion;  // so that a faster run shows what it gave up
-  // Where the time went, in milliseconds of the last run.
+  // Where the time went, in milliseconds of the last run (intake and cut stage, then the flatten parts).
+  state.counters["load_ms"] = stages.load;
+  state.counters["cut_ms"] = stages.curvature + stages.cut;
   state.counters["rounds_ms"] = parts.rounds;
   state.counters["final_pass_ms"] = parts.final_pass;
   state.counters["splits_ms"] = parts.overlap_splits;
