@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace flatcut {
@@ -28,21 +28,27 @@ void for_each_pair_sharing_a_cell(std::span<const PlaneBox> boxes, double cell, 
     return (static_cast<std::uint64_t>(x) << 32) ^ (static_cast<std::uint64_t>(y) & 0xffffffffu);
   };
   std::vector<CellRange> covered(boxes.size());
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> members_of;
+  // Every (cell, box) it covers, sorted by cell and then box: the cells' members as runs of one flat
+  // array, where a hash map of a vector per cell spent most of its time allocating them.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> members;
+  members.reserve(2 * boxes.size());
   for (std::uint32_t i = 0; i < boxes.size(); ++i) {
     const PlaneBox& b = boxes[i];
     covered[i] = {cell_of(b.x_low), cell_of(b.y_low), cell_of(b.x_high), cell_of(b.y_high)};
     for (std::int64_t x = covered[i].x0; x <= covered[i].x1; ++x) {
-      for (std::int64_t y = covered[i].y0; y <= covered[i].y1; ++y) members_of[key(x, y)].push_back(i);
+      for (std::int64_t y = covered[i].y0; y <= covered[i].y1; ++y) members.emplace_back(key(x, y), i);
     }
   }
-  for (const auto& [where, members] : members_of) {
-    for (std::size_t a = 0; a < members.size(); ++a) {
-      const CellRange& p = covered[members[a]];
-      for (std::size_t b = a + 1; b < members.size(); ++b) {
-        const CellRange& q = covered[members[b]];
+  std::sort(members.begin(), members.end());
+  for (std::size_t start = 0, end = 0; start < members.size(); start = end) {
+    const std::uint64_t where = members[start].first;
+    while (end < members.size() && members[end].first == where) ++end;
+    for (std::size_t a = start; a < end; ++a) {
+      const CellRange& p = covered[members[a].second];
+      for (std::size_t b = a + 1; b < end; ++b) {
+        const CellRange& q = covered[members[b].second];
         if (key(std::max(p.x0, q.x0), std::max(p.y0, q.y0)) != where) continue;  // met in another cell
-        visit(members[a], members[b]);
+        visit(members[a].second, members[b].second);
       }
     }
   }
