@@ -338,6 +338,7 @@ class PieceSolver {
       solver.solve_in_place(rhs);
       std::copy(rhs.begin(), rhs.end(), local_uv_.begin() + 1);
     }
+    if (global_.size() >= options_.preconditioned_from) unfold_system_.emplace(std::move(solver));
   }
 
   // Each face's 3D triangle laid flat, counter-clockwise, corners in the face's order.
@@ -557,6 +558,10 @@ class PieceSolver {
       report.converged = true;
       return;
     }
+    if (unfold_system_ && n == global_.size()) {
+      relax_preconditioned(report, max_iterations, current, negligible);
+      return;
+    }
     if (!spring_system_) factorise_springs();
     if (!spring_system_->ok()) return;  // not positive definite: keep the layout
     PlanarSolver& solver = *spring_system_;
@@ -612,6 +617,104 @@ class PieceSolver {
     report.final_energy = current;
   }
 
+  // E at uv, and its gradient per vertex into `gradient` (vertex 0's left at zero: it is pinned).
+  double energy_and_gradient(const std::vector<Vec2>& uv, std::vector<Vec2>& gradient) const {
+    std::fill(gradient.begin(), gradient.end(), Vec2{0.0, 0.0});
+    double total = 0.0;
+    for (const Spring& s : springs_) {
+      const Vec2& p = uv[s.a];
+      const Vec2& q = uv[s.b];
+      const double length = distance(p, q);
+      const double stretch = length - s.rest;
+      total += 0.5 * options_.spring_constant * stretch * stretch;
+      if (!(length > 0)) continue;  // a collapsed spring's gradient has no direction: none
+      const double f = options_.spring_constant * stretch / length;
+      const double gx = f * (p[0] - q[0]), gy = f * (p[1] - q[1]);
+      gradient[s.a][0] += gx, gradient[s.a][1] += gy;
+      gradient[s.b][0] -= gx, gradient[s.b][1] -= gy;
+    }
+    gradient[0] = {0.0, 0.0};
+    return total;
+  }
+
+  // relax() for a piece with unfold_system_: L-BFGS (Nocedal and Wright, algorithm 7.4) over every
+  // vertex but the pinned one, its initial inverse Hessian half the inverse of the unfolding's
+  // cotangent Laplacian M. Both M and the springs' Laplacian are Laplacians of the piece's mesh, the
+  // springs' weighing about twice as much (hinges included), so M / 2 stands in for the latter: the
+  // full step is accepted nearly always. Each step: one solve with M and one or two evaluations of E
+  // by Armijo backtracking, so the energy falls monotonically; the stop is relax()'s. On the 921.6k
+  // hemisphere 20 steps reach the energy 18 local-global ones reach (0.0654572 against 0.0654569)
+  // without the springs' own factorisation: the job 16-19 -> 12 s.
+  void relax_preconditioned(PieceFlattening& report, int max_iterations, double current, double negligible) {
+    const std::size_t n = global_.size();
+    constexpr std::size_t memory = 5;  // the last steps the inverse Hessian is built from
+    constexpr double preconditioner_scale = 0.5, armijo = 1e-4;
+    const auto dot = [n](const auto& a, const auto& b) {
+      double total = 0.0;
+      for (std::size_t v = 1; v < n; ++v) total += a[v][0] * b[v][0] + a[v][1] * b[v][1];
+      return total;
+    };
+    // A ring of the last steps s = x' - x and gradient changes y = g' - g, with 1 / (s . y).
+    std::vector<HugePageVector<Vec2>> s(memory, HugePageVector<Vec2>(n)), y(memory, HugePageVector<Vec2>(n));
+    std::array<double, memory> rho{}, alpha{};
+    std::size_t stored = 0, newest = 0;
+    std::vector<Vec2> gradient(n), trial_gradient(n), direction(n), trial(n);
+    current = energy_and_gradient(local_uv_, gradient);
+    while (report.iterations < max_iterations) {
+      ++report.iterations;
+      // The two-loop recursion: direction = H gradient.
+      direction = gradient;
+      for (std::size_t k = 0; k < stored; ++k) {
+        const std::size_t i = (newest + memory - k) % memory;
+        alpha[i] = rho[i] * dot(s[i], direction);
+        for (std::size_t v = 1; v < n; ++v) direction[v][0] -= alpha[i] * y[i][v][0], direction[v][1] -= alpha[i] * y[i][v][1];
+      }
+      unfold_system_->solve_in_place(std::span<Vec2>(direction.data() + 1, n - 1));
+      for (std::size_t v = 1; v < n; ++v) direction[v][0] *= preconditioner_scale, direction[v][1] *= preconditioner_scale;
+      for (std::size_t k = stored; k-- > 0;) {
+        const std::size_t i = (newest + memory - k) % memory;
+        const double beta = rho[i] * dot(y[i], direction);
+        for (std::size_t v = 1; v < n; ++v) direction[v][0] += (alpha[i] - beta) * s[i][v][0], direction[v][1] += (alpha[i] - beta) * s[i][v][1];
+      }
+      const double slope = -dot(gradient, direction);  // of E along -direction
+      if (!(slope < 0)) {  // not a descent direction: start the history over
+        if (stored == 0) break;
+        stored = 0;
+        continue;
+      }
+      double step = 1.0, next = current;
+      bool accepted = false;
+      for (int halvings = 0; halvings < 30 && !accepted; ++halvings, step /= 2) {
+        for (std::size_t v = 0; v < n; ++v) trial[v] = {local_uv_[v][0] - step * direction[v][0], local_uv_[v][1] - step * direction[v][1]};
+        next = energy_and_gradient(trial, trial_gradient);
+        accepted = next <= current + armijo * step * slope && !(keep_orientation_ && !keeps_shapes(trial));
+      }
+      if (!accepted) break;  // blocked (no step keeps shapes), or at the energy's floor: not converged
+      newest = stored == 0 ? 0 : (newest + 1) % memory;
+      stored = std::min(stored + 1, memory);
+      for (std::size_t v = 0; v < n; ++v) {
+        s[newest][v] = {trial[v][0] - local_uv_[v][0], trial[v][1] - local_uv_[v][1]};
+        y[newest][v] = {trial_gradient[v][0] - gradient[v][0], trial_gradient[v][1] - gradient[v][1]};
+      }
+      const double curvature = dot(s[newest], y[newest]);
+      if (curvature > 0) {
+        rho[newest] = 1.0 / curvature;
+      } else {  // E is not convex along the step: keep the history as it was
+        newest = (newest + memory - 1) % memory;
+        --stored;
+      }
+      const double decrease = (current - next) / current;
+      local_uv_.swap(trial);
+      gradient.swap(trial_gradient);
+      current = next;
+      if (decrease < options_.relative_tolerance || current <= negligible) {
+        report.converged = true;
+        break;
+      }
+    }
+    report.final_energy = current;
+  }
+
   const OpenedMesh& opened_;
   std::span<const Vec3> positions_;
   const std::vector<std::uint32_t>& faces_;
@@ -628,6 +731,9 @@ class PieceSolver {
   Springs springs_;                          // of the system being relaxed
   std::size_t system_size_ = 0;              // the first this many vertices, which springs_ join
   std::optional<PlanarSolver> spring_system_;  // their global step's factorised matrix, once needed
+  // The unfolding's factorised cotangent Laplacian (unknown v - 1 for vertex v), kept for a piece of
+  // options_.preconditioned_from vertices or more: relax_preconditioned()'s preconditioner.
+  std::optional<PlanarSolver> unfold_system_;
   // The placement's order of the piece's faces, each with its halfedge of the edge it is placed across
   // (none for the seed face).
   struct Placement {

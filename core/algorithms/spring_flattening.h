@@ -33,6 +33,11 @@ struct FlatteningOptions {
   // As-rigid-as-possible steps between the placement and the spring relaxation: they undo folds that
   // the spring energy, which does not see orientation, would keep (0: the energy model alone).
   int unfold_iterations = 30;
+  // Pieces of at least this many vertices are relaxed by L-BFGS preconditioned with the unfolding's
+  // factorised cotangent Laplacian instead of local-global steps, which need a factorisation of the
+  // springs' own Laplacian: its hinge springs widen the stencil (at 462k unknowns a factor of 59.1M
+  // entries against 22.8M), a second factorisation of about 3 s and solves twice as long.
+  std::size_t preconditioned_from = 30000;
 };
 
 struct PieceFlattening {

@@ -61,6 +61,28 @@ TEST(SpringFlattening, RelaxationLowersTheEnergyOfACurvedPatch) {
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
 }
 
+// Large pieces are relaxed by L-BFGS preconditioned with the unfolding's cotangent Laplacian instead of
+// local-global steps; with the threshold lowered, the bump's piece takes that path and must reach the
+// same minimum of eq. 4.
+TEST(SpringFlattening, PreconditionedRelaxationReachesTheLocalGlobalMinimum) {
+  const testing::Soup bump = gaussian_bump();
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  const FlattenJobResult local_global = run_flatten_job(bump.polygon_soup(), options);
+  options.flattening.preconditioned_from = 3;
+  const FlattenJobResult preconditioned = run_flatten_job(bump.polygon_soup(), options);
+  ASSERT_EQ(preconditioned.flattening.pieces.size(), 1u);
+  const PieceFlattening& piece = preconditioned.flattening.pieces[0];
+  const PieceFlattening& reference = local_global.flattening.pieces[0];
+  EXPECT_TRUE(piece.converged);
+  EXPECT_LT(piece.final_energy, piece.initial_energy);
+  EXPECT_NEAR(piece.final_energy, reference.final_energy, 1e-4 * reference.final_energy);
+  EXPECT_NEAR(preconditioned.metrics.area_distortion, local_global.metrics.area_distortion, 1e-3);
+  EXPECT_EQ(preconditioned.metrics.flipped_triangles, 0u);
+  // Not the same computation: the two paths' layouts differ in more than their last bits.
+  EXPECT_NE(preconditioned.flattening.uv, local_global.flattening.uv);
+}
+
 TEST(SpringFlattening, RelaxingFurtherLowersTheEnergyAndFlipsNothing) {
   const testing::Soup bump = gaussian_bump();
   FlattenJobOptions options;
