@@ -559,7 +559,7 @@ class PieceSolver {
       return;
     }
     if (unfold_system_ && n == global_.size()) {
-      relax_preconditioned(report, max_iterations, current, negligible);
+      relax_preconditioned(report, max_iterations, negligible);
       return;
     }
     if (!spring_system_) factorise_springs();
@@ -643,9 +643,9 @@ class PieceSolver {
   // springs' weighing about twice as much (hinges included), so M / 2 stands in for the latter: the
   // full step is accepted nearly always. Each step: one solve with M and one or two evaluations of E
   // by Armijo backtracking, so the energy falls monotonically; the stop is relax()'s. On the 921.6k
-  // hemisphere 20 steps reach the energy 18 local-global ones reach (0.0654572 against 0.0654569)
-  // without the springs' own factorisation: the job 16-19 -> 12 s.
-  void relax_preconditioned(PieceFlattening& report, int max_iterations, double current, double negligible) {
+  // hemisphere 20-21 steps reach the energy 18 local-global ones reach (0.065458 against 0.065457)
+  // without the springs' own factorisation: the job 14.4 -> 9.7 s.
+  void relax_preconditioned(PieceFlattening& report, int max_iterations, double negligible) {
     const std::size_t n = global_.size();
     constexpr std::size_t memory = 5;  // the last steps the inverse Hessian is built from
     constexpr double preconditioner_scale = 0.5, armijo = 1e-4;
@@ -659,7 +659,7 @@ class PieceSolver {
     std::array<double, memory> rho{}, alpha{};
     std::size_t stored = 0, newest = 0;
     std::vector<Vec2> gradient(n), trial_gradient(n), direction(n), trial(n);
-    current = energy_and_gradient(local_uv_, gradient);
+    double current = energy_and_gradient(local_uv_, gradient);
     while (report.iterations < max_iterations) {
       ++report.iterations;
       // The two-loop recursion: direction = H gradient.
