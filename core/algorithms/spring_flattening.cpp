@@ -606,15 +606,21 @@ class PieceSolver {
         report.converged = true;
         break;
       }
-      const double decrease = (current - next) / current;
+      const bool stop = stops(current, next, negligible);
       local_uv_.swap(next_uv);
       current = next;
-      if (decrease < options_.relative_tolerance || current <= negligible) {
+      if (stop) {
         report.converged = true;
         break;
       }
     }
     report.final_energy = current;
+  }
+
+  // The relaxations' stop after a step lowered the energy from `before` to `after`: by less than
+  // relative_tolerance of it, or to where nothing is left to relax (`negligible`, relax()'s).
+  bool stops(double before, double after, double negligible) const {
+    return (before - after) / before < options_.relative_tolerance || after <= negligible;
   }
 
   // E at uv, and its gradient per vertex into `gradient` (vertex 0's left at zero: it is pinned).
@@ -703,11 +709,11 @@ class PieceSolver {
         newest = (newest + memory - 1) % memory;
         --stored;
       }
-      const double decrease = (current - next) / current;
+      const bool stop = stops(current, next, negligible);
       local_uv_.swap(trial);
       gradient.swap(trial_gradient);
       current = next;
-      if (decrease < options_.relative_tolerance || current <= negligible) {
+      if (stop) {
         report.converged = true;
         break;
       }
