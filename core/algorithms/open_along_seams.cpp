@@ -1,6 +1,5 @@
 #include "core/algorithms/open_along_seams.h"
 
-#include <algorithm>
 #include <numeric>
 #include <stdexcept>
 #include <string>
