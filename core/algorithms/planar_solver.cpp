@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -75,7 +76,7 @@ struct Cholmod {
 // The factor where the library left it, read by the solve's own loops. CHOLMOD's own supernodal solve
 // calls BLAS once per supernode, which made the flip-cut rounds' many solves slower than their
 // factorisations; copying the factor into one layout touched all of it again (on large meshes, a tenth
-// of the job in page faults).
+// of the job in page faults). Storage::rounded copies it once all the same, since it halves every solve.
 struct PlanarSolver::Factor {
   // Simplicial L D L^T, L unit: column k (the k-th pivot) has `below` entries under its diagonal, values
   // from values[value_start] in rows from rows[row_start]; D in `diagonal`.
@@ -95,9 +96,14 @@ struct PlanarSolver::Factor {
   std::vector<int> pivot;      // the unknown that the k-th pivot eliminates
   const int* rows = nullptr;
   const double* values = nullptr;
-  // Whichever library holds the storage.
+  // Whichever library holds the storage; neither once rounded.
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> eigen;
   std::unique_ptr<Cholmod> cholmod;
+  // Storage::rounded: the values in float and the rows copied (`values` is then null).
+  bool is_rounded = false;
+  HugePageVector<float> rounded_values;
+  HugePageVector<int> own_rows;
+  std::size_t value_count = 0, row_count = 0;  // of the library's arrays, as read
 };
 
 namespace {
@@ -115,6 +121,7 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_eigen(const Eigen::SparseMatr
   factor->values = lower.valuePtr();
   factor->columns.resize(n);
   for (std::size_t j = 0; j < n; ++j) factor->columns[j] = {start[j], start[j], start[j + 1] - start[j]};
+  factor->value_count = factor->row_count = static_cast<std::size_t>(start[n]);
   const Eigen::VectorXd d = ldlt.vectorD();  // a copy, not a view: taken once
   factor->diagonal.assign(d.begin(), d.end());
   factor->pivot.resize(n);
@@ -136,6 +143,8 @@ void read_supernodes(const cholmod_factor& supernodal, PlanarSolver::Factor& fac
     factor.supernodes[s] = node;
     factor.most_rows_below = std::max(factor.most_rows_below, node.height - node.width);
   }
+  factor.value_count = static_cast<std::size_t>(px[supernodal.nsuper]);
+  factor.row_count = static_cast<std::size_t>(pi[supernodal.nsuper]);
 }
 
 // A packed simplicial L D L^T: column j from p[j], its pivot first.
@@ -149,6 +158,7 @@ void read_simplicial(const cholmod_factor& simplicial, PlanarSolver::Factor& fac
     factor.diagonal[j] = factor.values[start[j]];
     factor.columns[j] = {start[j] + 1, start[j] + 1, start[j + 1] - start[j] - 1};
   }
+  factor.value_count = factor.row_count = static_cast<std::size_t>(start[simplicial.n]);
 }
 
 std::shared_ptr<PlanarSolver::Factor> factorise_by_cholmod(Eigen::SparseMatrix<double>& matrix) {
@@ -186,88 +196,109 @@ std::shared_ptr<PlanarSolver::Factor> factorise_by_cholmod(Eigen::SparseMatrix<d
   return factor;
 }
 
+// Storage::rounded: the values to float and the rows into the factor's own arrays, the library's
+// storage released (the diagonal of L D L^T, one value per unknown, stays as it is).
+void round_to_float(PlanarSolver::Factor& factor) {
+  factor.rounded_values.assign(factor.values, factor.values + factor.value_count);
+  factor.own_rows.assign(factor.rows, factor.rows + factor.row_count);
+  factor.rows = factor.own_rows.data();
+  factor.values = nullptr;
+  factor.eigen.reset();
+  factor.cholmod.reset();
+  factor.is_rounded = true;
+}
+
+// A Vec2's two coordinates in one register (GCC's and Clang's vector extension), so that the solves
+// below update both with one instruction: on std::array the transposed blocks' sums stayed scalar.
+// Each lane computes what the scalar code did, in the same order: the same results to the bit.
+using Pair = double __attribute__((vector_size(16)));
+inline Pair load(const Vec2& v) {
+  Pair p;
+  std::memcpy(&p, v.data(), sizeof p);
+  return p;
+}
+inline void store(Vec2& v, Pair p) { std::memcpy(v.data(), &p, sizeof p); }
+template <typename Value>
+inline Pair both(Value x) {
+  const auto d = static_cast<double>(x);
+  return Pair{d, d};
+}
+
 // The three triangular passes of L D L^T on y (the right-hand side in pivot order): L y' = y, y'' =
 // D^-1 y', L^T y = y''.
-void solve_by_columns(const PlanarSolver::Factor& factor, Vec2* y) {
+template <typename Value>
+void solve_by_columns(const PlanarSolver::Factor& factor, const Value* values, Vec2* y) {
   const std::size_t n = factor.columns.size();
   const PlanarSolver::Factor::Column* columns = factor.columns.data();
-  const double* values = factor.values;
   const int* rows = factor.rows;
   for (std::size_t j = 0; j < n; ++j) {
-    const Vec2 yj = y[j];
+    const Pair yj = load(y[j]);
     const auto [value_start, row_start, below] = columns[j];
-    const double* value = values + value_start;
+    const Value* value = values + value_start;
     const int* row = rows + row_start;
-    for (int p = 0; p < below; ++p) {
-      Vec2& yi = y[row[p]];
-      yi[0] -= value[p] * yj[0];
-      yi[1] -= value[p] * yj[1];
-    }
+    for (int p = 0; p < below; ++p) store(y[row[p]], load(y[row[p]]) - both(value[p]) * yj);
   }
-  for (std::size_t j = 0; j < n; ++j) y[j][0] /= factor.diagonal[j], y[j][1] /= factor.diagonal[j];
+  for (std::size_t j = 0; j < n; ++j) store(y[j], load(y[j]) / both(factor.diagonal[j]));
   for (std::size_t j = n; j-- > 0;) {
-    Vec2 yj = y[j];
+    Pair yj = load(y[j]);
     const auto [value_start, row_start, below] = columns[j];
-    const double* value = values + value_start;
+    const Value* value = values + value_start;
     const int* row = rows + row_start;
-    for (int p = 0; p < below; ++p) {
-      const Vec2& yi = y[row[p]];
-      yj[0] -= value[p] * yi[0];
-      yj[1] -= value[p] * yi[1];
-    }
-    y[j] = yj;
+    for (int p = 0; p < below; ++p) yj -= both(value[p]) * load(y[row[p]]);
+    store(y[j], yj);
   }
 }
 
 // below += B own for a supernode's block B below its diagonal block (`rows` rows, `width` columns by
 // columns, `stride` apart) and its own columns' values: four columns per pass over the rows, so that
 // `below` is read and written once per four entries.
-void add_block_times(const double* block, int stride, int rows, int width, const Vec2* own, Vec2* below) {
+template <typename Value>
+void add_block_times(const Value* block, int stride, int rows, int width, const Vec2* own, Vec2* below) {
   int j = 0;
   for (; j + 4 <= width; j += 4) {
-    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
-    const double* c1 = c + stride;
-    const double* c2 = c1 + stride;
-    const double* c3 = c2 + stride;
-    const Vec2 y0 = own[j], y1 = own[j + 1], y2 = own[j + 2], y3 = own[j + 3];
+    const Value* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    const Value* c1 = c + stride;
+    const Value* c2 = c1 + stride;
+    const Value* c3 = c2 + stride;
+    const Pair y0 = load(own[j]), y1 = load(own[j + 1]), y2 = load(own[j + 2]), y3 = load(own[j + 3]);
     for (int r = 0; r < rows; ++r) {
-      below[r][0] += c[r] * y0[0] + c1[r] * y1[0] + c2[r] * y2[0] + c3[r] * y3[0];
-      below[r][1] += c[r] * y0[1] + c1[r] * y1[1] + c2[r] * y2[1] + c3[r] * y3[1];
+      store(below[r], load(below[r]) + (both(c[r]) * y0 + both(c1[r]) * y1 + both(c2[r]) * y2 + both(c3[r]) * y3));
     }
   }
   for (; j < width; ++j) {
-    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
-    const Vec2 yj = own[j];
-    for (int r = 0; r < rows; ++r) below[r][0] += c[r] * yj[0], below[r][1] += c[r] * yj[1];
+    const Value* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    const Pair yj = load(own[j]);
+    for (int r = 0; r < rows; ++r) store(below[r], load(below[r]) + both(c[r]) * yj);
   }
 }
 
 // own -= B^T below, the transpose of add_block_times(): four columns' sums per pass over the rows.
-void subtract_block_transpose_times(const double* block, int stride, int rows, int width, const Vec2* below, Vec2* own) {
+template <typename Value>
+void subtract_block_transpose_times(const Value* block, int stride, int rows, int width, const Vec2* below, Vec2* own) {
   int j = 0;
   for (; j + 4 <= width; j += 4) {
-    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
-    const double* c1 = c + stride;
-    const double* c2 = c1 + stride;
-    const double* c3 = c2 + stride;
-    Vec2 s0{0, 0}, s1{0, 0}, s2{0, 0}, s3{0, 0};
+    const Value* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    const Value* c1 = c + stride;
+    const Value* c2 = c1 + stride;
+    const Value* c3 = c2 + stride;
+    Pair s0{0, 0}, s1{0, 0}, s2{0, 0}, s3{0, 0};
     for (int r = 0; r < rows; ++r) {
-      const Vec2 b = below[r];
-      s0[0] += c[r] * b[0], s0[1] += c[r] * b[1];
-      s1[0] += c1[r] * b[0], s1[1] += c1[r] * b[1];
-      s2[0] += c2[r] * b[0], s2[1] += c2[r] * b[1];
-      s3[0] += c3[r] * b[0], s3[1] += c3[r] * b[1];
+      const Pair b = load(below[r]);
+      s0 += both(c[r]) * b;
+      s1 += both(c1[r]) * b;
+      s2 += both(c2[r]) * b;
+      s3 += both(c3[r]) * b;
     }
-    own[j][0] -= s0[0], own[j][1] -= s0[1];
-    own[j + 1][0] -= s1[0], own[j + 1][1] -= s1[1];
-    own[j + 2][0] -= s2[0], own[j + 2][1] -= s2[1];
-    own[j + 3][0] -= s3[0], own[j + 3][1] -= s3[1];
+    store(own[j], load(own[j]) - s0);
+    store(own[j + 1], load(own[j + 1]) - s1);
+    store(own[j + 2], load(own[j + 2]) - s2);
+    store(own[j + 3], load(own[j + 3]) - s3);
   }
   for (; j < width; ++j) {
-    const double* c = block + static_cast<std::ptrdiff_t>(j) * stride;
-    Vec2 sum{0, 0};
-    for (int r = 0; r < rows; ++r) sum[0] += c[r] * below[r][0], sum[1] += c[r] * below[r][1];
-    own[j][0] -= sum[0], own[j][1] -= sum[1];
+    const Value* c = block + static_cast<std::ptrdiff_t>(j) * stride;
+    Pair sum{0, 0};
+    for (int r = 0; r < rows; ++r) sum += both(c[r]) * load(below[r]);
+    store(own[j], load(own[j]) - sum);
   }
 }
 
@@ -276,33 +307,35 @@ void subtract_block_transpose_times(const double* block, int stride, int rows, i
 // scattered once per supernode (their indices read once, not once per column), so that the inner
 // loops run over contiguous memory. The loop by columns read a row index and scattered into y per
 // entry.
-void solve_supernodal(const PlanarSolver::Factor& factor, Vec2* y, Vec2* below) {
+template <typename Value>
+void solve_supernodal(const PlanarSolver::Factor& factor, const Value* values, Vec2* y, Vec2* below) {
   for (const auto& node : factor.supernodes) {
     Vec2* own = y + node.first_column;
-    const double* block = factor.values + node.value_start;
+    const Value* block = values + node.value_start;
     for (int j = 0; j < node.width; ++j) {
-      const double* column = block + static_cast<std::ptrdiff_t>(j) * node.height;
-      own[j][0] /= column[j], own[j][1] /= column[j];
-      for (int r = j + 1; r < node.width; ++r) own[r][0] -= column[r] * own[j][0], own[r][1] -= column[r] * own[j][1];
+      const Value* column = block + static_cast<std::ptrdiff_t>(j) * node.height;
+      const Pair yj = load(own[j]) / both(column[j]);
+      store(own[j], yj);
+      for (int r = j + 1; r < node.width; ++r) store(own[r], load(own[r]) - both(column[r]) * yj);
     }
     const int rows_below = node.height - node.width;
     std::fill(below, below + rows_below, Vec2{0.0, 0.0});
     add_block_times(block + node.width, node.height, rows_below, node.width, own, below);
     const int* row = factor.rows + node.row_start + node.width;
-    for (int r = 0; r < rows_below; ++r) y[row[r]][0] -= below[r][0], y[row[r]][1] -= below[r][1];
+    for (int r = 0; r < rows_below; ++r) store(y[row[r]], load(y[row[r]]) - load(below[r]));
   }
   for (auto node = factor.supernodes.rbegin(); node != factor.supernodes.rend(); ++node) {
     Vec2* own = y + node->first_column;
-    const double* block = factor.values + node->value_start;
+    const Value* block = values + node->value_start;
     const int rows_below = node->height - node->width;
     const int* row = factor.rows + node->row_start + node->width;
     for (int r = 0; r < rows_below; ++r) below[r] = y[row[r]];
     subtract_block_transpose_times(block + node->width, node->height, rows_below, node->width, below, own);
     for (int j = node->width; j-- > 0;) {
-      const double* column = block + static_cast<std::ptrdiff_t>(j) * node->height;
-      Vec2 yj = own[j];
-      for (int r = j + 1; r < node->width; ++r) yj[0] -= column[r] * own[r][0], yj[1] -= column[r] * own[r][1];
-      own[j] = {yj[0] / column[j], yj[1] / column[j]};
+      const Value* column = block + static_cast<std::ptrdiff_t>(j) * node->height;
+      Pair yj = load(own[j]);
+      for (int r = j + 1; r < node->width; ++r) yj -= both(column[r]) * load(own[r]);
+      store(own[j], yj / both(column[j]));
     }
   }
 }
@@ -347,15 +380,28 @@ Eigen::SparseMatrix<double> lower_triangle(std::size_t n, std::span<const Planar
   return matrix;
 }
 
+// The solve in the factor's own order, with its values as stored.
+template <typename Value>
+void solve_permuted(const PlanarSolver::Factor& factor, const Value* values, Vec2* y, std::vector<Vec2>& below) {
+  if (factor.supernodes.empty()) {
+    solve_by_columns(factor, values, y);
+  } else {
+    below.resize(static_cast<std::size_t>(factor.most_rows_below));
+    solve_supernodal(factor, values, y, below.data());
+  }
+}
+
 }  // namespace
 
-PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries) {
+PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries, Storage storage) {
   if (n == 0) {
     factor_ = std::make_shared<Factor>();
     return;
   }
   Eigen::SparseMatrix<double> matrix = lower_triangle(n, entries);
-  factor_ = n < cholmod_from ? factorise_by_eigen(matrix) : factorise_by_cholmod(matrix);
+  std::shared_ptr<Factor> factor = n < cholmod_from ? factorise_by_eigen(matrix) : factorise_by_cholmod(matrix);
+  if (factor && storage == Storage::rounded) round_to_float(*factor);
+  factor_ = std::move(factor);
   permuted_.resize(factor_ ? n : 0);
 }
 
@@ -364,11 +410,10 @@ void PlanarSolver::solve_in_place(std::span<Vec2> x) {
   const int* pivot = factor_->pivot.data();
   Vec2* y = permuted_.data();
   for (std::size_t k = 0; k < n; ++k) y[k] = x[static_cast<std::size_t>(pivot[k])];
-  if (factor_->supernodes.empty()) {
-    solve_by_columns(*factor_, y);
+  if (factor_->is_rounded) {
+    solve_permuted(*factor_, factor_->rounded_values.data(), y, below_);
   } else {
-    below_.resize(static_cast<std::size_t>(factor_->most_rows_below));
-    solve_supernodal(*factor_, y, below_.data());
+    solve_permuted(*factor_, factor_->values, y, below_);
   }
   for (std::size_t k = 0; k < n; ++k) x[static_cast<std::size_t>(pivot[k])] = y[k];
 }

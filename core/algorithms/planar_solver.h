@@ -20,12 +20,22 @@ class PlanarSolver {
     double value;  // entries at the same place are summed
   };
 
+  // How the factor is kept for the solves. exact: as factorised, in double precision. rounded: its
+  // values rounded to float once factorised, half the bytes each solve reads: a supernodal factor's
+  // solves a tenth faster (a 462k-unknown grid 76 -> 68 ms, solver_benchmark), a simplicial one's
+  // slower (14k unknowns 0.90 -> 1.07 ms: there the conversions cost more than the bytes saved). A
+  // solve is then exactly one with a nearby symmetric positive definite matrix (the rounded factor's
+  // product), relatively off the true solution by up to about the condition number times 6e-8: fit
+  // for a preconditioner, or for corrections x += solve(b - A x), whose fixed point is exact; not for
+  // a solution taken as it comes.
+  enum class Storage { exact, rounded };
+
   // entries: of an n x n symmetric matrix, both triangles given. Factorised in a fill-reducing order:
   // by Eigen's simplicial LDL^T (approximate minimum degree) below 30,000 unknowns, by CHOLMOD from
   // there on (in a nested-dissection order, nested_dissection.h; supernodal LL^T, its dense blocks
   // on BLAS, where the factor is dense enough to pay for them, else simplicial); ok() tells whether
   // that succeeded (CHOLMOD needs the matrix positive definite).
-  PlanarSolver(std::size_t n, std::span<const Entry> entries);
+  PlanarSolver(std::size_t n, std::span<const Entry> entries, Storage storage = Storage::exact);
 
   bool ok() const { return factor_ != nullptr; }
   std::size_t size() const { return permuted_.size(); }

@@ -72,7 +72,8 @@ void BM_Factorise(benchmark::State& state) {
 
 void BM_Solve(benchmark::State& state) {
   const auto n = static_cast<std::uint32_t>(state.range(0));
-  PlanarSolver solver(std::size_t{n} * n - 1, grid_springs(n));
+  const auto storage = state.range(1) != 0 ? PlanarSolver::Storage::rounded : PlanarSolver::Storage::exact;
+  PlanarSolver solver(std::size_t{n} * n - 1, grid_springs(n), storage);
   std::vector<flatcut::Vec2> x(solver.size(), {1.0, -1.0});
   for (auto _ : state) {
     solver.solve_in_place(x);
@@ -84,10 +85,10 @@ void BM_Solve(benchmark::State& state) {
 }  // namespace
 
 // 120^2 (Eigen's factorisation), 480^2 and 680^2 (CHOLMOD's; the last about the 921.6k hemisphere's
-// 462k unknowns).
+// 462k unknowns); BM_Solve's second argument: the factor exact (0) or rounded to float (1).
 BENCHMARK(BM_NestedDissection)->Arg(480)->Arg(680)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Factorise)->Arg(120)->Arg(480)->Arg(680)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Solve)->Arg(120)->Arg(480)->Arg(680)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Solve)->ArgsProduct({{120, 480, 680}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   flatcut::keep_freed_memory_for_reuse();  // as the tool and the service do

@@ -104,6 +104,47 @@ TEST(PlanarSolver, SolvesALargeChainFactorisedByCholmodSimplicially) {
   EXPECT_LT(worst_residual(solver, entries), 1e-8);
 }
 
+// The largest difference between two solutions, relative to the largest coordinate of the second.
+double relative_difference(const std::vector<Vec2>& x, const std::vector<Vec2>& reference) {
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    worst = std::max({worst, std::abs(x[i][0] - reference[i][0]), std::abs(x[i][1] - reference[i][1])});
+    scale = std::max({scale, std::abs(reference[i][0]), std::abs(reference[i][1])});
+  }
+  return worst / scale;
+}
+
+// A factor rounded to float: one solve comes near the exact solution without being it, and
+// corrections x += solve(b - A x) reach it.
+void expect_rounded_corrections_converge(std::uint32_t n) {
+  const auto entries = grid_laplacian(n, 1e-3);
+  PlanarSolver exact(n * n, entries);
+  PlanarSolver rounded(n * n, entries, PlanarSolver::Storage::rounded);
+  ASSERT_TRUE(rounded.ok());
+  std::vector<Vec2> rhs(n * n);
+  for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = {std::cos(0.01 * static_cast<double>(i)), static_cast<double>(i % 5) - 2.0};
+  std::vector<Vec2> solution = rhs;
+  exact.solve_in_place(solution);
+  std::vector<Vec2> x = rhs;
+  rounded.solve_in_place(x);
+  const double first = relative_difference(x, solution);
+  EXPECT_GT(first, 1e-10) << "the factor was not rounded";
+  EXPECT_LT(first, 1e-4);
+  for (int correction = 0; correction < 4; ++correction) {
+    const std::vector<Vec2> product = times(entries, x);
+    std::vector<Vec2> residual(rhs.size());
+    for (std::size_t i = 0; i < rhs.size(); ++i) residual[i] = {rhs[i][0] - product[i][0], rhs[i][1] - product[i][1]};
+    rounded.solve_in_place(residual);
+    for (std::size_t i = 0; i < rhs.size(); ++i) x[i] = {x[i][0] + residual[i][0], x[i][1] + residual[i][1]};
+  }
+  EXPECT_LT(relative_difference(x, solution), 1e-10);
+}
+
+TEST(PlanarSolver, RoundedFactorsCorrectionsReachTheExactSolution) {
+  expect_rounded_corrections_converge(30);   // Eigen's simplicial factor
+  expect_rounded_corrections_converge(200);  // CHOLMOD's supernodal one
+}
+
 TEST(PlanarSolver, ReportsALargeMatrixItCannotFactorise) {
   // Indefinite (a negative shift): CHOLMOD's Cholesky refuses it.
   const std::uint32_t n = 200;
