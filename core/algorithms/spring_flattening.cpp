@@ -306,39 +306,43 @@ class PieceSolver {
         add_edge(entries, unknown(local_faces_[f][k]), unknown(local_faces_[f][(k + 1) % 3]), flat[f].weight[k]);
       }
     }
-    PlanarSolver solver(n, entries);
+    // A large piece keeps the factor as relax_preconditioned()'s preconditioner, rounded to float:
+    // that halves the memory each solve reads, and the global steps, taken as corrections from the
+    // current layout, reach the exact steps' fixed point all the same.
+    const bool kept = global_.size() >= options_.preconditioned_from;
+    PlanarSolver solver(n, entries, kept ? PlanarSolver::Storage::rounded : PlanarSolver::Storage::exact);
     if (!solver.ok()) return;
-    std::vector<Vec2> rhs(n);
+    // The global step's residual b - A x: what each edge's rotated flat copy pulls beyond where the
+    // edge is (the held vertex's side of A x cancels against its side of b).
+    std::vector<Vec2> residual(n);
     for (int iteration = 0; iteration < iterations; ++iteration) {
-      std::fill(rhs.begin(), rhs.end(), Vec2{0.0, 0.0});
+      std::fill(residual.begin(), residual.end(), Vec2{0.0, 0.0});
       for (std::size_t f = 0; f < local_faces_.size(); ++f) {
         const auto& c = local_faces_[f];
         // Best rotation, from the weighted covariance of the face's edges (flat copy against current):
         // its cosine and sine are (a + d, cc - b) normalised.
         double a = 0, b = 0, cc = 0, d = 0;
+        std::array<Vec2, 3> now;  // edge k as it lies
         for (std::size_t k = 0; k < 3; ++k) {
           const double w = flat[f].weight[k], ex = flat[f].edge[k][0], ey = flat[f].edge[k][1];
           const Vec2 &from = local_uv_[c[k]], &to = local_uv_[c[(k + 1) % 3]];
-          const double ux = from[0] - to[0], uy = from[1] - to[1];
-          a += w * ux * ex, b += w * ux * ey, cc += w * uy * ex, d += w * uy * ey;
+          now[k] = {from[0] - to[0], from[1] - to[1]};
+          a += w * now[k][0] * ex, b += w * now[k][0] * ey, cc += w * now[k][1] * ex, d += w * now[k][1] * ey;
         }
         const double length = std::sqrt((a + d) * (a + d) + (cc - b) * (cc - b));
         const double cs = length > 0 ? (a + d) / length : 1.0, sn = length > 0 ? (cc - b) / length : 0.0;
         for (std::size_t k = 0; k < 3; ++k) {
           const double w = flat[f].weight[k], ex = flat[f].edge[k][0], ey = flat[f].edge[k][1];
-          const double rx = w * (cs * ex - sn * ey), ry = w * (sn * ex + cs * ey);
+          const double rx = w * (cs * ex - sn * ey - now[k][0]), ry = w * (sn * ex + cs * ey - now[k][1]);
           const std::uint32_t from = c[k], to = c[(k + 1) % 3];
-          if (from > 0) rhs[from - 1][0] += rx, rhs[from - 1][1] += ry;
-          if (to > 0) rhs[to - 1][0] -= rx, rhs[to - 1][1] -= ry;
-          // The held vertex's side of the Laplacian moves to the right-hand side.
-          if (from == 0 && to > 0) rhs[to - 1][0] += w * local_uv_[from][0], rhs[to - 1][1] += w * local_uv_[from][1];
-          if (to == 0 && from > 0) rhs[from - 1][0] += w * local_uv_[to][0], rhs[from - 1][1] += w * local_uv_[to][1];
+          if (from > 0) residual[from - 1][0] += rx, residual[from - 1][1] += ry;
+          if (to > 0) residual[to - 1][0] -= rx, residual[to - 1][1] -= ry;
         }
       }
-      solver.solve_in_place(rhs);
-      std::copy(rhs.begin(), rhs.end(), local_uv_.begin() + 1);
+      solver.solve_in_place(residual);
+      for (std::uint32_t i = 0; i < n; ++i) local_uv_[i + 1][0] += residual[i][0], local_uv_[i + 1][1] += residual[i][1];
     }
-    if (global_.size() >= options_.preconditioned_from) unfold_system_.emplace(std::move(solver));
+    if (kept) unfold_system_.emplace(std::move(solver));
   }
 
   // Each face's 3D triangle laid flat, counter-clockwise, corners in the face's order.
