@@ -71,14 +71,14 @@ class PieceSolver {
   // Section 4.3: triangles placed one by one, then the spring system relaxed.
   PieceFlattening flatten(std::vector<Vec2>& uv) {
     place_triangles();
-    unfold(options_.unfold_iterations);
+    unfold(unfold_iterations());
     return relax_all(uv);
   }
 
   // The same from the piece's layout in `start` instead of the placement.
   PieceFlattening flatten_from(std::span<const Vec2> start, std::vector<Vec2>& uv) {
     take_layout(start);
-    unfold(options_.unfold_iterations);
+    unfold(unfold_iterations());
     return relax_all(uv);
   }
 
@@ -269,6 +269,12 @@ class PieceSolver {
     }
     if (!untangled) local_uv_ = start;
     return untangled;
+  }
+
+  // The unfolding's steps for this piece: fewer where L-BFGS relaxes it (preconditioned_from).
+  int unfold_iterations() const {
+    if (global_.size() < options_.preconditioned_from) return options_.unfold_iterations;
+    return std::min(options_.unfold_iterations, options_.preconditioned_unfold_iterations);
   }
 
   // As-rigid-as-possible steps (Liu et al. 2008) on the placed layout: each triangle's best rotation

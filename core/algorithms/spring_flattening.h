@@ -38,6 +38,11 @@ struct FlatteningOptions {
   // springs' own Laplacian: its hinge springs widen the stencil (at 462k unknowns a factor of 59.1M
   // entries against 22.8M), a second factorisation of about 3 s and solves twice as long.
   std::size_t preconditioned_from = 30000;
+  // Those pieces take at most this many of the unfolding's steps: past the first few, the L-BFGS
+  // steps, one solve with the same factor each, lower the spring energy further than the unfolding's
+  // do (921.6k-triangle hemisphere: from 10 unfolding steps 23 L-BFGS steps reach 0.0654601, from 30
+  // 21 reach 0.0654579, the same pattern; 3 were enough there, 1 left flips).
+  int preconditioned_unfold_iterations = 10;
 };
 
 struct PieceFlattening {

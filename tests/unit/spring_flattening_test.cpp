@@ -83,6 +83,25 @@ TEST(SpringFlattening, PreconditionedRelaxationReachesTheLocalGlobalMinimum) {
   EXPECT_NE(preconditioned.flattening.uv, local_global.flattening.uv);
 }
 
+// On that path the unfolding stops after preconditioned_unfold_iterations of its steps (10 of the 30 a
+// small piece takes): the L-BFGS steps after them reach the same minimum.
+TEST(SpringFlattening, PreconditionedPathNeedsFewerUnfoldingSteps) {
+  const testing::Soup bump = gaussian_bump();
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  options.flattening.preconditioned_from = 3;
+  const FlattenJobResult capped = run_flatten_job(bump.polygon_soup(), options);
+  options.flattening.preconditioned_unfold_iterations = options.flattening.unfold_iterations;
+  const FlattenJobResult all_steps = run_flatten_job(bump.polygon_soup(), options);
+  ASSERT_EQ(capped.flattening.pieces.size(), 1u);
+  const PieceFlattening& piece = capped.flattening.pieces[0];
+  const PieceFlattening& reference = all_steps.flattening.pieces[0];
+  EXPECT_TRUE(piece.converged);
+  EXPECT_NEAR(piece.final_energy, reference.final_energy, 1e-4 * reference.final_energy);
+  EXPECT_EQ(capped.metrics.flipped_triangles, 0u);
+  EXPECT_NE(capped.flattening.uv, all_steps.flattening.uv);  // the cap took effect
+}
+
 TEST(SpringFlattening, RelaxingFurtherLowersTheEnergyAndFlipsNothing) {
   const testing::Soup bump = gaussian_bump();
   FlattenJobOptions options;
