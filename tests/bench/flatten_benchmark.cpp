@@ -1,5 +1,6 @@
-// Cut and flatten (the whole flatten job after reading) on the paper's cow, the hemisphere, and the
-// hemisphere subdivided one to four times (14.4k, 57.6k, 230k and 921.6k triangles).
+// Cut and flatten (the whole flatten job after reading) on the paper's cow, the hemisphere, the
+// hemisphere subdivided one to four times (14.4k, 57.6k, 230k and 921.6k triangles), and its triangles
+// split 17 x 17 ways (1,040,400 triangles: the 1M).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -16,6 +17,7 @@ using namespace flatcut;
 PolygonSoup mesh_for(std::int64_t which) {
   const std::filesystem::path meshes = FLATCUT_SHARED_MESHES;
   if (which == 0) return read_mesh_file(meshes / "cow.obj");
+  if (which == 6) return split_triangles(read_mesh_file(meshes / "hemisphere.off"), 17);
   return subdivided(read_mesh_file(meshes / "hemisphere.off"), static_cast<int>(which - 1));
 }
 
@@ -48,9 +50,10 @@ void BM_CutAndFlatten(benchmark::State& state) {
 
 }  // namespace
 
-// Arguments: mesh (0 cow, 1 hemisphere, 2 to 5 its subdivisions), strategy (0 curvature, 2 auto).
+// Arguments: mesh (0 cow, 1 hemisphere, 2 to 5 its subdivisions, 6 its 17-way split), strategy (0
+// curvature, 2 auto).
 BENCHMARK(BM_CutAndFlatten)
-    ->Args({0, 0})->Args({0, 2})->Args({1, 2})->Args({2, 2})->Args({3, 2})->Args({4, 2})->Args({5, 2})
+    ->Args({0, 0})->Args({0, 2})->Args({1, 2})->Args({2, 2})->Args({3, 2})->Args({4, 2})->Args({5, 2})->Args({6, 2})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 int main(int argc, char** argv) {
   flatcut::keep_freed_memory_for_reuse();  // as the tool and the service do
