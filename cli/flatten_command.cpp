@@ -101,6 +101,10 @@ int run_flatten(std::span<char*> args) {
       }
     }
     const PatternMetrics& m = result.metrics;
+    if (result.cut.cut.curvature_spread) {
+      std::cerr << mesh.path << ": curvature spread evenly (" << result.cut.cut.candidates.size()
+                << " candidates): no curvature cuts, the flip cuts decide\n";
+    }
     std::cerr << mesh.path << ": " << result.cut.cut.seams.size() << " seams (" << result.flip_cuts << " from flips, "
               << result.overlap_cuts << " splitting overlaps), "
               << result.cut.opened.pieces.size() << " pieces; area distortion " << m.area_distortion

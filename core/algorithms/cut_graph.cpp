@@ -170,6 +170,11 @@ class CutBuilder {
   void cut_through_candidates() {
     find_candidates();
     if (result_.candidates.empty()) return;
+    if (options_.max_candidate_share) {
+      const auto interior = static_cast<double>(std::count(graph_.boundary_vertex.begin(), graph_.boundary_vertex.end(), false));
+      result_.curvature_spread = static_cast<double>(result_.candidates.size()) > *options_.max_candidate_share * interior;
+      if (result_.curvature_spread) return;
+    }
     DistanceMap map(graph_, options_.map);
     const auto start = std::chrono::steady_clock::now();
     map.reset(cut_vertices_);

@@ -44,6 +44,14 @@ struct CutOptions {
   // Cut through the candidates (section 4.2). Off, only the cuts that make disks are made (the `flips`
   // strategy, where flattening then decides the rest); candidates are still reported.
   bool curvature_cuts = true;
+  // Curvature cuts are made only where curvature peaks. With more candidates than this share of the
+  // interior vertices it is spread evenly (a regular spherical cap: 93-98 % of its vertices are
+  // candidates), and a cut through each would slit the surface at nearly every vertex (the cap's 3,721
+  // vertices took 3,471 one-edge seams, its 1M-triangle version 147 s); then none is made,
+  // CutGraph::curvature_spread says so, and the flattening's flip cuts decide: section 4.4's case.
+  // Unset: always cut (`flatcut cut`, the `curvature` strategy). The `auto` strategy sets 0.1; the real
+  // meshes of ../shared/meshes have 5 candidates or fewer (at most 0.1 % of their vertices).
+  std::optional<double> max_candidate_share;
 };
 
 struct CutGraph {
@@ -52,6 +60,7 @@ struct CutGraph {
   double kappa_max = 0.0;           // largest kappa over interior vertices
   double epsilon = 0.0;             // the threshold used
   std::vector<std::uint32_t> candidates;  // vertices with kappa > epsilon, by vertex id
+  bool curvature_spread = false;          // too many candidates to cut (CutOptions::max_candidate_share)
   std::size_t descent_fallbacks = 0;      // paths the exact shortest path had to finish
   double map_ms = 0.0;                    // computing the candidates' first boundary distance map
 };

@@ -122,6 +122,9 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options) {
   CutJobOptions cut_options = options.cut;
   cut_options.cut.curvature_cuts = options.strategy != CutStrategy::flips;
+  if (options.strategy == CutStrategy::automatic && !cut_options.cut.max_candidate_share) {
+    cut_options.cut.max_candidate_share = options.spread_candidate_share;
+  }
   const JobControl no_control;
   const JobControl& control = options.control != nullptr ? *options.control : no_control;
   FlattenJobResult result;

@@ -27,6 +27,9 @@ struct FlattenJobOptions {
   FlatteningOptions flattening;
   LayoutOptions layout;
   CutStrategy strategy = CutStrategy::automatic;
+  // With `auto`, the curvature cuts are left to the flip cuts where more than this share of the
+  // interior vertices are candidates (CutOptions::max_candidate_share, unless set there).
+  double spread_candidate_share = 0.1;
   int max_flip_cuts = 64;  // flip cuts added at most before the pattern is taken as it is
   // Spring steps of each flattening before its flips are counted, with flip cuts (strategies flips
   // and auto); the final pattern is then relaxed by up to flattening.max_iterations more. 100 (the

@@ -29,7 +29,8 @@ nlohmann::json cut_result_json(const CutJobResult& result, const CutJobOptions& 
   nlohmann::json candidates = nlohmann::json::array();
   for (std::uint32_t v : result.cut.candidates) candidates.push_back(source[v]);
   nlohmann::json curvature = {
-      {"kappa_max", result.cut.kappa_max}, {"epsilon", result.cut.epsilon}, {"candidates", candidates}};
+      {"kappa_max", result.cut.kappa_max}, {"epsilon", result.cut.epsilon}, {"candidates", candidates},
+      {"spread", result.cut.curvature_spread}};
 
   std::set<std::array<std::uint32_t, 2>> edges;
   double length = 0.0;

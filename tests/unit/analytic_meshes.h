@@ -62,6 +62,28 @@ inline Soup height_field(int n, double size, const std::function<double(double, 
   return soup;
 }
 
+// The unit sphere over the square [-0.7, 0.7]^2, n x n cells each split along the same diagonal: a
+// cap curved evenly and tessellated regularly, where nearly every vertex's kappa is within a fifth of
+// the largest (height_field's alternating diagonals give its vertices two valences, and kappa two
+// levels).
+inline Soup spherical_cap(int n) {
+  Soup soup;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double x = 1.4 * i / n - 0.7, y = 1.4 * j / n - 0.7;
+      soup.add({x, y, std::sqrt(1.0 - x * x - y * y)});
+    }
+  }
+  auto id = [n](int i, int j) { return static_cast<std::int64_t>(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return soup;
+}
+
 // A cone over a disk of `rings` rings and `sectors` sectors: apex at height h above the centre. Every
 // face of a sector lies in one plane, so all curvature sits at the apex.
 inline Soup cone(int rings, int sectors, double radius, double h) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "analytic_meshes.h"
 #include "core/pipeline/cut_pipeline.h"
 
@@ -138,6 +140,25 @@ TEST(CutGraph, EpsilonControlsTheCandidates) {
   const CutJobResult absolute = cut(bumpy, absolute_threshold);
   EXPECT_TRUE(absolute.cut.candidates.empty());
   expect_disks_through_candidates(loose);
+}
+
+TEST(CutGraph, EvenlySpreadCurvatureIsNotCutWhenAShareIsSet) {
+  const testing::Soup cap = testing::spherical_cap(24);
+  const CutJobResult every = cut(cap);
+  const auto interior = static_cast<std::size_t>(std::count(every.graph.boundary_vertex.begin(), every.graph.boundary_vertex.end(), false));
+  ASSERT_GT(every.cut.candidates.size(), interior / 2);  // curvature everywhere, as on any sphere
+  EXPECT_GT(count_seams(every.cut, SeamReason::curvature), interior / 4);
+  EXPECT_FALSE(every.cut.curvature_spread);
+  CutOptions capped;
+  capped.max_candidate_share = 0.1;
+  const CutJobResult spread = cut(cap, capped);
+  EXPECT_TRUE(spread.cut.curvature_spread);
+  EXPECT_TRUE(spread.cut.seams.empty());  // a disk already
+  EXPECT_EQ(spread.cut.candidates, every.cut.candidates);  // still reported
+  // A peak stays under the share and is cut as before.
+  const CutJobResult cone = cut(testing::cone(6, 12, 1.0, 0.8), capped);
+  EXPECT_FALSE(cone.cut.curvature_spread);
+  EXPECT_EQ(count_seams(cone.cut, SeamReason::curvature), 1u);
 }
 
 TEST(CutGraph, AllMapsGiveDisksAndTheExactMapsAgree) {

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "analytic_meshes.h"
 #include "core/io/mesh_reader.h"
 
 namespace flatcut {
@@ -92,6 +93,22 @@ TEST(FlattenPipeline, CurvatureStrategyMakesNoFlipCuts) {
   for (const Seam& seam : result.cut.cut.seams) EXPECT_NE(seam.reason, SeamReason::flip);
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);  // the final pass removes the spring layout's folds
   EXPECT_TRUE(result.injective_pass);
+}
+
+// A surface curved evenly: `auto` leaves it to the flip cuts instead of slitting it at nearly every
+// vertex, as `curvature` does.
+TEST(FlattenPipeline, AutoStrategyDoesNotCutEvenlySpreadCurvature) {
+  const PolygonSoup cap = testing::spherical_cap(24).polygon_soup();
+  const FlattenJobResult automatic = run_flatten_job(cap);
+  EXPECT_TRUE(automatic.cut.cut.curvature_spread);
+  EXPECT_EQ(testing::count_seams(automatic.cut.cut, SeamReason::curvature), 0u);
+  EXPECT_EQ(automatic.metrics.flipped_triangles, 0u);
+  EXPECT_LT(automatic.metrics.area_distortion, 0.05);
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  const FlattenJobResult slit = run_flatten_job(cap, options);
+  EXPECT_FALSE(slit.cut.cut.curvature_spread);
+  EXPECT_GT(testing::count_seams(slit.cut.cut, SeamReason::curvature), 100u);
 }
 
 TEST(FlattenPipeline, ItsPartsAddUpToTheFlatteningsTime) {
