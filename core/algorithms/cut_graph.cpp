@@ -33,6 +33,10 @@ std::uint32_t seam_edge_between(const MeshGraph& graph, std::uint32_t a, std::ui
   throw std::logic_error("cut graph: vertices " + std::to_string(a) + " and " + std::to_string(b) + " share no edge");
 }
 
+// CutOptions::max_candidate_share takes effect only past this many candidates: a coarse polyhedron's
+// corners are few, whatever their share of its vertices (the cube's 4 of 8), and they are cut.
+constexpr std::size_t spread_candidates_floor = 32;
+
 class CutBuilder {
  public:
   CutBuilder(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options)
@@ -172,7 +176,8 @@ class CutBuilder {
     if (result_.candidates.empty()) return;
     if (options_.max_candidate_share) {
       const auto interior = static_cast<double>(std::count(graph_.boundary_vertex.begin(), graph_.boundary_vertex.end(), false));
-      result_.curvature_spread = static_cast<double>(result_.candidates.size()) > *options_.max_candidate_share * interior;
+      const std::size_t count = result_.candidates.size();
+      result_.curvature_spread = count > spread_candidates_floor && static_cast<double>(count) > *options_.max_candidate_share * interior;
       if (result_.curvature_spread) return;
     }
     DistanceMap map(graph_, options_.map);

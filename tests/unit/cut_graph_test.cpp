@@ -155,10 +155,15 @@ TEST(CutGraph, EvenlySpreadCurvatureIsNotCutWhenAShareIsSet) {
   EXPECT_TRUE(spread.cut.curvature_spread);
   EXPECT_TRUE(spread.cut.seams.empty());  // a disk already
   EXPECT_EQ(spread.cut.candidates, every.cut.candidates);  // still reported
-  // A peak stays under the share and is cut as before.
+  // A peak stays under the share and is cut as before; so are a polyhedron's few corners, all of its
+  // vertices though they are.
   const CutJobResult cone = cut(testing::cone(6, 12, 1.0, 0.8), capped);
   EXPECT_FALSE(cone.cut.curvature_spread);
   EXPECT_EQ(count_seams(cone.cut, SeamReason::curvature), 1u);
+  const CutJobResult cube = cut(testing::symmetric_cube(), capped);
+  EXPECT_EQ(cube.cut.candidates.size(), 8u);
+  EXPECT_FALSE(cube.cut.curvature_spread);
+  EXPECT_GT(count_seams(cube.cut, SeamReason::curvature), 0u);
 }
 
 TEST(CutGraph, AllMapsGiveDisksAndTheExactMapsAgree) {
