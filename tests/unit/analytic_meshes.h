@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -220,6 +221,39 @@ inline Soup symmetric_cube() {
     }
     const std::int64_t c = soup.add(centre);
     for (std::size_t i = 0; i < 4; ++i) soup.faces.push_back({quad[i], quad[(i + 1) % 4], c});
+  }
+  return soup;
+}
+
+// The unit sphere as an icosahedron whose faces are split in 4 `levels` times, the new vertices pushed
+// out onto the sphere (20 * 4^levels triangles): closed and curved evenly, every vertex's kappa within
+// a fifth of the largest.
+inline Soup icosphere(int levels) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  Soup soup;
+  const auto on_sphere = [&](Vec3 p) { return soup.add({p[0] / norm(p), p[1] / norm(p), p[2] / norm(p)}); };
+  for (const Vec3& p : {Vec3{-1, t, 0}, Vec3{1, t, 0}, Vec3{-1, -t, 0}, Vec3{1, -t, 0}, Vec3{0, -1, t}, Vec3{0, 1, t},
+                        Vec3{0, -1, -t}, Vec3{0, 1, -t}, Vec3{t, 0, -1}, Vec3{t, 0, 1}, Vec3{-t, 0, -1}, Vec3{-t, 0, 1}}) {
+    on_sphere(p);
+  }
+  soup.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                {11, 10, 2}, {10, 7, 6}, {7, 1, 8},   {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<std::int64_t, std::int64_t>, std::int64_t> middle;
+    const auto between = [&](std::int64_t a, std::int64_t b) {
+      const auto key = std::minmax(a, b);
+      auto it = middle.find(key);
+      if (it != middle.end()) return it->second;
+      const Vec3 &p = soup.vertices[static_cast<std::size_t>(a)], &q = soup.vertices[static_cast<std::size_t>(b)];
+      return middle[key] = on_sphere({(p[0] + q[0]) / 2, (p[1] + q[1]) / 2, (p[2] + q[2]) / 2});
+    };
+    std::vector<std::vector<std::int64_t>> finer;
+    for (const auto& f : soup.faces) {
+      const std::int64_t ab = between(f[0], f[1]), bc = between(f[1], f[2]), ca = between(f[2], f[0]);
+      finer.insert(finer.end(), {{f[0], ab, ca}, {ab, f[1], bc}, {ca, bc, f[2]}, {ab, bc, ca}});
+    }
+    soup.faces = std::move(finer);
   }
   return soup;
 }

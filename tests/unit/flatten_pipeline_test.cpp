@@ -111,6 +111,17 @@ TEST(FlattenPipeline, AutoStrategyDoesNotCutEvenlySpreadCurvature) {
   EXPECT_GT(testing::count_seams(slit.cut.cut, SeamReason::curvature), 100u);
 }
 
+// A closed sphere, every vertex a candidate: cut through each, a 5,120-triangle icosphere came out as
+// 2,586 seams in 26 pieces; the flip cuts make a few.
+TEST(FlattenPipeline, AutoStrategyOpensASphereWithAFewCuts) {
+  const FlattenJobResult result = run_flatten_job(testing::icosphere(3).polygon_soup());
+  EXPECT_TRUE(result.cut.cut.curvature_spread);
+  EXPECT_LT(result.cut.cut.seams.size(), 40u);
+  EXPECT_LE(result.cut.opened.pieces.size(), 3u);
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);
+  EXPECT_LT(result.metrics.area_distortion, 0.2);
+}
+
 TEST(FlattenPipeline, ItsPartsAddUpToTheFlatteningsTime) {
   // The cow goes through every part: flip-cut rounds, the final pass, overlap splits, the layout.
   const FlattenJobResult result = run_flatten_job(read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj"));
