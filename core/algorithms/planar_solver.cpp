@@ -76,7 +76,7 @@ struct Cholmod {
 // The factor where the library left it, read by the solve's own loops. CHOLMOD's own supernodal solve
 // calls BLAS once per supernode, which made the flip-cut rounds' many solves slower than their
 // factorisations; copying the factor into one layout touched all of it again (on large meshes, a tenth
-// of the job in page faults). Storage::rounded copies it once all the same, since it halves every solve.
+// of the job in page faults). Storage::rounded copies it once all the same, halving what every solve reads.
 struct PlanarSolver::Factor {
   // Simplicial L D L^T, L unit: column k (the k-th pivot) has `below` entries under its diagonal, values
   // from values[value_start] in rows from rows[row_start]; D in `diagonal`.

@@ -659,7 +659,7 @@ class PieceSolver {
   // springs' weighing about twice as much (hinges included), so M / 2 stands in for the latter: the
   // full step is accepted nearly always. Each step: one solve with M and one or two evaluations of E
   // by Armijo backtracking, so the energy falls monotonically; the stop is relax()'s. On the 921.6k
-  // hemisphere 20-21 steps reach the energy 18 local-global ones reach (0.065458 against 0.065457)
+  // hemisphere (from 30 unfolding steps) 20-21 steps reach the energy 18 local-global ones reach (0.065458 against 0.065457)
   // without the springs' own factorisation: the job 14.4 -> 9.7 s.
   void relax_preconditioned(PieceFlattening& report, int max_iterations, double negligible) {
     const std::size_t n = global_.size();
