@@ -37,21 +37,17 @@ struct Soup {
   PolygonSoup polygon_soup() const { return soup_from_arrays(vertices, faces); }
 };
 
-// An (n+1) x (n+1) grid over [0, size]^2 lifted by height(x, y), split into triangles along alternating
-// diagonals. x_spacing warps the columns (1 = uniform).
-inline Soup height_field(int n, double size, const std::function<double(double, double)>& height,
-                         const std::function<double(double)>& warp = [](double t) { return t; }) {
+// An (n+1) x (n+1) grid of points point(i, j), each cell split into two triangles along alternating
+// diagonals or all along the same one.
+inline Soup grid_surface(int n, const std::function<Vec3(int, int)>& point, bool alternate_diagonals) {
   Soup soup;
   for (int i = 0; i <= n; ++i) {
-    for (int j = 0; j <= n; ++j) {
-      const double x = size * warp(static_cast<double>(i) / n), y = size * static_cast<double>(j) / n;
-      soup.add({x, y, height(x, y)});
-    }
+    for (int j = 0; j <= n; ++j) soup.add(point(i, j));
   }
   auto id = [n](int i, int j) { return static_cast<std::int64_t>(i * (n + 1) + j); };
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      if ((i + j) % 2 == 0) {
+      if (!alternate_diagonals || (i + j) % 2 == 0) {
         soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
         soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
       } else {
@@ -63,26 +59,31 @@ inline Soup height_field(int n, double size, const std::function<double(double, 
   return soup;
 }
 
+// An (n+1) x (n+1) grid over [0, size]^2 lifted by height(x, y), split into triangles along alternating
+// diagonals. warp spaces the columns (the identity: uniformly).
+inline Soup height_field(int n, double size, const std::function<double(double, double)>& height,
+                         const std::function<double(double)>& warp = [](double t) { return t; }) {
+  return grid_surface(
+      n,
+      [&](int i, int j) -> Vec3 {
+        const double x = size * warp(static_cast<double>(i) / n), y = size * static_cast<double>(j) / n;
+        return {x, y, height(x, y)};
+      },
+      true);
+}
+
 // The unit sphere over the square [-0.7, 0.7]^2, n x n cells each split along the same diagonal: a
 // cap curved evenly and tessellated regularly, where nearly every vertex's kappa is within a fifth of
 // the largest (height_field's alternating diagonals give its vertices two valences, and kappa two
 // levels).
 inline Soup spherical_cap(int n) {
-  Soup soup;
-  for (int i = 0; i <= n; ++i) {
-    for (int j = 0; j <= n; ++j) {
-      const double x = 1.4 * i / n - 0.7, y = 1.4 * j / n - 0.7;
-      soup.add({x, y, std::sqrt(1.0 - x * x - y * y)});
-    }
-  }
-  auto id = [n](int i, int j) { return static_cast<std::int64_t>(i * (n + 1) + j); };
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  return soup;
+  return grid_surface(
+      n,
+      [n](int i, int j) -> Vec3 {
+        const double x = 1.4 * i / n - 0.7, y = 1.4 * j / n - 0.7;
+        return {x, y, std::sqrt(1.0 - x * x - y * y)};
+      },
+      false);
 }
 
 // A cone over a disk of `rings` rings and `sectors` sectors: apex at height h above the centre. Every
