@@ -271,9 +271,13 @@ class PieceSolver {
     return untangled;
   }
 
-  // The unfolding's steps for this piece: fewer where L-BFGS relaxes it (preconditioned_from).
+  // A piece of options_.preconditioned_from vertices or more: its unfolding keeps its factor, rounded,
+  // for relax_preconditioned(), and takes fewer steps.
+  bool is_large() const { return global_.size() >= options_.preconditioned_from; }
+
+  // The unfolding's steps for this piece.
   int unfold_iterations() const {
-    if (global_.size() < options_.preconditioned_from) return options_.unfold_iterations;
+    if (!is_large()) return options_.unfold_iterations;
     return std::min(options_.unfold_iterations, options_.preconditioned_unfold_iterations);
   }
 
@@ -315,8 +319,7 @@ class PieceSolver {
     // A large piece keeps the factor as relax_preconditioned()'s preconditioner, rounded to float:
     // that halves the memory each solve reads, and the global steps, taken as corrections from the
     // current layout, reach the exact steps' fixed point all the same.
-    const bool kept = global_.size() >= options_.preconditioned_from;
-    PlanarSolver solver(n, entries, kept ? PlanarSolver::Storage::rounded : PlanarSolver::Storage::exact);
+    PlanarSolver solver(n, entries, is_large() ? PlanarSolver::Storage::rounded : PlanarSolver::Storage::exact);
     if (!solver.ok()) return;
     // The global step's residual b - A x: what each edge's rotated flat copy pulls beyond where the
     // edge is (the held vertex's side of A x cancels against its side of b).
@@ -348,7 +351,7 @@ class PieceSolver {
       solver.solve_in_place(residual);
       for (std::uint32_t i = 0; i < n; ++i) local_uv_[i + 1][0] += residual[i][0], local_uv_[i + 1][1] += residual[i][1];
     }
-    if (kept) unfold_system_.emplace(std::move(solver));
+    if (is_large()) unfold_system_.emplace(std::move(solver));
   }
 
   // Each face's 3D triangle laid flat, counter-clockwise, corners in the face's order.
@@ -659,8 +662,8 @@ class PieceSolver {
   // springs' weighing about twice as much (hinges included), so M / 2 stands in for the latter: the
   // full step is accepted nearly always. Each step: one solve with M and one or two evaluations of E
   // by Armijo backtracking, so the energy falls monotonically; the stop is relax()'s. On the 921.6k
-  // hemisphere (from 30 unfolding steps) 20-21 steps reach the energy 18 local-global ones reach (0.065458 against 0.065457)
-  // without the springs' own factorisation: the job 14.4 -> 9.7 s.
+  // hemisphere (from 30 unfolding steps) 20-21 steps reach the energy 18 local-global ones reach
+  // (0.065458 against 0.065457) without the springs' own factorisation: the job 14.4 -> 9.7 s.
   void relax_preconditioned(PieceFlattening& report, int max_iterations, double negligible) {
     const std::size_t n = global_.size();
     constexpr std::size_t memory = 5;  // the last steps the inverse Hessian is built from
@@ -747,8 +750,8 @@ class PieceSolver {
   Springs springs_;                          // of the system being relaxed
   std::size_t system_size_ = 0;              // the first this many vertices, which springs_ join
   std::optional<PlanarSolver> spring_system_;  // their global step's factorised matrix, once needed
-  // The unfolding's factorised cotangent Laplacian (unknown v - 1 for vertex v), kept for a piece of
-  // options_.preconditioned_from vertices or more: relax_preconditioned()'s preconditioner.
+  // The unfolding's factorised cotangent Laplacian (unknown v - 1 for vertex v), kept for a large
+  // piece (is_large()): relax_preconditioned()'s preconditioner.
   std::optional<PlanarSolver> unfold_system_;
   // The placement's order of the piece's faces, each with its halfedge of the edge it is placed across
   // (none for the seed face).

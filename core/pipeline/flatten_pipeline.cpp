@@ -123,7 +123,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   CutJobOptions cut_options = options.cut;
   cut_options.cut.curvature_cuts = options.strategy != CutStrategy::flips;
   if (options.strategy == CutStrategy::automatic && !cut_options.cut.max_candidate_share) {
-    cut_options.cut.max_candidate_share = options.spread_candidate_share;
+    cut_options.cut.max_candidate_share = 0.1;  // see CutOptions: the real meshes stay at 0.1 % or less
   }
   const JobControl no_control;
   const JobControl& control = options.control != nullptr ? *options.control : no_control;

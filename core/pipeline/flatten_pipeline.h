@@ -26,10 +26,9 @@ struct FlattenJobOptions {
   CutJobOptions cut;
   FlatteningOptions flattening;
   LayoutOptions layout;
+  // With `auto`, cut.cut.max_candidate_share is 0.1 unless set: no curvature cuts where curvature is
+  // spread evenly, the flip cuts deciding there.
   CutStrategy strategy = CutStrategy::automatic;
-  // With `auto`, the curvature cuts are left to the flip cuts where more than this share of the
-  // interior vertices are candidates (CutOptions::max_candidate_share, unless set there).
-  double spread_candidate_share = 0.1;
   int max_flip_cuts = 64;  // flip cuts added at most before the pattern is taken as it is
   // Spring steps of each flattening before its flips are counted, with flip cuts (strategies flips
   // and auto); the final pattern is then relaxed by up to flattening.max_iterations more. 100 (the
