@@ -68,10 +68,14 @@ set(with_server ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/with_serv
 add_test(NAME python_client COMMAND ${with_server} ${FLATCUT_PYTHON3} -m unittest -v test_flatcut_client
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/clients/python)
 add_test(NAME js_client COMMAND ${with_server} ${FLATCUT_NODE} --test ${PROJECT_SOURCE_DIR}/clients/js/)
+# Again as on Debian 12's Node 18, which has no global crypto (this machine's Node may be newer).
+add_test(NAME js_client_without_global_crypto COMMAND ${with_server} ${FLATCUT_NODE} --test ${PROJECT_SOURCE_DIR}/clients/js/)
+set_tests_properties(js_client_without_global_crypto PROPERTIES
+  ENVIRONMENT "NODE_OPTIONS=--import ${CMAKE_CURRENT_SOURCE_DIR}/clients/without_global_crypto.mjs")
 add_test(NAME curl_scripts COMMAND ${with_server} ${CMAKE_CURRENT_SOURCE_DIR}/clients/curl_scripts_test.sh)
 add_test(NAME compose_file COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/compose_file_test.py $<TARGET_FILE:flatcutd>)
 add_test(NAME nginx_proxy COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/nginx_proxy_test.py $<TARGET_FILE:flatcutd> ${FLATCUT_NGINX})
-set_tests_properties(python_client js_client curl_scripts nginx_proxy PROPERTIES TIMEOUT 300)
+set_tests_properties(python_client js_client js_client_without_global_crypto curl_scripts nginx_proxy PROPERTIES TIMEOUT 300)
 
 add_dependencies(cli_info_test flatcut)
 add_dependencies(cli_cut_test flatcut)

@@ -1,4 +1,4 @@
-// Types of flatcut.js, the flatcut service's client for browsers and Node.js 20.
+// Types of flatcut.js, the flatcut service's client for browsers and Node.js 18 or later.
 
 export type ResultFormat = "json" | "protobuf" | "svg" | "obj" | "dxf";
 export type MeshFormat = "obj" | "off" | "ply" | "stl";
@@ -114,3 +114,6 @@ export declare class FlatcutClient {
   list(options?: CallOptions & { state?: JobState; limit?: number; after?: string }): Promise<JobPage>;
   jobs(options?: CallOptions & { state?: JobState }): AsyncGenerator<JobStatus, void, undefined>;
 }
+
+/** A random version-4 UUID for an Idempotency-Key, also where crypto.randomUUID is missing (plain-http pages, Node 18). */
+export function newIdempotencyKey(): Promise<string>;

@@ -1,4 +1,4 @@
-// Client of the flatcut service for browsers and Node.js 20: an ES module on `fetch`, no dependencies.
+// Client of the flatcut service for browsers and Node.js 18 or later: an ES module on `fetch`, no dependencies.
 // Types in flatcut.d.ts. Every submission carries an Idempotency-Key (a new UUID unless one is given),
 // so it is retried after a dropped connection, a 429 or a 503 without making a second job.
 //
@@ -127,7 +127,7 @@ export class FlatcutClient {
   }
 
   async #submit(path, body, headers, query, idempotencyKey, signal) {
-    const key = idempotencyKey ?? globalThis.crypto.randomUUID();
+    const key = idempotencyKey ?? (await newIdempotencyKey());
     for (let attempt = 0; ; ++attempt) {
       try {
         const response = await this.#request("POST", path, { body, headers: { ...headers, "Idempotency-Key": key }, query, signal });
@@ -175,6 +175,21 @@ async function readResult(response, format) {
   if (format === "json") return response.json();
   if (TEXT_FORMATS.has(format)) return response.text();
   return new Uint8Array(await response.arrayBuffer());
+}
+
+/**
+ * A random version-4 UUID. crypto.randomUUID is missing on plain-http pages other than localhost (it
+ * needs a secure context) and Node 18 has no global `crypto` at all; getRandomValues serves the first,
+ * node:crypto the second.
+ */
+export async function newIdempotencyKey() {
+  const webCrypto = globalThis.crypto ?? (await import("node:crypto")).webcrypto;
+  if (typeof webCrypto.randomUUID === "function") return webCrypto.randomUUID();
+  const bytes = webCrypto.getRandomValues(new Uint8Array(16));
+  bytes[6] = (bytes[6] & 0x0f) | 0x40;  // version 4
+  bytes[8] = (bytes[8] & 0x3f) | 0x80;  // RFC 9562 variant
+  const hex = Array.from(bytes, (b) => b.toString(16).padStart(2, "0")).join("");
+  return `${hex.slice(0, 8)}-${hex.slice(8, 12)}-${hex.slice(12, 16)}-${hex.slice(16, 20)}-${hex.slice(20)}`;
 }
 
 function sleep(ms, signal) {

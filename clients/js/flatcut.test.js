@@ -4,7 +4,7 @@ import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { test } from "node:test";
 
-import { FlatcutClient, FlatcutError, JobFailed } from "./flatcut.js";
+import { FlatcutClient, FlatcutError, JobFailed, newIdempotencyKey } from "./flatcut.js";
 
 const url = process.env.FLATCUT_URL;
 const skip = url ? false : "FLATCUT_URL is not set (run through tests/clients/with_server.py)";
@@ -45,10 +45,29 @@ test("a mesh file goes through and its results read back", { skip }, async () =>
   assert.ok(pb instanceof Uint8Array && pb.length > 1000);
 });
 
+const UUID_V4 = /^[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}$/;
+
+test("idempotency keys are version-4 UUIDs, also without crypto.randomUUID", async () => {
+  const keys = new Set();
+  for (let i = 0; i < 100; ++i) keys.add(await newIdempotencyKey());
+  assert.equal(keys.size, 100);
+  for (const key of keys) assert.match(key, UUID_V4);
+  // A plain-http page: crypto has getRandomValues but no randomUUID.
+  const real = Object.getOwnPropertyDescriptor(globalThis, "crypto");
+  const { webcrypto } = await import("node:crypto");
+  Object.defineProperty(globalThis, "crypto", { value: { getRandomValues: (a) => webcrypto.getRandomValues(a) }, configurable: true });
+  try {
+    assert.match(await newIdempotencyKey(), UUID_V4);
+  } finally {
+    if (real) Object.defineProperty(globalThis, "crypto", real);
+    else delete globalThis.crypto;
+  }
+});
+
 test("arrays with parameters, and an idempotent retry", { skip }, async () => {
   const client = new FlatcutClient(url);
   const { vertices, faces } = curvedPatch();
-  const key = crypto.randomUUID();
+  const key = await newIdempotencyKey();
   const job = await client.submitArrays(vertices, faces, { strategy: "curvature", units: "cm" }, { idempotencyKey: key });
   const again = await client.submitArrays(vertices, faces, { strategy: "curvature", units: "cm" }, { idempotencyKey: key });
   assert.equal(again.id, job.id);
