@@ -21,6 +21,9 @@ packages=(
   nodejs                      # the JS client's tests (node --test)
   nginx python3-yaml          # the deployment's proxy, run for real, and the compose file's test
 )
+# The OpenAPI validator comes from the npm registry. Debian's npm, unless a Node.js that bundles its own
+# npm (and conflicts with Debian's) is installed already.
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

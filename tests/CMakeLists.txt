@@ -75,7 +75,19 @@ set_tests_properties(js_client_without_global_crypto PROPERTIES
 add_test(NAME curl_scripts COMMAND ${with_server} ${CMAKE_CURRENT_SOURCE_DIR}/clients/curl_scripts_test.sh)
 add_test(NAME compose_file COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/compose_file_test.py $<TARGET_FILE:flatcutd>)
 add_test(NAME nginx_proxy COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/nginx_proxy_test.py $<TARGET_FILE:flatcutd> ${FLATCUT_NGINX})
-set_tests_properties(python_client js_client js_client_without_global_crypto curl_scripts nginx_proxy PROPERTIES TIMEOUT 300)
+# The served OpenAPI document against a standard validator (npm's @apidevtools/swagger-parser, pinned by
+# its lockfile and installed into the build tree by the fixture).
+find_program(FLATCUT_NPM NAMES npm REQUIRED)
+set(openapi_check ${CMAKE_CURRENT_BINARY_DIR}/openapi-check)
+foreach(file package.json package-lock.json validate_served.mjs)
+  configure_file(clients/openapi/${file} ${openapi_check}/${file} COPYONLY)
+endforeach()
+add_test(NAME openapi_validator_install COMMAND ${FLATCUT_NPM} ci --no-audit --no-fund --loglevel=error WORKING_DIRECTORY ${openapi_check})
+set_tests_properties(openapi_validator_install PROPERTIES FIXTURES_SETUP openapi_validator)
+add_test(NAME openapi_document COMMAND ${with_server} ${FLATCUT_NODE} ${openapi_check}/validate_served.mjs)
+set_tests_properties(openapi_document PROPERTIES FIXTURES_REQUIRED openapi_validator)
+set_tests_properties(python_client js_client js_client_without_global_crypto curl_scripts nginx_proxy
+                     openapi_validator_install openapi_document PROPERTIES TIMEOUT 300)
 
 add_dependencies(cli_info_test flatcut)
 add_dependencies(cli_cut_test flatcut)
