@@ -16,6 +16,7 @@ option(FLATCUT_SANITIZE "Build everything with AddressSanitizer and UndefinedBeh
 option(FLATCUT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(FLATCUT_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FLATCUT_TESTS "Build the GoogleTest suites" ON)
+option(FLATCUT_SERVICE "Build the HTTP service flatcutd (needs cpprestsdk, Protobuf, OpenSSL, zlib)" ON)
 
 add_library(flatcut_warnings INTERFACE)
 target_compile_options(flatcut_warnings INTERFACE
@@ -38,8 +39,11 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(OpenMesh REQUIRED)
 
 add_subdirectory(core)
-add_subdirectory(server)
+add_subdirectory(document)
 add_subdirectory(cli)
+if(FLATCUT_SERVICE)
+  add_subdirectory(server)
+endif()
 
 if(FLATCUT_TESTS)
   enable_testing()

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <span>
+#include <string>
 
 namespace flatcut::cli {
 
-extern const char* const cut_help;
+// The usage and every option, for --help.
+std::string cut_help();
 
 // args: everything after "cut". Returns the exit code.
 int run_cut(std::span<char*> args);

@@ -1,93 +1,66 @@
 #include "cli/flatten_command.h"
 
-#include <climits>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <string_view>
 
-#include "cli/cut_arguments.h"
 #include "cli/exit_codes.h"
+#include "cli/job_arguments.h"
 #include "cli/mesh_arguments.h"
 #include "cli/result_output.h"
 #include "core/io/pattern_files.h"
 #include "core/pipeline/flatten_pipeline.h"
-#include "server/codec/result_json.h"
+#include "document/result_json.h"
 
 namespace flatcut::cli {
 
-const char* const flatten_help =
-    "usage: flatcut flatten MESH -o RESULT.json [options]\n"
-    "Cuts MESH (as 'flatcut cut' does), flattens every piece by the spring-mass energy model, adds cuts\n"
-    "from flipped triangles while any remain (strategy auto or flips), splits pieces that overlap\n"
-    "themselves, lays the pieces out side by side at true scale and writes the result document with\n"
-    "pattern.vertices and metrics.\n"
-    "options:\n"
-    "  -o, --output FILE   where to write the result document ('-' for standard output; required)\n"
-    "  --strategy S        curvature (section 4.2 cuts only), flips (disk cuts, then cuts from flipped\n"
-    "                      triangles), or auto (default: curvature cuts, then flip cuts while any flip remains)\n"
-    "  --max-flip-cuts N   flip cuts added at most (default 64)\n"
-    "  --unfold-iterations N  as-rigid-as-possible steps before the spring relaxation (default 30)\n"
-    "  --max-iterations N  local-global steps of the final spring relaxation (default 100)\n"
-    "  --round-iterations N  spring steps of each flip-cut round's flattening (default 25)\n"
-    "  --max-overlap-cuts N  pieces split where they overlap themselves, at most (default 32; 0 keeps\n"
-    "                      the overlaps)\n"
-    "  --no-injective-fallback  keep flips that flip cuts could not clear, instead of removing them\n"
-    "                      (untangled in place, or Tutte's embedding relaxed without flipping)\n"
-    "  --units U           unit of the mesh coordinates, carried into the outputs (default mm)\n"
-    "  --svg FILE          the pattern as SVG at true scale: outlines, seams in red\n"
-    "  --svg-strain        shade the SVG's faces by their largest edge strain\n"
-    "  --obj FILE          the pattern as OBJ: 3D positions, vt per opened vertex, a group per piece\n"
-    "  --dxf FILE          the pattern as DXF R12: outlines on layer OUTLINE, seams on layer SEAM\n";
+std::string flatten_help() {
+  return "usage: flatcut flatten MESH -o RESULT.json [options]\n"
+         "Cuts MESH (as 'flatcut cut' does), flattens every piece by the spring-mass energy model, adds cuts\n"
+         "from flipped triangles while any remain (strategy auto or flips), splits pieces that overlap\n"
+         "themselves, lays the pieces out side by side at true scale and writes the result document with\n"
+         "pattern.vertices and metrics.\n"
+         "options:\n"
+         "  -o, --output FILE     where to write the result document ('-' for standard output; required)\n"
+         "  --svg FILE            the pattern as SVG at true scale: outlines, seams in red\n"
+         "  --svg-strain          shade the SVG's faces by their largest edge strain\n"
+         "  --obj FILE            the pattern as OBJ: 3D positions, vt per opened vertex, a group per piece\n"
+         "  --dxf FILE            the pattern as DXF R12: outlines on layer OUTLINE, seams on layer SEAM\n" +
+         mesh_options_help() + parameter_flags_help(document::ParameterScope::flatten);
+}
 
 int run_flatten(std::span<char*> args) {
   MeshArguments mesh;
-  FlattenJobOptions options;
-  std::string output, units = "mm", svg, obj, dxf;
+  document::JobSettings settings;
+  std::string output, svg, obj, dxf;
   bool svg_strain = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     if (parse_output_option(args, i, output)) {
-    } else if (arg == "--strategy") {
-      const std::string_view name = option_value(args, i);
-      const auto strategy = parse_cut_strategy(name);
-      if (!strategy) throw UsageError("--strategy takes curvature, flips or auto, not '" + std::string(name) + "'");
-      options.strategy = *strategy;
-    } else if (arg == "--no-injective-fallback") {
-      options.injective_fallback = false;
-    } else if (arg == "--max-iterations") {
-      options.flattening.max_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
-    } else if (arg == "--unfold-iterations") {
-      options.flattening.unfold_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
-    } else if (arg == "--max-flip-cuts") {
-      options.max_flip_cuts = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
-    } else if (arg == "--max-overlap-cuts") {
-      options.max_overlap_cuts = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
-    } else if (arg == "--round-iterations") {
-      options.round_iterations = static_cast<int>(whole_number_value(args, i, 0, INT_MAX));
     } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {
       (arg == "--svg" ? svg : arg == "--obj" ? obj : dxf) = option_value(args, i, "a file");
     } else if (arg == "--svg-strain") {
       svg_strain = true;
-    } else if (arg == "--units") {
-      units = option_value(args, i);
-    } else if (!parse_mesh_option(args, i, mesh) && !parse_cut_option(args, i, options.cut.cut)) {
+    } else if (!parse_mesh_option(args, i, mesh) &&
+               !parse_parameter_flag(args, i, document::ParameterScope::flatten, settings)) {
       take_mesh_path(arg, mesh, "flatten");
     }
   }
   if (mesh.path.empty()) throw UsageError("flatten needs a MESH file");
   if (output.empty()) throw UsageError("flatten needs -o RESULT.json");
-  options.cut.intake = mesh.intake;
+  FlattenJobOptions& options = settings.options;
+  options.cut.intake.limits = mesh.limits;
 
   try {
     const TimedSoup input = read_mesh_timed(mesh);
     FlattenJobResult result = run_flatten_job(input.soup, options);
     result.cut.timings.load += input.read_ms;
     result.cut.timings.total += input.read_ms;
-    const nlohmann::json document = flatten_result_json(result, options, units);
+    const nlohmann::json document = flatten_result_json(result, settings);
     if (!write_output(output, document.dump())) return exit_bad_input;
     const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
-                           result.flattening.uv, result.metrics, units};
+                           result.flattening.uv, result.metrics, settings.units};
     for (const auto& [path, write] :
          {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, view, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <span>
+#include <string>
 
 namespace flatcut::cli {
 
-extern const char* const flatten_help;
+// The usage and every option, for --help.
+std::string flatten_help();
 
 // args: everything after "flatten". Returns the exit code.
 int run_flatten(std::span<char*> args);

@@ -4,17 +4,20 @@
 #include <string_view>
 
 #include "cli/exit_codes.h"
+#include "cli/job_arguments.h"
 #include "cli/mesh_arguments.h"
-#include "server/codec/report_json.h"
+#include "document/report_json.h"
 
 namespace flatcut::cli {
 
-const char* const info_help =
-    "usage: flatcut info MESH [options]\n"
-    "Reads MESH, validates and repairs it, and prints its counts, connected pieces (boundary loops,\n"
-    "Euler characteristic, genus), every defect found and every repair made.\n"
-    "options:\n"
-    "  --json              print one JSON document instead of text\n";
+std::string info_help() {
+  return "usage: flatcut info MESH [options]\n"
+         "Reads MESH, validates and repairs it, and prints its counts, connected pieces (boundary loops,\n"
+         "Euler characteristic, genus), every defect found and every repair made.\n"
+         "options:\n"
+         "  --json                print one JSON document instead of text\n" +
+         mesh_options_help() + parameter_flags_help(document::ParameterScope::intake);
+}
 
 namespace {
 
@@ -66,20 +69,24 @@ void print_text(std::ostream& out, const MeshArguments& arguments, const Polygon
 
 int run_info(std::span<char*> args) {
   MeshArguments arguments;
+  document::JobSettings settings;
   bool json = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     if (arg == "--json") {
       json = true;
-    } else if (!parse_mesh_option(args, i, arguments)) {
+    } else if (!parse_mesh_option(args, i, arguments) &&
+               !parse_parameter_flag(args, i, document::ParameterScope::intake, settings)) {
       take_mesh_path(arg, arguments, "info");
     }
   }
   if (arguments.path.empty()) throw UsageError("info needs a MESH file");
+  IntakeOptions& intake_options = settings.options.cut.intake;
+  intake_options.limits = arguments.limits;
 
   try {
     const PolygonSoup soup = read_mesh_timed(arguments).soup;
-    const IntakeResult intake = build_mesh(soup, arguments.intake);
+    const IntakeResult intake = build_mesh(soup, intake_options);
     if (json) {
       nlohmann::json document = input_summary_json(intake);
       document["file"] = arguments.path;

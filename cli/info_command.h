@@ -2,10 +2,12 @@
 #pragma once
 
 #include <span>
+#include <string>
 
 namespace flatcut::cli {
 
-extern const char* const info_help;
+// The usage and every option, for --help.
+std::string info_help();
 
 // args: everything after "info". Returns the exit code.
 int run_info(std::span<char*> args);

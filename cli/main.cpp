@@ -3,7 +3,6 @@
 #include <span>
 #include <string_view>
 
-#include "cli/cut_arguments.h"
 #include "cli/cut_command.h"
 #include "cli/exit_codes.h"
 #include "cli/flatten_command.h"
@@ -42,21 +41,21 @@ int main(int argc, char** argv) {
   try {
     if (command == "info") {
       if (wants_help) {
-        std::cout << info_help << mesh_options_help;
+        std::cout << info_help();
         return exit_ok;
       }
       return run_info(rest);
     }
     if (command == "cut") {
       if (wants_help) {
-        std::cout << cut_help << mesh_options_help << cut_options_help;
+        std::cout << cut_help();
         return exit_ok;
       }
       return run_cut(rest);
     }
     if (command == "flatten") {
       if (wants_help) {
-        std::cout << flatten_help << mesh_options_help << cut_options_help;
+        std::cout << flatten_help();
         return exit_ok;
       }
       return run_flatten(rest);

@@ -7,12 +7,13 @@
 
 namespace flatcut::cli {
 
-const char* const mesh_options_help =
-    "  --format F          read MESH as obj, off, ply or stl (default: from its extension or content)\n"
-    "  --strict            refuse any defect instead of repairing it\n"
-    "  --max-bytes N       largest file accepted (default 268435456)\n"
-    "  --max-vertices N    most vertices accepted (default 10000000)\n"
-    "  --max-faces N       most faces accepted, after triangulation (default 20000000)\n";
+std::string mesh_options_help() {
+  const ReadLimits defaults;
+  return "  --format F            read MESH as obj, off, ply or stl (default: from its extension or content)\n"
+         "  --max-bytes N         largest file accepted (default " + std::to_string(defaults.max_bytes) + ")\n"
+         "  --max-vertices N      most vertices accepted (default " + std::to_string(defaults.max_vertices) + ")\n"
+         "  --max-faces N         most faces accepted, after triangulation (default " + std::to_string(defaults.max_faces) + ")\n";
+}
 
 bool parse_mesh_option(std::span<char*> args, std::size_t& i, MeshArguments& out) {
   const std::string_view arg = args[i];
@@ -20,14 +21,12 @@ bool parse_mesh_option(std::span<char*> args, std::size_t& i, MeshArguments& out
     const std::string_view name = option_value(args, i);
     out.format = parse_format(name);
     if (!out.format) throw UsageError("--format takes obj, off, ply or stl, not '" + std::string(name) + "'");
-  } else if (arg == "--strict") {
-    out.intake.mode = IntakeMode::strict;
   } else if (arg == "--max-bytes") {
-    out.limits().max_bytes = whole_number_value(args, i, 1);
+    out.limits.max_bytes = whole_number_value(args, i, 1);
   } else if (arg == "--max-vertices") {
-    out.limits().max_vertices = whole_number_value(args, i, 1);
+    out.limits.max_vertices = whole_number_value(args, i, 1);
   } else if (arg == "--max-faces") {
-    out.limits().max_faces = whole_number_value(args, i, 1);
+    out.limits.max_faces = whole_number_value(args, i, 1);
   } else {
     return false;
   }
@@ -42,7 +41,7 @@ void take_mesh_path(std::string_view arg, MeshArguments& out, const char* comman
 
 TimedSoup read_mesh_timed(const MeshArguments& arguments) {
   const auto start = std::chrono::steady_clock::now();
-  TimedSoup timed{read_mesh_file(arguments.path, arguments.format, arguments.limits()), 0.0};
+  TimedSoup timed{read_mesh_file(arguments.path, arguments.format, arguments.limits), 0.0};
   timed.read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return timed;
 }

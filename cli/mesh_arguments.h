@@ -1,4 +1,5 @@
-// The options every subcommand that reads a mesh accepts, and their parsing.
+// The options every subcommand that reads a mesh accepts beside the job parameters: which file, in
+// which format, and the caps on its size.
 #pragma once
 
 #include <optional>
@@ -8,7 +9,6 @@
 
 #include "cli/option_values.h"
 #include "core/io/read_limits.h"
-#include "core/mesh/intake.h"
 #include "core/mesh/polygon_soup.h"
 
 namespace flatcut::cli {
@@ -16,13 +16,11 @@ namespace flatcut::cli {
 struct MeshArguments {
   std::string path;
   std::optional<MeshFormat> format;  // --format obj|off|ply|stl; else from the extension or the bytes
-  IntakeOptions intake;              // --strict, --max-faces N, --max-vertices N, --max-bytes N
-  ReadLimits& limits() { return intake.limits; }
-  const ReadLimits& limits() const { return intake.limits; }
+  ReadLimits limits;                 // --max-faces N, --max-vertices N, --max-bytes N
 };
 
 // Help text for the options above, one per line.
-extern const char* const mesh_options_help;
+std::string mesh_options_help();
 
 // Consumes argument i (and its value) if it is a mesh option; returns whether it did.
 bool parse_mesh_option(std::span<char*> args, std::size_t& i, MeshArguments& out);

@@ -1,6 +1,7 @@
 # The geometry library: no networking, no JSON. Linked by the command-line tool, the server, the tests,
 # the benchmarks and the fuzzers.
 add_library(flatcut_core
+  errors.cpp
   algorithms/anderson_acceleration.cpp
   algorithms/cut_graph.cpp
   algorithms/distance_map.cpp

@@ -5,10 +5,6 @@ find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC-32 of the job store's entries
 
-# Wire formats of the core's results, shared by the service and the command-line tool.
-add_library(flatcut_codec codec/report_json.cpp codec/result_json.cpp)
-target_link_libraries(flatcut_codec PUBLIC flatcut_core nlohmann_json::nlohmann_json PRIVATE flatcut_warnings)
-
 # The protobuf schema (proto/flatcut.proto), compiled.
 protobuf_generate_cpp(FLATCUT_PROTO_SOURCES FLATCUT_PROTO_HEADERS ${PROJECT_SOURCE_DIR}/proto/flatcut.proto)
 add_library(flatcut_proto ${FLATCUT_PROTO_SOURCES})
@@ -39,7 +35,7 @@ add_library(flatcut_service
   proto/job_request_proto.cpp
   proto/result_proto.cpp)
 target_link_libraries(flatcut_service
-  PUBLIC flatcut_core flatcut_codec flatcut_proto nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC flatcut_core flatcut_document flatcut_proto nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto ZLIB::ZLIB flatcut_warnings)
 
 # cpprestsdk's stream classes are instantiated both in its library (no RTTI merged with ours) and in

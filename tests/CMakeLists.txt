@@ -6,14 +6,17 @@ set(FLATCUT_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "T
 
 function(flatcut_test name)
   add_executable(${name} unit/${name}.cpp)
-  target_link_libraries(${name} PRIVATE flatcut_core flatcut_codec flatcut_service GTest::gtest_main GTest::gmock flatcut_warnings)
+  target_link_libraries(${name} PRIVATE flatcut_core flatcut_document flatcut_service GTest::gtest_main GTest::gmock flatcut_warnings)
   target_compile_definitions(${name} PRIVATE
     FLATCUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FLATCUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}"
     FLATCUT_CLI="$<TARGET_FILE:flatcut>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+flatcut_test(errors_test)
+flatcut_test(job_parameters_test)
 flatcut_test(text_scanner_test)
 flatcut_test(obj_reader_test)
 flatcut_test(off_reader_test)

@@ -25,7 +25,7 @@ class ByteReader {
     if (count > remaining()) {
       Location where;
       where.byte_offset = offset_;
-      throw ParseError("truncated-file",
+      throw ParseError(ErrorCode::truncated_file,
                        std::string("file ends inside ") + what + " at byte " + std::to_string(offset_) +
                            ": needs " + std::to_string(count) + " more bytes, " +
                            std::to_string(remaining()) + " remain",

@@ -55,19 +55,19 @@ PolygonSoup read_mesh(std::string_view bytes, MeshFormat format, const ReadLimit
     case MeshFormat::stl: return read_stl(bytes, limits);
     case MeshFormat::arrays: break;
   }
-  throw ParseError("unsupported-format", "in-memory arrays are not a file format");
+  throw ParseError(ErrorCode::unsupported_format, "in-memory arrays are not a file format");
 }
 
 PolygonSoup read_mesh_file(const std::filesystem::path& path, std::optional<MeshFormat> format,
                            const ReadLimits& limits) {
   std::error_code error;
   const auto size = std::filesystem::file_size(path, error);
-  if (error) throw ParseError("io-error", "cannot read " + path.string() + ": " + error.message());
+  if (error) throw ParseError(ErrorCode::io_error, "cannot read " + path.string() + ": " + error.message());
   check_byte_limit(size, limits);
   std::ifstream file(path, std::ios::binary);
   std::string bytes(size, '\0');
   if (!file.read(bytes.data(), static_cast<std::streamsize>(size))) {
-    throw ParseError("io-error", "cannot read " + path.string());
+    throw ParseError(ErrorCode::io_error, "cannot read " + path.string());
   }
   if (!format) format = format_from_extension(path);
   if (!format) format = sniff_format(bytes);

@@ -25,12 +25,12 @@ OffLayout parse_keyword(TextScanner& scanner) {
   if (rest.starts_with("N")) layout.normal = true, rest.remove_prefix(1);
   if (rest.starts_with("4")) layout.homogeneous = true, rest.remove_prefix(1);
   if (rest.starts_with("n")) {
-    throw ParseError("unsupported-format", "line " + std::to_string(scanner.line_number()) +
+    throw ParseError(ErrorCode::unsupported_format, "line " + std::to_string(scanner.line_number()) +
                                                ": n-dimensional OFF ('" + printable(keyword) +
                                                "') is not supported; flatcut reads 3D meshes");
   }
   if (rest != "OFF") {
-    throw ParseError("parse-error", "line " + std::to_string(scanner.line_number()) +
+    throw ParseError(ErrorCode::parse_error, "line " + std::to_string(scanner.line_number()) +
                                         ": not an OFF file: expected the keyword OFF, found '" +
                                         printable(keyword) + "'");
   }
@@ -55,7 +55,7 @@ void check_declared(std::uint64_t vertices, std::uint64_t faces, std::uint64_t r
   // The caps keep both products far below 2^64.
   std::uint64_t needed = vertices * vertex_bytes + faces * face_bytes;
   if (needed > remaining) {
-    throw ParseError("truncated-file", "the OFF header declares " + std::to_string(vertices) +
+    throw ParseError(ErrorCode::truncated_file, "the OFF header declares " + std::to_string(vertices) +
                                            " vertices and " + std::to_string(faces) +
                                            " faces, which need at least " + std::to_string(needed) +
                                            " bytes, but only " + std::to_string(remaining) +
@@ -68,7 +68,7 @@ PolygonSoup read_ascii_body(TextScanner& scanner, const OffLayout& layout, std::
                             std::size_t total_bytes, const ReadLimits& limits) {
   if (first_count.empty()) {
     if (!scanner.next_line()) {
-      throw ParseError("truncated-file", "the OFF file ends before its vertex and face counts");
+      throw ParseError(ErrorCode::truncated_file, "the OFF file ends before its vertex and face counts");
     }
     first_count = scanner.next_token();
   }
@@ -92,7 +92,7 @@ PolygonSoup read_ascii_body(TextScanner& scanner, const OffLayout& layout, std::
 
   for (std::int64_t v = 0; v < vertices; ++v) {
     if (!scanner.next_line()) {
-      throw ParseError("truncated-file", "the OFF file ends after " + std::to_string(v) + " of " +
+      throw ParseError(ErrorCode::truncated_file, "the OFF file ends after " + std::to_string(v) + " of " +
                                              std::to_string(vertices) + " vertices");
     }
     Vec3 position{};
@@ -110,7 +110,7 @@ PolygonSoup read_ascii_body(TextScanner& scanner, const OffLayout& layout, std::
   }
   for (std::int64_t f = 0; f < faces; ++f) {
     if (!scanner.next_line()) {
-      throw ParseError("truncated-file", "the OFF file ends after " + std::to_string(f) + " of " +
+      throw ParseError(ErrorCode::truncated_file, "the OFF file ends after " + std::to_string(f) + " of " +
                                              std::to_string(faces) + " faces");
     }
     std::int64_t corners = scanner.expect_int("the face's vertex count");
@@ -134,7 +134,7 @@ PolygonSoup read_binary_body(std::string_view bytes, std::size_t start, const Of
   const auto faces = reader.read<std::int32_t>("the face count");
   reader.read<std::int32_t>("the edge count");
   if (vertices < 0 || faces < 0) {
-    throw ParseError("parse-error", "binary OFF declares a negative vertex or face count");
+    throw ParseError(ErrorCode::parse_error, "binary OFF declares a negative vertex or face count");
   }
   const int floats_per_vertex = 3 + extra_vertex_numbers(layout) + (layout.colour ? 4 : 0);
   check_declared(static_cast<std::uint64_t>(vertices), static_cast<std::uint64_t>(faces),
@@ -156,7 +156,7 @@ PolygonSoup read_binary_body(std::string_view bytes, std::size_t start, const Of
   for (std::int32_t f = 0; f < faces; ++f) {
     const auto corners = reader.read<std::int32_t>("a face's vertex count");
     if (corners < 3) {
-      throw ParseError("parse-error", "binary OFF face " + std::to_string(f) + " has " +
+      throw ParseError(ErrorCode::parse_error, "binary OFF face " + std::to_string(f) + " has " +
                                           std::to_string(corners) + " vertices: a face needs at least 3");
     }
     check_face_size_limit(static_cast<std::uint64_t>(corners), limits, "a face");
@@ -164,14 +164,14 @@ PolygonSoup read_binary_body(std::string_view bytes, std::size_t start, const Of
     for (std::int32_t i = 0; i < corners; ++i) soup.add_polygon_corner(reader.read_unchecked<std::int32_t>());
     const auto colour_count = reader.read_unchecked<std::int32_t>();
     if (colour_count < 0 || colour_count > 4) {
-      throw ParseError("parse-error", "binary OFF face " + std::to_string(f) + " declares " +
+      throw ParseError(ErrorCode::parse_error, "binary OFF face " + std::to_string(f) + " declares " +
                                           std::to_string(colour_count) + " colour components (0 to 4 allowed)");
     }
     reader.skip(4u * static_cast<std::uint64_t>(colour_count), "a face colour");
     soup.close_polygon();
   }
   if (reader.remaining() != 0) {
-    throw ParseError("parse-error", std::to_string(reader.remaining()) +
+    throw ParseError(ErrorCode::parse_error, std::to_string(reader.remaining()) +
                                         " unexpected bytes after the last declared face of the binary OFF");
   }
   return soup;
@@ -182,7 +182,7 @@ PolygonSoup read_binary_body(std::string_view bytes, std::size_t start, const Of
 PolygonSoup read_off(std::string_view bytes, const ReadLimits& limits) {
   check_byte_limit(bytes.size(), limits);
   TextScanner scanner(bytes, {.hash_comments = true, .line_continuations = false});
-  if (!scanner.next_line()) throw ParseError("parse-error", "empty file: expected the keyword OFF");
+  if (!scanner.next_line()) throw ParseError(ErrorCode::parse_error, "empty file: expected the keyword OFF");
   OffLayout layout = parse_keyword(scanner);
   std::string_view next = scanner.next_token();
   if (next == "BINARY") {

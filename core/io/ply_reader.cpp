@@ -126,7 +126,7 @@ std::uint64_t min_record_bytes(const PlyElement& element, PlyEncoding encoding) 
 
 PlyHeader parse_header(std::string_view bytes, const ReadLimits& limits) {
   if (!bytes.starts_with("ply\n") && !bytes.starts_with("ply\r\n")) {
-    throw ParseError("parse-error", "line 1: not a PLY file: expected the magic line 'ply'");
+    throw ParseError(ErrorCode::parse_error, "line 1: not a PLY file: expected the magic line 'ply'");
   }
   TextScanner scanner(bytes, {.hash_comments = false, .line_continuations = false});
   scanner.next_line();
@@ -134,7 +134,7 @@ PlyHeader parse_header(std::string_view bytes, const ReadLimits& limits) {
   bool have_format = false;
   for (;;) {
     if (!scanner.next_line()) {
-      throw ParseError("truncated-file", "the PLY header has no end_header line");
+      throw ParseError(ErrorCode::truncated_file, "the PLY header has no end_header line");
     }
     std::string_view keyword = scanner.next_token();
     if (keyword == "end_header") {
@@ -180,7 +180,7 @@ PlyHeader parse_header(std::string_view bytes, const ReadLimits& limits) {
       scanner.fail("unknown PLY header line '" + printable(keyword) + "'");
     }
   }
-  if (!have_format) throw ParseError("parse-error", "the PLY header has no format line");
+  if (!have_format) throw ParseError(ErrorCode::parse_error, "the PLY header has no format line");
   if (!header.elements.empty()) classify(header.elements.back(), scanner);
   header.body_offset = scanner.offset();
 
@@ -194,12 +194,12 @@ PlyHeader parse_header(std::string_view bytes, const ReadLimits& limits) {
     if (element.count == 0) continue;
     const std::uint64_t record = min_record_bytes(element, header.encoding);
     if (record == 0) {
-      throw ParseError("parse-error", "PLY element '" + printable(element.name) +
+      throw ParseError(ErrorCode::parse_error, "PLY element '" + printable(element.name) +
                                           "' declares records but no properties");
     }
     // Dividing first keeps the check free of overflow for any declared count.
     if (element.count > (remaining - needed) / record) {
-      throw ParseError("truncated-file",
+      throw ParseError(ErrorCode::truncated_file,
                        "the PLY header declares " + std::to_string(element.count) + " " +
                            printable(element.name) + " records of at least " + std::to_string(record) +
                            " bytes each, but only " + std::to_string(remaining - needed) +
@@ -286,7 +286,7 @@ PolygonSoup read_binary_body(std::string_view bytes, const PlyHeader& header, co
         reader.require(size_of(*property.list_count_type), "a PLY list count");
         const std::int64_t count = read_binary<std::int64_t>(reader, *property.list_count_type);
         if (count < 0) {
-          throw ParseError("parse-error", "negative list length in PLY element '" + printable(element.name) +
+          throw ParseError(ErrorCode::parse_error, "negative list length in PLY element '" + printable(element.name) +
                                               "' record " + std::to_string(r));
         }
         const auto length = static_cast<std::uint64_t>(count);
@@ -297,7 +297,7 @@ PolygonSoup read_binary_body(std::string_view bytes, const PlyHeader& header, co
         }
         if (element.role == ElementRole::faces) {
           if (length < 3) {
-            throw ParseError("parse-error", "PLY face " + std::to_string(r) + " has " + std::to_string(length) +
+            throw ParseError(ErrorCode::parse_error, "PLY face " + std::to_string(r) + " has " + std::to_string(length) +
                                                 " vertices: a face needs at least 3");
           }
           check_face_size_limit(length, limits, "a PLY face");
@@ -316,7 +316,7 @@ PolygonSoup read_binary_body(std::string_view bytes, const PlyHeader& header, co
     }
   }
   if (reader.remaining() != 0) {
-    throw ParseError("parse-error", std::to_string(reader.remaining()) +
+    throw ParseError(ErrorCode::parse_error, std::to_string(reader.remaining()) +
                                         " unexpected bytes after the last declared PLY element");
   }
   return soup;
@@ -335,7 +335,7 @@ PolygonSoup read_ascii_body(std::string_view bytes, const PlyHeader& header, con
   for (const PlyElement& element : header.elements) {
     for (std::uint64_t r = 0; r < element.count; ++r) {
       if (!scanner.next_line()) {
-        throw ParseError("truncated-file", "the PLY file ends after " + std::to_string(r) + " of " +
+        throw ParseError(ErrorCode::truncated_file, "the PLY file ends after " + std::to_string(r) + " of " +
                                                std::to_string(element.count) + " " +
                                                printable(element.name) + " records");
       }

@@ -41,7 +41,7 @@ PolygonSoup read_binary(std::string_view bytes, std::uint32_t facets, const Read
 
 void expect_keywords(TextScanner& scanner, std::string_view first, std::string_view second) {
   if (!scanner.next_line()) {
-    throw ParseError("truncated-file", "the ASCII STL ends before '" + std::string(first) + "'");
+    throw ParseError(ErrorCode::truncated_file, "the ASCII STL ends before '" + std::string(first) + "'");
   }
   std::string_view token = scanner.next_token();
   if (token != first) scanner.fail("expected '" + std::string(first) + "', found '" + printable(token) + "'");
@@ -96,7 +96,7 @@ PolygonSoup read_ascii(std::string_view bytes, const ReadLimits& limits) {
     add_facet_polygon(soup);
     soup.polygon_lines.push_back(facet_line);
   }
-  if (in_solid) throw ParseError("truncated-file", "the ASCII STL ends without 'endsolid'");
+  if (in_solid) throw ParseError(ErrorCode::truncated_file, "the ASCII STL ends without 'endsolid'");
   return soup;
 }
 
@@ -113,13 +113,13 @@ PolygonSoup read_stl(std::string_view bytes, const ReadLimits& limits) {
     // Binary writers often start the header with "solid" too; binary facets always hold NUL bytes.
     const bool looks_binary = bytes.find('\0') != std::string_view::npos;
     if (looks_binary || !bytes.starts_with("solid")) {
-      throw ParseError("truncated-file",
+      throw ParseError(ErrorCode::truncated_file,
                        "binary STL declares " + std::to_string(facets) + " facets, which take " +
                            std::to_string(binary_header_bytes + binary_facet_bytes * facets) +
                            " bytes, but the file has " + std::to_string(bytes.size()));
     }
   } else if (!bytes.starts_with("solid")) {
-    throw ParseError("truncated-file", "binary STL is " + std::to_string(bytes.size()) +
+    throw ParseError(ErrorCode::truncated_file, "binary STL is " + std::to_string(bytes.size()) +
                                            " bytes long, shorter than its 84-byte header");
   }
   return read_ascii(bytes, limits);

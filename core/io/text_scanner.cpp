@@ -142,7 +142,7 @@ std::int64_t TextScanner::parse_int(std::string_view token, const char* what) co
 void TextScanner::fail(const std::string& message) const {
   Location where;
   where.line = line_number_;
-  throw ParseError("parse-error", "line " + std::to_string(line_number_) + ": " + message, where);
+  throw ParseError(ErrorCode::parse_error, "line " + std::to_string(line_number_) + ": " + message, where);
 }
 
 }  // namespace flatcut

@@ -139,7 +139,7 @@ class Intake {
     const bool unrepairable = std::any_of(report_.defects.begin(), report_.defects.end(),
                                           [](const Defect& d) { return !is_repairable(d.kind); });
     if (refuse || unrepairable) {
-      throw InvalidMeshError("invalid-mesh", join_summary(report_.defects), report_.defects);
+      throw InvalidMeshError(ErrorCode::invalid_mesh, join_summary(report_.defects), report_.defects);
     }
   }
 
@@ -148,7 +148,7 @@ class Intake {
     if (soup_.polygon_count() == 0) {
       Defect empty{DefectKind::empty_mesh, 1, {},
                    "the mesh has no faces (" + std::to_string(vertex_count) + " vertices)"};
-      throw InvalidMeshError("empty-mesh", empty.detail, {empty});
+      throw InvalidMeshError(ErrorCode::empty_mesh, empty.detail, {empty});
     }
     check_vertex_limit(vertex_count, options_.limits, "the mesh");
     check_face_limit(soup_.polygon_count(), options_.limits, "the mesh");
@@ -359,7 +359,7 @@ class Intake {
                std::to_string(count) + " faces with a repeated vertex or zero area dropped");
     if (triangles_.empty()) {
       add_defect({DefectKind::empty_mesh, 1, {}, "no face is left once degenerate faces are dropped"});
-      throw InvalidMeshError("empty-mesh", join_summary(report_.defects), report_.defects);
+      throw InvalidMeshError(ErrorCode::empty_mesh, join_summary(report_.defects), report_.defects);
     }
   }
 

@@ -43,7 +43,7 @@ struct IntakeResult {
 // "invalid-mesh" ("empty-mesh" when there is no face); defects() lists everything found.
 class InvalidMeshError : public MeshError {
  public:
-  InvalidMeshError(const std::string& code, const std::string& message, std::vector<Defect> defects)
+  InvalidMeshError(ErrorCode code, const std::string& message, std::vector<Defect> defects)
       : MeshError(code, message), defects_(std::move(defects)) {}
   const std::vector<Defect>& defects() const noexcept { return defects_; }
 

@@ -11,7 +11,7 @@ namespace flatcut {
 
 class JobStopped : public Error {
  public:
-  JobStopped() : Error("job-stopped", "the job was stopped at its next stage, as asked") {}
+  JobStopped() : Error(ErrorCode::job_stopped, "the job was stopped at its next stage, as asked") {}
 };
 
 struct JobControl {

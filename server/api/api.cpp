@@ -10,7 +10,7 @@
 #include "server/api/openapi_document.h"
 #include "server/api/problem.h"
 #include "server/api/result_files.h"
-#include "server/codec/hex.h"
+#include "server/jobs/hex.h"
 
 namespace flatcut::api {
 
@@ -51,7 +51,7 @@ nlohmann::json status_json(const JobRecord& r) {
           {"started_at", time_or_null(r.started_at_ms)},
           {"finished_at", time_or_null(r.finished_at_ms)},
           {"attempts", r.attempts},
-          {"error", r.error ? nlohmann::json{{"code", r.error->code}, {"detail", r.error->detail}} : nlohmann::json(nullptr)},
+          {"error", r.error ? nlohmann::json{{"code", to_string(r.error->code)}, {"detail", r.error->detail}} : nlohmann::json(nullptr)},
           {"links", {{"self", "/v1/jobs/" + r.id}, {"result", "/v1/jobs/" + r.id + "/result"}}}};
 }
 
@@ -67,7 +67,7 @@ std::string sha256_hex(const std::string& bytes) {
   unsigned int length = 0;
   EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);
   std::string out;
-  for (unsigned int i = 0; i < length; ++i) codec::append_hex(out, digest[i], 2);
+  for (unsigned int i = 0; i < length; ++i) jobs::append_hex(out, digest[i], 2);
   return out;
 }
 
@@ -85,7 +85,7 @@ std::string wanted_kind(const HttpRequest& request, bool allow_query) {
     const auto named = request.query.find("format");
     if (named != request.query.end()) {
       const auto kind = kind_of_name(named->second);
-      if (!kind) throw ApiError(400, "invalid-format", "format must be json, protobuf, svg, obj or dxf, not '" + named->second + "'");
+      if (!kind) throw ApiError(ErrorCode::invalid_format, "format must be json, protobuf, svg, obj or dxf, not '" + named->second + "'");
       return *kind;
     }
   }
@@ -96,7 +96,7 @@ std::string wanted_kind(const HttpRequest& request, bool allow_query) {
   while (std::getline(types, type, ',')) {
     if (const auto kind = kind_of_media_type(media_type(type))) return *kind;
   }
-  throw ApiError(406, "not-acceptable", "Accept '" + *accept + "' names no type this result has: application/json, "
+  throw ApiError(ErrorCode::not_acceptable, "Accept '" + *accept + "' names no type this result has: application/json, "
                                         "application/x-protobuf, image/svg+xml, model/obj, image/vnd.dxf");
 }
 
@@ -110,7 +110,7 @@ HttpResponse file_response(const std::string& kind, std::string bytes) {
 // Checks the mesh as the job will (repairs and defects), so that a bad mesh is answered now, not later.
 void validate(const ParsedJob& job) {
   try {
-    (void)build_mesh(job.soup, job.options.cut.intake);
+    (void)build_mesh(job.soup, job.settings.options.cut.intake);
   } catch (const Error& error) {
     throw api_error(error);
   }
@@ -125,11 +125,11 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
   } catch (const ApiError& error) {
     throw Error(error.code(), error.what());  // cannot happen for an accepted job; fail it plainly if it does
   }
-  job.options.control = &control;
-  const FlattenJobResult result = run_flatten_job(job.soup, job.options);
+  job.settings.options.control = &control;
+  const FlattenJobResult result = run_flatten_job(job.soup, job.settings.options);
   jobs::RunOutcome outcome;
   const auto render_start = std::chrono::steady_clock::now();
-  outcome.files = render_result_files(result, job.options, job.units);
+  outcome.files = render_result_files(result, job.settings);
   const double render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - render_start).count();
   const StageTimings& t = result.cut.timings;
   outcome.stage_ms = {{"load", t.load}, {"curvature", t.curvature}, {"cut", t.cut}, {"flatten", result.flatten_ms}, {"render", render_ms}};
@@ -146,7 +146,7 @@ HttpResponse Api::handle(const HttpRequest& request) {
   } catch (const ApiError& error) {
     response = problem_response(error);
   } catch (const std::exception& error) {
-    response = problem_response(500, "internal-error", error.what());
+    response = problem_response(ErrorCode::internal_error, error.what());
   }
   add_cors(request, response);
   {
@@ -177,7 +177,7 @@ HttpResponse Api::route(const HttpRequest& request) {
     }
     std::string list;
     for (const char* m : allowed) list += (list.empty() ? "" : ", ") + std::string(m);
-    throw ApiError(405, "method-not-allowed", method + " is not allowed here; use " + list, {{"allow", list}});
+    throw ApiError(ErrorCode::method_not_allowed, method + " is not allowed here; use " + list, {{"allow", list}});
   };
   if (method == "OPTIONS") {  // CORS preflight; add_cors() adds the allowances
     HttpResponse response;
@@ -190,7 +190,7 @@ HttpResponse Api::route(const HttpRequest& request) {
   }
   if (path == "/readyz") {
     only({"GET"});
-    if (service_.draining()) return problem_response(503, "shutting-down", "the service is shutting down");
+    if (service_.draining()) return problem_response(ErrorCode::shutting_down, "the service is shutting down");
     return json_response(200, {{"status", "ready"}});
   }
   if (path == "/metrics") {
@@ -200,7 +200,7 @@ HttpResponse Api::route(const HttpRequest& request) {
     response.body = metrics_text();
     return response;
   }
-  if (path.rfind("/v1/", 0) != 0) throw ApiError(404, "not-found", "no resource at " + path);
+  if (path.rfind("/v1/", 0) != 0) throw ApiError(ErrorCode::not_found, "no resource at " + path);
   authorise(request);
   if (path == "/v1/openapi.json") {
     only({"GET"});
@@ -230,7 +230,7 @@ HttpResponse Api::route(const HttpRequest& request) {
       return job_result(id, request);
     }
   }
-  throw ApiError(404, "not-found", "no resource at " + path);
+  throw ApiError(ErrorCode::not_found, "no resource at " + path);
 }
 
 void Api::authorise(const HttpRequest& request) const {
@@ -238,12 +238,12 @@ void Api::authorise(const HttpRequest& request) const {
   const auto header = request.header("authorization");
   const std::string prefix = "Bearer ";
   if (!header || header->rfind(prefix, 0) != 0) {
-    throw ApiError(401, "unauthorized", "this service needs an API key: send Authorization: Bearer KEY");
+    throw ApiError(ErrorCode::unauthorized, "this service needs an API key: send Authorization: Bearer KEY");
   }
   const std::string key = header->substr(prefix.size());
   bool known = false;
   for (const std::string& candidate : options_.api_keys) known |= equal_in_constant_time(key, candidate);
-  if (!known) throw ApiError(401, "unauthorized", "the API key is not one of this service's");
+  if (!known) throw ApiError(ErrorCode::unauthorized, "the API key is not one of this service's");
 }
 
 void Api::add_cors(const HttpRequest& request, HttpResponse& response) const {
@@ -263,21 +263,21 @@ void Api::add_cors(const HttpRequest& request, HttpResponse& response) const {
 
 jobs::JobInput Api::job_input(const HttpRequest& request) const {
   const auto type = request.header("content-type");
-  if (!type) throw ApiError(415, "unsupported-media-type", std::string("the request has no Content-Type; send one of ") + accepted_media_types);
+  if (!type) throw ApiError(ErrorCode::unsupported_media_type, std::string("the request has no Content-Type; send one of ") + accepted_media_types);
   if (request.header("content-encoding") && *request.header("content-encoding") != "identity") {
-    throw ApiError(415, "unsupported-encoding", "Content-Encoding '" + *request.header("content-encoding") + "' is not accepted; send the body as it is");
+    throw ApiError(ErrorCode::unsupported_encoding, "Content-Encoding '" + *request.header("content-encoding") + "' is not accepted; send the body as it is");
   }
   return {media_type(*type), request.query, request.body};
 }
 
 HttpResponse Api::submit(const HttpRequest& request) {
-  if (service_.draining()) throw ApiError(503, "shutting-down", "the service is shutting down; submit again later");
+  if (service_.draining()) throw ApiError(ErrorCode::shutting_down, "the service is shutting down; submit again later");
   std::string key;
   if (const auto header = request.header("idempotency-key")) {
     key = *header;
     const bool printable = std::all_of(key.begin(), key.end(), [](char c) { return c > ' ' && c < 127; });
     if (key.empty() || key.size() > 255 || !printable) {
-      throw ApiError(400, "invalid-idempotency-key", "Idempotency-Key must be 1 to 255 printable ASCII characters");
+      throw ApiError(ErrorCode::invalid_idempotency_key, "Idempotency-Key must be 1 to 255 printable ASCII characters");
     }
   }
   const jobs::JobInput input = job_input(request);
@@ -291,12 +291,12 @@ HttpResponse Api::submit(const HttpRequest& request) {
   } catch (const jobs::SubmitRefused& refused) {
     switch (refused.why()) {
       case jobs::Refusal::queue_full: {
-        HttpResponse response = problem_response(429, "queue-full", refused.what());
+        HttpResponse response = problem_response(ErrorCode::queue_full, refused.what());
         response.headers["retry-after"] = "5";
         return response;
       }
-      case jobs::Refusal::key_reused: throw ApiError(422, "idempotency-key-reused", refused.what());
-      case jobs::Refusal::shutting_down: throw ApiError(503, "shutting-down", refused.what());
+      case jobs::Refusal::key_reused: throw ApiError(ErrorCode::idempotency_key_reused, refused.what());
+      case jobs::Refusal::shutting_down: throw ApiError(ErrorCode::shutting_down, refused.what());
     }
     throw;
   }
@@ -308,13 +308,13 @@ HttpResponse Api::submit(const HttpRequest& request) {
 }
 
 HttpResponse Api::flatten_now(const HttpRequest& request) {
-  if (service_.draining()) throw ApiError(503, "shutting-down", "the service is shutting down");
+  if (service_.draining()) throw ApiError(ErrorCode::shutting_down, "the service is shutting down");
   const std::string kind = wanted_kind(request, false);
   const jobs::JobInput input = job_input(request);
   validate(parse_job_request(input, options_.limits));
   if (++sync_running_ > options_.sync_slots) {
     --sync_running_;
-    HttpResponse response = problem_response(429, "busy", "all " + std::to_string(options_.sync_slots) +
+    HttpResponse response = problem_response(ErrorCode::busy, "all " + std::to_string(options_.sync_slots) +
                                                               " synchronous slots are busy; retry, or submit to /v1/jobs");
     response.headers["retry-after"] = "1";
     return response;
@@ -330,7 +330,7 @@ HttpResponse Api::flatten_now(const HttpRequest& request) {
     jobs::RunOutcome outcome = run_job(input, options_.limits, control);
     return file_response(kind, std::move(outcome.files.at(kind)));
   } catch (const JobStopped&) {
-    throw ApiError(504, "deadline-exceeded", "the mesh took longer than the synchronous limit of " +
+    throw ApiError(ErrorCode::deadline_exceeded, "the mesh took longer than the synchronous limit of " +
                                                  std::to_string(options_.sync_timeout.count()) + " s; submit it to /v1/jobs instead");
   } catch (const Error& error) {
     throw api_error(error);
@@ -341,10 +341,10 @@ void Api::unknown_job(const std::string& id) const {
   const auto created = jobs::created_at_of_id(id);
   const auto ttl_ms = std::chrono::duration_cast<std::chrono::milliseconds>(service_.options().result_ttl).count();
   if (created && *created + ttl_ms < jobs::unix_ms()) {
-    throw ApiError(410, "job-expired", "job " + id + " is older than the result lifetime of " +
+    throw ApiError(ErrorCode::job_expired, "job " + id + " is older than the result lifetime of " +
                                            std::to_string(service_.options().result_ttl.count()) + " s and was removed");
   }
-  throw ApiError(404, "job-not-found", "no job " + id);
+  throw ApiError(ErrorCode::job_not_found, "no job " + id);
 }
 
 HttpResponse Api::job_status(const std::string& id) {
@@ -360,15 +360,15 @@ HttpResponse Api::job_result(const std::string& id, const HttpRequest& request) 
   const auto record = service_.find(id);
   if (!record) unknown_job(id);
   if (!is_final(record->state)) {
-    HttpResponse response = problem_response(409, "job-not-finished", "job " + id + " is " + to_string(record->state) + "; poll /v1/jobs/" + id,
+    HttpResponse response = problem_response(ErrorCode::job_not_finished, "job " + id + " is " + to_string(record->state) + "; poll /v1/jobs/" + id,
                                              {{"state", to_string(record->state)}});
     response.headers["retry-after"] = "1";
     return response;
   }
   if (record->state != JobState::succeeded) {
     nlohmann::json extra = {{"state", to_string(record->state)}};
-    if (record->error) extra["job_error"] = {{"code", record->error->code}, {"detail", record->error->detail}};
-    return problem_response(409, "job-" + std::string(to_string(record->state)),
+    if (record->error) extra["job_error"] = {{"code", to_string(record->error->code)}, {"detail", record->error->detail}};
+    return problem_response(record->state == JobState::failed ? ErrorCode::job_failed : ErrorCode::job_cancelled,
                             "job " + id + " is " + to_string(record->state) + (record->error ? ": " + record->error->detail : std::string()), extra);
   }
   auto bytes = service_.result(id, kind);
@@ -380,7 +380,7 @@ HttpResponse Api::cancel(const std::string& id) {
   const auto record = service_.cancel(id);
   if (!record) unknown_job(id);
   if (record->state == JobState::succeeded || record->state == JobState::failed) {
-    return problem_response(409, "job-finished", "job " + id + " already " + to_string(record->state), {{"state", to_string(record->state)}});
+    return problem_response(ErrorCode::job_finished, "job " + id + " already " + to_string(record->state), {{"state", to_string(record->state)}});
   }
   // A running job stops at its next stage; the answer says so with 202.
   return json_response(record->state == JobState::running ? 202 : 200, status_json(*record));
@@ -393,17 +393,17 @@ HttpResponse Api::list(const HttpRequest& request) {
   for (const auto& [name, value] : request.query) {
     if (name == "state") {
       state = jobs::parse_job_state(value);
-      if (!state) throw ApiError(400, "invalid-parameter", "state must be queued, running, succeeded, failed or cancelled", {{"parameter", "state"}});
+      if (!state) throw ApiError(ErrorCode::invalid_parameter, "state must be queued, running, succeeded, failed or cancelled", {{"parameter", "state"}});
     } else if (name == "limit") {
       const bool digits = !value.empty() && value.size() <= 4 && std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; });
       if (!digits || std::stoul(value) < 1 || std::stoul(value) > 1000) {
-        throw ApiError(400, "invalid-parameter", "limit must be a whole number from 1 to 1000", {{"parameter", "limit"}});
+        throw ApiError(ErrorCode::invalid_parameter, "limit must be a whole number from 1 to 1000", {{"parameter", "limit"}});
       }
       limit = std::stoul(value);
     } else if (name == "after") {
       after = value;
     } else {
-      throw ApiError(400, "unknown-parameter", "unknown parameter '" + name + "'; use state, limit, after", {{"parameter", name}});
+      throw ApiError(ErrorCode::unknown_parameter, "unknown parameter '" + name + "'; use state, limit, after", {{"parameter", name}});
     }
   }
   const std::vector<JobRecord> page = service_.list(state, limit + 1, after);

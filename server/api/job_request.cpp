@@ -1,7 +1,5 @@
 #include "server/api/job_request.h"
 
-#include <charconv>
-#include <cmath>
 #include <map>
 
 #include "core/io/mesh_reader.h"
@@ -19,105 +17,24 @@ const char* const accepted_media_types =
 
 namespace {
 
-enum class ParamType { string, integer, number, boolean };
-
-const std::map<std::string, ParamType, std::less<>> param_types = {
-    {"strategy", ParamType::string},        {"max_flip_cuts", ParamType::integer}, {"epsilon_ratio", ParamType::number},
-    {"epsilon", ParamType::number},         {"map", ParamType::string},            {"strict", ParamType::boolean},
-    {"units", ParamType::string},           {"max_iterations", ParamType::integer}, {"unfold_iterations", ParamType::integer},
-    {"injective_fallback", ParamType::boolean}, {"round_iterations", ParamType::integer},
-    {"max_overlap_cuts", ParamType::integer},
-};
-
-ApiError bad_type(const std::string& name, const char* wanted) {
-  return ApiError(400, "invalid-parameter-type", "parameter '" + name + "' must be " + wanted, {{"parameter", name}});
-}
-
-ApiError out_of_range(const std::string& name, const std::string& allowed) {
-  return ApiError(422, "invalid-parameter", "parameter '" + name + "' must be " + allowed, {{"parameter", name}});
-}
-
-// A query value typed as its parameter wants it, so that one checker serves the query and JSON.
-nlohmann::json typed_query_value(const std::string& name, const std::string& value) {
-  const auto type = param_types.find(name);
-  if (type == param_types.end()) {
-    throw ApiError(400, "unknown-parameter", "unknown parameter '" + name + "'", {{"parameter", name}});
-  }
-  switch (type->second) {
-    case ParamType::string: return value;
-    case ParamType::boolean:
-      if (value == "true" || value == "1") return true;
-      if (value == "false" || value == "0") return false;
-      throw bad_type(name, "true or false");
-    case ParamType::integer: {
-      std::int64_t parsed = 0;
-      const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), parsed);
-      if (error != std::errc() || end != value.data() + value.size()) throw bad_type(name, "a whole number");
-      return parsed;
-    }
-    case ParamType::number: {
-      double parsed = 0;
-      const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), parsed);
-      if (error != std::errc() || end != value.data() + value.size() || !std::isfinite(parsed)) throw bad_type(name, "a finite number");
-      return parsed;
-    }
-  }
-  return value;
-}
-
-int whole(const std::string& name, const nlohmann::json& value, std::int64_t low, std::int64_t high) {
-  if (!value.is_number_integer()) throw bad_type(name, "a whole number");
-  // is_number_integer covers both signed and unsigned storage; compare without wrapping.
-  const bool in_range = value.is_number_unsigned() ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(high)
-                                                   : value.get<std::int64_t>() >= low && value.get<std::int64_t>() <= high;
-  if (!in_range) throw out_of_range(name, "a whole number from " + std::to_string(low) + " to " + std::to_string(high));
-  return static_cast<int>(value.get<std::int64_t>());
-}
-
+// The parameters of the table (document/job_parameters.h), as the API reports their faults: 400 for the
+// wrong type or an unknown name, 422 out of range, the parameter named.
 void apply_params(const nlohmann::json& params, ParsedJob& job) {
-  if (!params.is_object()) throw ApiError(400, "invalid-params", "'params' must be a JSON object");
-  for (const auto& [name, value] : params.items()) {
-    const auto type = param_types.find(name);
-    if (type == param_types.end()) throw ApiError(400, "unknown-parameter", "unknown parameter '" + name + "'", {{"parameter", name}});
-    FlattenJobOptions& o = job.options;
-    if (type->second == ParamType::string && !value.is_string()) throw bad_type(name, "a string");
-    if (type->second == ParamType::boolean && !value.is_boolean()) throw bad_type(name, "true or false");
-    if (type->second == ParamType::number && !value.is_number()) throw bad_type(name, "a number");
-    if (name == "strategy") {
-      const auto strategy = parse_cut_strategy(value.get<std::string>());
-      if (!strategy) throw out_of_range(name, "curvature, flips or auto");
-      o.strategy = *strategy;
-    } else if (name == "map") {
-      const auto method = parse_distance_map_method(value.get<std::string>());
-      if (!method) throw out_of_range(name, "adaptive, basic or exact");
-      o.cut.cut.map = *method;
-    } else if (name == "units") {
-      const std::string units = value.get<std::string>();
-      const bool printable = !units.empty() && units.size() <= 16 &&
-                             std::all_of(units.begin(), units.end(), [](char c) { return c > ' ' && c < 127; });
-      if (!printable) throw out_of_range(name, "1 to 16 printable ASCII characters, such as mm, cm, m or in");
-      job.units = units;
-    } else if (name == "epsilon_ratio") {
-      const double ratio = value.get<double>();
-      if (!(ratio > 0.0 && ratio <= 1.0)) throw out_of_range(name, "in (0, 1]");
-      o.cut.cut.epsilon_ratio = ratio;
-    } else if (name == "epsilon") {
-      o.cut.cut.epsilon = value.get<double>();
-    } else if (name == "strict") {
-      o.cut.intake.mode = value.get<bool>() ? IntakeMode::strict : IntakeMode::repair;
-    } else if (name == "injective_fallback") {
-      o.injective_fallback = value.get<bool>();
-    } else if (name == "max_flip_cuts") {
-      o.max_flip_cuts = whole(name, value, 0, 1024);
-    } else if (name == "max_iterations") {
-      o.flattening.max_iterations = whole(name, value, 0, 100000);
-    } else if (name == "unfold_iterations") {
-      o.flattening.unfold_iterations = whole(name, value, 0, 100000);
-    } else if (name == "round_iterations") {
-      o.round_iterations = whole(name, value, 0, 100000);
-    } else if (name == "max_overlap_cuts") {
-      o.max_overlap_cuts = whole(name, value, 0, 1024);
-    }
+  try {
+    document::apply_parameters(job.settings, params);
+  } catch (const Error& error) {
+    throw api_error(error);
+  }
+}
+
+// A query value typed as its parameter wants it, so that one checker serves the query, JSON and protobuf.
+nlohmann::json typed_query_value(const std::string& name, const std::string& value) {
+  const document::Parameter* parameter = document::find_parameter(name);
+  if (parameter == nullptr) throw ApiError(ErrorCode::unknown_parameter, "unknown parameter '" + name + "'", {{"parameter", name}});
+  try {
+    return document::parse_parameter_text(*parameter, value);
+  } catch (const Error& error) {
+    throw api_error(error);
   }
 }
 
@@ -131,15 +48,15 @@ PolygonSoup read_file(std::string_view bytes, MeshFormat format, const ReadLimit
 
 MeshFormat named_format(const std::string& name, const char* where) {
   const auto format = parse_format(name);
-  if (!format) throw ApiError(422, "unsupported-format", std::string(where) + " must be obj, off, ply or stl, not '" + name + "'");
+  if (!format) throw ApiError(ErrorCode::unsupported_format, std::string(where) + " must be obj, off, ply or stl, not '" + name + "'");
   return *format;
 }
 
 PolygonSoup mesh_from_arrays(const nlohmann::json& mesh, const ReadLimits& limits) {
   const auto& vertices = mesh.at("vertices");
   const auto& faces = mesh.at("faces");
-  if (!vertices.is_array()) throw ApiError(400, "invalid-mesh", "mesh.vertices must be an array of [x, y, z]");
-  if (!faces.is_array()) throw ApiError(400, "invalid-mesh", "mesh.faces must be an array of vertex-number arrays");
+  if (!vertices.is_array()) throw ApiError(ErrorCode::invalid_mesh, "mesh.vertices must be an array of [x, y, z]");
+  if (!faces.is_array()) throw ApiError(ErrorCode::invalid_mesh, "mesh.faces must be an array of vertex-number arrays");
   try {
     check_vertex_limit(vertices.size(), limits, "mesh.vertices");
     check_face_limit(faces.size(), limits, "mesh.faces");
@@ -151,22 +68,25 @@ PolygonSoup mesh_from_arrays(const nlohmann::json& mesh, const ReadLimits& limit
   for (std::size_t v = 0; v < vertices.size(); ++v) {
     const auto& p = vertices[v];
     if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number()) {
-      throw ApiError(400, "invalid-mesh", "mesh.vertices[" + std::to_string(v) + "] must be [x, y, z] with three numbers",
+      throw ApiError(ErrorCode::invalid_mesh, "mesh.vertices[" + std::to_string(v) + "] must be [x, y, z] with three numbers",
                      {{"vertex", v}});
     }
     soup.positions.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
   }
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const auto& face = faces[f];
-    if (!face.is_array() || face.size() < 3 || face.size() > limits.max_face_vertices) {
-      throw ApiError(400, "invalid-mesh",
-                     "mesh.faces[" + std::to_string(f) + "] must list 3 to " + std::to_string(limits.max_face_vertices) + " vertex numbers",
-                     {{"face", f}});
+    if (!face.is_array() || face.size() < 3) {
+      throw ApiError(ErrorCode::invalid_mesh, "mesh.faces[" + std::to_string(f) + "] must list 3 or more vertex numbers", {{"face", f}});
+    }
+    try {
+      check_face_size_limit(face.size(), limits, "mesh.faces[" + std::to_string(f) + "]");
+    } catch (const Error& error) {
+      throw api_error(error);
     }
     for (const auto& corner : face) {
       // nlohmann's get<> would wrap -1 and 2^64 silently; only unsigned integers below 2^63 pass.
       if (!corner.is_number_unsigned() || corner.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) {
-        throw ApiError(400, "invalid-mesh", "mesh.faces[" + std::to_string(f) + "] has a corner that is not a vertex number: " + corner.dump(),
+        throw ApiError(ErrorCode::invalid_mesh, "mesh.faces[" + std::to_string(f) + "] has a corner that is not a vertex number: " + corner.dump(),
                        {{"face", f}});
       }
       soup.add_polygon_corner(static_cast<std::int64_t>(corner.get<std::uint64_t>()));
@@ -185,29 +105,29 @@ ParsedJob from_json_envelope(const std::string& body, const ReadLimits& limits) 
   }
   // Not the usual shape, or something in it is wrong: the document tree, to say what.
   const nlohmann::json envelope = parse_strict_json(body);
-  if (!envelope.is_object()) throw ApiError(400, "invalid-envelope", "the body must be a JSON object {\"mesh\": ..., \"params\": ...}");
+  if (!envelope.is_object()) throw ApiError(ErrorCode::invalid_envelope, "the body must be a JSON object {\"mesh\": ..., \"params\": ...}");
   for (const auto& [key, value] : envelope.items()) {
-    if (key != "mesh" && key != "params") throw ApiError(400, "unknown-field", "unknown field '" + key + "'; expected mesh and params");
+    if (key != "mesh" && key != "params") throw ApiError(ErrorCode::unknown_field, "unknown field '" + key + "'; expected mesh and params");
   }
-  if (!envelope.contains("mesh") || !envelope["mesh"].is_object()) throw ApiError(400, "invalid-envelope", "the body needs a 'mesh' object");
+  if (!envelope.contains("mesh") || !envelope["mesh"].is_object()) throw ApiError(ErrorCode::invalid_envelope, "the body needs a 'mesh' object");
   const nlohmann::json& mesh = envelope["mesh"];
   ParsedJob job;
   const bool arrays = mesh.contains("vertices") || mesh.contains("faces");
   const bool file = mesh.contains("format") || mesh.contains("data");
   for (const auto& [key, value] : mesh.items()) {
     if (key != "vertices" && key != "faces" && key != "format" && key != "data" && key != "encoding") {
-      throw ApiError(400, "unknown-field", "unknown field 'mesh." + key + "'");
+      throw ApiError(ErrorCode::unknown_field, "unknown field 'mesh." + key + "'");
     }
   }
   if (arrays == file) {
-    throw ApiError(400, "invalid-mesh", "mesh needs either vertices and faces, or format and data");
+    throw ApiError(ErrorCode::invalid_mesh, "mesh needs either vertices and faces, or format and data");
   }
   if (arrays) {
-    if (!mesh.contains("vertices") || !mesh.contains("faces")) throw ApiError(400, "invalid-mesh", "mesh needs both vertices and faces");
+    if (!mesh.contains("vertices") || !mesh.contains("faces")) throw ApiError(ErrorCode::invalid_mesh, "mesh needs both vertices and faces");
     job.soup = mesh_from_arrays(mesh, limits);
   } else {
     if (!mesh.contains("format") || !mesh["format"].is_string() || !mesh.contains("data") || !mesh["data"].is_string()) {
-      throw ApiError(400, "invalid-mesh", "mesh.format and mesh.data must both be strings");
+      throw ApiError(ErrorCode::invalid_mesh, "mesh.format and mesh.data must both be strings");
     }
     const MeshFormat format = named_format(mesh["format"].get<std::string>(), "mesh.format");
     const std::string encoding = mesh.value("encoding", std::string("text"));
@@ -215,12 +135,12 @@ ParsedJob from_json_envelope(const std::string& body, const ReadLimits& limits) 
     if (encoding == "base64") {
       std::size_t bad = 0;
       const auto bytes = decode_base64(data, bad);
-      if (!bytes) throw ApiError(400, "invalid-base64", "mesh.data is not base64 at character " + std::to_string(bad), {{"offset", bad}});
+      if (!bytes) throw ApiError(ErrorCode::invalid_base64, "mesh.data is not base64 at character " + std::to_string(bad), {{"offset", bad}});
       job.soup = read_file(*bytes, format, limits);
     } else if (encoding == "text") {
       job.soup = read_file(data, format, limits);
     } else {
-      throw ApiError(400, "invalid-mesh", "mesh.encoding must be text or base64");
+      throw ApiError(ErrorCode::invalid_mesh, "mesh.encoding must be text or base64");
     }
   }
   if (envelope.contains("params")) apply_params(envelope["params"], job);
@@ -239,12 +159,12 @@ ParsedJob parse_any_form(const jobs::JobInput& input, const ReadLimits& limits) 
   const std::string& type = input.content_type;
   std::map<std::string, std::string> query = input.query;
   if (type == "application/json") {
-    if (!query.empty()) throw ApiError(400, "unexpected-query", "with a JSON body, give the parameters in its 'params' object");
+    if (!query.empty()) throw ApiError(ErrorCode::unexpected_query, "with a JSON body, give the parameters in its 'params' object");
     return from_json_envelope(input.body, limits);
   }
   ParsedJob job;
   if (type == "application/x-protobuf") {
-    if (!query.empty()) throw ApiError(400, "unexpected-query", "with a protobuf body, give the parameters in its params message");
+    if (!query.empty()) throw ApiError(ErrorCode::unexpected_query, "with a protobuf body, give the parameters in its params message");
     const proto::DecodedJobRequest request = proto::decode_job_request(input.body, limits);
     if (request.file_format) {
       job.soup = read_file(request.file_data, named_format(*request.file_format, "file.format"), limits);
@@ -257,11 +177,11 @@ ParsedJob parse_any_form(const jobs::JobInput& input, const ReadLimits& limits) 
   std::optional<MeshFormat> format = format_of_media_type(type);
   if (type == "application/octet-stream") {
     const auto named = query.find("format");
-    if (named == query.end()) throw ApiError(415, "format-required", "application/octet-stream needs ?format=obj|off|ply|stl");
+    if (named == query.end()) throw ApiError(ErrorCode::format_required, "application/octet-stream needs ?format=obj|off|ply|stl");
     format = named_format(named->second, "the format parameter");
   }
   if (!format) {
-    throw ApiError(415, "unsupported-media-type",
+    throw ApiError(ErrorCode::unsupported_media_type,
                    "Content-Type '" + type + "' is not accepted; send one of " + std::string(accepted_media_types),
                    {{"accepted", accepted_media_types}});
   }
@@ -279,7 +199,7 @@ ParsedJob parse_job_request(const jobs::JobInput& input, const ReadLimits& limit
   ParsedJob job = parse_any_form(input, limits);
   // The cleaned mesh (after triangulation and splitting) is held to the same caps as the file, both
   // when the request is checked and when the job runs.
-  job.options.cut.intake.limits = limits;
+  job.settings.options.cut.intake.limits = limits;
   return job;
 }
 

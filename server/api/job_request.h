@@ -7,15 +7,14 @@
 
 #include "core/io/read_limits.h"
 #include "core/mesh/polygon_soup.h"
-#include "core/pipeline/flatten_pipeline.h"
+#include "document/job_parameters.h"
 #include "server/jobs/job.h"
 
 namespace flatcut::api {
 
 struct ParsedJob {
   PolygonSoup soup;
-  FlattenJobOptions options;
-  std::string units = "mm";
+  document::JobSettings settings;
 };
 
 // The media types accepted for a job, as listed in 415 answers.

@@ -3,18 +3,18 @@
 #include <sstream>
 
 #include "core/io/pattern_files.h"
-#include "server/codec/result_json.h"
+#include "document/result_json.h"
 #include "server/proto/result_proto.h"
 
 namespace flatcut::api {
 
-jobs::ResultFiles render_result_files(const FlattenJobResult& result, const FlattenJobOptions& options, const std::string& units) {
+jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings) {
   jobs::ResultFiles files;
-  const nlohmann::json document = flatten_result_json(result, options, units);
+  const nlohmann::json document = flatten_result_json(result, settings);
   files["json"] = document.dump();
   files["pb"] = proto::encode_result(document);
   const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
-                            result.metrics, units};
+                            result.metrics, settings.units};
   std::ostringstream svg, obj, dxf;
   write_pattern_svg(svg, pattern, true);
   write_pattern_obj(obj, pattern);

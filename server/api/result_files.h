@@ -5,11 +5,12 @@
 #include <string>
 
 #include "core/pipeline/flatten_pipeline.h"
+#include "document/job_parameters.h"
 #include "server/jobs/job_store.h"
 
 namespace flatcut::api {
 
-jobs::ResultFiles render_result_files(const FlattenJobResult& result, const FlattenJobOptions& options, const std::string& units);
+jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings);
 
 // Media type of each kind ("json" -> "application/json", ...), and the kind a media type or a
 // ?format= name asks for.

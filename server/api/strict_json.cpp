@@ -14,12 +14,12 @@ nlohmann::json parse_strict_json(std::string_view text) {
   const auto check = [&keys](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using event_t = nlohmann::json::parse_event_t;
     if (depth > max_json_depth) {
-      throw ApiError(400, "max-depth", "the JSON nests deeper than " + std::to_string(max_json_depth) + " levels");
+      throw ApiError(ErrorCode::max_depth, "the JSON nests deeper than " + std::to_string(max_json_depth) + " levels");
     }
     if (event == event_t::object_start || event == event_t::array_start) keys.emplace_back();
     if (event == event_t::object_end || event == event_t::array_end) keys.pop_back();
     if (event == event_t::key && !keys.back().insert(parsed.get<std::string>()).second) {
-      throw ApiError(400, "duplicate-key", "the JSON object has the key '" + parsed.get<std::string>() + "' twice",
+      throw ApiError(ErrorCode::duplicate_key, "the JSON object has the key '" + parsed.get<std::string>() + "' twice",
                      {{"key", parsed.get<std::string>()}});
     }
     return true;
@@ -27,7 +27,7 @@ nlohmann::json parse_strict_json(std::string_view text) {
   try {
     return nlohmann::json::parse(text.begin(), text.end(), check);
   } catch (const nlohmann::json::parse_error& error) {
-    throw ApiError(400, "malformed-json", "the body is not valid JSON: " + std::string(error.what()),
+    throw ApiError(ErrorCode::malformed_json, "the body is not valid JSON: " + std::string(error.what()),
                    {{"byte_offset", error.byte}});
   }
 }

@@ -143,8 +143,8 @@ int serve(const Config& config) {
   http::ListenerLimits listener_limits;
   listener_limits.max_body_bytes = limits.max_bytes;
   http::CpprestListener listener(address, listener_limits, [&api](const http::HttpRequest& request) { return api.handle(request); },
-                                 [](int status, const std::string& code, const std::string& detail) {
-                                   return api::problem_response(status, code, detail);
+                                 [](ErrorCode code, const std::string& detail) {
+                                   return api::problem_response(code, detail);
                                  });
   log.write({{"event", "listening"}, {"address", address}, {"workers", service_options.workers}, {"data_dir", config["--data-dir"]}});
 

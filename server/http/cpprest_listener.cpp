@@ -100,7 +100,7 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
     converted.peer = request.remote_address();
     if (converted.headers.size() > limits.max_header_count || header_bytes > limits.max_header_bytes) {
       discard_body(request);
-      send(request, refuse(431, "headers-too-large",
+      send(request, refuse(ErrorCode::headers_too_large,
                            "the request's headers exceed " + std::to_string(limits.max_header_count) + " fields or " +
                                std::to_string(limits.max_header_bytes) + " bytes"));
       return;
@@ -110,14 +110,14 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
       const auto length = converted.header("content-length");
       if (!length) {
         // Chunked or unbounded: cpprestsdk would buffer it all before we could count it.
-        HttpResponse refusal = refuse(411, "length-required", "send the body with a Content-Length header (chunked uploads are not accepted)");
+        HttpResponse refusal = refuse(ErrorCode::length_required, "send the body with a Content-Length header (chunked uploads are not accepted)");
         refusal.headers["connection"] = "close";
         discard_body(request);
         send(request, std::move(refusal));
         return;
       }
       if (request.headers().content_length() > limits.max_body_bytes) {
-        HttpResponse refusal = refuse(413, "body-too-large",
+        HttpResponse refusal = refuse(ErrorCode::body_too_large,
                                       "the body has " + *length + " bytes; the limit is " + std::to_string(limits.max_body_bytes));
         refusal.headers["connection"] = "close";
         discard_body(request);
@@ -130,14 +130,14 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
         const std::vector<unsigned char> bytes = body.get();
         converted.body.assign(bytes.begin(), bytes.end());
       } catch (const std::exception&) {
-        send(request, refuse(400, "truncated-body", "the connection ended before the body was complete"));
+        send(request, refuse(ErrorCode::truncated_body, "the connection ended before the body was complete"));
         return;
       }
       HttpResponse answer;
       try {
         answer = handler(converted);
       } catch (const std::exception& error) {
-        answer = refuse(500, "internal-error", error.what());
+        answer = refuse(ErrorCode::internal_error, error.what());
       }
       send(request, std::move(answer));
     });

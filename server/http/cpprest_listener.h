@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 
+#include "core/errors.h"
 #include "server/http/http_message.h"
 
 namespace flatcut::http {
@@ -28,7 +29,7 @@ struct ListenerLimits {
 using Handler = std::function<HttpResponse(const HttpRequest&)>;
 // Answers a request the listener refuses itself (411, 413, 431, 400 truncated-body): status, problem code
 // and detail to a response, so that these look like every other error of the service.
-using RefusalWriter = std::function<HttpResponse(int status, const std::string& code, const std::string& detail)>;
+using RefusalWriter = std::function<HttpResponse(ErrorCode code, const std::string& detail)>;
 
 class CpprestListener {
  public:

@@ -96,7 +96,7 @@ nlohmann::json record_json(const JobRecord& r) {
                         {"idempotency_key", r.idempotency_key},
                         {"body_digest", r.body_digest},
                         {"attempts", r.attempts}};
-  if (r.error) out["error"] = {{"code", r.error->code}, {"detail", r.error->detail}};
+  if (r.error) out["error"] = {{"code", to_string(r.error->code)}, {"detail", r.error->detail}};
   return out;
 }
 
@@ -112,7 +112,11 @@ JobRecord record_from(const nlohmann::json& in) {
   r.idempotency_key = in.at("idempotency_key").get<std::string>();
   r.body_digest = in.at("body_digest").get<std::string>();
   r.attempts = in.at("attempts").get<int>();
-  if (in.contains("error")) r.error = JobError{in["error"].at("code").get<std::string>(), in["error"].at("detail").get<std::string>()};
+  if (in.contains("error")) {
+    // A code a later release dropped from the catalog reads as internal-error; the detail keeps its words.
+    const std::optional<ErrorCode> code = parse_error_code(in["error"].at("code").get<std::string>());
+    r.error = JobError{code.value_or(ErrorCode::internal_error), in["error"].at("detail").get<std::string>()};
+  }
   return r;
 }
 

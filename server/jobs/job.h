@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/errors.h"
+
 namespace flatcut::jobs {
 
 enum class JobState { queued, running, succeeded, failed, cancelled };
@@ -23,7 +25,7 @@ struct JobInput {
 };
 
 struct JobError {
-  std::string code;
+  ErrorCode code;
   std::string detail;
 };
 

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "core/pipeline/heap_policy.h"
-#include "server/codec/hex.h"
+#include "server/jobs/hex.h"
 
 namespace flatcut::jobs {
 
@@ -18,9 +18,9 @@ namespace flatcut::jobs {
 std::string JobService::new_id(std::int64_t created_at_ms) {
   static thread_local std::mt19937_64 random{std::random_device{}()};
   std::string id;
-  codec::append_hex(id, static_cast<std::uint64_t>(created_at_ms), 12);
+  append_hex(id, static_cast<std::uint64_t>(created_at_ms), 12);
   id += '-';
-  codec::append_hex(id, random(), 16);
+  append_hex(id, random(), 16);
   return id;
 }
 
@@ -246,14 +246,14 @@ void JobService::run(const std::string& id) {
     if (shutting_down) return;  // stays "running" in the store: the next start runs it again
     if (timed_out) {
       finish(id, JobState::failed,
-             JobError{"deadline-exceeded", "the job ran past its limit of " + std::to_string(options_.job_timeout.count()) + " s"});
+             JobError{ErrorCode::deadline_exceeded, "the job ran past its limit of " + std::to_string(options_.job_timeout.count()) + " s"});
     } else {
       finish(id, JobState::cancelled, std::nullopt);
     }
   } catch (const Error& error) {
     finish(id, JobState::failed, JobError{error.code(), error.what()});
   } catch (const std::exception& error) {
-    finish(id, JobState::failed, JobError{"internal-error", error.what()});
+    finish(id, JobState::failed, JobError{ErrorCode::internal_error, error.what()});
   }
 }
 
@@ -309,7 +309,7 @@ void JobService::commit() {
 
 void JobService::log_transition(const JobRecord& record) {
   nlohmann::json line = {{"event", "job"}, {"id", record.id}, {"state", to_string(record.state)}, {"attempts", record.attempts}};
-  if (record.error) line["error"] = record.error->code;
+  if (record.error) line["error"] = to_string(record.error->code);
   log_.write(line);
 }
 

@@ -12,16 +12,17 @@ namespace flatcut::proto {
 
 using api::ApiError;
 
-DecodedJobRequest decode_job_request(std::string_view bytes, const ReadLimits& limits) {
-  if (bytes.size() > limits.max_bytes) {
-    throw ApiError(413, "file-too-large", "the protobuf request has " + std::to_string(bytes.size()) + " bytes; the limit is " +
-                                              std::to_string(limits.max_bytes));
-  }
+namespace {
+
+// The request's mesh and parameters; the limits are checked as the readers check them (read_limits.h),
+// so that a protobuf request is refused exactly as the same mesh in JSON or as a file.
+DecodedJobRequest decode(std::string_view bytes, const ReadLimits& limits) {
+  check_byte_limit(bytes.size(), limits);
   google::protobuf::io::CodedInputStream stream(reinterpret_cast<const std::uint8_t*>(bytes.data()), static_cast<int>(bytes.size()));
   stream.SetTotalBytesLimit(static_cast<int>(std::min<std::uint64_t>(limits.max_bytes, INT32_MAX)));
   flatcut::v1::JobRequest request;
   if (!request.ParseFromCodedStream(&stream) || !stream.ConsumedEntireMessage()) {
-    throw ApiError(400, "malformed-protobuf", "the body is not a valid flatcut.v1.JobRequest");
+    throw ApiError(ErrorCode::malformed_protobuf, "the body is not a valid flatcut.v1.JobRequest");
   }
   DecodedJobRequest decoded;
   if (request.has_file()) {
@@ -30,15 +31,13 @@ DecodedJobRequest decode_job_request(std::string_view bytes, const ReadLimits& l
   } else if (request.has_arrays()) {
     const auto& arrays = request.arrays();
     if (arrays.positions_size() % 3 != 0) {
-      throw ApiError(422, "invalid-mesh", "arrays.positions has " + std::to_string(arrays.positions_size()) + " numbers, not 3 per vertex");
+      throw ApiError(ErrorCode::invalid_mesh, "arrays.positions has " + std::to_string(arrays.positions_size()) + " numbers, not 3 per vertex");
     }
     const auto vertex_count = static_cast<std::uint64_t>(arrays.positions_size() / 3);
-    if (vertex_count > limits.max_vertices) {
-      throw ApiError(413, "mesh-too-large", std::to_string(vertex_count) + " vertices; the limit is " + std::to_string(limits.max_vertices));
-    }
+    check_vertex_limit(vertex_count, limits, "arrays.positions");
     for (int i = 0; i < arrays.positions_size(); ++i) {
       if (!std::isfinite(arrays.positions(i))) {
-        throw ApiError(422, "non-finite-coordinate", "vertex " + std::to_string(i / 3) + " has a coordinate that is not finite",
+        throw ApiError(ErrorCode::non_finite_coordinate, "vertex " + std::to_string(i / 3) + " has a coordinate that is not finite",
                        {{"vertex", i / 3}});
       }
     }
@@ -49,24 +48,23 @@ DecodedJobRequest decode_job_request(std::string_view bytes, const ReadLimits& l
     std::vector<std::uint32_t> sizes(arrays.face_sizes().begin(), arrays.face_sizes().end());
     if (sizes.empty()) {
       if (arrays.indices_size() % 3 != 0) {
-        throw ApiError(422, "invalid-mesh", "arrays.indices has " + std::to_string(arrays.indices_size()) +
+        throw ApiError(ErrorCode::invalid_mesh, "arrays.indices has " + std::to_string(arrays.indices_size()) +
                                                 " numbers, not 3 per triangle (give face_sizes for other polygons)");
       }
       sizes.assign(static_cast<std::size_t>(arrays.indices_size() / 3), 3);
     }
-    if (sizes.size() > limits.max_faces) {
-      throw ApiError(413, "mesh-too-large", std::to_string(sizes.size()) + " faces; the limit is " + std::to_string(limits.max_faces));
-    }
+    check_face_limit(sizes.size(), limits, "arrays.face_sizes");
     std::uint64_t total = 0;
     for (std::size_t f = 0; f < sizes.size(); ++f) {
-      if (sizes[f] < 3 || sizes[f] > limits.max_face_vertices) {
-        throw ApiError(422, "invalid-mesh", "face " + std::to_string(f) + " has " + std::to_string(sizes[f]) + " corners (3 to " +
-                                                std::to_string(limits.max_face_vertices) + " allowed)", {{"face", f}});
+      if (sizes[f] < 3) {
+        throw ApiError(ErrorCode::invalid_mesh, "face " + std::to_string(f) + " has " + std::to_string(sizes[f]) + " corners, under 3",
+                       {{"face", f}});
       }
+      check_face_size_limit(sizes[f], limits, "face " + std::to_string(f));
       total += sizes[f];
     }
     if (total != static_cast<std::uint64_t>(arrays.indices_size())) {
-      throw ApiError(422, "invalid-mesh", "face_sizes add up to " + std::to_string(total) + " corners but indices has " +
+      throw ApiError(ErrorCode::invalid_mesh, "face_sizes add up to " + std::to_string(total) + " corners but indices has " +
                                               std::to_string(arrays.indices_size()));
     }
     int at = 0;
@@ -74,24 +72,34 @@ DecodedJobRequest decode_job_request(std::string_view bytes, const ReadLimits& l
       for (std::uint32_t k = 0; k < size; ++k) {
         const std::uint64_t index = arrays.indices(at++);
         // Out-of-range indices are the intake's to report, with the face; only the sign bit is ours.
-        if (index > static_cast<std::uint64_t>(INT64_MAX)) throw ApiError(422, "index-out-of-range", "an index exceeds 2^63");
+        if (index > static_cast<std::uint64_t>(INT64_MAX)) throw ApiError(ErrorCode::index_out_of_range, "an index exceeds 2^63");
         decoded.soup.add_polygon_corner(static_cast<std::int64_t>(index));
       }
       decoded.soup.close_polygon();
     }
   } else {
-    throw ApiError(400, "invalid-mesh", "the JobRequest has neither arrays nor file");
+    throw ApiError(ErrorCode::invalid_mesh, "the JobRequest has neither arrays nor file");
   }
   if (request.has_params()) {
     std::string json;
     google::protobuf::util::JsonPrintOptions options;
     options.preserve_proto_field_names = true;
     if (!google::protobuf::util::MessageToJsonString(request.params(), &json, options).ok()) {
-      throw ApiError(400, "malformed-protobuf", "the params message could not be read");
+      throw ApiError(ErrorCode::malformed_protobuf, "the params message could not be read");
     }
     decoded.params = nlohmann::json::parse(json);
   }
   return decoded;
+}
+
+}  // namespace
+
+DecodedJobRequest decode_job_request(std::string_view bytes, const ReadLimits& limits) {
+  try {
+    return decode(bytes, limits);
+  } catch (const Error& error) {
+    throw api::api_error(error);
+  }
 }
 
 }  // namespace flatcut::proto

@@ -10,7 +10,7 @@
 #include "core/io/mesh_reader.h"
 #include "core/io/pattern_files.h"
 #include "core/pipeline/flatten_pipeline.h"
-#include "server/codec/result_json.h"
+#include "document/result_json.h"
 #include "server/proto/result_proto.h"
 
 namespace {
@@ -39,16 +39,15 @@ enum Format { json, protobuf, svg, obj, dxf };
 
 void BM_Render(benchmark::State& state) {
   const PolygonSoup soup = state.range(1) == 0 ? curved_patch(6) : read_mesh_file(std::filesystem::path(FLATCUT_SHARED_MESHES) / "cow.obj");
-  const FlattenJobOptions options;
-  const FlattenJobResult result = run_flatten_job(soup, options);
-  const std::string units = "mm";
-  const nlohmann::json document = flatten_result_json(result, options, units);
-  const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, result.metrics, units};
+  const document::JobSettings settings;
+  const FlattenJobResult result = run_flatten_job(soup, settings.options);
+  const nlohmann::json document = flatten_result_json(result, settings);
+  const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, result.metrics, settings.units};
   std::size_t bytes = 0;
   for (auto _ : state) {
     std::string file;
     switch (static_cast<Format>(state.range(0))) {
-      case json: file = flatten_result_json(result, options, units).dump(); break;
+      case json: file = flatten_result_json(result, settings).dump(); break;
       case protobuf: file = proto::encode_result(document); break;  // from the document, as the worker does
       case svg: { std::ostringstream out; write_pattern_svg(out, pattern, true); file = out.str(); break; }
       case obj: { std::ostringstream out; write_pattern_obj(out, pattern); file = out.str(); break; }

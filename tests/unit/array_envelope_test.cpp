@@ -96,8 +96,10 @@ TEST(ArrayEnvelope, LimitsAreLeftToTheStrictPathWhichStatesThem) {
     parse_job_request({"application/json", {}, with_mesh(R"({"vertices": [], "faces": [[0,1,2,3]]})")}, limits);
     ADD_FAILURE() << "accepted";
   } catch (const ApiError& error) {
-    EXPECT_EQ(error.status(), 400);
-    EXPECT_NE(std::string(error.what()).find("mesh.faces[0] must list 3 to 3"), std::string::npos) << error.what();
+    EXPECT_EQ(error.status(), 413);
+    EXPECT_EQ(error.code(), ErrorCode::mesh_too_large);
+    EXPECT_NE(std::string(error.what()).find("mesh.faces[0] has 4 corners in one face, over the limit of 3"), std::string::npos)
+        << error.what();
   }
 }
 

@@ -73,7 +73,8 @@ TEST(CliInfo, ExitsTwoOnUsageErrors) {
   EXPECT_EQ(run("info --bogus " + data("cube.obj")).exit_code, 2);
   const CliRun help = run("info --help");
   EXPECT_EQ(help.exit_code, 0);
-  EXPECT_NE(help.out.find("--strict"), std::string::npos);
+  EXPECT_NE(help.out.find("--[no-]strict"), std::string::npos);
+  EXPECT_NE(help.out.find("--max-faces N"), std::string::npos);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ inline std::string expect_error(const std::function<void()>& call, const std::st
   try {
     call();
   } catch (const Error& error) {
-    EXPECT_EQ(error.code(), code) << error.what();
+    EXPECT_EQ(to_string(error.code()), code) << error.what();
     EXPECT_NE(std::string(error.what()).find(message_part), std::string::npos)
         << "message: " << error.what() << "\nexpected to contain: " << message_part;
     return error.what();

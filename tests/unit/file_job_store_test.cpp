@@ -65,7 +65,7 @@ TEST(FileJobStore, KeepsRecordsInputsAndResultsAcrossARestart) {
     store.update(running, false);
     JobRecord failed = queued("b");
     failed.state = JobState::failed;
-    failed.error = JobError{"invalid-mesh", "face 3: index 9 is out of range"};
+    failed.error = JobError{ErrorCode::invalid_mesh, "face 3: index 9 is out of range"};
     store.update(failed);
     store.finish(succeeded(queued("a")), files);
     EXPECT_EQ(store.result("a", "svg"), "<svg/>\n");

@@ -21,7 +21,7 @@ std::pair<int, std::string> refusal(const jobs::JobInput& input) {
   try {
     parse_job_request(input, ReadLimits{});
   } catch (const ApiError& error) {
-    return {error.status(), error.code()};
+    return {error.status(), std::string(to_string(error.code()))};
   }
   return {0, "accepted"};
 }
@@ -39,11 +39,11 @@ TEST(JobRequest, JsonArraysWithParameters) {
       ReadLimits{});
   EXPECT_EQ(job.soup.vertex_count(), 4u);
   EXPECT_EQ(job.soup.polygon_count(), 2u);
-  EXPECT_EQ(job.options.strategy, CutStrategy::curvature);
-  EXPECT_EQ(job.options.max_flip_cuts, 3);
-  EXPECT_EQ(job.options.max_overlap_cuts, 0);
-  EXPECT_EQ(job.options.cut.intake.mode, IntakeMode::strict);
-  EXPECT_EQ(job.units, "cm");
+  EXPECT_EQ(job.settings.options.strategy, CutStrategy::curvature);
+  EXPECT_EQ(job.settings.options.max_flip_cuts, 3);
+  EXPECT_EQ(job.settings.options.max_overlap_cuts, 0);
+  EXPECT_EQ(job.settings.options.cut.intake.mode, IntakeMode::strict);
+  EXPECT_EQ(job.settings.units, "cm");
 }
 
 TEST(JobRequest, EmbeddedFileAsTextAndAsBase64) {
@@ -62,8 +62,8 @@ TEST(JobRequest, EmbeddedFileAsTextAndAsBase64) {
 TEST(JobRequest, RawFileWithQueryParameters) {
   const ParsedJob job = parse_job_request({"model/obj", {{"strategy", "flips"}, {"epsilon_ratio", "0.5"}}, cow_obj()}, ReadLimits{});
   EXPECT_EQ(job.soup.vertex_count(), 2903u);
-  EXPECT_EQ(job.options.strategy, CutStrategy::flips);
-  EXPECT_DOUBLE_EQ(job.options.cut.cut.epsilon_ratio, 0.5);
+  EXPECT_EQ(job.settings.options.strategy, CutStrategy::flips);
+  EXPECT_DOUBLE_EQ(job.settings.options.cut.cut.epsilon_ratio, 0.5);
   const ParsedJob octets = parse_job_request({"application/octet-stream", {{"format", "obj"}}, cow_obj()}, ReadLimits{});
   EXPECT_EQ(octets.soup.polygon_count(), 5804u);
 }
@@ -76,8 +76,8 @@ TEST(JobRequest, ProtobufArraysAndFile) {
   request.mutable_params()->set_max_iterations(7);
   const ParsedJob job = parse_job_request({"application/x-protobuf", {}, request.SerializeAsString()}, ReadLimits{});
   EXPECT_EQ(job.soup.vertex_count(), 3u);
-  EXPECT_EQ(job.units, "in");
-  EXPECT_EQ(job.options.flattening.max_iterations, 7);
+  EXPECT_EQ(job.settings.units, "in");
+  EXPECT_EQ(job.settings.options.flattening.max_iterations, 7);
 
   request.mutable_arrays()->add_positions(1.0);  // ten numbers: not 3 per vertex
   EXPECT_EQ(refusal({"application/x-protobuf", {}, request.SerializeAsString()}), std::make_pair(422, std::string("invalid-mesh")));
@@ -88,16 +88,17 @@ TEST(JobRequest, ProtobufArraysAndFile) {
   EXPECT_EQ(refusal({"application/x-protobuf", {}, "\xff\xff\xff"}), std::make_pair(400, std::string("malformed-protobuf")));
 }
 
+// A malformed body is 400; a well-formed one whose mesh cannot be used is 422, whatever the form.
 TEST(JobRequest, EnvelopeErrorsAreRefusedWithTheirCodes) {
   EXPECT_EQ(refusal(json_input("{\"mesh\": ")), std::make_pair(400, std::string("malformed-json")));
   EXPECT_EQ(refusal(json_input(std::string(100000, '[') + std::string(100000, ']'))), std::make_pair(400, std::string("max-depth")));
   EXPECT_EQ(refusal(json_input(std::string(R"({"mesh": )") + triangle_pair + R"(, "mesh": {}})")), std::make_pair(400, std::string("duplicate-key")));
-  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0,0]], "faces": [[0,0,-1]]}})")), std::make_pair(400, std::string("invalid-mesh")));
-  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0,0]], "faces": [[0,0,1.5]]}})")), std::make_pair(400, std::string("invalid-mesh")));
+  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0,0]], "faces": [[0,0,-1]]}})")), std::make_pair(422, std::string("invalid-mesh")));
+  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0,0]], "faces": [[0,0,1.5]]}})")), std::make_pair(422, std::string("invalid-mesh")));
   EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0,0]], "faces": [[0,0,18446744073709551615]]}})")),
-            std::make_pair(400, std::string("invalid-mesh")));
-  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0,0]], "faces": [[0,0,"3"]]}})")), std::make_pair(400, std::string("invalid-mesh")));
-  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0]], "faces": []}})")), std::make_pair(400, std::string("invalid-mesh")));
+            std::make_pair(422, std::string("invalid-mesh")));
+  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0,0]], "faces": [[0,0,"3"]]}})")), std::make_pair(422, std::string("invalid-mesh")));
+  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[0,0]], "faces": []}})")), std::make_pair(422, std::string("invalid-mesh")));
   EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [], "faces": []}, "extra": 1})")), std::make_pair(400, std::string("unknown-field")));
 }
 
@@ -113,6 +114,8 @@ TEST(JobRequest, ParameterErrorsNameTheParameter) {
   EXPECT_EQ(refusal(with(R"({"max_overlap_cuts": 2000})")), std::make_pair(422, std::string("invalid-parameter")));
   EXPECT_EQ(refusal(with(R"({"max_overlap_cuts": true})")), std::make_pair(400, std::string("invalid-parameter-type")));
   EXPECT_EQ(refusal(with(R"({"epsilon_ratio": 0})")), std::make_pair(422, std::string("invalid-parameter")));
+  EXPECT_EQ(refusal(with(R"({"epsilon": -1})")), std::make_pair(422, std::string("invalid-parameter")));
+  EXPECT_EQ(refusal(with(R"({"epsilon": 0})")), std::make_pair(422, std::string("invalid-parameter")));
   EXPECT_EQ(refusal(with(R"({"strategy": "best"})")), std::make_pair(422, std::string("invalid-parameter")));
   EXPECT_EQ(refusal(with(R"({"units": ""})")), std::make_pair(422, std::string("invalid-parameter")));
   EXPECT_EQ(refusal({"model/obj", {{"max_iterations", "ten"}}, cow_obj()}), std::make_pair(400, std::string("invalid-parameter-type")));
@@ -138,6 +141,32 @@ TEST(JobRequest, MediaTypesAndMeshErrors) {
   } catch (const ApiError& error) {
     EXPECT_EQ(error.status(), 413);
     EXPECT_NE(std::string(error.what()).find("10"), std::string::npos) << error.what();
+  }
+}
+
+// The request's JobParams and the result's Params carry every parameter of the table, typed as it says.
+TEST(JobRequest, ProtobufMessagesCarryEveryParameter) {
+  using document::job_parameters;
+  using document::Parameter;
+  using document::ParameterType;
+  using google::protobuf::FieldDescriptor;
+  const auto* request = flatcut::v1::JobParams::descriptor();
+  const auto* result = flatcut::v1::Params::descriptor();
+  EXPECT_EQ(static_cast<std::size_t>(request->field_count()), job_parameters().size());
+  for (const Parameter& p : job_parameters()) {
+    for (const auto* message : {request, result}) {
+      const FieldDescriptor* field = message->FindFieldByName(std::string(p.name));
+      ASSERT_NE(field, nullptr) << message->name() << " lacks " << p.name;
+      const auto cpp_type = field->cpp_type();
+      switch (p.type) {
+        case ParameterType::string: EXPECT_EQ(cpp_type, FieldDescriptor::CPPTYPE_STRING) << p.name; break;
+        case ParameterType::boolean: EXPECT_EQ(cpp_type, FieldDescriptor::CPPTYPE_BOOL) << p.name; break;
+        case ParameterType::number: EXPECT_EQ(cpp_type, FieldDescriptor::CPPTYPE_DOUBLE) << p.name; break;
+        case ParameterType::integer: EXPECT_EQ(cpp_type, FieldDescriptor::CPPTYPE_INT32) << p.name; break;
+      }
+    }
+    // In the request every parameter is optional, so that an unset one keeps the table's default.
+    EXPECT_TRUE(request->FindFieldByName(std::string(p.name))->has_presence()) << p.name;
   }
 }
 

@@ -9,7 +9,7 @@
 #include "core/io/mesh_reader.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "flatcut.pb.h"
-#include "server/codec/result_json.h"
+#include "document/result_json.h"
 
 namespace flatcut::proto {
 namespace {
@@ -41,10 +41,11 @@ flatcut::v1::Result through_json_text(const nlohmann::json& document) {
 }
 
 nlohmann::json result_document(const std::string& file, const std::string& units) {
-  FlattenJobOptions options;
-  options.flattening.max_iterations = 30;  // the documents' shape matters here, not their quality
-  const FlattenJobResult result = run_flatten_job(read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/" + file), options);
-  return flatten_result_json(result, options, units);
+  document::JobSettings settings;
+  settings.options.flattening.max_iterations = 30;  // the documents' shape matters here, not their quality
+  settings.units = units;
+  const FlattenJobResult result = run_flatten_job(read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/" + file), settings.options);
+  return flatten_result_json(result, settings);
 }
 
 void expect_same_message(const nlohmann::json& document) {

@@ -1,4 +1,4 @@
-#include "server/codec/report_json.h"
+#include "document/report_json.h"
 
 namespace flatcut {
 namespace {
@@ -60,7 +60,7 @@ nlohmann::json input_summary_json(const IntakeResult& intake) {
 }
 
 nlohmann::json error_json(const Error& error) {
-  nlohmann::json out = {{"code", error.code()}, {"detail", error.what()}};
+  nlohmann::json out = {{"code", to_string(error.code())}, {"detail", error.what()}};
   const Location& where = error.where();
   if (where.line) out["line"] = *where.line;
   if (where.byte_offset) out["byte_offset"] = *where.byte_offset;

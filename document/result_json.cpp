@@ -1,30 +1,44 @@
-#include "server/codec/result_json.h"
+#include "document/result_json.h"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "server/codec/report_json.h"
+#include "document/job_parameters.h"
+#include "document/report_json.h"
 
 namespace flatcut {
 
-nlohmann::json cut_result_json(const CutJobResult& result, const CutJobOptions& options) {
+namespace {
+
+// Every parameter of the table that the job reads, as the job ran with it, then the fixed settings
+// that no parameter sets.
+nlohmann::json params_json(const document::JobSettings& settings, bool flatten) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const document::Parameter& parameter : document::job_parameters()) {
+    if (parameter.scope != document::ParameterScope::flatten || flatten) params[parameter.name] = parameter.read(settings);
+  }
+  const CutJobOptions& cut = settings.options.cut;
+  params["mode"] = cut.intake.mode == IntakeMode::strict ? "strict" : "repair";
+  params["zero_area_tolerance"] = cut.intake.zero_area_tolerance;
+  params["flat_deficit_tolerance"] = cut.curvature.flat_deficit_tolerance;
+  params["max_bytes"] = cut.intake.limits.max_bytes;
+  params["max_vertices"] = cut.intake.limits.max_vertices;
+  params["max_faces"] = cut.intake.limits.max_faces;
+  params["max_face_vertices"] = cut.intake.limits.max_face_vertices;
+  if (flatten) {
+    params["hinge_springs"] = settings.options.flattening.hinge_springs;
+    params["relative_tolerance"] = settings.options.flattening.relative_tolerance;
+  }
+  return params;
+}
+
+nlohmann::json cut_document(const CutJobResult& result, const document::JobSettings& settings, bool flatten) {
   const std::vector<std::uint32_t>& source = result.intake.mesh.source_vertex;
   const MeshGraph& graph = result.graph;
 
   nlohmann::json input = input_summary_json(result.intake);
-
-  nlohmann::json params = {
-      {"mode", options.intake.mode == IntakeMode::strict ? "strict" : "repair"},
-      {"epsilon_ratio", options.cut.epsilon_ratio},
-      {"epsilon", options.cut.epsilon ? nlohmann::json(*options.cut.epsilon) : nlohmann::json(nullptr)},
-      {"map", to_string(options.cut.map)},
-      {"zero_area_tolerance", options.intake.zero_area_tolerance},
-      {"flat_deficit_tolerance", options.curvature.flat_deficit_tolerance},
-      {"max_bytes", options.intake.limits.max_bytes},
-      {"max_vertices", options.intake.limits.max_vertices},
-      {"max_faces", options.intake.limits.max_faces},
-      {"max_face_vertices", options.intake.limits.max_face_vertices}};
+  nlohmann::json params = params_json(settings, flatten);
 
   nlohmann::json candidates = nlohmann::json::array();
   for (std::uint32_t v : result.cut.candidates) candidates.push_back(source[v]);
@@ -71,25 +85,22 @@ nlohmann::json cut_result_json(const CutJobResult& result, const CutJobOptions& 
           {"seams", seams},               {"pattern", pattern}, {"timings_ms", timings}};
 }
 
-nlohmann::json flatten_result_json(const FlattenJobResult& result, const FlattenJobOptions& options,
-                                   const std::string& units) {
-  nlohmann::json document = cut_result_json(result.cut, options.cut);
-  document["params"]["strategy"] = to_string(options.strategy);
-  document["params"]["max_flip_cuts"] = options.max_flip_cuts;
-  document["params"]["round_iterations"] = options.round_iterations;
-  document["params"]["max_overlap_cuts"] = options.max_overlap_cuts;
-  document["params"]["hinge_springs"] = options.flattening.hinge_springs;
-  document["params"]["max_iterations"] = options.flattening.max_iterations;
-  document["params"]["relative_tolerance"] = options.flattening.relative_tolerance;
-  document["params"]["units"] = units;
-  document["pattern"]["vertices"] = result.flattening.uv;
-  document["pattern"]["units"] = units;
+}  // namespace
+
+nlohmann::json cut_result_json(const CutJobResult& result, const document::JobSettings& settings) {
+  return cut_document(result, settings, false);
+}
+
+nlohmann::json flatten_result_json(const FlattenJobResult& result, const document::JobSettings& settings) {
+  nlohmann::json out = cut_document(result.cut, settings, true);
+  out["pattern"]["vertices"] = result.flattening.uv;
+  out["pattern"]["units"] = settings.units;
   const PatternMetrics& m = result.metrics;
   nlohmann::json seam_sides = nlohmann::json::array();
   for (const SeamSides& sides : m.seam_sides) {
     seam_sides.push_back({{"left", sides.left}, {"right", sides.right}, {"difference", sides.difference}});
   }
-  document["metrics"] = {{"area_distortion", m.area_distortion},
+  out["metrics"] = {{"area_distortion", m.area_distortion},
                          {"edge_length_distortion", m.edge_length_distortion},
                          {"max_edge_strain", m.max_edge_strain},
                          {"flipped_triangles", m.flipped_triangles},
@@ -105,18 +116,18 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const Flatten
     pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
                       {"iterations", piece.iterations}, {"converged", piece.converged}});
   }
-  document["flattening"] = {{"pieces", pieces},
+  out["flattening"] = {{"pieces", pieces},
                             {"flip_cuts", result.flip_cuts},
                             {"injective_pass", result.injective_pass},
                             {"overlap_cuts", result.overlap_cuts}};
-  document["timings_ms"]["flatten"] = result.flatten_ms;
+  out["timings_ms"]["flatten"] = result.flatten_ms;
   const FlattenTimings& parts = result.flatten_timings;
-  document["timings_ms"]["flatten_rounds"] = parts.rounds;
-  document["timings_ms"]["final_pass"] = parts.final_pass;
-  document["timings_ms"]["overlap_splits"] = parts.overlap_splits;
-  document["timings_ms"]["layout"] = parts.layout;
-  document["timings_ms"]["total"] = result.cut.timings.total;
-  return document;
+  out["timings_ms"]["flatten_rounds"] = parts.rounds;
+  out["timings_ms"]["final_pass"] = parts.final_pass;
+  out["timings_ms"]["overlap_splits"] = parts.overlap_splits;
+  out["timings_ms"]["layout"] = parts.layout;
+  out["timings_ms"]["total"] = result.cut.timings.total;
+  return out;
 }
 
 }  // namespace flatcut

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-namespace flatcut::codec {
+namespace flatcut::jobs {
 
 // Appends the low `digits` hex digits of `value`, most significant first (zero-padded).
 inline void append_hex(std::string& out, std::uint64_t value, int digits) {
@@ -12,4 +12,4 @@ inline void append_hex(std::string& out, std::uint64_t value, int digits) {
   for (int shift = 4 * (digits - 1); shift >= 0; shift -= 4) out += alphabet[(value >> shift) & 15];
 }
 
-}  // namespace flatcut::codec
+}  // namespace flatcut::jobs

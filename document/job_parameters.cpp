@@ -1,0 +1,264 @@
+#include "document/job_parameters.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+
+namespace flatcut::document {
+namespace {
+
+using json = nlohmann::json;
+
+constexpr std::array<std::string_view, 3> strategy_choices{"curvature", "flips", "auto"};
+constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
+
+// Iteration counts and cut budgets: past these a job would run for hours, never better.
+constexpr double max_steps = 100000;
+constexpr double max_cut_budget = 1024;
+
+const std::array<Parameter, 12> table{{
+    {.name = "strict",
+     .type = ParameterType::boolean,
+     .scope = ParameterScope::intake,
+     .help = "Refuse any mesh defect (422) instead of repairing it.",
+     .read = [](const JobSettings& s) -> json { return s.options.cut.intake.mode == IntakeMode::strict; },
+     .write = [](JobSettings& s, const json& v) {
+       s.options.cut.intake.mode = v.get<bool>() ? IntakeMode::strict : IntakeMode::repair;
+     }},
+    {.name = "epsilon_ratio",
+     .type = ParameterType::number,
+     .scope = ParameterScope::cut,
+     .help = "Cut through the vertices whose curvature (eq. 2) exceeds this share of the largest: kappa > "
+             "epsilon_ratio * kappa_max.",
+     .minimum = 0.0,
+     .maximum = 1.0,
+     .exclusive_minimum = true,
+     .read = [](const JobSettings& s) -> json { return s.options.cut.cut.epsilon_ratio; },
+     .write = [](JobSettings& s, const json& v) { s.options.cut.cut.epsilon_ratio = v.get<double>(); }},
+    {.name = "epsilon",
+     .type = ParameterType::number,
+     .scope = ParameterScope::cut,
+     .help = "An absolute curvature threshold that replaces epsilon_ratio.",
+     .unit = "1/length^2",
+     .minimum = 0.0,
+     .exclusive_minimum = true,
+     .read = [](const JobSettings& s) -> json {
+       return s.options.cut.cut.epsilon ? json(*s.options.cut.cut.epsilon) : json(nullptr);
+     },
+     .write = [](JobSettings& s, const json& v) { s.options.cut.cut.epsilon = v.get<double>(); }},
+    {.name = "map",
+     .type = ParameterType::string,
+     .scope = ParameterScope::cut,
+     .help = "The boundary distance map that orders the cuts and guides their paths: adaptive (the "
+             "paper's), basic, or exact (Dijkstra).",
+     .choices = map_choices,
+     .read = [](const JobSettings& s) -> json { return to_string(s.options.cut.cut.map); },
+     .write = [](JobSettings& s, const json& v) {
+       s.options.cut.cut.map = *parse_distance_map_method(v.get<std::string>());
+     }},
+    {.name = "strategy",
+     .type = ParameterType::string,
+     .scope = ParameterScope::flatten,
+     .help = "curvature: cuts through high-curvature vertices only (section 4.2); flips: disk cuts, then "
+             "cuts from flipped triangles (4.4); auto: both, but no curvature cuts where curvature is "
+             "spread evenly (more than a tenth of the interior vertices, and more than 32, are candidates; "
+             "the result's curvature.spread).",
+     .choices = strategy_choices,
+     .read = [](const JobSettings& s) -> json { return to_string(s.options.strategy); },
+     .write = [](JobSettings& s, const json& v) { s.options.strategy = *parse_cut_strategy(v.get<std::string>()); }},
+    {.name = "max_flip_cuts",
+     .type = ParameterType::integer,
+     .scope = ParameterScope::flatten,
+     .help = "Cuts from flipped triangles added at most (strategies flips and auto).",
+     .minimum = 0.0,
+     .maximum = max_cut_budget,
+     .read = [](const JobSettings& s) -> json { return s.options.max_flip_cuts; },
+     .write = [](JobSettings& s, const json& v) { s.options.max_flip_cuts = v.get<int>(); }},
+    {.name = "unfold_iterations",
+     .type = ParameterType::integer,
+     .scope = ParameterScope::flatten,
+     .help = "As-rigid-as-possible steps between the placement and the spring relaxation.",
+     .minimum = 0.0,
+     .maximum = max_steps,
+     .read = [](const JobSettings& s) -> json { return s.options.flattening.unfold_iterations; },
+     .write = [](JobSettings& s, const json& v) { s.options.flattening.unfold_iterations = v.get<int>(); }},
+    {.name = "max_iterations",
+     .type = ParameterType::integer,
+     .scope = ParameterScope::flatten,
+     .help = "Local-global steps of the final spring relaxation (eq. 4).",
+     .minimum = 0.0,
+     .maximum = max_steps,
+     .read = [](const JobSettings& s) -> json { return s.options.flattening.max_iterations; },
+     .write = [](JobSettings& s, const json& v) { s.options.flattening.max_iterations = v.get<int>(); }},
+    {.name = "round_iterations",
+     .type = ParameterType::integer,
+     .scope = ParameterScope::flatten,
+     .help = "Spring steps of each flip-cut round's flattening; the final pattern is relaxed by up to "
+             "max_iterations more.",
+     .minimum = 0.0,
+     .maximum = max_steps,
+     .read = [](const JobSettings& s) -> json { return s.options.round_iterations; },
+     .write = [](JobSettings& s, const json& v) { s.options.round_iterations = v.get<int>(); }},
+    {.name = "max_overlap_cuts",
+     .type = ParameterType::integer,
+     .scope = ParameterScope::flatten,
+     .help = "Pieces split where their pattern overlaps itself, at most; 0 keeps the overlaps.",
+     .minimum = 0.0,
+     .maximum = max_cut_budget,
+     .read = [](const JobSettings& s) -> json { return s.options.max_overlap_cuts; },
+     .write = [](JobSettings& s, const json& v) { s.options.max_overlap_cuts = v.get<int>(); }},
+    {.name = "injective_fallback",
+     .type = ParameterType::boolean,
+     .scope = ParameterScope::flatten,
+     .help = "Remove the flips that flip cuts could not clear (untangled in place, or Tutte's embedding "
+             "relaxed without flipping) instead of keeping them.",
+     .read = [](const JobSettings& s) -> json { return s.options.injective_fallback; },
+     .write = [](JobSettings& s, const json& v) { s.options.injective_fallback = v.get<bool>(); }},
+    {.name = "units",
+     .type = ParameterType::string,
+     .scope = ParameterScope::flatten,
+     .help = "The unit of the mesh's coordinates, carried into the result and the pattern files (mm, cm, m, in).",
+     .max_length = 16,
+     .read = [](const JobSettings& s) -> json { return s.units; },
+     .write = [](JobSettings& s, const json& v) { s.units = v.get<std::string>(); }},
+}};
+
+std::string number_text(double value) {
+  if (value == std::floor(value) && std::abs(value) < 1e15) return std::to_string(static_cast<long long>(value));
+  json text = value;
+  return text.dump();
+}
+
+std::string choice_list(std::span<const std::string_view> choices) {
+  std::string out;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) out += i + 1 == choices.size() ? " or " : ", ";
+    out += choices[i];
+  }
+  return out;
+}
+
+[[noreturn]] void wrong_type(const Parameter& p) {
+  throw ParameterError(ErrorCode::invalid_parameter_type, std::string(p.name),
+                       "parameter '" + std::string(p.name) + "' must be " + allowed_values(p));
+}
+
+[[noreturn]] void out_of_range(const Parameter& p) {
+  throw ParameterError(ErrorCode::invalid_parameter, std::string(p.name),
+                       "parameter '" + std::string(p.name) + "' must be " + allowed_values(p));
+}
+
+bool printable_word(const std::string& text, std::size_t max_length) {
+  return !text.empty() && text.size() <= max_length &&
+         std::all_of(text.begin(), text.end(), [](char c) { return c > ' ' && c < 127; });
+}
+
+}  // namespace
+
+std::span<const Parameter> job_parameters() { return table; }
+
+const Parameter* find_parameter(std::string_view name) {
+  const auto found = std::find_if(table.begin(), table.end(), [name](const Parameter& p) { return p.name == name; });
+  return found == table.end() ? nullptr : &*found;
+}
+
+json default_value(const Parameter& parameter) { return parameter.read(JobSettings{}); }
+
+std::string flag_of(const Parameter& parameter) {
+  std::string flag = "--" + std::string(parameter.name);
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
+
+std::string allowed_values(const Parameter& p) {
+  switch (p.type) {
+    case ParameterType::boolean: return "true or false";
+    case ParameterType::string:
+      if (!p.choices.empty()) return choice_list(p.choices);
+      return "1 to " + std::to_string(p.max_length) + " printable ASCII characters without spaces";
+    case ParameterType::integer:
+    case ParameterType::number: {
+      std::string out = p.type == ParameterType::integer ? "a whole number" : "a finite number";
+      if (p.minimum && p.maximum) {
+        out += p.exclusive_minimum ? " over " + number_text(*p.minimum) + ", up to " + number_text(*p.maximum)
+                                   : " from " + number_text(*p.minimum) + " to " + number_text(*p.maximum);
+      } else if (p.minimum) {
+        out += (p.exclusive_minimum ? " over " : " of at least ") + number_text(*p.minimum);
+      }
+      return out;
+    }
+  }
+  return {};
+}
+
+void apply_parameter(JobSettings& settings, const Parameter& p, const json& value) {
+  switch (p.type) {
+    case ParameterType::boolean:
+      if (!value.is_boolean()) wrong_type(p);
+      break;
+    case ParameterType::string:
+      if (!value.is_string()) wrong_type(p);
+      if (!p.choices.empty()) {
+        if (std::find(p.choices.begin(), p.choices.end(), value.get<std::string>()) == p.choices.end()) out_of_range(p);
+      } else if (!printable_word(value.get<std::string>(), p.max_length)) {
+        out_of_range(p);
+      }
+      break;
+    case ParameterType::integer: {
+      if (!value.is_number_integer()) wrong_type(p);
+      // Signed and unsigned storage both: compare without wrapping.
+      const double number = value.is_number_unsigned() ? static_cast<double>(value.get<std::uint64_t>())
+                                                       : static_cast<double>(value.get<std::int64_t>());
+      if ((p.minimum && number < *p.minimum) || (p.maximum && number > *p.maximum)) out_of_range(p);
+      break;
+    }
+    case ParameterType::number: {
+      if (!value.is_number()) wrong_type(p);
+      const double number = value.get<double>();
+      if (!std::isfinite(number)) wrong_type(p);
+      const bool below = p.minimum && (p.exclusive_minimum ? number <= *p.minimum : number < *p.minimum);
+      if (below || (p.maximum && number > *p.maximum)) out_of_range(p);
+      break;
+    }
+  }
+  p.write(settings, value);
+}
+
+void apply_parameters(JobSettings& settings, const json& params) {
+  if (!params.is_object()) throw Error(ErrorCode::invalid_envelope, "'params' must be a JSON object");
+  for (const auto& [name, value] : params.items()) {
+    const Parameter* parameter = find_parameter(name);
+    if (parameter == nullptr) {
+      throw ParameterError(ErrorCode::unknown_parameter, name, "unknown parameter '" + name + "'");
+    }
+    apply_parameter(settings, *parameter, value);
+  }
+}
+
+json parse_parameter_text(const Parameter& p, std::string_view text) {
+  const char* const begin = text.data();
+  const char* const end = text.data() + text.size();
+  switch (p.type) {
+    case ParameterType::string: return std::string(text);
+    case ParameterType::boolean:
+      if (text == "true" || text == "1") return true;
+      if (text == "false" || text == "0") return false;
+      break;
+    case ParameterType::integer: {
+      std::int64_t parsed = 0;
+      const auto [stop, error] = std::from_chars(begin, end, parsed);
+      if (error == std::errc() && stop == end) return parsed;
+      break;
+    }
+    case ParameterType::number: {
+      double parsed = 0;
+      const auto [stop, error] = std::from_chars(begin, end, parsed);
+      if (error == std::errc() && stop == end && std::isfinite(parsed)) return parsed;
+      break;
+    }
+  }
+  wrong_type(p);
+}
+
+}  // namespace flatcut::document

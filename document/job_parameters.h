@@ -1,0 +1,78 @@
+// The job parameters: the one table of every setting a user can give a cut or flatten job, with its
+// type, default, range and help. The CLI's flags and --help, the service's JSON, query and protobuf
+// validation, and the result document read it; tests check openapi.json, flatcut.proto and
+// flatcut.d.ts against it. Defaults are not written here: each is read from the core's options structs,
+// default-constructed, so the two cannot disagree.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/errors.h"
+#include "core/pipeline/flatten_pipeline.h"
+
+namespace flatcut::document {
+
+// A job's settings as the parameters set them.
+struct JobSettings {
+  FlattenJobOptions options;
+  std::string units = "mm";  // the unit of the mesh's coordinates, carried into the outputs
+};
+
+enum class ParameterType { string, integer, number, boolean };
+
+// Which jobs read a parameter: every command that reads a mesh, the cut and flatten jobs, or only flatten.
+enum class ParameterScope { intake, cut, flatten };
+
+struct Parameter {
+  std::string_view name;  // as in JSON, the query, protobuf and the result: "max_flip_cuts"
+  ParameterType type;
+  ParameterScope scope;
+  std::string_view help;  // one sentence for --help, the OpenAPI description and the docs
+  std::string_view unit{};  // of a number ("1/length^2"), empty where it has none
+  // Numbers and integers: the range, both ends included unless exclusive_minimum.
+  std::optional<double> minimum{}, maximum{};
+  bool exclusive_minimum = false;
+  // Strings: the choices (empty: any 1 to max_length printable ASCII characters but the space).
+  std::span<const std::string_view> choices{};
+  std::size_t max_length = 0;
+  // The value in `settings` (null where unset); the default is this of JobSettings{}.
+  nlohmann::json (*read)(const JobSettings& settings);
+  // Stores a value already checked against the type and range.
+  void (*write)(JobSettings& settings, const nlohmann::json& value);
+};
+
+// The table, in the order --help and the docs list it.
+std::span<const Parameter> job_parameters();
+const Parameter* find_parameter(std::string_view name);
+nlohmann::json default_value(const Parameter& parameter);
+// "--max-flip-cuts"; a boolean also has "--no-" + the rest.
+std::string flag_of(const Parameter& parameter);
+// The range or choices in words: "a whole number from 0 to 1024", "curvature, flips or auto".
+std::string allowed_values(const Parameter& parameter);
+
+// A parameter's value that is the wrong type or out of range; names the parameter.
+class ParameterError : public Error {
+ public:
+  ParameterError(ErrorCode code, std::string parameter, const std::string& message)
+      : Error(code, message), parameter_(std::move(parameter)) {}
+  const std::string& parameter() const noexcept { return parameter_; }
+
+ private:
+  std::string parameter_;
+};
+
+// Checks `value` against the parameter and stores it. Throws ParameterError: invalid_parameter_type
+// for the wrong JSON type, invalid_parameter for a value outside the range or choices.
+void apply_parameter(JobSettings& settings, const Parameter& parameter, const nlohmann::json& value);
+// Every member of a params object; an unknown name is unknown_parameter, a non-object invalid_envelope.
+void apply_parameters(JobSettings& settings, const nlohmann::json& params);
+// Text (a query value, a command-line argument) typed as the parameter wants it, for apply_parameter:
+// "12" for an integer, "true"/"false"/"1"/"0" for a boolean. Throws invalid_parameter_type.
+nlohmann::json parse_parameter_text(const Parameter& parameter, std::string_view text);
+
+}  // namespace flatcut::document

@@ -1,0 +1,167 @@
+// The job parameter table: its checks, and the other places that list the parameters (the OpenAPI
+// document, the JS client's types) held to it; job_request_test holds the protobuf messages to it.
+#include "document/job_parameters.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+
+namespace flatcut::document {
+namespace {
+
+using nlohmann::json;
+
+std::string source_file(const std::string& path) {
+  std::ifstream in(std::string(FLATCUT_SOURCE_DIR) + "/" + path);
+  EXPECT_TRUE(in) << path;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string type_name(ParameterType type) {
+  switch (type) {
+    case ParameterType::string: return "string";
+    case ParameterType::integer: return "integer";
+    case ParameterType::number: return "number";
+    case ParameterType::boolean: return "boolean";
+  }
+  return {};
+}
+
+// The OpenAPI schema of a parameter, as the table defines it.
+json openapi_schema(const Parameter& p) {
+  json schema = {{"type", type_name(p.type)}};
+  if (!p.choices.empty()) schema["enum"] = std::vector<std::string>(p.choices.begin(), p.choices.end());
+  if (p.max_length > 0) {
+    schema["minLength"] = 1;
+    schema["maxLength"] = p.max_length;
+    schema["pattern"] = "^[!-~]+$";
+  }
+  if (p.minimum) schema["minimum"] = p.type == ParameterType::integer ? json(static_cast<int>(*p.minimum)) : json(*p.minimum);
+  if (p.maximum) schema["maximum"] = p.type == ParameterType::integer ? json(static_cast<int>(*p.maximum)) : json(*p.maximum);
+  if (p.exclusive_minimum) schema["exclusiveMinimum"] = true;
+  const json fallback = default_value(p);
+  if (!fallback.is_null()) schema["default"] = fallback;
+  std::string description(p.help);
+  if (!p.unit.empty()) description += " Unit: " + std::string(p.unit) + ".";
+  schema["description"] = description;
+  return schema;
+}
+
+TEST(JobParameters, NamesAreUniqueAndFlagsFollowThem) {
+  std::set<std::string_view> names;
+  for (const Parameter& p : job_parameters()) {
+    EXPECT_TRUE(names.insert(p.name).second) << p.name;
+    EXPECT_EQ(find_parameter(p.name), &p);
+    EXPECT_FALSE(p.help.empty()) << p.name;
+  }
+  EXPECT_EQ(flag_of(*find_parameter("max_flip_cuts")), "--max-flip-cuts");
+  EXPECT_EQ(find_parameter("colour"), nullptr);
+}
+
+TEST(JobParameters, DefaultsAreTheCoreOptionsDefaults) {
+  const FlattenJobOptions core;
+  EXPECT_EQ(default_value(*find_parameter("max_flip_cuts")), core.max_flip_cuts);
+  EXPECT_EQ(default_value(*find_parameter("strategy")), "auto");
+  EXPECT_EQ(default_value(*find_parameter("epsilon_ratio")), core.cut.cut.epsilon_ratio);
+  EXPECT_TRUE(default_value(*find_parameter("epsilon")).is_null());
+  EXPECT_EQ(default_value(*find_parameter("unfold_iterations")), core.flattening.unfold_iterations);
+  EXPECT_EQ(default_value(*find_parameter("units")), "mm");
+  // Every parameter reads back what it stored, its default included.
+  for (const Parameter& p : job_parameters()) {
+    JobSettings settings;
+    const json fallback = default_value(p);
+    if (fallback.is_null()) continue;
+    apply_parameter(settings, p, fallback);
+    EXPECT_EQ(p.read(settings), fallback) << p.name;
+  }
+}
+
+TEST(JobParameters, ValuesAreCheckedAgainstTypeAndRange) {
+  JobSettings settings;
+  const auto code_of = [&](std::string_view name, const json& value) {
+    try {
+      apply_parameter(settings, *find_parameter(name), value);
+    } catch (const ParameterError& error) {
+      EXPECT_EQ(error.parameter(), name);
+      return std::string(to_string(error.code()));
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(code_of("max_flip_cuts", 1024), "accepted");
+  EXPECT_EQ(settings.options.max_flip_cuts, 1024);
+  EXPECT_EQ(code_of("max_flip_cuts", 1025), "invalid-parameter");
+  EXPECT_EQ(code_of("max_flip_cuts", -1), "invalid-parameter");
+  EXPECT_EQ(code_of("max_flip_cuts", 18446744073709551615ull), "invalid-parameter");
+  EXPECT_EQ(code_of("max_flip_cuts", 2.5), "invalid-parameter-type");
+  EXPECT_EQ(code_of("max_flip_cuts", "3"), "invalid-parameter-type");
+  EXPECT_EQ(code_of("epsilon_ratio", 1.0), "accepted");
+  EXPECT_EQ(code_of("epsilon_ratio", 0.0), "invalid-parameter");  // the minimum is exclusive
+  EXPECT_EQ(code_of("epsilon_ratio", 1.0000001), "invalid-parameter");
+  EXPECT_EQ(code_of("epsilon", 1e-9), "accepted");
+  EXPECT_EQ(code_of("epsilon", -1.0), "invalid-parameter");
+  EXPECT_EQ(code_of("strategy", "flips"), "accepted");
+  EXPECT_EQ(settings.options.strategy, CutStrategy::flips);
+  EXPECT_EQ(code_of("strategy", "best"), "invalid-parameter");
+  EXPECT_EQ(code_of("units", "cm"), "accepted");
+  EXPECT_EQ(code_of("units", ""), "invalid-parameter");
+  EXPECT_EQ(code_of("units", "m m"), "invalid-parameter");
+  EXPECT_EQ(code_of("units", std::string(17, 'x')), "invalid-parameter");
+  EXPECT_EQ(code_of("strict", 1), "invalid-parameter-type");
+  EXPECT_THROW(apply_parameters(settings, json::array()), Error);
+  EXPECT_THROW(apply_parameters(settings, {{"colour", 1}}), ParameterError);
+}
+
+TEST(JobParameters, TextIsTypedAsTheParameterWantsIt) {
+  EXPECT_EQ(parse_parameter_text(*find_parameter("max_flip_cuts"), "12"), 12);
+  EXPECT_EQ(parse_parameter_text(*find_parameter("strict"), "1"), true);
+  EXPECT_EQ(parse_parameter_text(*find_parameter("strict"), "false"), false);
+  EXPECT_EQ(parse_parameter_text(*find_parameter("epsilon"), "0.25"), 0.25);
+  EXPECT_EQ(parse_parameter_text(*find_parameter("units"), "in"), "in");
+  EXPECT_THROW(parse_parameter_text(*find_parameter("max_flip_cuts"), "12x"), ParameterError);
+  EXPECT_THROW(parse_parameter_text(*find_parameter("epsilon"), "nan"), ParameterError);
+  EXPECT_THROW(parse_parameter_text(*find_parameter("epsilon"), "1e400"), ParameterError);
+  EXPECT_THROW(parse_parameter_text(*find_parameter("strict"), "yes"), ParameterError);
+}
+
+TEST(JobParameters, OpenApiParamsSchemaIsTheTable) {
+  const json openapi = json::parse(source_file("server/api/openapi.json"));
+  const json& properties = openapi.at("components").at("schemas").at("Params").at("properties");
+  EXPECT_EQ(properties.size(), job_parameters().size());
+  for (const Parameter& p : job_parameters()) {
+    ASSERT_TRUE(properties.contains(p.name)) << p.name << " is missing; it should read " << openapi_schema(p).dump();
+    EXPECT_EQ(properties.at(p.name), openapi_schema(p)) << p.name << " should read " << openapi_schema(p).dump();
+  }
+}
+
+TEST(JobParameters, TypeScriptParamsInterfaceIsTheTable) {
+  const std::string types = source_file("clients/js/flatcut.d.ts");
+  const std::smatch block = [&] {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(types, m, std::regex(R"(export interface Params \{([^}]*)\})")));
+    return m;
+  }();
+  const std::string body = block[1].str();
+  std::map<std::string, std::string> declared;
+  const std::regex member(R"((\w+)\?: ([^;]+);)");
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), member); it != std::sregex_iterator(); ++it) {
+    declared[(*it)[1].str()] = (*it)[2].str();
+  }
+  EXPECT_EQ(declared.size(), job_parameters().size());
+  for (const Parameter& p : job_parameters()) {
+    std::string expected = p.type == ParameterType::boolean ? "boolean" : p.type == ParameterType::string ? "string" : "number";
+    if (!p.choices.empty()) {
+      expected.clear();
+      for (std::string_view choice : p.choices) expected += (expected.empty() ? "\"" : " | \"") + std::string(choice) + "\"";
+    }
+    EXPECT_EQ(declared[std::string(p.name)], expected) << p.name;
+  }
+}
+
+}  // namespace
+}  // namespace flatcut::document
