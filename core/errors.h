@@ -32,13 +32,13 @@ enum class ErrorCode : std::uint8_t {
   internal_error,     // a fault of flatcut's own
   // The request's form (the service).
   malformed_json,
-  max_depth,          // JSON nested too deep
-  duplicate_key,      // a JSON object with the same key twice
+  max_depth,      // JSON nested too deep
+  duplicate_key,  // a JSON object with the same key twice
   malformed_protobuf,
   invalid_base64,
-  invalid_envelope,   // the body is not {"mesh": ..., "params": ...}
+  invalid_envelope,  // the body is not {"mesh": ..., "params": ...}
   unknown_field,
-  unexpected_query,   // query parameters beside a JSON or protobuf body
+  unexpected_query,  // query parameters beside a JSON or protobuf body
   unknown_parameter,
   invalid_parameter_type,
   invalid_parameter,  // a parameter's value outside its range or choices
@@ -56,24 +56,24 @@ enum class ErrorCode : std::uint8_t {
   truncated_body,  // the connection ended inside the body
   // Resources and the service's state.
   unauthorized,
-  not_found,       // no resource at the path
+  not_found,  // no resource at the path
   method_not_allowed,
   job_not_found,
   job_expired,
   job_not_finished,
-  job_finished,    // cancelling a job that has already ended
-  job_failed,      // asking for the result of a failed job
-  job_cancelled,   // asking for the result of a cancelled job
+  job_finished,   // cancelling a job that has already ended
+  job_failed,     // asking for the result of a failed job
+  job_cancelled,  // asking for the result of a cancelled job
   queue_full,
-  busy,            // every synchronous slot taken
+  busy,  // every synchronous slot taken
   shutting_down,
 };
 
 struct ErrorKind {
   ErrorCode code;
-  std::string_view name;  // the stable `code` of problem+json and of job errors, e.g. "parse-error"
-  int http_status;        // what the service answers with it
-  std::string_view title; // a short summary for people, the same for every occurrence
+  std::string_view name;   // the stable `code` of problem+json and of job errors, e.g. "parse-error"
+  int http_status;         // what the service answers with it
+  std::string_view title;  // a short summary for people, the same for every occurrence
 };
 
 // Every code, in the enum's order.
@@ -86,10 +86,10 @@ std::optional<ErrorCode> parse_error_code(std::string_view name);
 // Where in the user's input a problem sits. Every field is optional: a binary file has byte offsets but
 // no lines, in-memory arrays have neither.
 struct Location {
-  std::optional<std::uint64_t> line;         // 1-based line of a text file
-  std::optional<std::uint64_t> byte_offset;  // 0-based offset into the file
-  std::optional<std::uint64_t> face;         // the user's 0-based face number
-  std::optional<std::uint64_t> vertex;       // the user's 0-based vertex number
+  std::optional<std::uint64_t> line{};         // 1-based line of a text file
+  std::optional<std::uint64_t> byte_offset{};  // 0-based offset into the file
+  std::optional<std::uint64_t> face{};         // the user's 0-based face number
+  std::optional<std::uint64_t> vertex{};       // the user's 0-based vertex number
 };
 
 // The message is for people and names what is wrong and where.

@@ -11,6 +11,10 @@ add_library(flatcut_proto ${FLATCUT_PROTO_SOURCES})
 target_include_directories(flatcut_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(flatcut_proto PUBLIC protobuf::libprotobuf)
 
+# The protobuf forms of a job request and of the result document; only the service links them.
+add_library(flatcut_protobuf_codec proto/job_request_proto.cpp proto/result_proto.cpp)
+target_link_libraries(flatcut_protobuf_codec PUBLIC flatcut_core flatcut_proto nlohmann_json::nlohmann_json PRIVATE flatcut_warnings)
+
 # The OpenAPI document, compiled in; editing openapi.json reconfigures.
 file(READ api/openapi.json FLATCUT_OPENAPI)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS api/openapi.json)
@@ -31,11 +35,9 @@ add_library(flatcut_service
   jobs/file_job_store.cpp
   jobs/job.cpp
   jobs/job_service.cpp
-  jobs/json_log.cpp
-  proto/job_request_proto.cpp
-  proto/result_proto.cpp)
+  jobs/json_log.cpp)
 target_link_libraries(flatcut_service
-  PUBLIC flatcut_core flatcut_document flatcut_proto nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC flatcut_core flatcut_document flatcut_protobuf_codec nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto ZLIB::ZLIB flatcut_warnings)
 
 # cpprestsdk's stream classes are instantiated both in its library (no RTTI merged with ours) and in

@@ -165,7 +165,12 @@ ParsedJob parse_any_form(const jobs::JobInput& input, const ReadLimits& limits) 
   ParsedJob job;
   if (type == "application/x-protobuf") {
     if (!query.empty()) throw ApiError(ErrorCode::unexpected_query, "with a protobuf body, give the parameters in its params message");
-    const proto::DecodedJobRequest request = proto::decode_job_request(input.body, limits);
+    proto::DecodedJobRequest request;
+    try {
+      request = proto::decode_job_request(input.body, limits);
+    } catch (const Error& error) {
+      throw api_error(error);
+    }
     if (request.file_format) {
       job.soup = read_file(request.file_data, named_format(*request.file_format, "file.format"), limits);
     } else {

@@ -20,7 +20,8 @@ struct DecodedJobRequest {
   nlohmann::json params = nlohmann::json::object();  // the set parameters, named as in the JSON form
 };
 
-// Throws api::ApiError: 400 unparsable, 413 over the limits, 422 inconsistent arrays.
+// Throws flatcut::Error: malformed_protobuf, LimitError over the limits (as read_limits.h words
+// them), invalid_mesh or non_finite_coordinate for inconsistent arrays.
 DecodedJobRequest decode_job_request(std::string_view bytes, const ReadLimits& limits);
 
 }  // namespace flatcut::proto
