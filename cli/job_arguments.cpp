@@ -14,10 +14,14 @@ bool in_scope(const Parameter& parameter, document::ParameterScope scope) { retu
 
 const char* placeholder(const Parameter& parameter) {
   switch (parameter.type) {
-    case ParameterType::integer: return " N";
-    case ParameterType::number: return " X";
-    case ParameterType::string: return parameter.choices.empty() ? " TEXT" : " NAME";
-    case ParameterType::boolean: return "";
+    case ParameterType::integer:
+      return " N";
+    case ParameterType::number:
+      return " X";
+    case ParameterType::string:
+      return parameter.choices.empty() ? " TEXT" : " NAME";
+    case ParameterType::boolean:
+      return "";
   }
   return "";
 }
@@ -82,7 +86,8 @@ std::string parameter_flags_help(document::ParameterScope scope) {
     entry += entry.size() + 2 > column ? "\n" + std::string(column, ' ') : std::string(column - entry.size(), ' ');
     const nlohmann::json fallback = document::default_value(parameter);
     std::string text(parameter.help);
-    text += fallback.is_null() ? " Unset by default" : " Default " + (fallback.is_string() ? fallback.get<std::string>() : fallback.dump());
+    text += fallback.is_null() ? " Unset by default"
+                               : " Default " + (fallback.is_string() ? fallback.get<std::string>() : fallback.dump());
     if (parameter.type != ParameterType::boolean) text += "; " + document::allowed_values(parameter);
     out += entry;
     append_wrapped(out, text + ".", column);

@@ -23,9 +23,10 @@ const std::array<Parameter, 12> table{{
      .scope = ParameterScope::intake,
      .help = "Refuse any mesh defect (422) instead of repairing it.",
      .read = [](const JobSettings& s) -> json { return s.options.cut.intake.mode == IntakeMode::strict; },
-     .write = [](JobSettings& s, const json& v) {
-       s.options.cut.intake.mode = v.get<bool>() ? IntakeMode::strict : IntakeMode::repair;
-     }},
+     .write =
+         [](JobSettings& s, const json& v) {
+           s.options.cut.intake.mode = v.get<bool>() ? IntakeMode::strict : IntakeMode::repair;
+         }},
     {.name = "epsilon_ratio",
      .type = ParameterType::number,
      .scope = ParameterScope::cut,
@@ -54,9 +55,8 @@ const std::array<Parameter, 12> table{{
              "paper's), basic, or exact (Dijkstra).",
      .choices = map_choices,
      .read = [](const JobSettings& s) -> json { return to_string(s.options.cut.cut.map); },
-     .write = [](JobSettings& s, const json& v) {
-       s.options.cut.cut.map = *parse_distance_map_method(v.get<std::string>());
-     }},
+     .write = [](JobSettings& s,
+                 const json& v) { s.options.cut.cut.map = *parse_distance_map_method(v.get<std::string>()); }},
     {.name = "strategy",
      .type = ParameterType::string,
      .scope = ParameterScope::flatten,
@@ -173,7 +173,8 @@ std::string flag_of(const Parameter& parameter) {
 
 std::string allowed_values(const Parameter& p) {
   switch (p.type) {
-    case ParameterType::boolean: return "true or false";
+    case ParameterType::boolean:
+      return "true or false";
     case ParameterType::string:
       if (!p.choices.empty()) return choice_list(p.choices);
       return "1 to " + std::to_string(p.max_length) + " printable ASCII characters without spaces";
@@ -240,7 +241,8 @@ json parse_parameter_text(const Parameter& p, std::string_view text) {
   const char* const begin = text.data();
   const char* const end = text.data() + text.size();
   switch (p.type) {
-    case ParameterType::string: return std::string(text);
+    case ParameterType::string:
+      return std::string(text);
     case ParameterType::boolean:
       if (text == "true" || text == "1") return true;
       if (text == "false" || text == "0") return false;

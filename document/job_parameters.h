@@ -32,7 +32,7 @@ struct Parameter {
   std::string_view name;  // as in JSON, the query, protobuf and the result: "max_flip_cuts"
   ParameterType type;
   ParameterScope scope;
-  std::string_view help;  // one sentence for --help, the OpenAPI description and the docs
+  std::string_view help;    // one sentence for --help, the OpenAPI description and the docs
   std::string_view unit{};  // of a number ("1/length^2"), empty where it has none
   // Numbers and integers: the range, both ends included unless exclusive_minimum.
   std::optional<double> minimum{}, maximum{};

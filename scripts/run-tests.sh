@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Every test flatcut has: the GoogleTest suites in a Release build and again under ASan + UBSan, then
-# each reader's libFuzzer target for FLATCUT_FUZZ_SECONDS (default 60) per reader. Exits non-zero on any
-# failure. Expects the packages of scripts/install-deps.sh.
+# Every test flatcut has: the GoogleTest suites in a Release build and again under ASan + UBSan, the
+# command-line tool built alone with the service's packages out of reach, then each reader's libFuzzer
+# target for FLATCUT_FUZZ_SECONDS (default 60) per reader. Exits non-zero on any failure. Expects the
+# packages of scripts/install-deps.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +16,11 @@ cmake --preset asan
 cmake --build --preset asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions="$PWD/tests/sanitizer/lsan.supp" ctest --preset asan -j2
+
+echo "== The command-line tool alone (no cpprestsdk, Protobuf, OpenSSL or zlib)"
+cmake --preset cli
+cmake --build --preset cli
+ctest --preset cli
 
 echo "== Fuzzing the readers"
 bash tests/fuzz/run.sh "${FLATCUT_FUZZ_SECONDS:-60}"

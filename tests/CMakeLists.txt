@@ -3,66 +3,65 @@ include(GoogleTest)
 
 # Real meshes of the team's set live beside the checkout; tests over them skip where it is absent.
 set(FLATCUT_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "The developer mesh set")
+# Each test's limit: a guard against hangs (sanitized builds run several times slower), not a timing.
+set(FLATCUT_TEST_TIMEOUT 600 CACHE STRING "Seconds any one test may run")
 
-function(flatcut_test name)
-  add_executable(${name} unit/${name}.cpp)
-  target_link_libraries(${name} PRIVATE flatcut_core flatcut_document flatcut_service GTest::gtest_main GTest::gmock flatcut_warnings)
+# A GoogleTest suite from tests/GROUP/NAME.cpp, linked with LIBRARIES and labelled GROUP, so that
+# `ctest -L GROUP` (and the presets) run one group: core, document, cli, service, clients, deploy.
+function(flatcut_test group name)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "LIBRARIES")
+  add_executable(${name} ${group}/${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main GTest::gmock flatcut_warnings)
   target_compile_definitions(${name} PRIVATE
     FLATCUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     FLATCUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}"
-    FLATCUT_CLI="$<TARGET_FILE:flatcut>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${group} TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 endfunction()
 
-flatcut_test(errors_test)
-flatcut_test(job_parameters_test)
-flatcut_test(text_scanner_test)
-flatcut_test(obj_reader_test)
-flatcut_test(off_reader_test)
-flatcut_test(ply_reader_test)
-flatcut_test(stl_reader_test)
-flatcut_test(mesh_reader_test)
-flatcut_test(intake_test)
-flatcut_test(real_meshes_test)
-flatcut_test(gaussian_curvature_test)
-flatcut_test(distance_map_test)
-flatcut_test(seam_path_test)
-flatcut_test(cut_graph_test)
-flatcut_test(open_along_seams_test)
-flatcut_test(cut_pipeline_test)
-flatcut_test(planar_solver_test)
-flatcut_test(anderson_acceleration_test)
-flatcut_test(nested_dissection_test)
-flatcut_test(spring_flattening_test)
-flatcut_test(symmetric_dirichlet_test)
-flatcut_test(foldover_untangling_test)
-flatcut_test(flatten_pipeline_test)
-flatcut_test(pattern_metrics_test)
-flatcut_test(grid_pairs_test)
-flatcut_test(huge_pages_test)
-flatcut_test(pattern_overlaps_test)
-flatcut_test(overlap_split_test)
-flatcut_test(pattern_files_test)
-flatcut_test(cli_info_test)
-flatcut_test(cli_cut_test)
-flatcut_test(cli_flatten_test)
-flatcut_test(array_envelope_test)
-flatcut_test(job_request_test)
-flatcut_test(result_proto_test)
-flatcut_test(file_job_store_test)
+# The core library alone: readers, intake, cutting, flattening, numerics, pattern files.
+foreach(name
+    errors_test text_scanner_test obj_reader_test off_reader_test ply_reader_test stl_reader_test
+    mesh_reader_test intake_test real_meshes_test gaussian_curvature_test distance_map_test seam_path_test
+    cut_graph_test open_along_seams_test cut_pipeline_test planar_solver_test anderson_acceleration_test
+    nested_dissection_test spring_flattening_test symmetric_dirichlet_test foldover_untangling_test
+    flatten_pipeline_test pattern_metrics_test grid_pairs_test huge_pages_test pattern_overlaps_test
+    overlap_split_test pattern_files_test)
+  flatcut_test(core ${name} LIBRARIES flatcut_core)
+endforeach()
 
-# Integration tests of the real flatcutd, driven over loopback HTTP.
+# The parameter table and the result document.
+flatcut_test(document job_parameters_test LIBRARIES flatcut_document)
+
+# The command-line tool, run as a user runs it.
+foreach(name cli_info_test cli_cut_test cli_flatten_test)
+  flatcut_test(cli ${name} LIBRARIES flatcut_document)
+  target_compile_definitions(${name} PRIVATE FLATCUT_CLI="$<TARGET_FILE:flatcut>")
+  add_dependencies(${name} flatcut)
+endforeach()
+
+if(FLATCUT_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(NOT FLATCUT_SERVICE)
+  return()
+endif()
+
+# The service: request parsing, the protobuf codec, the job store, and the real flatcutd over loopback.
+foreach(name array_envelope_test job_request_test result_proto_test file_job_store_test)
+  flatcut_test(service ${name} LIBRARIES flatcut_service)
+endforeach()
 find_package(cpprestsdk REQUIRED)
 find_package(OpenSSL REQUIRED)
-flatcut_test(flatcutd_test)
-target_link_libraries(flatcutd_test PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto)
+flatcut_test(service flatcutd_test LIBRARIES flatcut_service cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(flatcutd_test PRIVATE FLATCUT_DAEMON="$<TARGET_FILE:flatcutd>")
 add_dependencies(flatcutd_test flatcutd)
 if(FLATCUT_SANITIZE)
   target_compile_options(flatcutd_test PRIVATE -fno-sanitize=vptr)  # cpprestsdk, as in server/CMakeLists.txt
 endif()
-# The clients, the curl scripts and the deployment files, each against a real flatcutd on loopback.
+
+# The clients and the curl scripts against a real flatcutd on loopback, and the deployment files.
 # Debian's python3 (ezdxf and yaml come from Debian packages); node for the JS client.
 find_program(FLATCUT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 find_program(FLATCUT_NODE NAMES node nodejs REQUIRED)
@@ -76,8 +75,6 @@ add_test(NAME js_client_without_global_crypto COMMAND ${with_server} ${FLATCUT_N
 set_tests_properties(js_client_without_global_crypto PROPERTIES
   ENVIRONMENT "NODE_OPTIONS=--import ${CMAKE_CURRENT_SOURCE_DIR}/clients/without_global_crypto.mjs")
 add_test(NAME curl_scripts COMMAND ${with_server} ${CMAKE_CURRENT_SOURCE_DIR}/clients/curl_scripts_test.sh)
-add_test(NAME compose_file COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/compose_file_test.py $<TARGET_FILE:flatcutd>)
-add_test(NAME nginx_proxy COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/nginx_proxy_test.py $<TARGET_FILE:flatcutd> ${FLATCUT_NGINX})
 # The served OpenAPI document against a standard validator (npm's @apidevtools/swagger-parser, pinned by
 # its lockfile and installed into the build tree by the fixture).
 find_program(FLATCUT_NPM NAMES npm REQUIRED)
@@ -89,13 +86,9 @@ add_test(NAME openapi_validator_install COMMAND ${FLATCUT_NPM} ci --no-audit --n
 set_tests_properties(openapi_validator_install PROPERTIES FIXTURES_SETUP openapi_validator)
 add_test(NAME openapi_document COMMAND ${with_server} ${FLATCUT_NODE} ${openapi_check}/validate_served.mjs)
 set_tests_properties(openapi_document PROPERTIES FIXTURES_REQUIRED openapi_validator)
-set_tests_properties(python_client js_client js_client_without_global_crypto curl_scripts nginx_proxy
-                     openapi_validator_install openapi_document PROPERTIES TIMEOUT 300)
+set_tests_properties(python_client js_client js_client_without_global_crypto curl_scripts
+                     openapi_validator_install openapi_document PROPERTIES LABELS clients TIMEOUT 300)
 
-add_dependencies(cli_info_test flatcut)
-add_dependencies(cli_cut_test flatcut)
-add_dependencies(cli_flatten_test flatcut)
-
-if(FLATCUT_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
-endif()
+add_test(NAME compose_file COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compose_file_test.py $<TARGET_FILE:flatcutd>)
+add_test(NAME nginx_proxy COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/nginx_proxy_test.py $<TARGET_FILE:flatcutd> ${FLATCUT_NGINX})
+set_tests_properties(compose_file nginx_proxy PROPERTIES LABELS deploy TIMEOUT 300)

@@ -9,6 +9,8 @@ target_link_libraries(flatten_benchmark PRIVATE flatcut_core benchmark::benchmar
 target_compile_definitions(flatten_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
 add_executable(solver_benchmark solver_benchmark.cpp)
 target_link_libraries(solver_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
-add_executable(render_benchmark render_benchmark.cpp)
-target_link_libraries(render_benchmark PRIVATE flatcut_service benchmark::benchmark flatcut_warnings)
-target_compile_definitions(render_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
+if(FLATCUT_SERVICE)  # it renders every result file as a worker does, protobuf included
+  add_executable(render_benchmark render_benchmark.cpp)
+  target_link_libraries(render_benchmark PRIVATE flatcut_service benchmark::benchmark flatcut_warnings)
+  target_compile_definitions(render_benchmark PRIVATE FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
+endif()

@@ -6,12 +6,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 
 namespace flatcut {
 namespace {
+
+// Lower-case words joined by single hyphens, as in "mesh-too-large".
+bool is_kebab_case(std::string_view name) {
+  if (name.empty() || name.front() == '-' || name.back() == '-' || name.find("--") != std::string_view::npos)
+    return false;
+  return std::all_of(name.begin(), name.end(),
+                     [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-'; });
+}
 
 TEST(ErrorCatalog, EveryCodeHasOneNameStatusAndTitle) {
   std::set<std::string_view> names;
@@ -20,7 +29,7 @@ TEST(ErrorCatalog, EveryCodeHasOneNameStatusAndTitle) {
     EXPECT_EQ(static_cast<std::size_t>(kind.code), i);
     EXPECT_EQ(&kind_of(kind.code), &kind);
     EXPECT_TRUE(names.insert(kind.name).second) << kind.name;
-    EXPECT_TRUE(std::regex_match(std::string(kind.name), std::regex("[a-z]+(-[a-z0-9]+)*"))) << kind.name;
+    EXPECT_TRUE(is_kebab_case(kind.name)) << kind.name;
     EXPECT_GE(kind.http_status, 400) << kind.name;
     EXPECT_LE(kind.http_status, 599) << kind.name;
     EXPECT_FALSE(kind.title.empty()) << kind.name;
@@ -33,7 +42,7 @@ TEST(ErrorCatalog, EveryCodeHasOneNameStatusAndTitle) {
 }
 
 TEST(ErrorCatalog, OpenApiListsEveryCodeAndNoOther) {
-  std::ifstream in(std::string(FLATCUT_SOURCE_DIR) + "/server/api/openapi.json");
+  std::ifstream in(std::filesystem::path(FLATCUT_SOURCE_DIR) / "server/api/openapi.json");
   const nlohmann::json openapi = nlohmann::json::parse(in);
   const auto& listed = openapi.at("components").at("schemas").at("Problem").at("properties").at("code").at("enum");
   std::set<std::string> documented(listed.begin(), listed.end());

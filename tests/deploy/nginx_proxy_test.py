@@ -21,7 +21,7 @@ import urllib.request
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(ROOT, "tests", "clients"))  # with_server
 sys.path.insert(0, os.path.join(ROOT, "clients", "python"))
 from with_server import free_port, start_daemon  # noqa: E402
 from flatcut_client import Client  # noqa: E402

@@ -9,7 +9,6 @@
 #include <set>
 #include <sstream>
 
-
 namespace flatcut::document {
 namespace {
 
@@ -25,10 +24,14 @@ std::string source_file(const std::string& path) {
 
 std::string type_name(ParameterType type) {
   switch (type) {
-    case ParameterType::string: return "string";
-    case ParameterType::integer: return "integer";
-    case ParameterType::number: return "number";
-    case ParameterType::boolean: return "boolean";
+    case ParameterType::string:
+      return "string";
+    case ParameterType::integer:
+      return "integer";
+    case ParameterType::number:
+      return "number";
+    case ParameterType::boolean:
+      return "boolean";
   }
   return {};
 }
@@ -42,8 +45,10 @@ json openapi_schema(const Parameter& p) {
     schema["maxLength"] = p.max_length;
     schema["pattern"] = "^[!-~]+$";
   }
-  if (p.minimum) schema["minimum"] = p.type == ParameterType::integer ? json(static_cast<int>(*p.minimum)) : json(*p.minimum);
-  if (p.maximum) schema["maximum"] = p.type == ParameterType::integer ? json(static_cast<int>(*p.maximum)) : json(*p.maximum);
+  if (p.minimum)
+    schema["minimum"] = p.type == ParameterType::integer ? json(static_cast<int>(*p.minimum)) : json(*p.minimum);
+  if (p.maximum)
+    schema["maximum"] = p.type == ParameterType::integer ? json(static_cast<int>(*p.maximum)) : json(*p.maximum);
   if (p.exclusive_minimum) schema["exclusiveMinimum"] = true;
   const json fallback = default_value(p);
   if (!fallback.is_null()) schema["default"] = fallback;
@@ -154,10 +159,13 @@ TEST(JobParameters, TypeScriptParamsInterfaceIsTheTable) {
   }
   EXPECT_EQ(declared.size(), job_parameters().size());
   for (const Parameter& p : job_parameters()) {
-    std::string expected = p.type == ParameterType::boolean ? "boolean" : p.type == ParameterType::string ? "string" : "number";
+    std::string expected = p.type == ParameterType::boolean  ? "boolean"
+                           : p.type == ParameterType::string ? "string"
+                                                             : "number";
     if (!p.choices.empty()) {
       expected.clear();
-      for (std::string_view choice : p.choices) expected += (expected.empty() ? "\"" : " | \"") + std::string(choice) + "\"";
+      for (std::string_view choice : p.choices)
+        expected += (expected.empty() ? "\"" : " | \"") + std::string(choice) + "\"";
     }
     EXPECT_EQ(declared[std::string(p.name)], expected) << p.name;
   }
