@@ -9,7 +9,7 @@
 #include "cli/job_arguments.h"
 #include "cli/mesh_arguments.h"
 #include "cli/result_output.h"
-#include "core/io/pattern_files.h"
+#include "core/export/pattern_files.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "document/result_json.h"
 

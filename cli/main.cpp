@@ -8,7 +8,7 @@
 #include "cli/flatten_command.h"
 #include "cli/info_command.h"
 #include "cli/mesh_arguments.h"
-#include "core/pipeline/heap_policy.h"
+#include "core/platform/heap_policy.h"
 
 namespace {
 

@@ -1,26 +1,22 @@
 # The geometry library: no networking, no JSON. Linked by the command-line tool, the server, the tests,
-# the benchmarks and the fuzzers.
+# the benchmarks and the fuzzers. Its folders: mesh (the mesh and its intake), io (the strict readers),
+# cut (curvature, distance maps, seams, opening), flatten (the flattening's steps), pattern (layout,
+# metrics, overlaps), numerics (solvers), export (pattern files), platform (memory tuning), pipeline
+# (the cut and flatten jobs end to end).
 add_library(flatcut_core
+  cut/cut_graph.cpp
+  cut/distance_map.cpp
+  cut/gaussian_curvature.cpp
+  cut/open_along_seams.cpp
+  cut/overlap_split.cpp
+  cut/seam_path.cpp
   errors.cpp
-  algorithms/anderson_acceleration.cpp
-  algorithms/cut_graph.cpp
-  algorithms/distance_map.cpp
-  algorithms/foldover_untangling.cpp
-  algorithms/gaussian_curvature.cpp
-  algorithms/huge_pages.cpp
-  algorithms/nested_dissection.cpp
-  algorithms/open_along_seams.cpp
-  algorithms/overlap_split.cpp
-  algorithms/pattern_layout.cpp
-  algorithms/pattern_metrics.cpp
-  algorithms/pattern_overlaps.cpp
-  algorithms/planar_solver.cpp
-  algorithms/seam_path.cpp
-  algorithms/spring_flattening.cpp
-  algorithms/symmetric_dirichlet.cpp
+  export/pattern_files.cpp
+  flatten/foldover_untangling.cpp
+  flatten/spring_flattening.cpp
+  flatten/symmetric_dirichlet.cpp
   io/mesh_reader.cpp
   io/obj_reader.cpp
-  io/pattern_files.cpp
   io/off_reader.cpp
   io/ply_reader.cpp
   io/read_limits.cpp
@@ -31,8 +27,15 @@ add_library(flatcut_core
   mesh/intake.cpp
   mesh/mesh_graph.cpp
   mesh/polygon_soup.cpp
+  numerics/anderson_acceleration.cpp
+  numerics/nested_dissection.cpp
+  numerics/planar_solver.cpp
+  pattern/pattern_layout.cpp
+  pattern/pattern_metrics.cpp
+  pattern/pattern_overlaps.cpp
   pipeline/cut_pipeline.cpp
   pipeline/flatten_pipeline.cpp
+  platform/huge_pages.cpp
 )
 target_include_directories(flatcut_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -2,9 +2,9 @@
 // service call this and only turn its result into their own formats.
 #pragma once
 
-#include "core/algorithms/cut_graph.h"
-#include "core/algorithms/gaussian_curvature.h"
-#include "core/algorithms/open_along_seams.h"
+#include "core/cut/cut_graph.h"
+#include "core/cut/gaussian_curvature.h"
+#include "core/cut/open_along_seams.h"
 #include "core/mesh/intake.h"
 #include "core/mesh/mesh_graph.h"
 

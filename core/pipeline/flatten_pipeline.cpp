@@ -4,7 +4,7 @@
 #include <chrono>
 #include <utility>
 
-#include "core/algorithms/overlap_split.h"
+#include "core/cut/overlap_split.h"
 
 namespace flatcut {
 

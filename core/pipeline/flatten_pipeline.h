@@ -5,9 +5,9 @@
 #include <optional>
 #include <string_view>
 
-#include "core/algorithms/pattern_layout.h"
-#include "core/algorithms/pattern_metrics.h"
-#include "core/algorithms/spring_flattening.h"
+#include "core/pattern/pattern_layout.h"
+#include "core/pattern/pattern_metrics.h"
+#include "core/flatten/spring_flattening.h"
 #include "core/pipeline/cut_pipeline.h"
 #include "core/pipeline/job_control.h"
 

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "core/io/pattern_files.h"
+#include "core/export/pattern_files.h"
 #include "document/result_json.h"
 #include "server/proto/result_proto.h"
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <thread>
 
-#include "core/pipeline/heap_policy.h"
+#include "core/platform/heap_policy.h"
 #include "server/api/api.h"
 #include "server/api/problem.h"
 #include "server/http/cpprest_listener.h"

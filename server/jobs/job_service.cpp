@@ -8,7 +8,7 @@
 #include <exception>
 #include <random>
 
-#include "core/pipeline/heap_policy.h"
+#include "core/platform/heap_policy.h"
 #include "server/jobs/hex.h"
 
 namespace flatcut::jobs {

@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
-#include "core/algorithms/cut_graph.h"
-#include "core/algorithms/distance_map.h"
-#include "core/algorithms/gaussian_curvature.h"
-#include "core/algorithms/open_along_seams.h"
+#include "core/cut/cut_graph.h"
+#include "core/cut/distance_map.h"
+#include "core/cut/gaussian_curvature.h"
+#include "core/cut/open_along_seams.h"
 #include "core/io/mesh_reader.h"
 #include "core/mesh/intake.h"
 #include "subdivide.h"

@@ -7,7 +7,7 @@
 
 #include "core/io/mesh_reader.h"
 #include "core/pipeline/flatten_pipeline.h"
-#include "core/pipeline/heap_policy.h"
+#include "core/platform/heap_policy.h"
 #include "subdivide.h"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "core/io/mesh_reader.h"
-#include "core/io/pattern_files.h"
+#include "core/export/pattern_files.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "document/result_json.h"
 #include "server/proto/result_proto.h"

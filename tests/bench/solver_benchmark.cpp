@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/algorithms/nested_dissection.h"
-#include "core/algorithms/planar_solver.h"
-#include "core/pipeline/heap_policy.h"
+#include "core/numerics/nested_dissection.h"
+#include "core/numerics/planar_solver.h"
+#include "core/platform/heap_policy.h"
 
 namespace {
 

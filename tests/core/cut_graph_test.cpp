@@ -1,4 +1,4 @@
-#include "core/algorithms/cut_graph.h"
+#include "core/cut/cut_graph.h"
 
 #include <gtest/gtest.h>
 

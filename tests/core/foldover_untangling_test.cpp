@@ -1,4 +1,4 @@
-#include "core/algorithms/foldover_untangling.h"
+#include "core/flatten/foldover_untangling.h"
 
 #include <gtest/gtest.h>
 

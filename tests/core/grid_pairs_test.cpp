@@ -1,4 +1,4 @@
-#include "core/algorithms/grid_pairs.h"
+#include "core/pattern/grid_pairs.h"
 
 #include <gtest/gtest.h>
 

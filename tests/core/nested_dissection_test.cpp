@@ -1,4 +1,4 @@
-#include "core/algorithms/nested_dissection.h"
+#include "core/numerics/nested_dissection.h"
 
 #include <gtest/gtest.h>
 

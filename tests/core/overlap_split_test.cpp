@@ -1,8 +1,8 @@
 // Splitting a piece that overlaps itself: a flat strip laid along a spiral of one and a half turns
 // (every triangle counter-clockwise) has its ends over its middle; the shortest split is one edge
 // across the strip, after which neither half overlaps itself in the same layout.
-#include "core/algorithms/overlap_split.h"
-#include "core/algorithms/pattern_overlaps.h"
+#include "core/cut/overlap_split.h"
+#include "core/pattern/pattern_overlaps.h"
 
 #include <gtest/gtest.h>
 

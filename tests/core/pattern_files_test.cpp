@@ -1,6 +1,6 @@
 // The pattern files, read back by real readers: rsvg-convert renders the SVG, ezdxf opens the DXF and
 // finds the outlines, the project's own intake reloads the OBJ with the same faces.
-#include "core/io/pattern_files.h"
+#include "core/export/pattern_files.h"
 
 #include <gtest/gtest.h>
 

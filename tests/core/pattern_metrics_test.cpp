@@ -1,13 +1,13 @@
 // Outline crossings and overlap share: a flat strip laid out straight has none; laid along a spiral of
 // one and a half turns, every triangle keeps its orientation but the strip's ends lie over its middle.
-#include "core/algorithms/pattern_metrics.h"
+#include "core/pattern/pattern_metrics.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "analytic_meshes.h"
-#include "core/algorithms/pattern_overlaps.h"
+#include "core/pattern/pattern_overlaps.h"
 #include "core/pipeline/cut_pipeline.h"
 
 namespace flatcut {

@@ -1,7 +1,7 @@
 // Faces of a pattern that overlap others of their piece, and the area they share: two triangles whose
 // intersection is known, touching faces that do not overlap, and the strip laid along a spiral, whose
 // ends lie over its middle.
-#include "core/algorithms/pattern_overlaps.h"
+#include "core/pattern/pattern_overlaps.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/algorithms/planar_solver.h"
+#include "core/numerics/planar_solver.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/algorithms/spring_flattening.h"
+#include "core/flatten/spring_flattening.h"
 
 #include <gtest/gtest.h>
 

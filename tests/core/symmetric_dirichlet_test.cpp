@@ -1,4 +1,4 @@
-#include "core/algorithms/symmetric_dirichlet.h"
+#include "core/flatten/symmetric_dirichlet.h"
 
 #include <gtest/gtest.h>
 

@@ -10,7 +10,7 @@
 #include <numbers>
 #include <tuple>
 
-#include "core/algorithms/cut_graph.h"
+#include "core/cut/cut_graph.h"
 #include "core/mesh/intake.h"
 #include "core/mesh/vector_math.h"
 #include "core/mesh/polygon_soup.h"

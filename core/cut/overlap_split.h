@@ -11,8 +11,8 @@
 #include <span>
 #include <vector>
 
-#include "core/algorithms/cut_graph.h"
-#include "core/algorithms/open_along_seams.h"
+#include "core/cut/cut_graph.h"
+#include "core/cut/open_along_seams.h"
 #include "core/mesh/mesh_graph.h"
 #include "core/mesh/vector_math.h"
 

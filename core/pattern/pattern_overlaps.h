@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/algorithms/open_along_seams.h"
+#include "core/cut/open_along_seams.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {

@@ -1,4 +1,4 @@
-#include "core/algorithms/spring_flattening.h"
+#include "core/flatten/spring_flattening.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,11 +7,11 @@
 #include <queue>
 #include <utility>
 
-#include "core/algorithms/anderson_acceleration.h"
-#include "core/algorithms/foldover_untangling.h"
-#include "core/algorithms/huge_pages.h"
-#include "core/algorithms/planar_solver.h"
-#include "core/algorithms/symmetric_dirichlet.h"
+#include "core/numerics/anderson_acceleration.h"
+#include "core/flatten/foldover_untangling.h"
+#include "core/platform/huge_pages.h"
+#include "core/numerics/planar_solver.h"
+#include "core/flatten/symmetric_dirichlet.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {

@@ -1,4 +1,4 @@
-#include "core/algorithms/gaussian_curvature.h"
+#include "core/cut/gaussian_curvature.h"
 
 #include <cmath>
 #include <numbers>

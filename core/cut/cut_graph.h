@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "core/algorithms/distance_map.h"
+#include "core/cut/distance_map.h"
 #include "core/mesh/mesh_graph.h"
 
 namespace flatcut {

@@ -1,4 +1,4 @@
-#include "core/algorithms/anderson_acceleration.h"
+#include "core/numerics/anderson_acceleration.h"
 
 #include <Eigen/Dense>
 

@@ -1,4 +1,4 @@
-#include "core/algorithms/pattern_layout.h"
+#include "core/pattern/pattern_layout.h"
 
 #include <algorithm>
 #include <cfloat>

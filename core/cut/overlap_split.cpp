@@ -1,4 +1,4 @@
-#include "core/algorithms/overlap_split.h"
+#include "core/cut/overlap_split.h"
 
 #include <algorithm>
 #include <limits>
@@ -7,7 +7,7 @@
 #include <tuple>
 #include <utility>
 
-#include "core/algorithms/pattern_overlaps.h"
+#include "core/pattern/pattern_overlaps.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {

@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-#include "core/algorithms/open_along_seams.h"
+#include "core/cut/open_along_seams.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {

@@ -1,4 +1,4 @@
-#include "core/algorithms/open_along_seams.h"
+#include "core/cut/open_along_seams.h"
 
 #include <numeric>
 #include <stdexcept>

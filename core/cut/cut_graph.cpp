@@ -1,4 +1,4 @@
-#include "core/algorithms/cut_graph.h"
+#include "core/cut/cut_graph.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <queue>
 #include <stdexcept>
 
-#include "core/algorithms/seam_path.h"
+#include "core/cut/seam_path.h"
 #include "core/mesh/union_find.h"
 
 namespace flatcut {

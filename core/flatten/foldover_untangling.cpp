@@ -1,11 +1,11 @@
-#include "core/algorithms/foldover_untangling.h"
+#include "core/flatten/foldover_untangling.h"
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
 
-#include "core/algorithms/face_frame.h"
+#include "core/flatten/face_frame.h"
 
 namespace flatcut {
 namespace {

@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "core/algorithms/huge_pages.h"
+#include "core/platform/huge_pages.h"
 
 namespace flatcut {
 

@@ -1,4 +1,4 @@
-#include "core/algorithms/huge_pages.h"
+#include "core/platform/huge_pages.h"
 
 #include <sys/mman.h>
 

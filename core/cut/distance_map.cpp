@@ -1,4 +1,4 @@
-#include "core/algorithms/distance_map.h"
+#include "core/cut/distance_map.h"
 
 #include <algorithm>
 #include <cmath>

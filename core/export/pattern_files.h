@@ -8,10 +8,10 @@
 #include <span>
 #include <string>
 
-#include "core/algorithms/cut_graph.h"
-#include "core/algorithms/open_along_seams.h"
-#include "core/algorithms/pattern_metrics.h"
-#include "core/algorithms/spring_flattening.h"
+#include "core/cut/cut_graph.h"
+#include "core/cut/open_along_seams.h"
+#include "core/pattern/pattern_metrics.h"
+#include "core/flatten/spring_flattening.h"
 #include "core/mesh/mesh_graph.h"
 
 namespace flatcut {

@@ -1,4 +1,4 @@
-#include "core/algorithms/nested_dissection.h"
+#include "core/numerics/nested_dissection.h"
 
 #include <algorithm>
 #include <utility>

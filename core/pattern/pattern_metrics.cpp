@@ -1,11 +1,11 @@
-#include "core/algorithms/pattern_metrics.h"
+#include "core/pattern/pattern_metrics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-#include "core/algorithms/grid_pairs.h"
-#include "core/algorithms/pattern_overlaps.h"
+#include "core/pattern/grid_pairs.h"
+#include "core/pattern/pattern_overlaps.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {

@@ -1,4 +1,4 @@
-#include "core/algorithms/seam_path.h"
+#include "core/cut/seam_path.h"
 
 #include <algorithm>
 #include <limits>

@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "core/algorithms/open_along_seams.h"
-#include "core/algorithms/spring_flattening.h"
+#include "core/cut/open_along_seams.h"
+#include "core/flatten/spring_flattening.h"
 
 namespace flatcut {
 

@@ -1,4 +1,4 @@
-#include "core/algorithms/symmetric_dirichlet.h"
+#include "core/flatten/symmetric_dirichlet.h"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/algorithms/face_frame.h"
+#include "core/flatten/face_frame.h"
 
 namespace flatcut {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/algorithms/planar_solver.h"
+#include "core/numerics/planar_solver.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
@@ -14,8 +14,8 @@
 #include <numeric>
 #include <utility>
 
-#include "core/algorithms/huge_pages.h"
-#include "core/algorithms/nested_dissection.h"
+#include "core/platform/huge_pages.h"
+#include "core/numerics/nested_dissection.h"
 
 namespace flatcut {
 namespace {

@@ -1,10 +1,10 @@
-#include "core/algorithms/pattern_overlaps.h"
+#include "core/pattern/pattern_overlaps.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "core/algorithms/grid_pairs.h"
+#include "core/pattern/grid_pairs.h"
 
 namespace flatcut {
 namespace {

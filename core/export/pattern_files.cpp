@@ -1,4 +1,4 @@
-#include "core/io/pattern_files.h"
+#include "core/export/pattern_files.h"
 
 #include <algorithm>
 #include <cfloat>
