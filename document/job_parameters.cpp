@@ -182,7 +182,7 @@ std::string allowed_values(const Parameter& p) {
     case ParameterType::number: {
       std::string out = p.type == ParameterType::integer ? "a whole number" : "a finite number";
       if (p.minimum && p.maximum) {
-        out += p.exclusive_minimum ? " over " + number_text(*p.minimum) + ", up to " + number_text(*p.maximum)
+        out += p.exclusive_minimum ? " over " + number_text(*p.minimum) + " and at most " + number_text(*p.maximum)
                                    : " from " + number_text(*p.minimum) + " to " + number_text(*p.maximum);
       } else if (p.minimum) {
         out += (p.exclusive_minimum ? " over " : " of at least ") + number_text(*p.minimum);

@@ -16,6 +16,7 @@ function(flatcut_test group name)
   target_compile_definitions(${name} PRIVATE
     FLATCUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     FLATCUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLATCUT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
     FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${group} TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 endfunction()

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 namespace flatcut {
@@ -49,6 +50,27 @@ TEST(ErrorCatalog, OpenApiListsEveryCodeAndNoOther) {
   std::set<std::string> catalog;
   for (const ErrorKind& kind : error_catalog()) catalog.emplace(kind.name);
   EXPECT_EQ(documented, catalog);
+}
+
+// docs/errors.md is the catalog; on a change the test writes the new text beside the build to copy.
+TEST(ErrorCatalog, DocsListTheCatalog) {
+  std::string expected =
+      "# Error codes\n\n"
+      "Generated from the error catalog (`core/errors.cpp`) by the test that checks this file\n"
+      "(`tests/core/errors_test.cpp`). The service answers each as `application/problem+json` with this\n"
+      "`code`, `status` and `title` and a `detail` that names what is wrong and where; a failed job's\n"
+      "`error.code` is one of them too. The CLI prints the detail and exits 3 for a bad mesh.\n\n"
+      "| code | HTTP status | title |\n"
+      "|---|---|---|\n";
+  for (const ErrorKind& kind : error_catalog()) {
+    expected += "| `" + std::string(kind.name) + "` | " + std::to_string(kind.http_status) + " | " + std::string(kind.title) + " |\n";
+  }
+  std::ifstream in(std::filesystem::path(FLATCUT_SOURCE_DIR) / "docs/errors.md");
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (written != expected) {
+    std::ofstream(std::filesystem::path(FLATCUT_BINARY_DIR) / "errors.md") << expected;
+    ADD_FAILURE() << "docs/errors.md is not the catalog; the catalog's text is in " << FLATCUT_BINARY_DIR << "/errors.md";
+  }
 }
 
 }  // namespace

@@ -171,5 +171,32 @@ TEST(JobParameters, TypeScriptParamsInterfaceIsTheTable) {
   }
 }
 
+// docs/parameters.md is this table; on a change the test writes the new text beside the build to copy.
+TEST(JobParameters, DocsListTheTable) {
+  std::string expected =
+      "# Job parameters\n\n"
+      "Generated from the parameter table (`document/job_parameters.cpp`) by the test that checks this file\n"
+      "(`tests/document/job_parameters_test.cpp`). Each is a key of the JSON body's `params`, a query\n"
+      "parameter of a raw upload, a field of the protobuf `JobParams`, and a flag of `flatcut`\n"
+      "(`max_flip_cuts` is `--max-flip-cuts`; a boolean `strict` is `--strict` and `--no-strict`). Scope says\n"
+      "which commands read it: intake (`info`, `cut`, `flatten`), cut (`cut`, `flatten`) or flatten.\n\n"
+      "| name | type | default | allowed | scope | what it does |\n"
+      "|---|---|---|---|---|---|\n";
+  for (const Parameter& p : job_parameters()) {
+    const json fallback = default_value(p);
+    const std::string scope = p.scope == ParameterScope::intake ? "intake" : p.scope == ParameterScope::cut ? "cut" : "flatten";
+    std::string help(p.help);
+    if (!p.unit.empty()) help += " Unit: " + std::string(p.unit) + ".";
+    expected += "| `" + std::string(p.name) + "` | " + type_name(p.type) + " | " +
+                (fallback.is_null() ? "unset" : "`" + (fallback.is_string() ? fallback.get<std::string>() : fallback.dump()) + "`") +
+                " | " + allowed_values(p) + " | " + scope + " | " + help + " |\n";
+  }
+  const std::string written = source_file("docs/parameters.md");
+  if (written != expected) {
+    std::ofstream(std::string(FLATCUT_BINARY_DIR) + "/parameters.md") << expected;
+    ADD_FAILURE() << "docs/parameters.md is not the table; the table's text is in " << FLATCUT_BINARY_DIR << "/parameters.md";
+  }
+}
+
 }  // namespace
 }  // namespace flatcut::document
