@@ -12,9 +12,15 @@ add_library(flatcut_core
   cut/seam_path.cpp
   errors.cpp
   export/pattern_files.cpp
+  flatten/flip_removal.cpp
   flatten/foldover_untangling.cpp
+  flatten/piece_layout.cpp
+  flatten/placement.cpp
   flatten/spring_flattening.cpp
+  flatten/spring_relaxation.cpp
   flatten/symmetric_dirichlet.cpp
+  flatten/tutte_embedding.cpp
+  flatten/unfolding.cpp
   io/mesh_reader.cpp
   io/obj_reader.cpp
   io/off_reader.cpp

@@ -114,7 +114,8 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   nlohmann::json pieces = nlohmann::json::array();
   for (const PieceFlattening& piece : result.flattening.pieces) {
     pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
-                      {"iterations", piece.iterations}, {"converged", piece.converged}});
+                      {"iterations", piece.iterations}, {"converged", piece.converged},
+                      {"status", to_string(piece.status)}, {"solver_failures", piece.solver_failures}});
   }
   out["flattening"] = {{"pieces", pieces},
                             {"flip_cuts", result.flip_cuts},

@@ -27,7 +27,7 @@ foreach(name
     mesh_reader_test intake_test real_meshes_test gaussian_curvature_test distance_map_test seam_path_test
     cut_graph_test open_along_seams_test cut_pipeline_test planar_solver_test anderson_acceleration_test
     nested_dissection_test spring_flattening_test symmetric_dirichlet_test foldover_untangling_test
-    flatten_pipeline_test pattern_metrics_test grid_pairs_test huge_pages_test pattern_overlaps_test
+    flatten_pipeline_test pattern_metrics_test grid_pairs_test huge_pages_test pattern_overlaps_test lbfgs_test
     overlap_split_test pattern_files_test)
   flatcut_test(core ${name} LIBRARIES flatcut_core)
 endforeach()

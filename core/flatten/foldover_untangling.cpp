@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 
 #include "core/flatten/face_frame.h"
+#include "core/numerics/lbfgs.h"
 
 namespace flatcut {
 namespace {
@@ -95,36 +95,24 @@ class Untangler {
   // size or no step lowers the energy. Returns the steps taken; x, `value` and min_det_ end at the last
   // point.
   int minimise(std::vector<double>& x, double eps, int max_steps, double longest_first_step, double& value) {
-    constexpr std::size_t history = 8;
-    struct Pair {
-      std::vector<double> s, y;
-      double rho;
-    };
-    std::deque<Pair> pairs;
     const std::size_t n = x.size();
-    std::vector<double> gradient(n), next_gradient(n), direction(n), trial(n), alpha(history), none;
+    LbfgsHistory history(n, 8, 1e-12);
+    std::vector<double> gradient(n), next_gradient(n), direction(n), trial(n), none;
     value = energy(x, eps, gradient);
     const double first_norm = norm(gradient);
     int steps = 0;
     for (; steps < max_steps; ++steps) {
       if (norm(gradient) <= 1e-3 * first_norm) break;
-      // The two-loop recursion: direction = -H gradient.
+      // direction = -H gradient, H0 = gamma I (the steepest step's bound before any pair is kept).
       direction = gradient;
-      for (std::size_t i = pairs.size(); i-- > 0;) {
-        alpha[i] = pairs[i].rho * dot(pairs[i].s, direction);
-        for (std::size_t v = 0; v < n; ++v) direction[v] -= alpha[i] * pairs[i].y[v];
-      }
-      const double scale = pairs.empty() ? steepest_scale(gradient, longest_first_step)
-                                         : dot(pairs.back().s, pairs.back().y) / dot(pairs.back().y, pairs.back().y);
-      for (double& d : direction) d *= scale;
-      for (std::size_t i = 0; i < pairs.size(); ++i) {
-        const double beta = pairs[i].rho * dot(pairs[i].y, direction);
-        for (std::size_t v = 0; v < n; ++v) direction[v] += pairs[i].s[v] * (alpha[i] - beta);
-      }
+      const double scale = history.empty() ? steepest_scale(gradient, longest_first_step) : history.newest_scale();
+      history.apply_inverse_hessian(direction, [scale](std::span<double> q) {
+        for (double& d : q) d *= scale;
+      });
       for (double& d : direction) d = -d;
       double slope = dot(gradient, direction);
       if (!(slope < 0)) {  // not a descent direction: start the history again
-        pairs.clear();
+        history.clear();
         const double steepest = steepest_scale(gradient, longest_first_step);
         for (std::size_t v = 0; v < n; ++v) direction[v] = -gradient[v] * steepest;
         slope = dot(gradient, direction);
@@ -140,17 +128,7 @@ class Untangler {
         energy(x, eps, none);  // min_det_ of the point it stays at, not of the trial refused
         break;
       }
-      Pair pair{std::vector<double>(n), std::vector<double>(n), 0.0};
-      for (std::size_t v = 0; v < n; ++v) {
-        pair.s[v] = trial[v] - x[v];
-        pair.y[v] = next_gradient[v] - gradient[v];
-      }
-      const double sy = dot(pair.s, pair.y);
-      if (sy > 1e-12 * norm(pair.s) * norm(pair.y)) {
-        pair.rho = 1 / sy;
-        if (pairs.size() == history) pairs.pop_front();
-        pairs.push_back(std::move(pair));
-      }
+      history.push(x, trial, gradient, next_gradient);
       x.swap(trial);
       gradient.swap(next_gradient);
       value = next;
@@ -159,11 +137,7 @@ class Untangler {
   }
 
  private:
-  static double dot(const std::vector<double>& a, const std::vector<double>& b) {
-    double sum = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i) sum += a[i] * b[i];
-    return sum;
-  }
+  static double dot(const std::vector<double>& a, const std::vector<double>& b) { return LbfgsHistory::dot(a, b); }
   static double norm(const std::vector<double>& a) { return std::sqrt(dot(a, a)); }
   // The steepest descent step -scale * gradient, moving no coordinate further than `longest`.
   static double steepest_scale(const std::vector<double>& gradient, double longest) {

@@ -45,12 +45,25 @@ struct FlatteningOptions {
   int preconditioned_unfold_iterations = 10;
 };
 
+// Why a piece's last relaxation stopped.
+enum class RelaxationStatus {
+  converged,      // by the tolerance
+  iteration_cap,  // after its steps ran out
+  blocked,        // every step would have turned a triangle over or crushed one (flip-free relaxations)
+  solver_failed,  // its system could not be factorised: the layout kept as it was
+};
+const char* to_string(RelaxationStatus status);  // "converged", "iteration-cap", "blocked", "solver-failed"
+
 struct PieceFlattening {
   double initial_energy = 0.0;  // after placing the triangles one by one
   double final_energy = 0.0;    // after relaxation; never above initial_energy
   int iterations = 0;
   bool converged = false;       // stopped by the tolerance; not by the iteration cap, nor (removing
                                 // flips) by a step that would turn a triangle over
+  RelaxationStatus status = RelaxationStatus::iteration_cap;
+  // Factorisations that failed on the way (unfolding, Tutte's embedding, SLIM, the springs): each step
+  // that failed left the layout as it was and the next one went on from there.
+  int solver_failures = 0;
 };
 
 struct Flattening {

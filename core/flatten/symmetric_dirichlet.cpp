@@ -163,7 +163,10 @@ SymmetricDirichletReport minimise_symmetric_dirichlet(std::span<const std::array
     }
     rhs += pull * position;
     solver.factorize(system);
-    if (solver.info() != Eigen::Success) break;
+    if (solver.info() != Eigen::Success) {
+      report.solver_failed = true;
+      break;
+    }
     const Eigen::VectorXd direction = solver.solve(rhs) - position;
     double fraction = std::min(1.0, 0.9 * step_to_first_collapse(faces, uv, direction));
     std::vector<Vec2> trial(uv.size());

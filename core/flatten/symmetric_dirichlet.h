@@ -35,6 +35,7 @@ struct SymmetricDirichletReport {
   double final_energy = 0.0;  // never above initial_energy; 4 * sum A_f for an isometry
   int iterations = 0;
   bool converged = false;
+  bool solver_failed = false;  // a step's system could not be factorised: uv is the last good layout
 };
 
 // faces: corner indices into uv; rest: each face's corners in its own plane (counter-clockwise, the

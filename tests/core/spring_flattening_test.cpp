@@ -61,6 +61,23 @@ TEST(SpringFlattening, RelaxationLowersTheEnergyOfACurvedPatch) {
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
 }
 
+// Each piece says why its last relaxation stopped: by the tolerance, or with its steps run out.
+TEST(SpringFlattening, EachPieceReportsWhyItsRelaxationStopped) {
+  const FlattenJobResult converged = flatten(gaussian_bump(), CutStrategy::curvature);
+  EXPECT_EQ(converged.flattening.pieces[0].status, RelaxationStatus::converged);
+  EXPECT_EQ(converged.flattening.pieces[0].solver_failures, 0);
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  options.flattening.max_iterations = 1;
+  options.flattening.unfold_iterations = 0;
+  const FlattenJobResult capped = run_flatten_job(gaussian_bump().polygon_soup(), options);
+  const PieceFlattening& piece = capped.flattening.pieces[0];
+  EXPECT_FALSE(piece.converged);
+  EXPECT_EQ(piece.status, RelaxationStatus::iteration_cap);
+  EXPECT_EQ(piece.iterations, 1);
+  EXPECT_STREQ(to_string(piece.status), "iteration-cap");
+}
+
 // Large pieces are relaxed by L-BFGS preconditioned with the unfolding's cotangent Laplacian instead of
 // local-global steps; with the threshold lowered, the bump's piece takes that path and must reach the
 // same minimum of eq. 4.
