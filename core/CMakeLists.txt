@@ -31,6 +31,7 @@ add_library(flatcut_core
   mesh/component_summary.cpp
   mesh/defect.cpp
   mesh/intake.cpp
+  mesh/intake_topology.cpp
   mesh/mesh_graph.cpp
   mesh/polygon_soup.cpp
   numerics/anderson_acceleration.cpp

@@ -1,0 +1,210 @@
+// The intake's topology steps: non-manifold edges, orientation and components, fans, the OpenMesh mesh.
+#include <algorithm>
+#include <bit>
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "core/mesh/component_summary.h"
+#include "core/mesh/union_find.h"
+#include "core/mesh/vector_math.h"
+#include "core/mesh/intake_steps.h"
+
+namespace flatcut::intake_steps {
+
+void Intake::find_non_manifold_edges() {
+  Defect non_manifold{DefectKind::non_manifold_edge, 0, {}, {}};
+  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+    const std::uint32_t faces = edges_.face_count(e);
+    if (faces <= 2) continue;
+    if (non_manifold.count++ == 0) {
+      non_manifold.detail = edge_name(edges_.ends[e]) + " is shared by " + std::to_string(faces) + " faces";
+    }
+    non_manifold.elements.edges.push_back(edges_.ends[e]);
+  }
+  const auto count = non_manifold.count;
+  Elements split = non_manifold.elements;
+  add_defect(std::move(non_manifold));
+  add_repair(RepairKind::split_nonmanifold_edges, std::move(split), count,
+             std::to_string(count) + " edges with more than two faces split: their faces no longer join there");
+}
+
+// Breadth-first over faces joined by two-face edges: labels components and gives every face the
+// orientation of its component's majority. A face that would need both orientations makes its
+// component non-orientable.
+void Intake::orient_and_label_components() {
+  const auto triangle_count = static_cast<std::uint32_t>(triangles_.size());
+  triangle_component_.assign(triangle_count, no_index);
+  flipped_.assign(triangle_count, false);
+  std::vector<std::uint32_t> queue;
+  std::uint64_t inconsistent_edges = 0;
+  std::string inconsistent_detail;
+  Defect non_orientable{DefectKind::non_orientable, 0, {}, {}};
+  for (std::uint32_t seed = 0; seed < triangle_count; ++seed) {
+    if (triangle_component_[seed] != no_index) continue;
+    const auto component = component_count_++;
+    triangle_component_[seed] = component;
+    queue.assign(1, seed);
+    bool orientable = true;
+    std::size_t flips = 0;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::uint32_t t = queue[head];
+      for (std::uint32_t k = 0; k < 3; ++k) {
+        const std::uint32_t h = 3 * t + k;
+        const std::uint32_t other = twin(h);
+        if (other == no_index) continue;
+        const bool same_direction = halfedge_from(triangles_, h) == halfedge_from(triangles_, other);
+        const std::uint32_t u = other / 3;
+        const bool wanted = flipped_[t] != same_direction;
+        if (same_direction && t < u) {
+          if (inconsistent_edges++ == 0) {
+            inconsistent_detail = face_name(triangle_source_[t]) + " and " + face_name(triangle_source_[u]) +
+                                  " run over their shared edge in the same direction";
+          }
+        }
+        if (triangle_component_[u] == no_index) {
+          triangle_component_[u] = component;
+          flipped_[u] = wanted;
+          flips += wanted ? 1 : 0;
+          queue.push_back(u);
+        } else if (flipped_[u] != wanted && orientable) {
+          orientable = false;
+          if (non_orientable.count++ == 0) {
+            non_orientable.detail = "the piece containing " + face_name(triangle_source_[u]) +
+                                    " is non-orientable (a Moebius band or similar): it cannot be flattened";
+          }
+          non_orientable.elements.faces.push_back(triangle_source_[u]);
+        }
+      }
+    }
+    if (2 * flips > queue.size()) {
+      for (std::uint32_t t : queue) flipped_[t] = !flipped_[t];
+    }
+  }
+  add_defect(std::move(non_orientable));
+  refuse_if(false);
+  Elements reoriented;
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    if (flipped_[t]) reoriented.faces.push_back(triangle_source_[t]);
+  }
+  const auto count = reoriented.faces.size();
+  if (inconsistent_edges > 0) {
+    add_defect({DefectKind::inconsistent_orientation, inconsistent_edges, reoriented, inconsistent_detail});
+  }
+  add_repair(RepairKind::reoriented_faces, std::move(reoriented), count,
+             std::to_string(count) + " faces reoriented to agree with their piece");
+}
+
+// Gives every fan of faces around a vertex its own mesh vertex (splitting bowties and the ends of split
+// edges) and drops unused vertices, numbering the mesh vertices in the order of the user's vertices.
+void Intake::split_fans_and_compact() {
+  const auto corner_count = static_cast<std::uint32_t>(3 * triangles_.size());
+  UnionFind fans(corner_count);
+  for (std::uint32_t h = 0; h < corner_count; ++h) {
+    const std::uint32_t other = twin(h);
+    if (other == no_index || other < h) continue;
+    // Corner h sits at h's start vertex; the twin's next corner sits at the same vertex (and vice versa),
+    // whichever way the two faces were oriented in the file.
+    const std::uint32_t next_h = 3 * (h / 3) + (h % 3 + 1) % 3;
+    const std::uint32_t next_other = 3 * (other / 3) + (other % 3 + 1) % 3;
+    const bool same_direction = halfedge_from(triangles_, h) == halfedge_from(triangles_, other);
+    fans.unite(h, same_direction ? other : next_other);
+    fans.unite(next_h, same_direction ? next_other : other);
+  }
+  // Corners grouped by vertex (counting sort).
+  const std::size_t vertex_count = soup_.vertex_count();
+  std::vector<std::uint32_t> start(vertex_count + 1, 0);
+  for (std::uint32_t c = 0; c < corner_count; ++c) ++start[triangles_[c / 3][c % 3] + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> corners(corner_count);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t c = 0; c < corner_count; ++c) corners[fill[triangles_[c / 3][c % 3]]++] = c;
+  }
+  std::vector<bool> on_non_manifold_edge(vertex_count, false);
+  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+    if (edges_.face_count(e) > 2) on_non_manifold_edge[edges_.ends[e][0]] = on_non_manifold_edge[edges_.ends[e][1]] = true;
+  }
+
+  std::vector<bool> weld_target(vertex_count, false);
+  for (std::uint32_t v = 0; v < vertex_count; ++v) weld_target[weld_[v]] = weld_target[weld_[v]] || weld_[v] != v;
+
+  corner_vertex_.assign(corner_count, no_index);
+  Defect bowtie{DefectKind::non_manifold_vertex, 0, {}, {}};
+  Elements split_vertices;
+  std::uint64_t copies = 0;
+  std::vector<std::uint32_t> roots;
+  for (std::uint32_t v = 0; v < vertex_count; ++v) {
+    roots.clear();
+    for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+      const std::uint32_t root = fans.find(corners[i]);
+      auto found = std::find(roots.begin(), roots.end(), root);
+      const auto fan = static_cast<std::size_t>(found - roots.begin());
+      if (found == roots.end()) {
+        roots.push_back(root);
+        mesh_.source_vertex.push_back(v);
+      }
+      corner_vertex_[corners[i]] = static_cast<std::uint32_t>(mesh_.source_vertex.size() - roots.size() + fan);
+    }
+    if (roots.size() <= 1) continue;
+    copies += roots.size() - 1;
+    split_vertices.vertices.push_back(v);
+    // Fans meeting at a split edge, or brought together by welding, are the repairs' own doing.
+    if (on_non_manifold_edge[v] || weld_target[v]) continue;
+    if (bowtie.count++ == 0) {
+      bowtie.detail = vertex_name(v) + " joins " + std::to_string(roots.size()) +
+                      " separate fans of faces (a bowtie or pinch)";
+    }
+    bowtie.elements.vertices.push_back(v);
+  }
+  add_defect(std::move(bowtie));
+  add_repair(RepairKind::split_nonmanifold_vertices, std::move(split_vertices), copies,
+             std::to_string(copies) +
+                 " vertex copies made, one per extra fan of faces (including fans that welding or edge"
+                 " splitting brought together)");
+  check_vertex_limit(mesh_.source_vertex.size(), options_.limits, "the cleaned mesh");
+
+  Defect unreferenced{DefectKind::unreferenced_vertex, 0, {}, {}};
+  Elements removed;
+  for (std::uint32_t v = 0; v < vertex_count; ++v) {
+    if (start[v] != start[v + 1] || weld_[v] != v) continue;
+    removed.vertices.push_back(v);
+    if (referenced_[v]) continue;
+    if (unreferenced.count++ == 0) unreferenced.detail = vertex_name(v) + " is used by no face";
+    unreferenced.elements.vertices.push_back(v);
+  }
+  add_defect(std::move(unreferenced));
+  const auto count = removed.vertices.size();
+  add_repair(RepairKind::removed_unreferenced, std::move(removed), count,
+             std::to_string(count) + " vertices used by no remaining face removed");
+}
+
+void Intake::build_topology() {
+  TriMesh& topology = mesh_.topology;
+  // Exact edge count: every face on a split edge gets an edge of its own there.
+  std::size_t edge_count = 0;
+  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+    edge_count += edges_.face_count(e) <= 2 ? 1 : edges_.face_count(e);
+  }
+  topology.reserve(mesh_.source_vertex.size(), edge_count, triangles_.size());
+  for (std::uint32_t source : mesh_.source_vertex) {
+    const Vec3& p = position(source);
+    topology.add_vertex(TriMesh::Point(p[0], p[1], p[2]));
+  }
+  mesh_.source_face = std::move(triangle_source_);
+  mesh_.face_component = std::move(triangle_component_);
+  for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
+    std::array<OpenMesh::VertexHandle, 3> corners;
+    for (std::uint32_t k = 0; k < 3; ++k) corners[k] = OpenMesh::VertexHandle(static_cast<int>(corner_vertex_[3 * t + k]));
+    if (flipped_[t]) std::swap(corners[1], corners[2]);
+    if (!topology.add_face(corners[0], corners[1], corners[2]).is_valid()) {
+      // Every earlier step exists to make this impossible.
+      throw std::logic_error("internal error: OpenMesh refused cleaned face " + std::to_string(t));
+    }
+  }
+}
+
+}  // namespace flatcut::intake_steps
