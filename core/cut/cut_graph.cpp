@@ -298,8 +298,8 @@ bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<cons
   DistanceMap map(graph, method);
   map.reset(seeds);
   // The paper's step 3 starts from the vertex of smallest map value; from a large folded region that
-  // cut only nicks its near edge and the fold stays (64 such cuts left the spot folded with 0.74 of
-  // seams; from the farthest vertex the cut runs through the fold: 47 cuts clear it).
+  // cut only nicks its near edge and the fold stays; from the farthest vertex the cut runs through the
+  // fold (docs/decisions.md, "flip cuts from the farthest vertex").
   std::uint32_t start = UINT32_MAX;
   for (std::uint32_t v : vertices) {
     if (on_cut[v]) continue;

@@ -46,12 +46,10 @@ struct CutOptions {
   bool curvature_cuts = true;
   // Curvature cuts are made only where curvature peaks. With more candidates than this share of the
   // interior vertices (and more than 32, so that a coarse polyhedron's few corners are still cut) it
-  // is spread evenly (a regular spherical cap: 93-98 % of its vertices are candidates, an icosphere:
-  // all), and a cut through each would slit the surface at nearly every vertex (the cap's 3,721
-  // vertices took 3,471 one-edge seams, its 1M-triangle version 147 s); then none is made,
-  // CutGraph::curvature_spread says so, and the flattening's flip cuts decide: section 4.4's case.
-  // Unset: always cut (`flatcut cut`, the `curvature` strategy). The `auto` strategy sets 0.1; the real
-  // meshes of ../shared/meshes have 5 candidates or fewer (at most 0.1 % of their vertices).
+  // is spread evenly (a regular spherical cap, an icosphere), and a cut through each would slit the
+  // surface at nearly every vertex; then none is made, CutGraph::curvature_spread says so, and the
+  // flattening's flip cuts decide: section 4.4's case. Unset: always cut (`flatcut cut`, the
+  // `curvature` strategy). The `auto` strategy sets 0.1 (docs/decisions.md, "max_candidate_share").
   std::optional<double> max_candidate_share;
 };
 

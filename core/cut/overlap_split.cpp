@@ -15,7 +15,7 @@ namespace {
 
 // A split must leave both parts at least this many faces, and a hundredth of the piece: the smallest
 // overlaps (a seam's two sides pressed over each other near its end) would otherwise be cut off as
-// crumbs of one to nine triangles (the t-shirt came out in 25 pieces, 19 of them such crumbs).
+// crumbs of a few triangles.
 constexpr std::size_t smallest_part = 32;
 
 // Pairs of overlapping layers tried per piece and layout.

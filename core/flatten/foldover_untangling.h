@@ -26,14 +26,13 @@ struct UntanglingOptions {
   int max_rounds = 100;             // values of eps, each minimised for
   int max_steps_per_round = 100;    // L-BFGS steps per value of eps
   // While faces are flipped, give up after this many rounds in a row that do not raise the least
-  // det J, or after max_tangled_rounds in all. Folds that open at all opened within 1 to 9 rounds on
-  // the developer set (every strategy, 8 to 64 flip cuts); one that did not crept from -0.44 to -0.05
-  // over 100 rounds (beetle, `curvature`).
+  // det J, or after max_tangled_rounds in all: a fold that opens at all opens within a few rounds
+  // (docs/decisions.md, "giving up on a fold").
   int max_stalled_rounds = 5;
   int max_tangled_rounds = 15;
   // Once no face is flipped, stop when a round lowers the energy by less than this fraction. The flatten
-  // job relaxes the result further, so it need not be tight: 1e-3 and 1e-5 gave the cow, camelhead,
-  // Vase and beetle the same final patterns to 0.5 %, and 1e-5 took up to 28 more rounds.
+  // job relaxes the result further, so it need not be tight (docs/decisions.md, "the untangling's
+  // tolerance").
   double relative_tolerance = 1e-3;
 };
 

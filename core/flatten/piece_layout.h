@@ -33,7 +33,7 @@ Vec2 apex_left_of(const Vec2& a, const Vec2& b, double from_a, double from_b);
 
 // Relaxations that keep orientation also keep each triangle's 2D area above this share of its 3D area.
 // The spring energy does not see areas: bounded by orientation alone, its steps crushed triangles to
-// slivers at the edge of folds (docs/decisions.md has the figures that chose 0.1).
+// slivers at the edge of folds (docs/decisions.md, "min_area_ratio").
 constexpr double min_area_ratio = 0.1;
 
 // The placement's order of the piece's faces, each with its halfedge of the edge it is placed across

@@ -25,8 +25,7 @@ struct FlatteningOptions {
   int partial_iterations = 10;        // of each relaxation of the partial system while placing
   // The placement relaxes its partial systems only while they hold fewer vertices than this. Past it
   // each one costs a factorisation as large as the piece's own, and the rest of the piece is placed
-  // from a relaxed core: the subdivided hemispheres' patterns came out as before (230k and 921.6k
-  // triangles, area distortion within 1e-5) in three quarters of the time.
+  // from a relaxed core, to the same pattern (docs/decisions.md, "max_partial_vertices").
   std::size_t max_partial_vertices = 30000;
   double relative_tolerance = 1e-6;   // stop once a step lowers the energy by less than this fraction
   double spring_constant = 1.0;       // C of eq. 3; scales the energy, not the result
@@ -35,13 +34,12 @@ struct FlatteningOptions {
   int unfold_iterations = 30;
   // Pieces of at least this many vertices are relaxed by L-BFGS preconditioned with the unfolding's
   // factorised cotangent Laplacian instead of local-global steps, which need a factorisation of the
-  // springs' own Laplacian: its hinge springs widen the stencil (at 462k unknowns a factor of 59.1M
-  // entries against 22.8M), a second factorisation of about 3 s and solves twice as long.
+  // springs' own Laplacian: its hinge springs widen the stencil, which doubles the factor and the
+  // solves (docs/decisions.md, "preconditioned_from").
   std::size_t preconditioned_from = 30000;
   // Those pieces take at most this many of the unfolding's steps: past the first few, the L-BFGS
   // steps, one solve with the same factor each, lower the spring energy further than the unfolding's
-  // do (921.6k-triangle hemisphere: from 10 unfolding steps 23 L-BFGS steps reach 0.0654601, from 30
-  // 21 reach 0.0654579, the same pattern; 3 were enough there, 1 left flips).
+  // do (docs/decisions.md, "preconditioned_unfold_iterations").
   int preconditioned_unfold_iterations = 10;
 };
 

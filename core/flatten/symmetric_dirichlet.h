@@ -21,12 +21,8 @@ namespace flatcut {
 struct SymmetricDirichletOptions {
   int max_iterations = 100;          // reweighted steps
   // Stop once a step lowers the energy by less than this fraction. The flatten job's final pass relaxes
-  // the springs from where this stops, by steps that crush no triangle, which a loose start blocks.
-  // From the untangled pattern, 1e-5 / 1e-4 / 1e-3 gave the cow 0.0572 / 0.0584 / 0.0591 area
-  // distortion, Vase 0.0598 / 0.0600 / 0.0616, camelhead 0.0343 / 0.0350 / 0.0355 (the cow 20 / 6 / 3
-  // steps). From Tutte's embedding, over five placements of each mesh, 1e-5 against 1e-4 gave the cow
-  // 0.059-0.069 against 0.065-0.119, camelhead 0.035-0.046 against 0.042-0.101, Vase 0.060-0.072 against
-  // 0.068-0.095, for about 2.5 times the steps.
+  // the springs from where this stops, by steps that crush no triangle, which a loose start blocks
+  // (docs/decisions.md, "SLIM's tolerance").
   double relative_tolerance = 1e-5;
 };
 

@@ -77,8 +77,7 @@ class Dissection {
       return;
     }
     // The smallest level that leaves at least 30 % of the piece on either side, else the median
-    // vertex's; never the first or the last. Against the median level alone, the factors of the
-    // 921,600-face hemisphere's systems shrank by 3-6 %, to within 2-8 % of METIS's.
+    // vertex's; never the first or the last: smaller factors than the median level alone gives.
     const double piece = static_cast<double>(order.size());
     auto level_size = [&](std::size_t m) { return level_end[m] - level_end[m - 1]; };
     std::size_t median = 0;

@@ -6,9 +6,8 @@
 // vertex's); both sides are dissected in turn and the separator is eliminated after them.
 //
 // On the flattening's systems (a mesh's vertex graph, with or without the springs across each edge's
-// two triangles), with CAMD within its parts, the factors came out 2-8 % larger than with METIS's
-// orders, found in a sixth of METIS's time or less: METIS took 3 s to order a 462,000-unknown spring
-// system, a tenth of the whole 921,600-face job, this 0.2-0.5 s.
+// two triangles), with CAMD within its parts, its factors are a few per cent larger than METIS's and
+// found in a fraction of METIS's time (docs/decisions.md, "nested dissection").
 #pragma once
 
 #include <cstdint>

@@ -21,10 +21,8 @@ namespace flatcut {
 namespace {
 
 // From this many unknowns on, CHOLMOD factorises (supernodal where the factor is dense enough to pay
-// for it, by CHOLMOD's own flops-per-entry rule), below it Eigen's simplicial factorisation: whole
-// flatten jobs, back to back, with CHOLMOD from 30,000 against from 200,000: hemisphere 230k 11.0
-// against 13.4 s, turbineblade 29.6 against 35.2 s, 921.6k even; from 5,000 the camelhead (11k) and
-// beetle (19k) took 15-25 % longer, their pieces' factors being too sparse for CHOLMOD's set-up.
+// for it, by CHOLMOD's own flops-per-entry rule), below it Eigen's simplicial factorisation, whose
+// set-up costs less on the sparse factors of small pieces (docs/decisions.md, "cholmod_from").
 constexpr std::size_t cholmod_from = 30000;
 
 // CHOLMOD's allocations, its supernodal factor's the largest, with advise_huge_pages() on each

@@ -22,8 +22,8 @@ class PlanarSolver {
 
   // How the factor is kept for the solves. exact: as factorised, in double precision. rounded: its
   // values rounded to float once factorised, half the bytes each solve reads: a supernodal factor's
-  // solves a tenth faster (a 462k-unknown grid 76 -> 68 ms, solver_benchmark), a simplicial one's
-  // slower (14k unknowns 0.90 -> 1.07 ms: there the conversions cost more than the bytes saved). A
+  // solves get faster, a simplicial one's slower, where the conversions cost more than the bytes saved
+  // (docs/decisions.md, "the rounded factor"). A
   // solve is then exactly one with a nearby symmetric positive definite matrix (the rounded factor's
   // product), relatively off the true solution by up to about the condition number times 6e-8: fit
   // for a preconditioner, or for corrections x += solve(b - A x), whose fixed point is exact; not for

@@ -48,17 +48,15 @@ struct PatternMetrics {
 };
 
 // positions: 3D per opened vertex; uv: 2D per opened vertex. graph and cut: the mesh the opened mesh
-// came from and its seams. with_overlap_share false leaves overlap_share at 0: the search for
-// overlapping faces was a tenth of the cow's job when every flip-cut round, which looks only at
-// flips, measured it.
+// came from and its seams. with_overlap_share false leaves overlap_share at 0, for the flip-cut
+// rounds, which look only at flips: the search for overlapping faces is not free.
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                                std::span<const Vec3> positions, std::span<const Vec2> uv, bool with_overlap_share = true);
 
 // The metric overlap_share of `uv`, given its other metrics: 0 without a search where no triangle is
 // flipped and no outline crosses itself, since then as many of a piece's triangles lie over a point
 // as its outline winds around it (each counts once, positive, in the degree of the map), which for an
-// outline that does not cross itself is at most one; else overlap_share(opened, uv). The search took a
-// 921.6k-triangle hemisphere's job 0.56 s to find nothing (now 7 ms for its layout).
+// outline that does not cross itself is at most one; else overlap_share(opened, uv).
 double overlap_share_of(const PatternMetrics& metrics, const OpenedMesh& opened, std::span<const Vec2> uv);
 
 }  // namespace flatcut

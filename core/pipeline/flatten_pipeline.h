@@ -31,8 +31,8 @@ struct FlattenJobOptions {
   CutStrategy strategy = CutStrategy::automatic;
   int max_flip_cuts = 64;  // flip cuts added at most before the pattern is taken as it is
   // Spring steps of each flattening before its flips are counted, with flip cuts (strategies flips
-  // and auto); the final pattern is then relaxed by up to flattening.max_iterations more. 100 (the
-  // whole allowance every round) made the cow's job 1.5 times slower and its pattern no better.
+  // and auto); the final pattern is then relaxed by up to flattening.max_iterations more. A round only
+  // has to show where triangles flip (docs/decisions.md, "round_iterations").
   int round_iterations = 25;
   bool injective_fallback = true;  // remove_flips() on the final pattern if flips remain
   // Pieces split where their pattern overlaps itself (overlap_split.h), at most; 0 keeps the overlaps.

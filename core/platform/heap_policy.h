@@ -3,11 +3,10 @@
 // By default glibc hands freed memory at the top of a heap back to the kernel as soon as more than
 // 128 KiB is free there, and it serves each block of 128 KiB to 32 MiB from mmap until a free raises
 // that threshold. The flattening frees and allocates its working arrays (factorisations, layouts,
-// right-hand sides) at every relaxation, so each relaxation faulted its pages in again: a quarter of
-// the cow's job (450 -> 310 ms) and of beetle's (4.5 -> 3.4 s). Keeping up to 256 MiB free per heap
-// and a fixed 32 MiB mmap threshold removes that; blocks above 32 MiB (the factorisations of large
-// pieces) still go back to the kernel when freed. (Padding each heap by 16 MiB instead sped the cow up
-// as much but slowed beetle down.)
+// right-hand sides) at every relaxation, so each relaxation faulted its pages in again, a quarter of a
+// job's time. Keeping up to 256 MiB free per heap and a fixed 32 MiB mmap threshold removes that;
+// blocks above 32 MiB (the factorisations of large pieces) still go back to the kernel when freed
+// (docs/decisions.md, "glibc's heap").
 #pragma once
 
 #include <malloc.h>

@@ -1,7 +1,6 @@
-// Large arrays in transparent huge pages. A page fault on this VM costs microseconds, and each
-// factorisation of a large piece writes hundreds of megabytes of fresh memory: on the 230k-triangle
-// hemisphere the job took 363,000 faults in 4 KiB pages, most of them in the factorisations, and
-// about a fifth of its time. The kernel gives 2 MiB pages only where asked (Debian's default is
+// Large arrays in transparent huge pages. A page fault on a virtual machine costs microseconds, and
+// each factorisation of a large piece writes hundreds of megabytes of fresh memory, so faults in 4 KiB
+// pages were a fifth of a large job (docs/decisions.md, "huge pages"). The kernel gives 2 MiB pages only where asked (Debian's default is
 // `madvise`), hence the advice, which CHOLMOD's allocations and the flattening's large arrays take.
 #pragma once
 
