@@ -1,8 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Real meshes of the team's set live beside the checkout; tests over them skip where it is absent.
-set(FLATCUT_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "The developer mesh set")
 # Each test's limit: a guard against hangs (sanitized builds run several times slower), not a timing.
 set(FLATCUT_TEST_TIMEOUT 600 CACHE STRING "Seconds any one test may run")
 
@@ -16,8 +14,7 @@ function(flatcut_test group name)
   target_compile_definitions(${name} PRIVATE
     FLATCUT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     FLATCUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FLATCUT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-    FLATCUT_SHARED_MESHES="${FLATCUT_SHARED_MESHES}")
+    FLATCUT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${group} TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 endfunction()
 

@@ -31,7 +31,7 @@ const Prepared& prepared(std::int64_t which) {
   static std::map<std::int64_t, std::unique_ptr<Prepared>> cache;
   auto& slot = cache[which];
   if (!slot) {
-    const std::filesystem::path meshes = FLATCUT_SHARED_MESHES;
+    const std::filesystem::path meshes = FLATCUT_TEST_DATA;
     const std::pair<const char*, int> sources[] = {{"cow.obj", 0}, {"nefertiti.off", 0}, {"camelhead.off", 1}, {"hemisphere.off", 4}};
     const auto& [file, levels] = sources[which];
     slot = std::make_unique<Prepared>();

@@ -15,7 +15,7 @@ namespace {
 using namespace flatcut;
 
 PolygonSoup mesh_for(std::int64_t which) {
-  const std::filesystem::path meshes = FLATCUT_SHARED_MESHES;
+  const std::filesystem::path meshes = FLATCUT_TEST_DATA;
   if (which == 0) return read_mesh_file(meshes / "cow.obj");
   if (which == 6) return split_triangles(read_mesh_file(meshes / "hemisphere.off"), 17);
   return subdivided(read_mesh_file(meshes / "hemisphere.off"), static_cast<int>(which - 1));

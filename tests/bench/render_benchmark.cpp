@@ -38,7 +38,7 @@ PolygonSoup curved_patch(int n) {
 enum Format { json, protobuf, svg, obj, dxf };
 
 void BM_Render(benchmark::State& state) {
-  const PolygonSoup soup = state.range(1) == 0 ? curved_patch(6) : read_mesh_file(std::filesystem::path(FLATCUT_SHARED_MESHES) / "cow.obj");
+  const PolygonSoup soup = state.range(1) == 0 ? curved_patch(6) : read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "cow.obj");
   const document::JobSettings settings;
   const FlattenJobResult result = run_flatten_job(soup, settings.options);
   const nlohmann::json document = flatten_result_json(result, settings);

@@ -31,10 +31,9 @@ nlohmann::json flatten_document(const std::string& mesh, const std::string& opti
   return document;
 }
 
-const std::string hemisphere = std::string(FLATCUT_SHARED_MESHES) + "/hemisphere.off";
+const std::string hemisphere = std::string(FLATCUT_TEST_DATA) + "/hemisphere.off";
 
 TEST(CliFlatten, ReportedMetricsAreRecomputedFromTheFile) {
-  if (!std::filesystem::exists(hemisphere)) GTEST_SKIP() << "no developer mesh set";
   const nlohmann::json doc = flatten_document(hemisphere, "");
   const flatcut::PolygonSoup input = flatcut::read_mesh_file(hemisphere);
   const auto& faces = doc["pattern"]["faces"];
@@ -161,7 +160,6 @@ TEST(CliFlatten, OverlapShareIsRecomputedFromTheFile) {
 }
 
 TEST(CliFlatten, CutsLowerTheHemispheresDistortion) {
-  if (!std::filesystem::exists(hemisphere)) GTEST_SKIP() << "no developer mesh set";
   // Fig. 8: the same surface with only the cuts a disk needs (none: it is one) and with the paper's.
   const nlohmann::json uncut = flatten_document(hemisphere, "--strategy flips --max-flip-cuts 0");
   const nlohmann::json cut = flatten_document(hemisphere, "");

@@ -15,8 +15,7 @@ namespace {
 class RealMeshCut : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RealMeshCut, EveryPieceIsADiskThroughEveryCandidate) {
-  const auto path = std::filesystem::path(FLATCUT_SHARED_MESHES) / GetParam();
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no developer mesh set at " << FLATCUT_SHARED_MESHES;
+  const auto path = std::filesystem::path(FLATCUT_TEST_DATA) / GetParam();
   const CutJobResult result = run_cut_job(read_mesh_file(path));
   EXPECT_EQ(result.opened.pieces.size(), result.intake.mesh.components.size());
   testing::expect_disks_through_candidates(result);
@@ -25,7 +24,7 @@ TEST_P(RealMeshCut, EveryPieceIsADiskThroughEveryCandidate) {
 
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, RealMeshCut,
                          ::testing::Values("cow.obj", "spot.obj", "fertility.off", "cube.obj", "camelhead.off", "snail.obj",
-                                           "hemisphere.off", "cylinder.obj", "beetle.off", "nefertiti.off", "tshirt.obj",
+                                           "hemisphere.off", "beetle.off", "nefertiti.off", "tshirt.obj",
                                            "turbineblade.ply", "teapot.obj", "longsleeve.obj", "Vase.stl"),
                          [](const auto& test_info) {
                            std::string name = test_info.param;
@@ -34,7 +33,7 @@ INSTANTIATE_TEST_SUITE_P(SharedMeshes, RealMeshCut,
                          });
 
 TEST(CutPipeline, FertilityHasEightHandleCuts) {
-  const CutJobResult result = run_cut_job(read_mesh_file(std::filesystem::path(FLATCUT_SHARED_MESHES) / "fertility.off"));
+  const CutJobResult result = run_cut_job(read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "fertility.off"));
   EXPECT_EQ(testing::count_seams(result.cut, SeamReason::handle), 8u);
 }
 

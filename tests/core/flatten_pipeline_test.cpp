@@ -12,13 +12,12 @@
 namespace flatcut {
 namespace {
 
-std::filesystem::path shared_mesh(const char* name) { return std::filesystem::path(FLATCUT_SHARED_MESHES) / name; }
+std::filesystem::path test_mesh(const char* name) { return std::filesystem::path(FLATCUT_TEST_DATA) / name; }
 
 class RealMeshFlatten : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedOrCrushedTriangle) {
-  const auto path = shared_mesh(GetParam());
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no developer mesh set at " << FLATCUT_SHARED_MESHES;
+  const auto path = test_mesh(GetParam());
   const FlattenJobResult result = run_flatten_job(read_mesh_file(path));
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
   // Every one of these lands well below xatlas's 0.11 on the cow; 0.2 leaves room for the cut to vary.
@@ -31,10 +30,11 @@ TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedOrCrushedTriangle) {
   EXPECT_LE(result.flip_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_flip_cuts));
 }
 
-// All of the developer set but turbineblade.ply (199k triangles, two minutes: README has its figures).
+// The developer set in tests/data but turbineblade.ply (199k triangles, too long for the suite:
+// docs/benchmarks.md has its figures); the open cylinder is analytic (spring_flattening_test).
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, RealMeshFlatten,
                          ::testing::Values("cow.obj", "spot.obj", "fertility.off", "camelhead.off", "snail.obj",
-                                           "hemisphere.off", "cylinder.obj", "beetle.off", "nefertiti.off", "tshirt.obj",
+                                           "hemisphere.off", "beetle.off", "nefertiti.off", "tshirt.obj",
                                            "teapot.obj", "longsleeve.obj", "Vase.stl"),
                          [](const auto& test_info) {
                            std::string name = test_info.param;

@@ -1,5 +1,6 @@
-// The developer mesh set (../shared/meshes) and the copies of its defective files in tests/data: every
-// file reads with the counts its README gives and the defective ones are repaired as listed there.
+// The developer mesh set, copied into tests/data (all but cylinder.obj, whose licence keeps it out):
+// every file reads with the counts the set's README gives and the defective ones are repaired as listed
+// there.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -19,7 +20,7 @@ struct Expected {
   std::int64_t genus_of_largest;
 };
 
-// From ../shared/meshes/README.md; STL counts are the welded ones, and the cow's and beetle's χ are
+// From the developer set's README (tests/data/README.md names the sources); STL counts are the welded ones, and the cow's and beetle's χ are
 // those of the repaired mesh (the README's χ=1 for the cow counts the pinched vertex once).
 const Expected shared_meshes[] = {
     {"cow.obj", 2903, 5804, 1, 0, 2, 0},
@@ -29,7 +30,6 @@ const Expected shared_meshes[] = {
     {"camelhead.off", 11381, 22704, 1, 1, 1, 0},
     {"snail.obj", 871, 1653, 1, 1, 1, 0},
     {"hemisphere.off", 1861, 3600, 1, 1, 1, 0},
-    {"cylinder.obj", 440, 800, 1, 2, 0, 0},
     {"beetle.off", 19887, 38656, 1, 11, -9, 0},
     {"nefertiti.off", 4565, 8992, 1, 1, 1, 0},
     {"tshirt.obj", 2799, 5483, 1, 4, -2, 0},
@@ -38,7 +38,6 @@ const Expected shared_meshes[] = {
     {"Vase.stl", 32730, 10910, 1, 0, 2, 0},
 };
 
-std::filesystem::path shared_dir() { return FLATCUT_SHARED_MESHES; }
 std::filesystem::path data_dir() { return FLATCUT_TEST_DATA; }
 
 const Repair* find_repair(const IntakeReport& report, RepairKind kind) {
@@ -52,8 +51,7 @@ class SharedMesh : public ::testing::TestWithParam<Expected> {};
 
 TEST_P(SharedMesh, ReadsWithTheReadmeCounts) {
   const Expected& expected = GetParam();
-  const auto path = shared_dir() / expected.file;
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no developer mesh set at " << shared_dir();
+  const auto path = data_dir() / expected.file;
   const IntakeResult result = build_mesh(read_mesh_file(path));
   EXPECT_EQ(result.report.input_vertices, expected.file_vertices);
   EXPECT_EQ(result.report.input_faces, expected.file_faces);
