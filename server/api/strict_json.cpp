@@ -29,6 +29,9 @@ nlohmann::json parse_strict_json(std::string_view text) {
   } catch (const nlohmann::json::parse_error& error) {
     throw ApiError(ErrorCode::malformed_json, "the body is not valid JSON: " + std::string(error.what()),
                    {{"byte_offset", error.byte}});
+  } catch (const nlohmann::json::out_of_range& error) {
+    // A number past double's range, such as 1e400: valid JSON text, but no value flatcut can hold.
+    throw ApiError(ErrorCode::malformed_json, "the body has a number out of range: " + std::string(error.what()));
   }
 }
 

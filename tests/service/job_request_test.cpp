@@ -88,6 +88,16 @@ TEST(JobRequest, ProtobufArraysAndFile) {
   EXPECT_EQ(refusal({"application/x-protobuf", {}, "\xff\xff\xff"}), std::make_pair(400, std::string("malformed-protobuf")));
 }
 
+// A number past double's range (1e400) is refused as malformed JSON, never a 500, wherever it stands.
+TEST(JobRequest, NumbersPastDoublesRangeAreMalformedJson) {
+  EXPECT_EQ(refusal(json_input(R"({"mesh": {"vertices": [[1e400,0,0],[1,0,0],[0,1,0]], "faces": [[0,1,2]]}})")),
+            std::make_pair(400, std::string("malformed-json")));
+  EXPECT_EQ(refusal(json_input(std::string(R"({"mesh": )") + triangle_pair + R"(, "params": {"epsilon": 1e400}})")),
+            std::make_pair(400, std::string("malformed-json")));
+  EXPECT_EQ(refusal(json_input(std::string(R"({"mesh": )") + triangle_pair + R"(, "params": {"max_flip_cuts": 1e400}})")),
+            std::make_pair(400, std::string("malformed-json")));
+}
+
 // A malformed body is 400; a well-formed one whose mesh cannot be used is 422, whatever the form.
 TEST(JobRequest, EnvelopeErrorsAreRefusedWithTheirCodes) {
   EXPECT_EQ(refusal(json_input("{\"mesh\": ")), std::make_pair(400, std::string("malformed-json")));
