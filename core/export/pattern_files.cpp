@@ -67,6 +67,26 @@ void write_pattern_obj(std::ostream& out, const PatternView& pattern) {
   }
 }
 
+namespace {
+
+// `text` with XML's five special characters as entities, for element content and attribute values.
+std::string xml_escaped(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strain_colours) {
   double min_x = DBL_MAX, min_y = DBL_MAX, max_x = -DBL_MAX, max_y = -DBL_MAX;
   for (const Vec2& q : pattern.uv) {
@@ -85,7 +105,7 @@ void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strai
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << number(width) << unit << "\" height=\"" << number(height) << unit
       << "\" viewBox=\"0 0 " << number(width) << ' ' << number(height) << "\">\n"
-      << "<title>flatcut pattern, true scale, units " << pattern.units << "</title>\n";
+      << "<title>flatcut pattern, true scale, units " << xml_escaped(pattern.units) << "</title>\n";
   if (strain_colours) {
     const double worst = std::max(pattern.metrics.max_edge_strain, 1e-300);
     out << "<g id=\"strain\" stroke=\"none\">\n";

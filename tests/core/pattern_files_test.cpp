@@ -67,6 +67,18 @@ TEST_F(PatternFiles, SvgRendersWithRsvgConvert) {
   EXPECT_NE(content.find("stroke=\"red\""), std::string::npos);
 }
 
+// Units are the user's text: XML's special characters in them are escaped, so the SVG still renders.
+TEST_F(PatternFiles, SvgEscapesTheUnits) {
+  PatternView odd = *view;
+  odd.units = "&<x>\"'";
+  const auto svg = directory / "odd.svg", png = directory / "odd.png";
+  std::ostringstream out;
+  write_pattern_svg(out, odd, false);
+  std::ofstream(svg) << out.str();
+  EXPECT_NE(out.str().find("units &amp;&lt;x&gt;&quot;&apos;</title>"), std::string::npos);
+  EXPECT_EQ(run("rsvg-convert -w 100 " + svg.string() + " -o " + png.string()), 0);
+}
+
 TEST_F(PatternFiles, DxfOpensWithEzdxfAndHoldsTheOutlines) {
   const auto dxf = directory / "pattern.dxf", report = directory / "report.txt";
   {
