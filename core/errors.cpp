@@ -45,6 +45,7 @@ constexpr std::array catalog{
     ErrorKind{body_too_large, "body-too-large", 413, "The body is over the size limit"},
     ErrorKind{headers_too_large, "headers-too-large", 431, "The request headers are too large"},
     ErrorKind{truncated_body, "truncated-body", 400, "The body ended early"},
+    ErrorKind{invalid_target, "invalid-target", 400, "The request target is malformed"},
     ErrorKind{unauthorized, "unauthorized", 401, "An API key is needed"},
     ErrorKind{not_found, "not-found", 404, "No such resource"},
     ErrorKind{method_not_allowed, "method-not-allowed", 405, "Method not allowed"},

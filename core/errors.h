@@ -54,6 +54,7 @@ enum class ErrorCode : std::uint8_t {
   body_too_large,
   headers_too_large,
   truncated_body,  // the connection ended inside the body
+  invalid_target,  // the path or query is not valid percent-encoding
   // Resources and the service's state.
   unauthorized,
   not_found,  // no resource at the path

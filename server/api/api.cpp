@@ -236,8 +236,9 @@ HttpResponse Api::route(const HttpRequest& request) {
 void Api::authorise(const HttpRequest& request) const {
   if (options_.api_keys.empty()) return;
   const auto header = request.header("authorization");
-  const std::string prefix = "Bearer ";
-  if (!header || header->rfind(prefix, 0) != 0) {
+  // The scheme's name is case-insensitive (RFC 9110, 11.1): "bearer KEY" is as good as "Bearer KEY".
+  const std::string prefix = "bearer ";
+  if (!header || http::lower_case(header->substr(0, prefix.size())) != prefix) {
     throw ApiError(ErrorCode::unauthorized, "this service needs an API key: send Authorization: Bearer KEY");
   }
   const std::string key = header->substr(prefix.size());

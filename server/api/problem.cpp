@@ -22,7 +22,13 @@ http::HttpResponse problem_response(ErrorCode code, const std::string& detail, c
 }
 
 http::HttpResponse problem_response(const ApiError& error) {
-  return problem_response(error.code(), error.what(), error.extra());
+  http::HttpResponse response = problem_response(error.code(), error.what(), error.extra());
+  // RFC 9110: a 401 names the scheme it wants (15.5.2), a 405 the methods it allows (15.5.6).
+  if (error.code() == ErrorCode::unauthorized) response.headers["www-authenticate"] = "Bearer realm=\"flatcut\"";
+  if (error.code() == ErrorCode::method_not_allowed && error.extra().contains("allow")) {
+    response.headers["allow"] = error.extra()["allow"].get<std::string>();
+  }
+  return response;
 }
 
 ApiError api_error(const Error& error) {

@@ -88,9 +88,14 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
     std::shared_ptr<std::atomic<std::size_t>> done(in_flight.get(), [in_flight](std::atomic<std::size_t>*) { --*in_flight; });
     HttpRequest converted;
     converted.method = request.method();
-    converted.path = web::uri::decode(request.relative_uri().path());
-    for (const auto& [name, value] : web::uri::split_query(request.relative_uri().query())) {
-      converted.query[web::uri::decode(name)] = web::uri::decode(value);
+    try {
+      converted.path = web::uri::decode(request.relative_uri().path());
+      for (const auto& [name, value] : web::uri::split_query(request.relative_uri().query())) {
+        converted.query[web::uri::decode(name)] = web::uri::decode(value);
+      }
+    } catch (const web::uri_exception&) {  // "%zz": cpprestsdk's decoder throws
+      send(request, refuse(ErrorCode::invalid_target, "the path or query is not valid percent-encoding"));
+      return;
     }
     std::size_t header_bytes = 0;
     for (const auto& [name, value] : request.headers()) {

@@ -186,7 +186,13 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
   EXPECT_EQ(code_of(r), "malformed-json");
   EXPECT_EQ(call(server, "GET", "/v1/jobs/0123456789ab-0123456789abcdef").status, 410);  // an id from 1970
   EXPECT_EQ(call(server, "GET", "/v1/jobs/nonsense").status, 404);
-  EXPECT_EQ(call(server, "PUT", "/v1/jobs", "x", "text/plain").status, 405);
+  const Reply put = call(server, "PUT", "/v1/jobs", "x", "text/plain");
+  EXPECT_EQ(put.status, 405);
+  EXPECT_EQ(put.headers.at("allow"), "GET, POST");
+  // Percent-encoding cpprestsdk cannot decode: 400 with a problem, not a bare 500.
+  const std::string bad_query = testing::raw_exchange(server.port(), "GET /v1/jobs?limit=%zz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(status_of_raw(bad_query), 400) << bad_query;
+  EXPECT_NE(bad_query.find("invalid-target"), std::string::npos) << bad_query;
   r = call(server, "POST", "/v1/jobs", cow, "model/obj");
   EXPECT_EQ(r.status, 413);  // 5,804 faces over the limit of 1,000
   EXPECT_NE(r.json()["detail"].get<std::string>().find("1000"), std::string::npos) << r.body;
@@ -229,9 +235,13 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
 TEST(Flatcutd, ApiKeysAndCors) {
   const TemporaryFolder folder("keys");
   ServerProcess server(folder, {"--api-keys", "alpha,beta", "--cors-origins", "https://cad.example"});
-  EXPECT_EQ(call(server, "GET", "/v1/jobs").status, 401);
+  const Reply keyless = call(server, "GET", "/v1/jobs");
+  EXPECT_EQ(keyless.status, 401);
+  EXPECT_EQ(keyless.headers.at("www-authenticate"), "Bearer realm=\"flatcut\"");
   EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "Bearer gamma"}}).status, 401);
   EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "Bearer beta"}}).status, 200);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "bearer beta"}}).status, 200);  // any case
+  EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, {{"Authorization", "BEARER alpha"}}).status, 200);
   EXPECT_EQ(call(server, "GET", "/healthz").status, 200);  // probes need no key
   const Reply preflight = call(server, "OPTIONS", "/v1/jobs", {}, {}, {{"Origin", "https://cad.example"}, {"Access-Control-Request-Method", "POST"}});
   EXPECT_EQ(preflight.status, 204);
