@@ -17,6 +17,7 @@ packages=(
   clang-14 libclang-rt-14-dev # libFuzzer targets and the sanitizer build
   python3
   librsvg2-bin python3-ezdxf  # tests read the SVG and DXF patterns back with real readers
+  python3-numpy python3-shapely # the independent recomputation of every metric (tests/check)
   curl wrk                    # the service's curl session and its load benchmark
   nodejs                      # the JS client's tests (node --test)
   nginx python3-yaml          # the deployment's proxy, run for real, and the compose file's test

@@ -39,6 +39,30 @@ foreach(name cli_info_test cli_cut_test cli_flatten_test)
   add_dependencies(${name} flatcut)
 endforeach()
 
+# Debian's python3 (numpy, shapely, ezdxf and yaml come from Debian packages).
+find_program(FLATCUT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
+# The CLI's result document and pattern files against a recomputation that shares no code with flatcut
+# (tests/check/check_pattern.py: numpy, and shapely's clipping for overlaps and crossings), on meshes that
+# give every metric something to measure: crossings and overlaps (cow, camelhead, longsleeve's crumbs),
+# a closed cube, the open hemisphere, a garment, handles (fertility), other units and strategies.
+set(check_pattern ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check/check_pattern.py $<TARGET_FILE:flatcut>)
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+add_test(NAME check_pattern_cow COMMAND ${check_pattern} ${data}/cow.obj)
+add_test(NAME check_pattern_cow_curvature_cm COMMAND ${check_pattern} ${data}/cow.obj --strategy curvature --units cm)
+add_test(NAME check_pattern_hemisphere COMMAND ${check_pattern} ${data}/hemisphere.off)
+add_test(NAME check_pattern_cube COMMAND ${check_pattern} ${data}/cube.obj)
+add_test(NAME check_pattern_tshirt COMMAND ${check_pattern} ${data}/tshirt.obj)
+add_test(NAME check_pattern_fertility COMMAND ${check_pattern} ${data}/fertility.off)
+add_test(NAME check_pattern_camelhead COMMAND ${check_pattern} ${data}/camelhead.off --units in)
+add_test(NAME check_pattern_longsleeve COMMAND ${check_pattern} ${data}/longsleeve.obj --strategy flips --no-injective-fallback)
+# The checker itself: it must name each figure or file damaged by a little.
+add_test(NAME check_pattern_catches_damage
+         COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check/check_pattern_test.py $<TARGET_FILE:flatcut> ${data}/cow.obj)
+set_tests_properties(check_pattern_cow check_pattern_cow_curvature_cm check_pattern_hemisphere check_pattern_cube
+                     check_pattern_tshirt check_pattern_fertility check_pattern_camelhead check_pattern_longsleeve
+                     check_pattern_catches_damage PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
+
 if(FLATCUT_BENCHMARKS)
   add_subdirectory(bench)
 endif()
@@ -60,8 +84,7 @@ if(FLATCUT_SANITIZE)
 endif()
 
 # The clients and the curl scripts against a real flatcutd on loopback, and the deployment files.
-# Debian's python3 (ezdxf and yaml come from Debian packages); node for the JS client.
-find_program(FLATCUT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# Node for the JS client.
 find_program(FLATCUT_NODE NAMES node nodejs REQUIRED)
 find_program(FLATCUT_NGINX NAMES nginx PATHS /usr/sbin /usr/bin REQUIRED)
 set(with_server ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/with_server.py $<TARGET_FILE:flatcutd> --workers 1 --)

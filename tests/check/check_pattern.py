@@ -1,0 +1,393 @@
+#!/usr/bin/env python3
+"""An independent check of a flatten job's result and pattern files.
+
+Runs `flatcut flatten MESH` with the given options, writing the result document and the OBJ, SVG and DXF
+patterns, then recomputes from the input mesh and the written files alone, sharing no code with flatcut:
+  - every metric of the result (docs/result-format.md): area and edge-length distortion, the largest edge
+    strain, flipped triangles, Sander's stretch (here from an SVD of each face's Jacobian, where flatcut
+    uses the closed form), outline crossings and overlap share (exact polygon clipping by GEOS through
+    shapely, where flatcut uses its own grid and clipping), per-face area ratio and strain, both sides of
+    every seam, the seams' 3D length;
+  - the pattern's structure: every piece a disk (V - E + F = 1, one boundary loop) as the result says,
+    pieces laid out apart, every seam edge an edge of the input mesh and every path edge a seam edge;
+  - the files: OBJ v and vt equal to the input positions and pattern.vertices, its faces and groups the
+    pattern's; the SVG's and the DXF's outlines equal to each piece's boundary loops at true scale (the SVG
+    flipped in y inside its 2 % margin), their seam lines the outline edges that lie on seams.
+
+usage: check_pattern.py FLATCUT MESH [FLATTEN_OPTION...]
+Exits 1 listing every mismatch.
+"""
+import json
+import math
+import re
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ElementTree
+from collections import defaultdict
+import warnings
+from pathlib import Path
+
+import ezdxf
+import numpy as np
+from shapely.errors import ShapelyDeprecationWarning
+from shapely.geometry import LineString, Polygon
+from shapely.strtree import STRtree
+
+# Metrics are doubles printed in full (17 digits): two computations of one sum agree to rounding.
+METRIC_TOLERANCE = 1e-9
+# The files print 9 significant digits.
+FILE_DIGITS_TOLERANCE = 5e-9
+
+failures = []
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+
+
+def close(reported, recomputed, what, tolerance=METRIC_TOLERANCE):
+    if isinstance(reported, str) or isinstance(recomputed, str):
+        check(reported == recomputed, f"{what}: result says {reported}, recomputed {recomputed}")
+        return
+    scale = max(1.0, abs(recomputed))
+    check(abs(reported - recomputed) <= tolerance * scale, f"{what}: result says {reported!r}, recomputed {recomputed!r}")
+
+
+def read_input_positions(path):
+    """The vertex positions of an OBJ or ASCII OFF file, by their 0-based ids in file order."""
+    text = Path(path).read_text(errors="replace")
+    if path.suffix.lower() == ".obj":
+        rows = [line.split()[1:4] for line in text.splitlines() if line.startswith("v ")]
+        return np.array(rows, dtype=float)
+    tokens = []
+    for line in text.splitlines():
+        tokens.extend(line.split("#", 1)[0].split())
+    if tokens[0] != "OFF":
+        raise SystemExit(f"{path}: only ASCII OFF is read here")
+    vertex_count = int(tokens[1])
+    return np.array(tokens[4:4 + 3 * vertex_count], dtype=float).reshape(vertex_count, 3)
+
+
+def pairs_of_touching_boxes(geometries):
+    """Index pairs i < j of the geometries whose bounding boxes meet, from an R-tree (shapely 1.8's
+    query returns geometries, 2.0's their indices)."""
+    with warnings.catch_warnings():  # Debian 12's shapely 1.8 warns that 2.0 changes STRtree's interface
+        warnings.simplefilter("ignore", ShapelyDeprecationWarning)
+        tree = STRtree(geometries)
+    index_of = {id(g): k for k, g in enumerate(geometries)}
+    for i, geometry in enumerate(geometries):
+        for hit in tree.query(geometry):
+            j = int(hit) if isinstance(hit, (int, np.integer)) else index_of[id(hit)]
+            if j > i:
+                yield i, j
+
+
+def check_metrics(result, positions, uv, faces, piece):
+    metrics = result["metrics"]
+    p = positions[faces]  # (F, 3, 3)
+    q = uv[faces]  # (F, 3, 2)
+    area_3d = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    e1, e2 = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
+    signed_area_2d = 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    area_2d = np.abs(signed_area_2d)
+    close(metrics["area_distortion"], np.abs(area_2d - area_3d).sum() / area_3d.sum(), "area_distortion")
+    check(metrics["flipped_triangles"] == int((signed_area_2d <= 0).sum()),
+          f"flipped_triangles: result says {metrics['flipped_triangles']}, recomputed {int((signed_area_2d <= 0).sum())}")
+    ratio = np.where(area_3d > 0, area_2d / np.where(area_3d > 0, area_3d, 1), 0.0)
+    worst = int(np.argmax(np.abs(np.array(metrics["face_area_ratio"]) - ratio)))
+    close(metrics["face_area_ratio"][worst], ratio[worst], f"face_area_ratio[{worst}]")
+
+    # Sander's stretch: J maps the pattern to the surface, J [e1 e2]_2D = [e1 e2]_3D; its singular values.
+    if metrics["flipped_triangles"] == 0 or np.all(signed_area_2d != 0):
+        edges_2d = np.stack([e1, e2], axis=2)  # (F, 2, 2), columns are edges
+        edges_3d = np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]], axis=2)  # (F, 3, 2)
+        jacobian = edges_3d @ np.linalg.inv(edges_2d)
+        singular = np.linalg.svd(jacobian, compute_uv=False)  # (F, 2), largest first
+        l2 = math.sqrt(((singular ** 2).sum(axis=1) / 2 * area_3d).sum() / area_3d.sum())
+        close(metrics["stretch_l2"], l2, "stretch_l2", 1e-8)
+        close(metrics["stretch_linf"], singular[:, 0].max(), "stretch_linf", 1e-8)
+
+    # Edges of the opened mesh: each undirected pair once; its strain also raises its faces' strain.
+    directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    face_of = np.tile(np.arange(len(faces)), 3)
+    undirected = np.sort(directed, axis=1)
+    edges, edge_of = np.unique(undirected, axis=0, return_inverse=True)
+    edge_of = edge_of.ravel()
+    l3 = np.linalg.norm(positions[edges[:, 0]] - positions[edges[:, 1]], axis=1)
+    l2 = np.linalg.norm(uv[edges[:, 0]] - uv[edges[:, 1]], axis=1)
+    strain = np.where(l3 > 0, np.abs(l2 - l3) / np.where(l3 > 0, l3, 1), 0.0)
+    close(metrics["edge_length_distortion"], np.abs(l2 - l3).sum() / l3.sum(), "edge_length_distortion")
+    close(metrics["max_edge_strain"], strain.max(), "max_edge_strain")
+    face_strain = np.zeros(len(faces))
+    np.maximum.at(face_strain, face_of, strain[edge_of])
+    worst = int(np.argmax(np.abs(np.array(metrics["face_max_strain"]) - face_strain)))
+    close(metrics["face_max_strain"][worst], face_strain[worst], f"face_max_strain[{worst}]")
+
+    # Outline edges: the undirected edges with one face. Crossings between two of one piece that share no
+    # corner, by GEOS's robust predicate.
+    uses = np.bincount(edge_of, minlength=len(edges))
+    outline = [(int(a), int(b)) for a, b in edges[uses == 1]]
+    outline_piece = {}
+    for k in range(len(directed)):
+        if uses[edge_of[k]] == 1:
+            outline_piece[tuple(sorted(map(int, directed[k])))] = int(piece[face_of[k]])
+    lines = [LineString([uv[a], uv[b]]) for a, b in outline]
+    crossings = 0
+    for i, j in pairs_of_touching_boxes(lines):
+        if set(outline[i]) & set(outline[j]) or outline_piece[outline[i]] != outline_piece[outline[j]]:
+            continue
+        crossings += lines[i].crosses(lines[j])
+    check(metrics["outline_crossings"] == crossings,
+          f"outline_crossings: result says {metrics['outline_crossings']}, recomputed {crossings}")
+
+    # Overlap share: area shared by faces of one piece with no common corner, over the pattern's area.
+    triangles = [Polygon(t) for t in q]
+    shared = 0.0
+    for f, g in pairs_of_touching_boxes(triangles):
+        if piece[f] == piece[g] and not set(faces[f]) & set(faces[g]):
+            shared += triangles[f].intersection(triangles[g]).area
+    close(metrics["overlap_share"], shared / area_2d.sum(), "overlap_share", 1e-7)
+    return outline
+
+
+def check_seams(result, input_positions, source, faces, uv):
+    seams = result["seams"]
+    input_edges = set()
+    for f in faces:
+        for k in range(3):
+            input_edges.add(frozenset((int(source[f[k]]), int(source[f[(k + 1) % 3]]))))
+    seam_edges = {frozenset(e) for e in seams["edges"]}
+    check(len(seam_edges) == len(seams["edges"]), "seams.edges lists an edge twice")
+    check(seam_edges <= input_edges, f"seams.edges not edges of the mesh: {list(seam_edges - input_edges)[:5]}")
+    length = sum(np.linalg.norm(input_positions[a] - input_positions[b]) for a, b in seams["edges"])
+    close(seams["length"], length, "seams.length")
+
+    # Each directed pattern edge by its input ids: the face running a -> b is the seam's left side.
+    sides_of = defaultdict(list)
+    for f in faces:
+        for k in range(3):
+            a, b = int(f[k]), int(f[(k + 1) % 3])
+            sides_of[(int(source[a]), int(source[b]))].append(float(np.linalg.norm(uv[a] - uv[b])))
+    sides = result["metrics"]["seam_sides"]
+    check(len(sides) == len(seams["paths"]), f"{len(sides)} seam_sides for {len(seams['paths'])} seams")
+    path_edges = set()
+    for n, (path, reported) in enumerate(zip(seams["paths"], sides)):
+        left = right = 0.0
+        for a, b in zip(path["vertices"], path["vertices"][1:]):
+            path_edges.add(frozenset((a, b)))
+            left += sum(sides_of[(a, b)])
+            right += sum(sides_of[(b, a)])
+        close(reported["left"], left, f"seam_sides[{n}].left")
+        close(reported["right"], right, f"seam_sides[{n}].right")
+        close(reported["difference"], abs(left - right), f"seam_sides[{n}].difference")
+    check(path_edges == seam_edges, "the seam paths' edges are not seams.edges")
+
+
+def check_pieces(result, faces, piece, uv):
+    reported = result["pattern"]["pieces"]
+    boxes = []
+    for k, stats in enumerate(reported):
+        mine = faces[piece == k]
+        vertices = np.unique(mine)
+        undirected = np.unique(np.sort(np.concatenate([mine[:, [0, 1]], mine[:, [1, 2]], mine[:, [2, 0]]]), axis=1), axis=0)
+        euler = len(vertices) - len(undirected) + len(mine)
+        check((stats["vertices"], stats["edges"], stats["faces"]) == (len(vertices), len(undirected), len(mine)),
+              f"piece {k}: result says V, E, F = {stats['vertices']}, {stats['edges']}, {stats['faces']}, "
+              f"recomputed {len(vertices)}, {len(undirected)}, {len(mine)}")
+        check(euler == 1 and stats["euler_characteristic"] == 1, f"piece {k} is not a disk: V - E + F = {euler}")
+        boxes.append((uv[vertices].min(axis=0), uv[vertices].max(axis=0)))
+    for i in range(len(boxes)):
+        for j in range(i + 1, len(boxes)):
+            apart = np.any(boxes[i][1] < boxes[j][0]) or np.any(boxes[j][1] < boxes[i][0])
+            check(apart, f"pieces {i} and {j} are laid out over each other")
+
+
+def boundary_loops(outline):
+    """The outline edges chained into closed loops, each a list of opened vertex ids."""
+    neighbours = defaultdict(list)
+    for a, b in outline:
+        neighbours[a].append(b)
+        neighbours[b].append(a)
+    loops, seen = [], set()
+    for start in neighbours:
+        if start in seen:
+            continue
+        loop, previous, at = [start], None, start
+        seen.add(start)
+        while True:
+            step = [n for n in neighbours[at] if n != previous and (n not in seen or (n == start and len(loop) > 2))]
+            if not step:
+                break
+            previous, at = at, step[0]
+            if at == start:
+                break
+            loop.append(at)
+            seen.add(at)
+        loops.append(loop)
+    return loops
+
+
+def same_cycle(points, expected, tolerance):
+    """Whether `points` runs around `expected` (an array of 2D points) from some start, either way."""
+    if len(points) != len(expected):
+        return False
+    points = np.asarray(points)
+    for start in np.nonzero(np.all(np.abs(expected - points[0]) <= tolerance, axis=1))[0]:
+        for direction in (1, -1):
+            order = (start + direction * np.arange(len(expected))) % len(expected)
+            if np.all(np.abs(expected[order] - points) <= tolerance):
+                return True
+    return False
+
+
+def check_outline_file(name, loops_found, loops, uv, seam_lines, seam_outline, tolerance):
+    """loops_found: (piece or None, [[u, v], ...]) per loop read back from a file, in pattern coordinates;
+    seam_lines and seam_outline: the read-back and the expected seam segments, each canonical()."""
+    check(len(loops_found) == len(loops), f"{name}: {len(loops_found)} outlines, the pattern has {len(loops)} loops")
+    by_size = defaultdict(list)
+    for piece, loop in loops:
+        by_size[len(loop)].append((piece, uv[loop]))
+    for n, (piece, points) in enumerate(loops_found):
+        candidates = by_size[len(points)]
+        match = next((k for k, (p, expected) in enumerate(candidates)
+                      if (piece is None or p == piece) and same_cycle(points, expected, tolerance)), None)
+        check(match is not None, f"{name}: outline {n} (piece {piece}, {len(points)} corners) is no loop of the pattern")
+        if match is not None:
+            candidates.pop(match)
+    expected = sorted(tuple(float(x) for x in line) for line in seam_outline)
+    found = sorted(seam_lines)
+    check(len(found) == len(expected), f"{name}: {len(found)} seam lines, the pattern has {len(expected)} seam sides")
+    if len(found) == len(expected):
+        worst = max((np.abs(np.array(f) - np.array(e)).max() for f, e in zip(found, expected)), default=0.0)
+        check(worst <= tolerance, f"{name}: a seam line is {worst} off the pattern")
+
+
+def check_files(folder, result, positions, uv, faces, piece, outline, source):
+    scale = max(1.0, np.abs(uv).max(), np.abs(positions).max())
+    tolerance = FILE_DIGITS_TOLERANCE * scale
+
+    # OBJ: v and vt per opened vertex, then a group per piece with its faces as v/vt.
+    obj_v, obj_vt, obj_faces, group = [], [], [], None
+    for line in (folder / "pattern.obj").read_text().splitlines():
+        words = line.split()
+        if not words or words[0].startswith("#"):
+            continue
+        if words[0] == "v":
+            obj_v.append([float(w) for w in words[1:4]])
+        elif words[0] == "vt":
+            obj_vt.append([float(w) for w in words[1:3]])
+        elif words[0] == "g":
+            group = int(words[1].removeprefix("piece_"))
+        elif words[0] == "f":
+            corners = [w.split("/") for w in words[1:]]
+            check(all(c[0] == c[1] for c in corners), f"pattern.obj: face {line!r} has v and vt apart")
+            obj_faces.append((group, tuple(int(c[0]) - 1 for c in corners)))
+    check(np.array(obj_vt).shape == uv.shape and np.allclose(obj_vt, uv, rtol=0, atol=tolerance),
+          "pattern.obj: vt differs from pattern.vertices")
+    check(np.array(obj_v).shape == positions.shape and np.allclose(obj_v, positions, rtol=0, atol=tolerance),
+          "pattern.obj: v differs from the input positions")
+    expected_faces = sorted((int(piece[f]), tuple(int(v) for v in faces[f])) for f in range(len(faces)))
+    check(sorted(obj_faces) == expected_faces, "pattern.obj: faces or groups differ from the pattern's")
+
+    # The outline loops of the pattern, each with its piece; the seam sides among the outline edges.
+    piece_of_vertex = np.empty(len(uv), dtype=int)
+    piece_of_vertex[faces.ravel()] = np.repeat(piece, 3)
+    loops = [(int(piece_of_vertex[loop[0]]), loop) for loop in boundary_loops(outline)]
+    seam_edges = {frozenset(e) for e in result["seams"]["edges"]}
+    seam_outline = [(a, b) for a, b in outline if frozenset((int(source[a]), int(source[b]))) in seam_edges]
+
+    # SVG: true scale (width and height in the units), y flipped, a margin of 2 % of the larger extent.
+    svg = ElementTree.parse(folder / "pattern.svg").getroot()
+    ns = {"svg": "http://www.w3.org/2000/svg"}
+    low, high = uv.min(axis=0), uv.max(axis=0)
+    margin = 0.02 * (high - low).max()
+    width, height = high - low + 2 * margin
+    units = result["pattern"]["units"]
+    unit = units if units in ("mm", "cm", "in") else ""
+    check(svg.get("width") == f"{width:.9g}{unit}" and svg.get("height") == f"{height:.9g}{unit}",
+          f"pattern.svg: size {svg.get('width')} x {svg.get('height')}, the pattern is {width:.9g} x {height:.9g} {units}")
+    check(svg.get("viewBox") == f"0 0 {width:.9g} {height:.9g}", f"pattern.svg: viewBox {svg.get('viewBox')}")
+
+    def to_pattern(x, y):
+        return [float(x) + low[0] - margin, high[1] + margin - float(y)]
+
+    svg_loops = []
+    for path in svg.find("svg:g[@id='outlines']", ns).findall("svg:path", ns):
+        numbers = re.findall(r"[-+0-9.eE]+", path.get("d"))
+        check(path.get("d").startswith("M") and path.get("d").endswith("Z"), "pattern.svg: an outline is not one closed path")
+        svg_loops.append((int(path.get("data-piece")), [to_pattern(x, y) for x, y in zip(numbers[0::2], numbers[1::2])]))
+    svg_seams = [tuple(to_pattern(line.get("x1"), line.get("y1")) + to_pattern(line.get("x2"), line.get("y2")))
+                 for line in svg.find("svg:g[@id='seams']", ns).findall("svg:line", ns)]
+    # Seam lines compared as segments, whichever end a file writes first.
+    check_outline_file("pattern.svg", svg_loops, loops, uv, sorted(canonical(s) for s in svg_seams),
+                       [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance)
+
+    # DXF, read by ezdxf: closed polylines on OUTLINE at the pattern's own coordinates, LINEs on SEAM.
+    document = ezdxf.readfile(folder / "pattern.dxf")
+    space = document.modelspace()
+    dxf_loops = []
+    for polyline in space.query("POLYLINE[layer=='OUTLINE']"):
+        check(polyline.is_closed, "pattern.dxf: an outline polyline is not closed")
+        dxf_loops.append((None, [[v.dxf.location.x, v.dxf.location.y] for v in polyline.vertices]))
+    dxf_seams = [canonical((line.dxf.start.x, line.dxf.start.y, line.dxf.end.x, line.dxf.end.y))
+                 for line in space.query("LINE[layer=='SEAM']")]
+    check_outline_file("pattern.dxf", dxf_loops, loops, uv, sorted(dxf_seams),
+                       [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance)
+
+
+def canonical(line):
+    """A segment (x0, y0, x1, y1) with its ends in lexicographic order, so direction does not matter."""
+    a, b = tuple(line[:2]), tuple(line[2:])
+    return a + b if a <= b else b + a
+
+
+def canonical_edge(uv, a, b):
+    return np.array(canonical((uv[a][0], uv[a][1], uv[b][0], uv[b][1])))
+
+
+def check_job(folder, mesh):
+    """Every mismatch between the job's files in `folder` (result.json, pattern.obj, pattern.svg,
+    pattern.dxf) and the recomputation from `mesh`; empty when they agree."""
+    failures.clear()
+    result = json.loads((folder / "result.json").read_text())
+    input_positions = read_input_positions(mesh)
+    pattern = result["pattern"]
+    source = np.array(pattern["source_vertex"], dtype=int)
+    positions = input_positions[source]
+    uv = np.array(pattern["vertices"], dtype=float)
+    faces = np.array(pattern["faces"], dtype=int)
+    piece = np.array(pattern["piece"], dtype=int)
+    check(len(uv) == len(source), f"{len(uv)} pattern vertices for {len(source)} source vertices")
+    outline = check_metrics(result, positions, uv, faces, piece)
+    check_seams(result, input_positions, source, faces, uv)
+    check_pieces(result, faces, piece, uv)
+    check_files(folder, result, positions, uv, faces, piece, outline, source)
+    return list(failures)
+
+
+def run_job(flatcut, mesh, options, folder):
+    """Runs the flatten job with every pattern file, into `folder`."""
+    subprocess.run([flatcut, "flatten", str(mesh), "-o", str(folder / "result.json"), "--obj", str(folder / "pattern.obj"),
+                    "--svg", str(folder / "pattern.svg"), "--dxf", str(folder / "pattern.dxf"), *options], check=True)
+
+
+def main():
+    if len(sys.argv) < 3:
+        raise SystemExit(__doc__)
+    flatcut, mesh, options = sys.argv[1], Path(sys.argv[2]), sys.argv[3:]
+    with tempfile.TemporaryDirectory() as scratch:
+        run_job(flatcut, mesh, options, Path(scratch))
+        mismatches = check_job(Path(scratch), mesh)
+        result = json.loads((Path(scratch) / "result.json").read_text())
+    if mismatches:
+        print(f"{mesh.name}: {len(mismatches)} mismatches", *mismatches, sep="\n  ")
+        sys.exit(1)
+    print(f"{mesh.name}: every metric, seam side and pattern file agrees with the independent recomputation "
+          f"({len(result['pattern']['faces'])} faces, {len(result['seams']['paths'])} seams, "
+          f"{len(result['pattern']['pieces'])} pieces)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""The independent checker must catch what it claims to: one flatten job of the cow (whose pattern has
+outline crossings, overlaps and unequal seam sides, so that no recomputed figure is a trivial 0), then
+each test damages one figure or one file by a little and expects the checker to name it.
+
+usage: check_pattern_test.py FLATCUT MESH
+"""
+import json
+import re
+import shutil
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import check_pattern  # noqa: E402
+
+FLATCUT, MESH = sys.argv[1], Path(sys.argv[2])
+
+
+class CheckerCatchesDamage(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.job = Path(tempfile.mkdtemp())
+        check_pattern.run_job(FLATCUT, MESH, [], cls.job)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.job)
+
+    def setUp(self):
+        self.folder = Path(tempfile.mkdtemp())
+        for file in self.job.iterdir():
+            shutil.copy(file, self.folder)
+        self.result = json.loads((self.folder / "result.json").read_text())
+
+    def tearDown(self):
+        shutil.rmtree(self.folder)
+
+    def mismatches_after(self, change_result=None, file=None, change_text=None):
+        if change_result:
+            change_result(self.result)
+            (self.folder / "result.json").write_text(json.dumps(self.result))
+        if file:
+            path = self.folder / file
+            changed = change_text(path.read_text())
+            self.assertNotEqual(changed, path.read_text(), "the damage changed nothing")
+            path.write_text(changed)
+        return "\n".join(check_pattern.check_job(self.folder, MESH))
+
+    def test_the_undamaged_job_passes(self):
+        self.assertEqual(self.mismatches_after(), "")
+
+    def test_a_metric_a_thousandth_off(self):
+        def damage(result):
+            result["metrics"]["area_distortion"] *= 1.001
+        self.assertIn("area_distortion", self.mismatches_after(damage))
+
+    def test_stretch_reported_as_an_isometry(self):
+        def damage(result):
+            result["metrics"]["stretch_linf"] = 1.0
+            result["metrics"]["stretch_l2"] = 1.0
+        found = self.mismatches_after(damage)
+        self.assertIn("stretch_linf", found)
+        self.assertIn("stretch_l2", found)
+
+    def test_overlaps_reported_as_none(self):
+        self.assertGreater(self.result["metrics"]["overlap_share"], 0)
+        def damage(result):
+            result["metrics"]["overlap_share"] = 0.0
+        self.assertIn("overlap_share", self.mismatches_after(damage))
+
+    def test_one_crossing_missed(self):
+        self.assertGreater(self.result["metrics"]["outline_crossings"], 0)
+        def damage(result):
+            result["metrics"]["outline_crossings"] -= 1
+        self.assertIn("outline_crossings", self.mismatches_after(damage))
+
+    def test_seam_sides_swapped(self):
+        sides = self.result["metrics"]["seam_sides"]
+        worst = max(range(len(sides)), key=lambda k: sides[k]["difference"])
+        self.assertGreater(sides[worst]["difference"], 0)
+        def damage(result):
+            side = result["metrics"]["seam_sides"][worst]
+            side["left"], side["right"] = side["right"], side["left"]
+        self.assertIn(f"seam_sides[{worst}].left", self.mismatches_after(damage))
+
+    def test_one_face_strain_off(self):
+        def damage(result):
+            result["metrics"]["face_max_strain"][100] *= 1.01
+        self.assertIn("face_max_strain[100]", self.mismatches_after(damage))
+
+    def test_seam_length_off(self):
+        def damage(result):
+            result["seams"]["length"] *= 1.0001
+        self.assertIn("seams.length", self.mismatches_after(damage))
+
+    def test_one_pattern_vertex_moved(self):
+        def damage(result):
+            result["pattern"]["vertices"][0][0] += 1e-3
+        found = self.mismatches_after(damage)
+        self.assertIn("pattern.obj: vt differs", found)
+        self.assertIn("area_distortion", found)
+
+    def test_obj_vt_off_in_the_last_digit_kept(self):
+        def damage(text):
+            line = next(line for line in text.splitlines() if line.startswith("vt "))
+            u, v = line.split()[1:]
+            return text.replace(line + "\n", f"vt {float(u) + 1e-4:.9g} {v}\n", 1)
+        self.assertIn("pattern.obj: vt differs", self.mismatches_after(file="pattern.obj", change_text=damage))
+
+    def test_svg_outline_corner_moved(self):
+        def damage(text):
+            return re.sub(r'd="M([-0-9.e]+)', lambda m: f'd="M{float(m.group(1)) + 1e-3:.9g}', text, count=1)
+        self.assertIn("pattern.svg: outline", self.mismatches_after(file="pattern.svg", change_text=damage))
+
+    def test_svg_at_the_wrong_scale(self):
+        def damage(text):
+            return re.sub(r'width="([0-9.e]+)mm"', lambda m: f'width="{float(m.group(1)) * 10:.9g}mm"', text, count=1)
+        self.assertIn("pattern.svg: size", self.mismatches_after(file="pattern.svg", change_text=damage))
+
+    def test_dxf_seam_line_moved(self):
+        def damage(text):
+            return re.sub(r"(LINE\n  ?8\nSEAM\n 10\n|LINE\n8\nSEAM\n10\n)([-0-9.e]+)",
+                          lambda m: m.group(1) + f"{float(m.group(2)) + 1e-3:.9g}", text, count=1)
+        self.assertIn("pattern.dxf: a seam line", self.mismatches_after(file="pattern.dxf", change_text=damage))
+
+    def test_dxf_outline_dropped(self):
+        def damage(text):
+            start = text.index("POLYLINE")
+            end = text.index("SEQEND", start)
+            end = text.index("OUTLINE\n", end) + len("OUTLINE\n")
+            return text[:text.rindex("0\n", 0, start)] + text[end:]
+        self.assertIn("pattern.dxf:", self.mismatches_after(file="pattern.dxf", change_text=damage))
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
