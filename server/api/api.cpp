@@ -328,7 +328,7 @@ HttpResponse Api::flatten_now(const HttpRequest& request) {
   JobControl control;
   control.stop_requested = [&deadline] { return std::chrono::steady_clock::now() > deadline; };
   try {
-    jobs::RunOutcome outcome = run_job(input, options_.limits, control);
+    jobs::RunOutcome outcome = options_.run_now ? options_.run_now(input, control) : run_job(input, options_.limits, control);
     return file_response(kind, std::move(outcome.files.at(kind)));
   } catch (const JobStopped&) {
     throw ApiError(ErrorCode::deadline_exceeded, "the mesh took longer than the synchronous limit of " +

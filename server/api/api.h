@@ -23,6 +23,7 @@ struct ApiOptions {
   std::vector<std::string> cors_origins;   // origins allowed to call from a browser; "*" for any
   std::chrono::seconds sync_timeout{30};   // POST /v1/flatten gives up after this
   int sync_slots = 2;                      // POST /v1/flatten requests running at once
+  jobs::JobRunner run_now;                 // what POST /v1/flatten runs; empty: run_job with `limits`
 };
 
 // What a job runs: the request parsed again, cut, flattened and rendered. Also what POST /v1/flatten

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -28,7 +29,7 @@ struct Setting {
 
 const Setting settings[] = {
     {"--addr", "FLATCUT_ADDR", "127.0.0.1", "address to listen on (0.0.0.0 for every interface)"},
-    {"--port", "FLATCUT_PORT", "8080", "TCP port"},
+    {"--port", "FLATCUT_PORT", "8080", "TCP port (0: one the system picks, given in the log's listening line)"},
     {"--workers", "FLATCUT_WORKERS", "0", "worker threads running jobs (0: one per core)"},
     {"--http-threads", "FLATCUT_HTTP_THREADS", "0", "threads answering requests (0: two per core, plus one per --workers)"},
     {"--queue-max", "FLATCUT_QUEUE_MAX", "1000", "queued jobs at most; more are refused with 429"},
@@ -41,7 +42,18 @@ const Setting settings[] = {
     {"--cors-origins", "FLATCUT_CORS_ORIGINS", "", "comma-separated origins browsers may call from, or *"},
     {"--sync-timeout-s", "FLATCUT_SYNC_TIMEOUT_S", "30", "time limit of POST /v1/flatten"},
     {"--shutdown-grace-s", "FLATCUT_SHUTDOWN_GRACE_S", "30", "on SIGTERM/SIGINT, how long running jobs may finish"},
+    {"--test-hold-file", "FLATCUT_TEST_HOLD_FILE", "", "for tests: while this file exists, each job (and /v1/flatten) waits as it starts, at stage 'held'"},
 };
+
+// The test hook of --test-hold-file: holds a job "running" for as long as a test needs, whatever the
+// job would take, and lets cancellation, the job's deadline and shutdown stop it as they stop a job.
+void hold_while_file_exists(const std::filesystem::path& file, const JobControl& control) {
+  std::error_code ignored;
+  while (std::filesystem::exists(file, ignored)) {
+    control.checkpoint("held", 0.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
 
 void print_help() {
   std::cout << "usage: flatcutd [options]\n"
@@ -130,13 +142,18 @@ int serve(const Config& config) {
   const auto http_threads = number(config, "--http-threads", 0, 1024);
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   http::CpprestListener::use_threads(http_threads > 0 ? http_threads : 2 * cores + static_cast<std::size_t>(api_options.sync_slots));
-  const auto port = number(config, "--port", 1, 65535);
+  const auto port = number(config, "--port", 0, 65535);
 
   jobs::JsonLog log(std::cerr);
   jobs::FileJobStore store(config["--data-dir"]);
-  jobs::JobService service(store, [limits](const jobs::JobInput& input, const JobControl& control) {
+  const std::filesystem::path hold_file = config["--test-hold-file"];
+  // Queued jobs and POST /v1/flatten run the same.
+  const jobs::JobRunner runner = [limits, hold_file](const jobs::JobInput& input, const JobControl& control) {
+    if (!hold_file.empty()) hold_while_file_exists(hold_file, control);
     return api::run_job(input, limits, control);
-  }, service_options, log);
+  };
+  api_options.run_now = runner;
+  jobs::JobService service(store, runner, service_options, log);
   service.start();
   api::Api api(service, api_options, log);
   const std::string address = "http://" + config["--addr"] + ":" + std::to_string(port);
@@ -146,7 +163,8 @@ int serve(const Config& config) {
                                  [](ErrorCode code, const std::string& detail) {
                                    return api::problem_response(code, detail);
                                  });
-  log.write({{"event", "listening"}, {"address", address}, {"workers", service_options.workers}, {"data_dir", config["--data-dir"]}});
+  log.write({{"event", "listening"}, {"address", address}, {"port", listener.port()}, {"workers", service_options.workers},
+             {"data_dir", config["--data-dir"]}});
 
   int received = 0;
   sigwait(&signals, &received);

@@ -4,7 +4,11 @@
 #include <cpprest/uri.h>
 #include <pplx/threadpool.h>
 
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <set>
+#include <sstream>
 #include <thread>
 
 namespace flatcut::http {
@@ -67,6 +71,32 @@ void send(web::http::http_request& request, HttpResponse answer) {
     });
   } catch (...) {
   }
+}
+
+// The local port of the one listening TCP socket this process holds, found by its inode in the kernel's
+// socket tables: cpprestsdk does not say which port it bound when asked for port 0. 0 if none.
+int listening_port_of_this_process() {
+  std::set<unsigned long> socket_inodes;
+  std::error_code ignored;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd", ignored)) {
+    const std::string target = std::filesystem::read_symlink(fd.path(), ignored).string();  // "socket:[12345]"
+    if (target.rfind("socket:[", 0) == 0) socket_inodes.insert(std::stoul(target.substr(8)));
+  }
+  for (const char* table : {"/proc/self/net/tcp", "/proc/self/net/tcp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // the column names
+    while (std::getline(in, line)) {
+      // sl local_address rem_address st tx:rx tr:when retrnsmt uid timeout inode ...
+      std::istringstream fields(line);
+      std::string slot, local, remote, state, queues, timer, retransmits, uid, timeout;
+      unsigned long inode = 0;
+      fields >> slot >> local >> remote >> state >> queues >> timer >> retransmits >> uid >> timeout >> inode;
+      constexpr const char* listening = "0A";
+      if (state == listening && socket_inodes.count(inode)) return std::stoi(local.substr(local.find(':') + 1), nullptr, 16);
+    }
+  }
+  return 0;
 }
 
 }  // namespace
@@ -152,6 +182,9 @@ CpprestListener::CpprestListener(const std::string& address, ListenerLimits limi
   impl_->listener.support(web::http::methods::OPTIONS, serve);
   impl_->listener.support(web::http::methods::TRCE, serve);
   impl_->listener.open().wait();  // at start-up, before any handler exists: no pool thread to block
+  port_ = impl_->listener.uri().port();
+  if (port_ == 0) port_ = listening_port_of_this_process();
+  if (port_ == 0) throw std::runtime_error("listening on " + address + ", but the port the system chose is not in /proc/self/net");
 }
 
 CpprestListener::~CpprestListener() {

@@ -38,7 +38,8 @@ class CpprestListener {
   // 6. Call once, before the first listener; without it the pool keeps cpprestsdk's default.
   static void use_threads(std::size_t count);
 
-  // address: "http://127.0.0.1:8080". Opens at once; throws std::runtime_error if it cannot listen.
+  // address: "http://127.0.0.1:8080", or port 0 for one the system picks (see port()). Opens at once;
+  // throws std::runtime_error if it cannot listen.
   CpprestListener(const std::string& address, ListenerLimits limits, Handler handler, RefusalWriter refuse);
   ~CpprestListener();
   CpprestListener(const CpprestListener&) = delete;
@@ -47,11 +48,14 @@ class CpprestListener {
   // Waits (up to `grace`) for the requests in flight to be answered, then stops listening.
   void close(std::chrono::milliseconds grace);
   std::size_t in_flight() const { return in_flight_->load(); }
+  // The TCP port listened on: the address's, or the one the system picked for port 0.
+  int port() const { return port_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::shared_ptr<std::atomic<std::size_t>> in_flight_;
+  int port_ = 0;
 };
 
 }  // namespace flatcut::http

@@ -23,7 +23,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "tests", "clients"))  # with_server
 sys.path.insert(0, os.path.join(ROOT, "clients", "python"))
-from with_server import free_port, start_daemon  # noqa: E402
+from with_server import start_daemon  # noqa: E402
+
+
+def free_port():
+    """A port free now, for nginx, which cannot report one it picked itself (flatcutd can: --port 0). If
+    another process takes it first, nginx exits at start and the test says so."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 from flatcut_client import Client  # noqa: E402
 
 DAEMON, NGINX = sys.argv[1], sys.argv[2]

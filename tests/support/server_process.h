@@ -1,4 +1,4 @@
-// A real flatcutd on a free loopback port with its own temporary data folder, for the integration
+// A real flatcutd on a loopback port it picks itself, with its own temporary data folder, for the integration
 // tests; and a raw-socket HTTP exchange for the requests a well-behaved client library cannot send.
 #pragma once
 
@@ -11,25 +11,14 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 namespace flatcut::testing {
-
-inline int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  address.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  socklen_t length = sizeof address;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-  ::close(fd);
-  return ntohs(address.sin_port);
-}
 
 // Sends `bytes` as they are and returns everything the server answers before it closes or `wait`
 // passes; shutdown_after_send half-closes the connection (a client that went away).
@@ -68,19 +57,24 @@ inline std::string raw_exchange(int port, const std::string& bytes, bool shutdow
 
 class ServerProcess {
  public:
-  // Starts flatcutd on a free port with `data_dir` (created) and the extra flags; waits for /healthz.
+  // Starts flatcutd with `data_dir` (created) and the extra flags; waits for /healthz.
   ServerProcess(std::filesystem::path data_dir, std::vector<std::string> flags = {})
       : data_dir_(std::move(data_dir)), flags_(std::move(flags)) {
     start();
   }
   ~ServerProcess() { stop(SIGKILL); }
 
+  // Starts flatcutd with --port 0 and takes the port it reports in its log's "listening" line, so that no
+  // other process can take the port between a choice and the bind. Throws, with the log, if the daemon
+  // exits or does not answer /healthz within 20 s.
   void start() {
-    port_ = free_port();
     std::filesystem::create_directories(data_dir_);
-    std::vector<std::string> args = {FLATCUT_DAEMON, "--port", std::to_string(port_), "--data-dir", data_dir_.string()};
+    const std::filesystem::path log = data_dir_ / "flatcutd.log";
+    std::error_code missing;
+    const auto earlier_runs = std::filesystem::file_size(log, missing);  // a restart appends to the log
+    const std::uintmax_t from = missing ? 0 : earlier_runs;
+    std::vector<std::string> args = {FLATCUT_DAEMON, "--port", "0", "--data-dir", data_dir_.string()};
     args.insert(args.end(), flags_.begin(), flags_.end());
-    const std::string log = (data_dir_ / "flatcutd.log").string();
     pid_ = ::fork();
     if (pid_ == 0) {
       std::vector<char*> argv;
@@ -90,18 +84,27 @@ class ServerProcess {
       ::execv(argv[0], argv.data());
       ::_exit(127);
     }
+    port_ = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (std::chrono::steady_clock::now() < deadline) {
-      try {
-        if (raw_exchange(port_, "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n", false, std::chrono::milliseconds(500)).find(" 200 ") !=
-            std::string::npos) {
-          return;
-        }
-      } catch (const std::exception&) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        throw std::runtime_error("flatcutd exited at start (status " + std::to_string(status) + "); its log:\n" + log_since(from));
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (port_ == 0) port_ = reported_port(log_since(from));
+      if (port_ != 0) {
+        try {
+          if (raw_exchange(port_, "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n", false, std::chrono::milliseconds(500)).find(" 200 ") !=
+              std::string::npos) {
+            return;
+          }
+        } catch (const std::exception&) {  // not accepting yet
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    throw std::runtime_error("flatcutd did not come up; see " + log);
+    throw std::runtime_error("flatcutd did not answer /healthz within 20 s; its log:\n" + log_since(from));
   }
 
   // Sends `signal` and waits for the process to end; returns its exit status.
@@ -122,10 +125,24 @@ class ServerProcess {
   }
 
   int port() const { return port_; }
+  std::string log() const { return log_since(0); }
   std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
   const std::filesystem::path& data_dir() const { return data_dir_; }
 
  private:
+  std::string log_since(std::uintmax_t offset) const {
+    std::ifstream in(data_dir_ / "flatcutd.log", std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(offset));
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  // The port of the log's "listening" line (flatcutd's JSON log keeps its keys sorted), 0 before it.
+  static int reported_port(const std::string& log) {
+    const auto line = log.find("\"event\":\"listening\"");
+    if (line == std::string::npos) return 0;
+    const auto port = log.find("\"port\":", line);
+    return port == std::string::npos ? 0 : std::stoi(log.substr(port + 7));
+  }
+
   std::filesystem::path data_dir_;
   std::vector<std::string> flags_;
   int port_ = 0;
