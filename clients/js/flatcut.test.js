@@ -1,7 +1,7 @@
 // Tests of the JS client against a real flatcutd at FLATCUT_URL (tests/clients/with_server.py starts
 // one with --workers 1, so that a second job waits in the queue). Run: node --test
 import assert from "node:assert/strict";
-import { readFile } from "node:fs/promises";
+import { readFile, rm, writeFile } from "node:fs/promises";
 import { test } from "node:test";
 
 import { FlatcutClient, FlatcutError, JobFailed, newIdempotencyKey } from "./flatcut.js";
@@ -92,19 +92,70 @@ test("errors carry the service's code and detail", { skip }, async () => {
   await assert.rejects(new FlatcutClient("http://127.0.0.1:9", { retries: 0 }).status("x"), { status: 0, code: "unreachable" });
 });
 
+// Every job the daemon starts meanwhile waits running (with_server.py's FLATCUT_TEST_HOLD_FILE), so that
+// a test does not depend on how long a job takes.
+async function withJobsHeld(body) {
+  await writeFile(process.env.FLATCUT_TEST_HOLD_FILE, "held\n");
+  try {
+    return await body();
+  } finally {
+    await rm(process.env.FLATCUT_TEST_HOLD_FILE, { force: true });
+  }
+}
+
+async function waitUntilHeld(client, id) {
+  for (let i = 0; i < 3000; ++i) {
+    const status = await client.status(id);
+    if (status.state === "running" && status.stage === "held") return;
+    await new Promise((resolve) => setTimeout(resolve, 20));
+  }
+  throw new Error(`job ${id} was not held running within 60 s`);
+}
+
 test("cancel a queued job, list it, and abort a wait", { skip }, async () => {
   const client = new FlatcutClient(url);
-  const running = await client.submitFile(cow, "obj");
-  const queued = await client.submitFile(cow, "obj");
-  assert.equal((await client.cancel(queued.id)).state, "cancelled");
-  await assert.rejects(client.wait(queued.id), (error) => error instanceof JobFailed && error.job.state === "cancelled");
-  const cancelled = [];
-  for await (const job of client.jobs({ state: "cancelled" })) cancelled.push(job.id);
-  assert.ok(cancelled.includes(queued.id));
-  await assert.rejects(client.wait(running.id, { signal: AbortSignal.timeout(10) }), { name: "TimeoutError" });
-  await client.wait(running.id, { signal: AbortSignal.timeout(120_000) });
+  const { vertices, faces } = curvedPatch();
+  const [running, queued] = await withJobsHeld(async () => {
+    const running = await client.submitArrays(vertices, faces);
+    const queued = await client.submitArrays(vertices, faces, { units: "cm" }); // one worker: it waits behind the first
+    await waitUntilHeld(client, running.id);
+    assert.equal((await client.cancel(queued.id)).state, "cancelled");
+    await assert.rejects(client.wait(queued.id), (error) => error instanceof JobFailed && error.job.state === "cancelled");
+    const cancelled = [];
+    for await (const job of client.jobs({ state: "cancelled" })) cancelled.push(job.id);
+    assert.ok(cancelled.includes(queued.id));
+    await assert.rejects(client.wait(running.id, { signal: AbortSignal.timeout(10) }), { name: "TimeoutError" });
+    return [running, queued];
+  });
+  assert.equal((await client.wait(running.id, { signal: AbortSignal.timeout(120_000) })).state, "succeeded");
   await assert.rejects(client.result(queued.id), { status: 409 });
 });
+
+// The first POST is answered as a full queue (429) or a draining service (503) would answer it, with
+// Retry-After 1; the retry goes to the real service.
+for (const [status, code] of [[429, "queue-full"], [503, "shutting-down"]]) {
+  test(`a submission refused with ${status} is retried with the same key`, { skip }, async () => {
+    const keys = [];
+    const refusingOnce = async (target, init) => {
+      if (init.method !== "POST") return fetch(target, init);
+      keys.push(init.headers["Idempotency-Key"]);
+      if (keys.length > 1) return fetch(target, init);
+      const problem = { type: `https://flatcut.dev/problems/${code}`, title: code, status, code, detail: "refused once" };
+      return new Response(JSON.stringify(problem), { status, headers: { "Content-Type": "application/problem+json", "Retry-After": "1" } });
+    };
+    const client = new FlatcutClient(url, { fetch: refusingOnce });
+    const { vertices, faces } = curvedPatch();
+    const started = Date.now();
+    const job = await client.submitArrays(vertices, faces);
+    assert.ok(Date.now() - started >= 1000, "the retry waited out Retry-After");
+    assert.equal(keys.length, 2);
+    assert.equal(keys[0], keys[1]);
+    assert.equal((await client.wait(job.id, { signal: AbortSignal.timeout(60_000) })).state, "succeeded");
+    const lastRefusal = new FlatcutClient(url, { retries: 0, fetch: refusingOnce });
+    keys.length = 0;
+    await assert.rejects(lastRefusal.submitArrays(vertices, faces), { status, code });
+  });
+}
 
 test("synchronous flatten", { skip }, async () => {
   const client = new FlatcutClient(url);

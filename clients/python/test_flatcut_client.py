@@ -2,11 +2,14 @@
 one; ctest runs it with --workers 1, so that a second job waits in the queue). Each test checks what
 the service made, not only that it answered."""
 
+import contextlib
 import json
 import os
 import subprocess
 import sys
 import tempfile
+import threading
+import time
 import unittest
 import uuid
 import xml.etree.ElementTree as ElementTree
@@ -16,10 +19,35 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "clients"))
 from curved_patch import curved_patch  # noqa: E402
 from flatcut_client import Client, FlatcutError, JobFailed, WaitTimeout  # noqa: E402
+from with_server import start_daemon  # noqa: E402
 
 COW = os.path.join(HERE, "..", "..", "tests", "data", "cow.obj")
 COW_FACES = 5804
 URL = os.environ.get("FLATCUT_URL")
+DAEMON = os.environ.get("FLATCUT_DAEMON")
+
+
+@contextlib.contextmanager
+def held_jobs():
+    """Every job the daemon starts meanwhile waits running (with_server.py's FLATCUT_TEST_HOLD_FILE), so
+    that a test does not depend on how long a job takes."""
+    hold_file = os.environ["FLATCUT_TEST_HOLD_FILE"]
+    with open(hold_file, "w") as f:
+        f.write("held\n")
+    try:
+        yield
+    finally:
+        os.remove(hold_file)
+
+
+def wait_until_held(client, job_id, timeout=60):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        status = client.status(job_id)
+        if status["state"] == "running" and status["stage"] == "held":
+            return
+        time.sleep(0.02)
+    raise AssertionError(f"job {job_id} was not held running within {timeout} s: {status}")
 
 
 @unittest.skipUnless(URL, "FLATCUT_URL is not set (run through tests/clients/with_server.py)")
@@ -95,18 +123,21 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(unreachable.exception.status, 0)
 
     def test_cancel_a_queued_job_and_list_it(self):
-        running = self.client.submit_file(COW)
-        queued = self.client.submit_file(COW)  # one worker: it waits behind the first
-        cancelled = self.client.cancel(queued["id"])
-        self.assertEqual(cancelled["state"], "cancelled")
-        with self.assertRaises(JobFailed) as failed:
-            self.client.wait(queued["id"], timeout=10)
-        self.assertEqual(failed.exception.job["state"], "cancelled")
-        listed = [job["id"] for job in self.client.jobs(state="cancelled")]
-        self.assertIn(queued["id"], listed)
-        with self.assertRaises(WaitTimeout):
-            self.client.wait(running["id"], timeout=0.01)
-        self.client.wait(running["id"], timeout=120)
+        vertices, faces = curved_patch()
+        with held_jobs():
+            running = self.client.submit_arrays(vertices, faces)
+            queued = self.client.submit_arrays(vertices, faces, units="cm")  # one worker: it waits behind the first
+            wait_until_held(self.client, running["id"])
+            cancelled = self.client.cancel(queued["id"])
+            self.assertEqual(cancelled["state"], "cancelled")
+            with self.assertRaises(JobFailed) as failed:
+                self.client.wait(queued["id"], timeout=10)
+            self.assertEqual(failed.exception.job["state"], "cancelled")
+            listed = [job["id"] for job in self.client.jobs(state="cancelled")]
+            self.assertIn(queued["id"], listed)
+            with self.assertRaises(WaitTimeout):
+                self.client.wait(running["id"], timeout=0.01)
+        self.assertEqual(self.client.wait(running["id"], timeout=120)["state"], "succeeded")
         with self.assertRaises(FlatcutError) as gone:
             self.client.result(queued["id"])
         self.assertEqual(gone.exception.status, 409)
@@ -141,6 +172,86 @@ class ClientTest(unittest.TestCase):
             refused = subprocess.run(tool + ["submit", COW, "--param", "strategy=sideways"], capture_output=True, text=True, timeout=30)
             self.assertEqual(refused.returncode, 1)
             self.assertIn("invalid-parameter", refused.stderr)
+
+
+def counting_posts(client):
+    """Records the Idempotency-Key of every POST the client sends."""
+    keys, send = [], client._request
+
+    def request(method, path, **kwargs):
+        if method == "POST":
+            keys.append(kwargs["headers"]["Idempotency-Key"])
+        return send(method, path, **kwargs)
+
+    client._request = request
+    return keys
+
+
+@unittest.skipUnless(DAEMON, "FLATCUT_DAEMON is not set (run through tests/clients/with_server.py)")
+class RetryTest(unittest.TestCase):
+    """The client's retries of a refused submission, against a daemon of its own with a queue of one."""
+
+    def setUp(self):
+        self.folder = tempfile.mkdtemp(prefix="flatcut-retry-")
+        self.hold_file = os.path.join(self.folder, "hold-jobs")
+        with open(self.hold_file, "w") as f:
+            f.write("held\n")
+        self.daemon, url = start_daemon(DAEMON, ["--workers", "1", "--queue-max", "1", "--test-hold-file", self.hold_file],
+                                        self.folder)
+        self.client = Client(url, timeout=30, retries=2)
+
+    def tearDown(self):
+        self.daemon.kill()
+        self.daemon.wait()
+        subprocess.run(["rm", "-rf", self.folder], check=True)
+
+    def test_a_submission_refused_for_a_full_queue_is_retried_with_the_same_key(self):
+        vertices, faces = curved_patch()
+        running = self.client.submit_arrays(vertices, faces)
+        wait_until_held(self.client, running["id"])
+        queued = self.client.submit_arrays(vertices, faces, units="cm")  # the queue of one is full
+        posts = counting_posts(self.client)
+        # The queue frees a second later, before the retry that Retry-After (5 s) puts off.
+        freeing = threading.Timer(1.0, self.client.cancel, [queued["id"]])
+        freeing.start()
+        accepted = self.client.submit_arrays(vertices, faces, units="in")
+        freeing.join()
+        self.assertEqual(len(posts), 2)  # refused with 429, then accepted
+        self.assertEqual(posts[0], posts[1])
+        self.assertEqual(accepted["state"], "queued")
+        os.remove(self.hold_file)
+        self.assertEqual(self.client.wait(accepted["id"], timeout=60)["state"], "succeeded")
+        self.assertEqual(self.client.result(accepted["id"])["pattern"]["units"], "in")
+
+    def test_a_submission_refused_while_the_service_restarts_is_retried(self):
+        os.remove(self.hold_file)
+        send, refused = self.client._request, []
+
+        def shutting_down_once(method, path, **kwargs):
+            if not refused:  # what a draining flatcutd answers: 503 with Retry-After (5 s; 1 here)
+                refused.append(method)
+                raise FlatcutError(503, "shutting-down", "the service is shutting down", {"retry_after": 1})
+            return send(method, path, **kwargs)
+
+        self.client._request = shutting_down_once
+        posts = counting_posts(self.client)
+        vertices, faces = curved_patch()
+        accepted = self.client.submit_arrays(vertices, faces)
+        self.assertEqual(len(posts), 2)
+        self.assertEqual(posts[0], posts[1])
+        self.assertEqual(self.client.wait(accepted["id"], timeout=60)["state"], "succeeded")
+
+    def test_retries_end_with_the_last_refusal(self):
+        vertices, faces = curved_patch()
+        running = self.client.submit_arrays(vertices, faces)
+        wait_until_held(self.client, running["id"])
+        self.client.submit_arrays(vertices, faces, units="cm")
+        self.client.retries = 0
+        with self.assertRaises(FlatcutError) as refused:
+            self.client.submit_arrays(vertices, faces, units="in")
+        self.assertEqual(refused.exception.status, 429)
+        self.assertEqual(refused.exception.code, "queue-full")
+        self.assertEqual(refused.exception.problem["retry_after"], 5)
 
 
 if __name__ == "__main__":

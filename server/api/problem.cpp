@@ -16,6 +16,8 @@ http::HttpResponse problem_response(ErrorCode code, const std::string& detail, c
   http::HttpResponse response;
   response.status = kind.http_status;
   response.headers["content-type"] = "application/problem+json";
+  // A draining service is restarting or handing over: clients (ours among them) retry after this.
+  if (code == ErrorCode::shutting_down) response.headers["retry-after"] = "5";
   // Invalid UTF-8 from a hostile file name or token is replaced, never thrown on.
   response.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return response;

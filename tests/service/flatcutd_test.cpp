@@ -1,12 +1,14 @@
-// The real flatcutd, started on a free loopback port with a temporary data folder and driven over HTTP:
-// every input form and result format, every error code, idempotency, cancelling, concurrency, kill -9
-// and SIGTERM.
+// The real flatcutd, started on a loopback port it picks, with a temporary data folder, and driven over
+// HTTP: every input form and result format, every error code, keys and CORS, paging, the tuning
+// parameters, idempotency, cancelling, deadlines, concurrency, kill -9, SIGTERM, SIGINT and the grace
+// period. Jobs that a test acts on while they run are held running on purpose (HeldJobs).
 // cpprestsdk defines a macro U() that breaks gtest unless told not to.
 #define _TURN_OFF_PLATFORM_STRING
 #include <cpprest/http_client.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -78,7 +80,8 @@ std::string patch_json(double lift = 0.3) {
   return nlohmann::json{{"mesh", {{"vertices", vertices}, {"faces", faces}}}}.dump();
 }
 
-// Polls the job until it is final (or `timeout`); returns its last status.
+// Polls the job until it is final; throws (failing the test) with its last status if it is not within
+// `timeout`.
 nlohmann::json wait_for(const ServerProcess& server, const std::string& id, std::chrono::seconds timeout = std::chrono::seconds(180)) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   nlohmann::json status;
@@ -88,13 +91,51 @@ nlohmann::json wait_for(const ServerProcess& server, const std::string& id, std:
     if (state != "queued" && state != "running") return status;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  return status;
+  throw std::runtime_error("job " + id + " is not final after " + std::to_string(timeout.count()) + " s: " + status.dump());
 }
 
-void wait_until_running(const ServerProcess& server, const std::string& id) {
-  for (int i = 0; i < 2000 && call(server, "GET", "/v1/jobs/" + id).json()["state"] == "queued"; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+// Every job the daemon starts waits "running" at stage "held" for as long as this object holds
+// (flatcutd --test-hold-file), so that what a test does to a running job does not depend on how long
+// the job would take.
+class HeldJobs {
+ public:
+  explicit HeldJobs(const std::filesystem::path& folder) : file_(folder / "hold-jobs") {
+    std::filesystem::create_directories(folder);
+    std::ofstream(file_) << "held\n";
   }
+  ~HeldJobs() { release(); }
+  HeldJobs(const HeldJobs&) = delete;
+  HeldJobs& operator=(const HeldJobs&) = delete;
+  void release() const { std::filesystem::remove(file_); }
+  std::vector<std::string> flags(std::vector<std::string> more = {}) const {
+    more.insert(more.begin(), {"--test-hold-file", file_.string()});
+    return more;
+  }
+
+ private:
+  std::filesystem::path file_;
+};
+
+// Waits until the job is held running; throws with its last status if it is not within 60 s.
+void wait_until_held(const ServerProcess& server, const std::string& id) {
+  nlohmann::json status;
+  for (int i = 0; i < 3000; ++i) {
+    status = call(server, "GET", "/v1/jobs/" + id).json();
+    if (status["state"] == "running" && status["stage"] == "held") return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("job " + id + " was not held running within 60 s: " + status.dump());
+}
+
+// Waits until GET `path` answers `status`; throws if it does not within 20 s.
+void wait_for_status(const ServerProcess& server, const std::string& path, int status) {
+  int last = 0;
+  for (int i = 0; i < 1000; ++i) {
+    last = call(server, "GET", path).status;
+    if (last == status) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("GET " + path + " answered " + std::to_string(last) + ", not " + std::to_string(status) + ", for 20 s");
 }
 
 std::string submit(const ServerProcess& server, const std::string& body, const std::string& type = "application/json") {
@@ -214,12 +255,22 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
   EXPECT_NE(large.find("1048576"), std::string::npos) << large;  // the limit is stated
   const std::string truncated = testing::raw_exchange(
       server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\nContent-Length: 500\r\n\r\nv 0 0 0\n", true);
-  const int truncated_status = status_of_raw(truncated);
-  EXPECT_TRUE(truncated_status == 400 || truncated.empty()) << truncated;  // answered, or closed: never a job
+  EXPECT_EQ(status_of_raw(truncated), 400) << truncated;
+  EXPECT_NE(truncated.find("truncated-body"), std::string::npos) << truncated;
+  // 101 header fields, one over the limit.
+  std::string many_headers = "GET /v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n";
+  for (int i = 0; i < 100; ++i) many_headers += "X-Field-" + std::to_string(i) + ": " + std::to_string(i) + "\r\n";
+  const std::string too_many = testing::raw_exchange(server.port(), many_headers + "\r\n");
+  EXPECT_EQ(status_of_raw(too_many), 431) << too_many;
+  EXPECT_NE(too_many.find("headers-too-large"), std::string::npos) << too_many;
 
   // 406, 409 and 410 on a real job.
   const std::string id = submit(server, patch_json());
   EXPECT_EQ(wait_for(server, id)["state"], "succeeded");
+  // None of the refused requests above made a job.
+  const nlohmann::json listed = call(server, "GET", "/v1/jobs").json()["jobs"];
+  ASSERT_EQ(listed.size(), 1u) << listed;
+  EXPECT_EQ(listed[0]["id"], id);
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "text/csv"}}).status, 406);
   EXPECT_EQ(call(server, "DELETE", "/v1/jobs/" + id).status, 409);
   std::this_thread::sleep_for(std::chrono::milliseconds(3500));
@@ -228,8 +279,6 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
   wait_for(server, other);
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id).status, 410);
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result").status, 410);
-  // The job list never had a job for any refused request.
-  EXPECT_LE(call(server, "GET", "/v1/jobs").json()["jobs"].size(), 1u);
 }
 
 TEST(Flatcutd, ApiKeysAndCors) {
@@ -248,34 +297,125 @@ TEST(Flatcutd, ApiKeysAndCors) {
   EXPECT_EQ(preflight.headers.at("access-control-allow-origin"), "https://cad.example");
   const Reply foreign = call(server, "OPTIONS", "/v1/jobs", {}, {}, {{"Origin", "https://evil.example"}});
   EXPECT_FALSE(foreign.headers.count("access-control-allow-origin"));
+  // Submissions need a key as reads do; the probes and metrics stay open for the orchestrator.
+  EXPECT_EQ(call(server, "POST", "/v1/jobs", patch_json(), "application/json").status, 401);
+  EXPECT_EQ(call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Authorization", "Bearer gamma"}}).status, 401);
+  EXPECT_EQ(call(server, "POST", "/v1/flatten", patch_json(), "application/json").status, 401);
+  const Reply keyed = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Authorization", "Bearer alpha"}});
+  EXPECT_EQ(keyed.status, 202) << keyed.body;
+  for (const char* probe : {"/healthz", "/readyz", "/metrics"}) EXPECT_EQ(call(server, "GET", probe).status, 200) << probe;
+  // An ordinary answer to an allowed origin carries the allowance too, a 401 included.
+  const Reply ordinary = call(server, "GET", "/v1/jobs", {}, {}, {{"Origin", "https://cad.example"}, {"Authorization", "Bearer alpha"}});
+  EXPECT_EQ(ordinary.headers.at("access-control-allow-origin"), "https://cad.example");
+  const Reply refused = call(server, "GET", "/v1/jobs", {}, {}, {{"Origin", "https://cad.example"}});
+  EXPECT_EQ(refused.status, 401);
+  EXPECT_EQ(refused.headers.at("access-control-allow-origin"), "https://cad.example");
 }
 
+TEST(Flatcutd, CorsForAnyOrigin) {
+  const TemporaryFolder folder("cors-any");
+  ServerProcess server(folder, {"--cors-origins", "*"});
+  const Reply preflight = call(server, "OPTIONS", "/v1/jobs", {}, {},
+                               {{"Origin", "https://anywhere.example"}, {"Access-Control-Request-Method", "POST"},
+                                {"Access-Control-Request-Headers", "content-type, idempotency-key"}});
+  EXPECT_EQ(preflight.status, 204);
+  EXPECT_EQ(preflight.headers.at("access-control-allow-origin"), "*");
+  EXPECT_NE(preflight.headers.at("access-control-allow-methods").find("POST"), std::string::npos);
+  const Reply submitted = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Origin", "https://other.example"}});
+  EXPECT_EQ(submitted.status, 202);
+  EXPECT_EQ(submitted.headers.at("access-control-allow-origin"), "*");
+  EXPECT_FALSE(call(server, "GET", "/v1/jobs").headers.count("access-control-allow-origin"));  // no Origin, no CORS
+}
+
+TEST(Flatcutd, ListsJobsPageByPage) {
+  const TemporaryFolder folder("paging");
+  ServerProcess server(folder, {"--workers", "1"});
+  std::vector<std::string> ids;
+  for (int i = 0; i < 5; ++i) ids.push_back(submit(server, patch_json(0.1 * (i + 1))));
+  std::vector<std::string> listed;
+  std::string after;
+  int pages = 0;
+  do {
+    const nlohmann::json page = call(server, "GET", "/v1/jobs?limit=2" + (after.empty() ? "" : "&after=" + after)).json();
+    ASSERT_LE(page["jobs"].size(), 2u);
+    for (const auto& job : page["jobs"]) listed.push_back(job["id"]);
+    after = page["next"].is_null() ? "" : page["next"].get<std::string>();
+    ASSERT_LT(++pages, 10);
+  } while (!after.empty());
+  EXPECT_EQ(pages, 3);
+  EXPECT_EQ(listed, ids);  // oldest first, each once
+  for (const std::string& id : ids) wait_for(server, id);
+  const nlohmann::json succeeded = call(server, "GET", "/v1/jobs?state=succeeded&limit=10").json();
+  EXPECT_EQ(succeeded["jobs"].size(), 5u);
+  EXPECT_TRUE(succeeded["next"].is_null());
+  EXPECT_EQ(call(server, "GET", "/v1/jobs?limit=0").status, 422);
+}
+
+// The parameters that change how a job runs, through the query and through the JSON envelope: each
+// reaches the job (the result's params say so) and changes what it does where it should.
+TEST(Flatcutd, TuningParametersReachTheJob) {
+  const TemporaryFolder folder("tuning");
+  ServerProcess server(folder, {"--workers", "2"});
+  const std::string tuned = submit(server, cow, "model/obj");  // the defaults, to compare with
+  const Reply queried = call(server, "POST", "/v1/jobs?epsilon=2&map=exact&round_iterations=3&injective_fallback=false", cow, "model/obj");
+  ASSERT_EQ(queried.status, 202) << queried.body;
+  nlohmann::json body = nlohmann::json::parse(patch_json());
+  body["params"] = {{"epsilon", 0.05}, {"map", "basic"}, {"round_iterations", 5}, {"injective_fallback", false}};
+  const std::string enveloped = submit(server, body.dump());
+  for (const std::string& id : {tuned, queried.json()["id"].get<std::string>(), enveloped}) {
+    EXPECT_EQ(wait_for(server, id)["state"], "succeeded") << id;
+  }
+  const nlohmann::json plain = call(server, "GET", "/v1/jobs/" + tuned + "/result").json();
+  const nlohmann::json query = call(server, "GET", "/v1/jobs/" + queried.json()["id"].get<std::string>() + "/result").json();
+  const nlohmann::json json = call(server, "GET", "/v1/jobs/" + enveloped + "/result").json();
+  EXPECT_EQ(query["params"]["epsilon"], 2.0);
+  EXPECT_EQ(query["params"]["map"], "exact");
+  EXPECT_EQ(query["params"]["round_iterations"], 3);
+  EXPECT_EQ(query["params"]["injective_fallback"], false);
+  EXPECT_EQ(query["curvature"]["epsilon"], 2.0);  // the absolute threshold replaced the ratio
+  EXPECT_NE(query["curvature"]["candidates"].size(), plain["curvature"]["candidates"].size());
+  // The cow by default needs the injective pass; with it turned off the pass does not run.
+  EXPECT_TRUE(plain["flattening"]["injective_pass"].get<bool>());
+  EXPECT_FALSE(query["flattening"]["injective_pass"].get<bool>());
+  EXPECT_EQ(json["params"]["epsilon"], 0.05);
+  EXPECT_EQ(json["params"]["map"], "basic");
+  EXPECT_EQ(json["params"]["round_iterations"], 5);
+  EXPECT_EQ(json["params"]["injective_fallback"], false);
+}
+
+// The jobs below are the small patch, held running on purpose: their outcome does not depend on how
+// long a job takes.
 TEST(Flatcutd, IdempotentRetriesAndQueueLimits) {
   const TemporaryFolder folder("idempotency");
-  ServerProcess server(folder, {"--workers", "1", "--queue-max", "1"});
-  const Reply first = call(server, "POST", "/v1/jobs", cow, "model/obj", {{"Idempotency-Key", "cow-1"}});
+  const HeldJobs held(folder);
+  ServerProcess server(folder, held.flags({"--workers", "1", "--queue-max", "1"}));
+  const Reply first = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Idempotency-Key", "patch-1"}});
   ASSERT_EQ(first.status, 202);
-  const Reply retry = call(server, "POST", "/v1/jobs", cow, "model/obj", {{"Idempotency-Key", "cow-1"}});
+  const Reply retry = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Idempotency-Key", "patch-1"}});
   EXPECT_EQ(retry.status, 202);
   EXPECT_EQ(retry.json()["id"], first.json()["id"]);
   EXPECT_EQ(retry.headers.at("idempotent-replayed"), "true");
-  const Reply reused = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Idempotency-Key", "cow-1"}});
+  const Reply reused = call(server, "POST", "/v1/jobs", patch_json(0.5), "application/json", {{"Idempotency-Key", "patch-1"}});
   EXPECT_EQ(reused.status, 422);
   EXPECT_EQ(reused.json()["code"], "idempotency-key-reused");
-  wait_until_running(server, first.json()["id"]);
+  wait_until_held(server, first.json()["id"]);
   // One running, one queued fills the queue of 1: the next is refused with Retry-After.
-  EXPECT_EQ(call(server, "POST", "/v1/jobs", cow, "model/obj").status, 202);
-  const Reply full = call(server, "POST", "/v1/jobs", cow, "model/obj");
+  EXPECT_EQ(call(server, "POST", "/v1/jobs", patch_json(0.6), "application/json").status, 202);
+  const Reply full = call(server, "POST", "/v1/jobs", patch_json(0.7), "application/json");
   EXPECT_EQ(full.status, 429);
+  EXPECT_EQ(full.json()["code"], "queue-full");
   EXPECT_TRUE(full.headers.count("retry-after"));
+  held.release();
+  EXPECT_EQ(wait_for(server, first.json()["id"])["state"], "succeeded");
 }
 
 TEST(Flatcutd, CancelQueuedAndRunningJobs) {
   const TemporaryFolder folder("cancel");
-  ServerProcess server(folder, {"--workers", "1"});
-  const std::string running = submit(server, cow, "model/obj");
-  const std::string queued = submit(server, cow, "model/obj");
-  wait_until_running(server, running);
+  const HeldJobs held(folder);
+  ServerProcess server(folder, held.flags({"--workers", "1"}));
+  const std::string running = submit(server, patch_json());
+  const std::string queued = submit(server, patch_json(0.4));
+  wait_until_held(server, running);
   const Reply cancelled = call(server, "DELETE", "/v1/jobs/" + queued);
   EXPECT_EQ(cancelled.status, 200);
   EXPECT_EQ(cancelled.json()["state"], "cancelled");
@@ -285,6 +425,27 @@ TEST(Flatcutd, CancelQueuedAndRunningJobs) {
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + running + "/result").status, 409);
   // Final states never change.
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + queued).json()["state"], "cancelled");
+}
+
+TEST(Flatcutd, ARunningJobPastItsTimeLimitFailsWithDeadlineExceeded) {
+  const TemporaryFolder folder("deadline");
+  const HeldJobs held(folder);
+  ServerProcess server(folder, held.flags({"--workers", "1", "--job-timeout-s", "1"}));
+  const nlohmann::json status = wait_for(server, submit(server, patch_json()));
+  EXPECT_EQ(status["state"], "failed");
+  EXPECT_EQ(status["error"]["code"], "deadline-exceeded");
+  EXPECT_NE(status["error"]["detail"].get<std::string>().find("1 s"), std::string::npos) << status;
+}
+
+TEST(Flatcutd, ASynchronousFlattenPastItsLimitIs504) {
+  const TemporaryFolder folder("sync-deadline");
+  const HeldJobs held(folder);
+  ServerProcess server(folder, held.flags({"--sync-timeout-s", "1"}));
+  const Reply late = call(server, "POST", "/v1/flatten", patch_json(), "application/json");
+  EXPECT_EQ(late.status, 504);
+  EXPECT_EQ(late.json()["code"], "deadline-exceeded");
+  held.release();
+  EXPECT_EQ(call(server, "POST", "/v1/flatten", patch_json(), "application/json").status, 200);
 }
 
 TEST(Flatcutd, ThreeHundredJobsFromEightThreadsNoneLostOrDuplicated) {
@@ -313,31 +474,41 @@ TEST(Flatcutd, KillNineThenRestartFinishesEveryAcceptedJob) {
   const TemporaryFolder folder("kill");
   std::vector<std::string> ids;
   {
-    ServerProcess server(folder, {"--workers", "1"});
-    for (int i = 0; i < 3; ++i) ids.push_back(submit(server, cow, "model/obj"));
-    wait_until_running(server, ids[0]);
+    const HeldJobs held(folder);
+    ServerProcess server(folder, held.flags({"--workers", "1"}));
+    for (int i = 0; i < 3; ++i) ids.push_back(submit(server, patch_json(0.1 * (i + 1))));
+    wait_until_held(server, ids[0]);
     server.stop(SIGKILL);
   }
   ServerProcess restarted(folder, {"--workers", "2"});
   for (const std::string& id : ids) EXPECT_EQ(wait_for(restarted, id)["state"], "succeeded") << id;
-  EXPECT_GE(call(restarted, "GET", "/v1/jobs/" + ids[0]).json()["attempts"].get<int>(), 2);  // it ran again
+  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + ids[0]).json()["attempts"], 2);  // killed running, run again
+  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + ids[1]).json()["attempts"], 1);  // was queued
 }
 
-TEST(Flatcutd, SigtermDrainsRunningJobsAndKeepsTheQueue) {
+// SIGTERM and SIGINT alike: /readyz and new submissions 503 at once, the running job finishes within
+// the grace period, the queued one stays queued on disk.
+class FlatcutdShutdown : public ::testing::TestWithParam<int> {};
+
+TEST_P(FlatcutdShutdown, DrainsRunningJobsAndKeepsTheQueue) {
   const TemporaryFolder folder("drain");
   std::string running, queued;
   {
-    ServerProcess server(folder, {"--workers", "1", "--shutdown-grace-s", "120"});
-    running = submit(server, cow, "model/obj");
-    queued = submit(server, cow, "model/obj");
-    wait_until_running(server, running);
-    server.signal(SIGTERM);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    try {  // while draining, new work is refused (the process may already have finished and gone)
-      const Reply refused = call(server, "POST", "/v1/jobs", patch_json(), "application/json");
-      EXPECT_EQ(refused.status, 503);
-    } catch (const std::exception&) {
-    }
+    const HeldJobs held(folder);
+    ServerProcess server(folder, held.flags({"--workers", "1", "--shutdown-grace-s", "120"}));
+    running = submit(server, patch_json());
+    queued = submit(server, patch_json(0.4));
+    wait_until_held(server, running);
+    EXPECT_EQ(call(server, "GET", "/readyz").status, 200);
+    server.signal(GetParam());
+    // The held job keeps the process draining, and alive, for as long as this test needs.
+    wait_for_status(server, "/readyz", 503);
+    const Reply refused = call(server, "POST", "/v1/jobs", patch_json(0.5), "application/json");
+    EXPECT_EQ(refused.status, 503);
+    EXPECT_EQ(refused.json()["code"], "shutting-down");
+    EXPECT_EQ(refused.headers.at("retry-after"), "5");
+    EXPECT_EQ(call(server, "GET", "/v1/jobs/" + running).json()["state"], "running");  // still answered
+    held.release();
     const int status = server.wait();
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
   }
@@ -346,6 +517,27 @@ TEST(Flatcutd, SigtermDrainsRunningJobsAndKeepsTheQueue) {
   EXPECT_EQ(first["state"], "succeeded");  // finished within the grace period
   EXPECT_EQ(first["attempts"], 1);
   EXPECT_EQ(wait_for(restarted, queued)["state"], "succeeded");  // kept queued on disk
+  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + queued).json()["attempts"], 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, FlatcutdShutdown, ::testing::Values(SIGTERM, SIGINT),
+                         [](const auto& signal) { return std::string(signal.param == SIGTERM ? "Sigterm" : "Sigint"); });
+
+TEST(Flatcutd, AJobOutlivingTheGracePeriodRunsAgainAfterTheRestart) {
+  const TemporaryFolder folder("grace");
+  std::string id;
+  {
+    const HeldJobs held(folder);
+    ServerProcess server(folder, held.flags({"--workers", "1", "--shutdown-grace-s", "1"}));
+    id = submit(server, patch_json());
+    wait_until_held(server, id);
+    server.signal(SIGTERM);
+    const int status = server.wait();  // after the grace second, with the job still held
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  }
+  ServerProcess restarted(folder, {"--workers", "1"});
+  EXPECT_EQ(wait_for(restarted, id)["state"], "succeeded");
+  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + id).json()["attempts"], 2);
 }
 
 }  // namespace
