@@ -421,6 +421,8 @@ std::string Api::metrics_text() const {
   for (const auto& [state, count] : m.jobs_by_state) out << "flatcut_jobs{state=\"" << state << "\"} " << count << "\n";
   out << "# HELP flatcut_queue_depth Jobs waiting for a worker.\n# TYPE flatcut_queue_depth gauge\nflatcut_queue_depth " << m.queue_depth << "\n";
   out << "# HELP flatcut_workers_busy Workers running a job.\n# TYPE flatcut_workers_busy gauge\nflatcut_workers_busy " << m.running << "\n";
+  out << "# HELP flatcut_store_damage Damaged stretches of the job store skipped at start (a crash's torn tail not counted).\n"
+         "# TYPE flatcut_store_damage gauge\nflatcut_store_damage " << m.store_damage << "\n";
   out << "# HELP flatcut_stage_seconds Time spent in each stage of finished jobs.\n# TYPE flatcut_stage_seconds summary\n";
   for (const auto& [stage, totals] : m.stage_seconds) {
     out << "flatcut_stage_seconds_sum{stage=\"" << stage << "\"} " << totals.first << "\n";

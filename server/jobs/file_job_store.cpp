@@ -66,6 +66,44 @@ bool parse_header(std::string_view line, std::string& kind, std::string& id, std
   return true;
 }
 
+// An entry at `offset` whose header parses with a kind the store writes, whose payload is all there and
+// whose checksum holds.
+struct WholeEntry {
+  std::string kind, id;
+  std::size_t payload_at = 0, size = 0;
+};
+
+std::optional<WholeEntry> whole_entry_at(std::string_view bytes, std::size_t offset) {
+  const std::size_t line_end = bytes.find('\n', offset);
+  if (line_end == std::string_view::npos || line_end - offset > max_header_bytes) return std::nullopt;
+  WholeEntry entry;
+  std::uint64_t size = 0;
+  std::uint32_t crc = 0;
+  if (!parse_header(bytes.substr(offset, line_end - offset), entry.kind, entry.id, size, crc)) return std::nullopt;
+  // Only the kinds the store writes: a mesh line such as "v 0 0 0" parses as a header of an empty entry.
+  const bool known = entry.kind == "input" || entry.kind == "record" || entry.kind == "removed" || entry.kind.rfind("result:", 0) == 0;
+  if (!known) return std::nullopt;
+  entry.payload_at = line_end + 1;
+  if (size > bytes.size() - entry.payload_at) return std::nullopt;
+  entry.size = static_cast<std::size_t>(size);
+  if (checksum(bytes.substr(entry.payload_at, entry.size)) != crc) return std::nullopt;
+  return entry;
+}
+
+// Where the first whole entry at or after `from` begins (the end of `bytes` if none does). Entries
+// follow each other without a separator and payloads need not end in a newline, so a header may begin
+// anywhere: every place a kind's name begins is tried.
+std::size_t next_whole_entry(std::string_view bytes, std::size_t from) {
+  for (std::size_t at = from; at < bytes.size(); ++at) {
+    std::size_t candidate = bytes.size();
+    for (const std::string_view kind : {"input ", "record ", "removed ", "result:"}) candidate = std::min(candidate, bytes.find(kind, at));
+    if (candidate == std::string_view::npos || candidate >= bytes.size()) return bytes.size();
+    if (whole_entry_at(bytes, candidate)) return candidate;
+    at = candidate;
+  }
+  return bytes.size();
+}
+
 std::string read_file(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) fail("cannot open", path);
@@ -120,6 +158,25 @@ JobRecord record_from(const nlohmann::json& in) {
   return r;
 }
 
+// Why a whole entry still cannot be used (empty if it can): a record that is not a job's record, an
+// input without its metadata line. Their checksums hold, so only a bug or another program wrote them.
+std::string why_unusable(const WholeEntry& entry, std::string_view payload) {
+  try {
+    if (entry.kind == "record") {
+      if (record_from(nlohmann::json::parse(payload)).id != entry.id) return "a record of another job than its header names";
+    } else if (entry.kind == "input") {
+      const std::size_t line_end = payload.find('\n');
+      if (line_end == std::string_view::npos) return "an input without its metadata line";
+      const nlohmann::json meta = nlohmann::json::parse(payload.substr(0, line_end));
+      meta.at("content_type").get<std::string>();
+      meta.at("query").get<std::map<std::string, std::string>>();
+    }
+  } catch (const std::exception& error) {  // nlohmann's errors, an unknown state
+    return "a " + entry.kind + " entry that does not read: " + error.what();
+  }
+  return {};
+}
+
 // Segment numbers are the file names: 12 decimal digits, so that they sort as numbers do.
 std::optional<std::uint64_t> segment_number(const std::filesystem::path& path) {
   const std::string stem = path.stem().string();
@@ -141,18 +198,7 @@ FileJobStore::FileJobStore(std::filesystem::path data_dir, std::uint64_t segment
   std::sort(numbers.begin(), numbers.end());
   const std::lock_guard lock(mutex_);
   for (const std::uint64_t number : numbers) scan(number);
-  // A job is there once its record and its input are (create() writes both at once; a crash can cut
-  // the two short only together, before the job was acknowledged).
-  for (auto it = jobs_held_.begin(); it != jobs_held_.end();) {
-    if (it->second.record.entry_size == 0 || it->second.input.entry_size == 0) {
-      forget(it->second.record);
-      forget(it->second.input);
-      for (const auto& [kind, at] : it->second.results) forget(at);
-      it = jobs_held_.erase(it);
-    } else {
-      ++it;
-    }
-  }
+  settle_damaged_jobs();
   open_new_segment(numbers.empty() ? 1 : numbers.back() + 1);
   reclaim();
 }
@@ -165,7 +211,7 @@ std::filesystem::path FileJobStore::segment_path(std::uint64_t number) const {
   return jobs_ / name;
 }
 
-// Under mutex_.
+// Under mutex_ (in the constructor).
 void FileJobStore::scan(std::uint64_t number) {
   const auto path = segment_path(number);
   const std::string bytes = read_file(path);
@@ -175,18 +221,66 @@ void FileJobStore::scan(std::uint64_t number) {
   total_bytes_ += bytes.size();
   std::size_t at = 0;
   while (at < bytes.size()) {
-    const std::size_t line_end = bytes.find('\n', at);
-    if (line_end == std::string::npos || line_end - at > max_header_bytes) break;
-    std::string kind, id;
-    std::uint64_t size = 0;
-    std::uint32_t crc = 0;
-    if (!parse_header(std::string_view(bytes).substr(at, line_end - at), kind, id, size, crc)) break;
-    const std::size_t payload_at = line_end + 1;
-    if (size > bytes.size() - payload_at) break;
-    const std::string_view payload = std::string_view(bytes).substr(payload_at, size);
-    if (checksum(payload) != crc) break;
-    index(kind, id, std::string(payload), Location{number, payload_at, size, payload_at + size - at});
-    at = payload_at + size;
+    const std::optional<WholeEntry> entry = whole_entry_at(bytes, at);
+    const std::string_view payload = entry ? std::string_view(bytes).substr(entry->payload_at, entry->size) : std::string_view{};
+    const std::string unusable = entry ? why_unusable(*entry, payload) : "its header or checksum does not hold";
+    if (unusable.empty()) {
+      index(entry->kind, entry->id, std::string(payload), Location{number, entry->payload_at, entry->size, entry->payload_at + entry->size - at});
+      at = entry->payload_at + entry->size;
+      continue;
+    }
+    const std::size_t next = next_whole_entry(bytes, at + 1);
+    // A segment's end with no whole entry in it: a crash cut its last append short (each start appends
+    // to a new segment, so any segment may end so), or damage there, which cannot be told apart.
+    const bool torn_tail = next == bytes.size() && !entry;
+    if (torn_tail) torn_tails_[number] = at;
+    damage_.push_back({path.filename().string(), at, next - at, torn_tail ? "cut short at the end of the segment" : unusable, torn_tail});
+    at = next;
+  }
+}
+
+// Under mutex_ (in the constructor), after the scan: what each job's surviving entries make of it.
+void FileJobStore::settle_damaged_jobs() {
+  for (auto it = jobs_held_.begin(); it != jobs_held_.end();) {
+    const std::string& id = it->first;
+    Held& held = it->second;
+    const bool has_input = held.input.entry_size != 0;
+    // create() appends the input and the first record together: an input that ends where the torn tail
+    // begins lost its record to a crash before the job was acknowledged.
+    const auto tail = torn_tails_.find(held.input.segment);
+    const bool torn_create = has_input && tail != torn_tails_.end() && held.input.offset + held.input.size == tail->second;
+    if (held.record.entry_size == 0 && (!has_input || torn_create)) {
+      forget(held.input);
+      for (const auto& [kind, at] : held.results) forget(at);
+      it = jobs_held_.erase(it);
+      continue;
+    }
+    JobRecord record;
+    nlohmann::json stored = nlohmann::json::object();
+    if (held.record.entry_size == 0) {  // every record of it damaged: it starts again from its input
+      record.id = id;
+      record.created_at_ms = created_at_of_id(id).value_or(0);
+    } else {
+      stored = nlohmann::json::parse(held.record_json);
+      record = record_from(stored);
+    }
+    bool result_lost = false;
+    if (record.state == JobState::succeeded && stored.contains("results")) {
+      for (const auto& kind : stored["results"]) result_lost = result_lost || !held.results.count(kind.get<std::string>());
+    }
+    const bool needs_input = record.state == JobState::queued || record.state == JobState::running || result_lost;
+    if (result_lost && has_input) {
+      record.state = JobState::queued;  // deterministic: run again for the result
+      record.stage = "requeued";
+      record.progress = 0.0;
+      record.finished_at_ms = 0;
+    } else if (needs_input && !has_input) {
+      record.state = JobState::failed;
+      record.stage = "failed";
+      record.error = JobError{ErrorCode::internal_error, "the job's input was damaged in the job store and cannot be run"};
+    }
+    held.record_json = record_json(record).dump();
+    ++it;
   }
 }
 
@@ -359,8 +453,13 @@ void FileJobStore::update(const JobRecord& record, bool durable) {
 
 void FileJobStore::finish(const JobRecord& record, const ResultFiles& files, bool durable) {
   std::vector<Entry> entries;
-  for (const auto& [kind, bytes] : files) entries.push_back({"result:" + kind, record.id, bytes});
-  entries.push_back({"record", record.id, record_json(record).dump()});
+  nlohmann::json stored = record_json(record);
+  stored["results"] = nlohmann::json::array();
+  for (const auto& [kind, bytes] : files) {
+    entries.push_back({"result:" + kind, record.id, bytes});
+    stored["results"].push_back(kind);  // so that a start can tell a result lost to damage
+  }
+  entries.push_back({"record", record.id, stored.dump()});
   const std::uint64_t sequence = append(entries);
   if (durable) make_durable(sequence);
 }
@@ -412,6 +511,11 @@ std::vector<JobRecord> FileJobStore::load_all() {
 void FileJobStore::remove(const std::string& id) {
   // Not durable: a removal lost in a crash only brings back an expired job, which expires again.
   append({{"removed", id, ""}});
+}
+
+std::vector<StoreDamage> FileJobStore::damage() const {
+  const std::lock_guard lock(mutex_);
+  return damage_;
 }
 
 std::size_t FileJobStore::segment_count() const {

@@ -6,9 +6,11 @@
 //
 // Why segments: a file or two per job (create, fsync, rename, fsync the folder) cost three times the job
 // itself on ext4; appending costs one fdatasync, and concurrent appends share it (group commit).
-// At start the segments are read oldest first; an entry cut short or damaged by a crash ends its
-// segment's scan, which is safe because nothing in it was acknowledged. Each start appends to a new
-// segment, so a torn tail is never written after.
+// At start the segments are read oldest first. An entry whose header, checksum or contents do not hold
+// is skipped, and the scan resynchronises on the next whole entry, so a flipped bit
+// costs that entry only (damage(), logged and counted by the service); a tail cut short by a crash while
+// appending was never acknowledged and is dropped. Each start appends to a new segment, so a torn tail
+// is never written after.
 //
 // Space: a segment is rolled over at `segment_bytes`. Segments are deleted oldest first, once nothing
 // live is left in them; when the segments hold more than twice the live bytes (plus one segment), the
@@ -45,6 +47,7 @@ class FileJobStore : public JobStore {
   JobInput input(const std::string& id) const override;
   std::vector<JobRecord> load_all() override;
   void remove(const std::string& id) override;
+  std::vector<StoreDamage> damage() const override;
 
   std::size_t segment_count() const;  // for tests of reclamation
 
@@ -73,6 +76,7 @@ class FileJobStore : public JobStore {
   };
 
   void scan(std::uint64_t number);
+  void settle_damaged_jobs();
   void open_new_segment(std::uint64_t number);
   struct Place {
     std::shared_ptr<const int> reader;
@@ -99,6 +103,8 @@ class FileJobStore : public JobStore {
   std::uint64_t live_bytes_ = 0;
   std::uint64_t total_bytes_ = 0;
   std::uint64_t appended_ = 0;  // sequence of the last append
+  std::vector<StoreDamage> damage_;  // found by the start-up scan
+  std::map<std::uint64_t, std::uint64_t> torn_tails_;  // segment -> where its torn tail begins
   std::mutex sync_mutex_;       // one fdatasync at a time; the waiting ones find theirs done
   std::atomic<std::uint64_t> synced_{0};
 };

@@ -20,4 +20,17 @@ std::optional<JobState> parse_job_state(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<std::int64_t> created_at_of_id(const std::string& id) {
+  if (id.size() != 29 || id[12] != '-') return std::nullopt;
+  std::int64_t created = 0;
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    if (i == 12) continue;
+    const char c = id[i];
+    const int digit = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+    if (digit < 0) return std::nullopt;
+    if (i < 12) created = created * 16 + digit;
+  }
+  return created;
+}
+
 }  // namespace flatcut::jobs

@@ -16,6 +16,10 @@ enum class JobState { queued, running, succeeded, failed, cancelled };
 
 const char* to_string(JobState state);
 std::optional<JobState> parse_job_state(std::string_view name);
+// The creation time an id carries (ids start with it), so that an unknown id can be told "expired"
+// (410) from "never existed" (404) without keeping tombstones; nullopt if it is not an id's shape.
+std::optional<std::int64_t> created_at_of_id(const std::string& id);
+
 inline bool is_final(JobState state) { return state != JobState::queued && state != JobState::running; }
 
 struct JobInput {

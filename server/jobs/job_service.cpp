@@ -24,19 +24,6 @@ std::string JobService::new_id(std::int64_t created_at_ms) {
   return id;
 }
 
-std::optional<std::int64_t> created_at_of_id(const std::string& id) {
-  if (id.size() != 29 || id[12] != '-') return std::nullopt;
-  std::int64_t created = 0;
-  for (std::size_t i = 0; i < id.size(); ++i) {
-    if (i == 12) continue;
-    const char c = id[i];
-    const int digit = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
-    if (digit < 0) return std::nullopt;
-    if (i < 12) created = created * 16 + digit;
-  }
-  return created;
-}
-
 JobService::JobService(JobStore& store, JobRunner runner, ServiceOptions options, JsonLog& log)
     : store_(store), runner_(std::move(runner)), options_(options), log_(log) {}
 
@@ -57,6 +44,11 @@ JobService::~JobService() {
 
 void JobService::start() {
   std::vector<JobRecord> records = store_.load_all();
+  for (const StoreDamage& damage : store_.damage()) {
+    log_.write({{"event", "store-damage"}, {"segment", damage.where}, {"offset", damage.offset}, {"bytes", damage.bytes},
+                {"reason", damage.reason}, {"torn_tail", damage.torn_tail}});
+    if (!damage.torn_tail) ++store_damage_;
+  }
   std::sort(records.begin(), records.end(), [](const JobRecord& a, const JobRecord& b) { return a.id < b.id; });
   {
     const std::lock_guard lock(mutex_);
@@ -352,6 +344,7 @@ ServiceMetrics JobService::metrics() const {
   m.queue_depth = queue_.size();
   m.running = running_;
   m.stage_seconds = stage_seconds_;
+  m.store_damage = store_damage_;
   return m;
 }
 

@@ -45,6 +45,7 @@ struct ServiceMetrics {
   std::size_t queue_depth = 0;
   std::size_t running = 0;
   std::map<std::string, std::pair<double, std::uint64_t>> stage_seconds;  // stage -> (sum, count)
+  std::size_t store_damage = 0;  // damaged stretches the store skipped at start (torn tails aside)
 };
 
 // Why a submission was refused: the API turns these into 429, 422 and 503.
@@ -116,6 +117,7 @@ class JobService {
   std::condition_variable idle_;
   std::map<std::string, Entry> jobs_;
   std::map<std::string, std::string> by_key_;  // idempotency key -> job id
+  std::size_t store_damage_ = 0;
   std::size_t accepting_ = 0;                  // submissions being written to the store
   std::set<std::string> accepting_keys_;       // and their idempotency keys
   std::condition_variable settled_;            // a submission finished writing
@@ -131,9 +133,5 @@ class JobService {
   bool workers_stopped_ = false;  // the committer ends once they are and nothing is left to commit
   std::thread committer_;
 };
-
-// The creation time an id carries (ids start with it), so that an unknown id can be told "expired"
-// (410) from "never existed" (404) without keeping tombstones; nullopt if it is not an id's shape.
-std::optional<std::int64_t> created_at_of_id(const std::string& id);
 
 }  // namespace flatcut::jobs

@@ -3,6 +3,7 @@
 // store (Redis, say) can serve several replicas later; FileJobStore is the one there is.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -14,6 +15,16 @@ namespace flatcut::jobs {
 
 // A finished job's outputs by kind: "json", "pb", "svg", "obj", "dxf".
 using ResultFiles = std::map<std::string, std::string>;
+
+// What the store found damaged when it opened, and skipped: one stretch of a segment (or its like).
+struct StoreDamage {
+  std::string where;          // the segment file's name
+  std::uint64_t offset = 0;   // of the first byte skipped
+  std::uint64_t bytes = 0;    // skipped, up to the next whole entry
+  std::string reason;
+  bool torn_tail = false;     // a segment's end with no whole entry: what a crash while appending leaves,
+                              // never acknowledged, so not a loss
+};
 
 class JobStore {
  public:
@@ -28,8 +39,13 @@ class JobStore {
   virtual void sync() = 0;
   virtual std::optional<std::string> result(const std::string& id, const std::string& kind) const = 0;
   virtual JobInput input(const std::string& id) const = 0;
-  virtual std::vector<JobRecord> load_all() = 0;  // every job kept; drops what a crash left half-written
+  // Every job kept; drops what a crash left half-written. A job that lost its final record to damage
+  // comes back as its last whole record has it; a succeeded job that lost a result comes back queued,
+  // to run again; a job that lost what it still needs (its input) comes back failed, saying so.
+  virtual std::vector<JobRecord> load_all() = 0;
   virtual void remove(const std::string& id) = 0;
+  // The damaged stretches skipped when the store was opened, for the log and /metrics.
+  virtual std::vector<StoreDamage> damage() const { return {}; }
 };
 
 }  // namespace flatcut::jobs

@@ -1,12 +1,16 @@
 // The file job store: what is written comes back after a restart, what a crash cut short is dropped
-// without hiding what came before it, removed jobs stay removed, and the segments do not grow with
-// jobs that came and went.
+// without hiding what came before it, a damaged entry costs that entry only, removed jobs stay removed,
+// and the segments do not grow with jobs that came and went.
 #include "server/jobs/file_job_store.h"
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <fstream>
+#include <iterator>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "temporary_folder.h"
@@ -108,31 +112,136 @@ TEST(FileJobStore, AnEntryCutShortByACrashIsDroppedAndWhatCameBeforeIsKept) {
   const auto records = by_id(store.load_all());
   EXPECT_EQ(records.size(), 2u);
   EXPECT_EQ(records.count("c"), 1u);
+  // The torn tail is reported as such, not as damage.
+  const std::vector<StoreDamage> damage = store.damage();
+  ASSERT_EQ(damage.size(), 1u);
+  EXPECT_TRUE(damage[0].torn_tail);
   EXPECT_EQ(store.input("c").body, input_of("c").body);
 }
 
-TEST(FileJobStore, ADamagedEntryEndsItsSegmentsScan) {
-  const TemporaryFolder data("store-damaged");
+std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The offsets of every entry header in a segment, with its kind and job, as the store wrote them.
+struct EntryAt {
+  std::size_t offset;
+  std::string kind, id;
+  std::size_t payload_at, size;
+};
+std::vector<EntryAt> entries_of(const std::string& bytes) {
+  std::vector<EntryAt> entries;
+  std::size_t at = 0;
+  while (at < bytes.size()) {
+    const std::size_t line_end = bytes.find('\n', at);
+    std::istringstream header(bytes.substr(at, line_end - at));
+    EntryAt entry{at, {}, {}, line_end + 1, 0};
+    std::string crc;
+    header >> entry.kind >> entry.id >> entry.size >> crc;
+    entries.push_back(entry);
+    at = line_end + 1 + entry.size;
+  }
+  return entries;
+}
+
+// Twenty finished jobs; then, one store at a time, one byte flipped in one entry (each entry of the
+// segment in turn, in its payload or in its header): every job is still there, as its surviving entries
+// have it, and the damage is reported once.
+TEST(FileJobStore, AFlippedByteCostsThatEntryOnly) {
+  const TemporaryFolder data("store-flipped");
+  const ResultFiles files = {{"json", "{\"format\":\"flatcut.result/1\"}"}, {"svg", "<svg/>\n"}};
+  constexpr int job_count = 20;
+  {
+    FileJobStore store(data);
+    for (int j = 0; j < job_count; ++j) {
+      const std::string id = "job" + std::to_string(j);
+      store.create(queued(id), input_of(id));
+      store.finish(succeeded(queued(id)), files);
+    }
+  }
+  const std::filesystem::path segment = only_segment(data);
+  const std::string pristine = read_bytes(segment);
+  const std::vector<EntryAt> entries = entries_of(pristine);
+  ASSERT_EQ(entries.size(), static_cast<std::size_t>(job_count * 5));  // input, record, 2 results, record
+  for (std::size_t e = 0; e + 1 < entries.size(); ++e) {  // the newest segment's last entry reads as a torn tail
+    for (const bool in_header : {false, true}) {
+      const EntryAt& hit = entries[e];
+      const TemporaryFolder copy("store-flipped-copy");
+      std::filesystem::create_directories(std::filesystem::path(copy) / "jobs");
+      std::string bytes = pristine;
+      bytes[in_header ? hit.offset + 2 : hit.payload_at + hit.size / 2] ^= 0x10;
+      std::ofstream(std::filesystem::path(copy) / "jobs" / segment.filename(), std::ios::binary) << bytes;
+      FileJobStore store(copy);
+      const auto records = by_id(store.load_all());
+      const std::string where = hit.kind + " of " + hit.id + (in_header ? " (header)" : " (payload)");
+      ASSERT_EQ(records.size(), static_cast<std::size_t>(job_count)) << where;
+      const std::vector<StoreDamage> damage = store.damage();
+      ASSERT_EQ(damage.size(), 1u) << where;
+      EXPECT_EQ(damage[0].offset, hit.offset) << where;
+      EXPECT_FALSE(damage[0].torn_tail) << where;
+      for (const auto& [id, record] : records) {
+        // Only a lost result sends a job back to run; a lost record leaves the other one standing.
+        const bool result_lost = id == hit.id && hit.kind.rfind("result:", 0) == 0;
+        const bool final_record_lost = id == hit.id && hit.kind == "record" && e % 5 == 4;
+        const JobState expected = result_lost || final_record_lost ? JobState::queued : JobState::succeeded;
+        EXPECT_EQ(record.state, expected) << where << ": " << id;
+        if (expected == JobState::succeeded) {
+          EXPECT_EQ(store.result(id, "svg"), "<svg/>\n") << where << ": " << id;
+        }
+        if (id != hit.id || hit.kind != "input") {
+          EXPECT_EQ(store.input(id).body, input_of(id).body) << where << ": " << id;
+        }
+      }
+    }
+  }
+}
+
+TEST(FileJobStore, AJobWhoseInputIsDamagedBeforeItRanFailsSayingSo) {
+  const TemporaryFolder data("store-damaged-input");
   {
     FileJobStore store(data);
     store.create(queued("a"), input_of("a"));
     store.create(queued("b"), input_of("b"));
+    store.create(queued("c"), input_of("c"));
+    store.create(queued("d"), input_of("d"));  // so that c's record is not the segment's tail
   }
-  // One byte of b's input changed: its checksum no longer matches.
   const auto path = only_segment(data);
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  const std::size_t b_input = bytes.find("input b ");
-  ASSERT_NE(b_input, std::string::npos);
-  bytes[bytes.find('\n', b_input) + 3] ^= 1;
+  std::string bytes = read_bytes(path);
+  const std::vector<EntryAt> entries = entries_of(bytes);
+  bytes[entries[2].payload_at + 3] ^= 1;  // b's input
+  bytes[entries[5].payload_at + 3] ^= 1;  // c's only record
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   FileJobStore store(data);
   const auto records = by_id(store.load_all());
-  EXPECT_EQ(records.size(), 1u);
-  EXPECT_EQ(records.count("a"), 1u);
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(records.at("a").state, JobState::queued);
+  EXPECT_EQ(records.at("d").state, JobState::queued);
+  EXPECT_EQ(records.at("b").state, JobState::failed);
+  EXPECT_NE(records.at("b").error->detail.find("input was damaged"), std::string::npos);
+  EXPECT_EQ(records.at("c").state, JobState::queued);  // its record rebuilt: its input is whole
+  EXPECT_EQ(store.input("c").body, input_of("c").body);
+  EXPECT_EQ(store.damage().size(), 2u);
+}
+
+TEST(FileJobStore, AnEntryWhoseChecksumHoldsButDoesNotReadIsSkipped) {
+  const TemporaryFolder data("store-unreadable");
+  {
+    FileJobStore store(data);
+    store.create(queued("a"), input_of("a"));
+  }
+  {
+    // Another program's entry, well framed: a record that is not JSON, an input without metadata.
+    std::ofstream segment(only_segment(data), std::ios::binary | std::ios::app);
+    segment << "record a 5 " << std::hex << ::crc32(0L, reinterpret_cast<const Bytef*>("{oops"), 5) << "\n{oops";
+    segment << "input z 4 " << std::hex << ::crc32(0L, reinterpret_cast<const Bytef*>("body"), 4) << "\nbody";
+  }
+  FileJobStore store(data);
+  const auto records = by_id(store.load_all());
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records.at("a").state, JobState::queued);
+  ASSERT_EQ(store.damage().size(), 2u);
+  EXPECT_NE(store.damage()[0].reason.find("does not read"), std::string::npos) << store.damage()[0].reason;
 }
 
 TEST(FileJobStore, RemovedJobsStayRemovedAndSegmentsAreReclaimed) {

@@ -486,6 +486,41 @@ TEST(Flatcutd, KillNineThenRestartFinishesEveryAcceptedJob) {
   EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + ids[1]).json()["attempts"], 1);  // was queued
 }
 
+// Issue 21's measurement was 17 of 20 finished jobs lost to one flipped bit: now a damaged entry costs
+// that entry, and a job that lost a result runs again from its input.
+TEST(Flatcutd, FlippedBytesInTheJobStoreLoseNoFinishedJob) {
+  const TemporaryFolder folder("flipped");
+  std::vector<std::string> ids;
+  {
+    ServerProcess server(folder, {"--workers", "2"});
+    for (int i = 0; i < 20; ++i) ids.push_back(submit(server, patch_json(0.1 + 0.01 * i)));
+    for (const std::string& id : ids) ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
+    ASSERT_EQ(server.stop(SIGTERM), 0);
+  }
+  std::filesystem::path segment;
+  for (const auto& file : std::filesystem::directory_iterator(std::filesystem::path(folder) / "jobs")) {
+    if (file.file_size() > 0) segment = file.path();
+  }
+  std::string bytes = read_file(segment.string());
+  // One byte in a result of the fifth job, one in the middle of the file, one a tenth from its end.
+  const std::size_t result = bytes.find("result:svg " + ids[4]);
+  ASSERT_NE(result, std::string::npos);
+  for (const std::size_t at : {bytes.find('\n', result) + 40, bytes.size() / 2, bytes.size() - bytes.size() / 10}) bytes[at] ^= 0x04;
+  std::ofstream(segment, std::ios::binary | std::ios::trunc) << bytes;
+
+  ServerProcess restarted(folder, {"--workers", "2"});
+  for (const std::string& id : ids) {
+    EXPECT_EQ(wait_for(restarted, id)["state"], "succeeded") << id;
+    const Reply svg = call(restarted, "GET", "/v1/jobs/" + id + "/result?format=svg");
+    EXPECT_EQ(svg.status, 200) << id;
+    EXPECT_NE(svg.body.find("</svg>"), std::string::npos) << id;
+  }
+  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + ids[4]).json()["attempts"], 2);  // its svg was lost: run again
+  const std::string metrics = call(restarted, "GET", "/metrics").body;
+  EXPECT_NE(metrics.find("flatcut_store_damage 3"), std::string::npos) << metrics;
+  EXPECT_NE(restarted.log().find("\"event\":\"store-damage\""), std::string::npos);
+}
+
 // SIGTERM and SIGINT alike: /readyz and new submissions 503 at once, the running job finishes within
 // the grace period, the queued one stays queued on disk.
 class FlatcutdShutdown : public ::testing::TestWithParam<int> {};
