@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test flatcut has: the GoogleTest suites in a Release build and again under ASan + UBSan, the
-# command-line tool built alone with the service's packages out of reach, then each reader's libFuzzer
-# target for FLATCUT_FUZZ_SECONDS (default 60) per reader. Exits non-zero on any failure. Expects the
+# command-line tool built alone with the service's packages out of reach, then each libFuzzer target
+# (the readers, format detection, the request parsers, base64, the job store's scan) for
+# FLATCUT_FUZZ_SECONDS (default 30) each. Exits non-zero on any failure. Expects the
 # packages of scripts/install-deps.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,5 +23,5 @@ cmake --preset cli
 cmake --build --preset cli
 ctest --preset cli
 
-echo "== Fuzzing the readers"
-bash tests/fuzz/run.sh "${FLATCUT_FUZZ_SECONDS:-60}"
+echo "== Fuzzing"
+bash tests/fuzz/run.sh "${FLATCUT_FUZZ_SECONDS:-30}"

@@ -5,7 +5,9 @@ namespace flatcut::api {
 std::optional<std::string> decode_base64(std::string_view text, std::size_t& bad_offset) {
   std::size_t length = text.size();
   while (length > 0 && text[length - 1] == '=' && text.size() - length < 2) --length;
-  if (length % 4 == 1) {
+  // Padding, when there is any, completes the last group of four; a lone character is no byte.
+  const bool padded = length < text.size();
+  if (length % 4 == 1 || (padded && text.size() % 4 != 0)) {
     bad_offset = length;
     return std::nullopt;
   }
@@ -33,6 +35,11 @@ std::optional<std::string> decode_base64(std::string_view text, std::size_t& bad
       bits = 0;
       count = 0;
     }
+  }
+  // The bits past the last whole byte must be zero (RFC 4648 3.5): one text, one decoding.
+  if ((count == 2 && (bits & 0xf) != 0) || (count == 3 && (bits & 0x3) != 0)) {
+    bad_offset = length - 1;
+    return std::nullopt;
   }
   if (count == 2) out.push_back(static_cast<char>((bits >> 4) & 0xff));
   if (count == 3) {

@@ -1,4 +1,5 @@
-// Strict base64 (RFC 4648, standard alphabet, padding optional, no whitespace): mesh files inside JSON.
+// Strict base64 (RFC 4648, standard alphabet, padding optional but complete when present, the bits past
+// the last byte zero, no whitespace): mesh files inside JSON. One text has one decoding.
 #pragma once
 
 #include <optional>

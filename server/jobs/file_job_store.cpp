@@ -83,6 +83,8 @@ std::optional<WholeEntry> whole_entry_at(std::string_view bytes, std::size_t off
   // Only the kinds the store writes: a mesh line such as "v 0 0 0" parses as a header of an empty entry.
   const bool known = entry.kind == "input" || entry.kind == "record" || entry.kind == "removed" || entry.kind.rfind("result:", 0) == 0;
   if (!known) return std::nullopt;
+  // Ids are the service's own (hex and a dash): printable ASCII, which the records' JSON can hold.
+  if (!std::all_of(entry.id.begin(), entry.id.end(), [](char c) { return c > ' ' && c <= '~'; })) return std::nullopt;
   entry.payload_at = line_end + 1;
   if (size > bytes.size() - entry.payload_at) return std::nullopt;
   entry.size = static_cast<std::size_t>(size);
@@ -491,7 +493,7 @@ JobInput FileJobStore::input(const std::string& id) const {
   {
     const std::lock_guard lock(mutex_);
     const auto held = jobs_held_.find(id);
-    if (held == jobs_held_.end()) throw std::runtime_error("the input of job " + id + " is not in " + jobs_.string());
+    if (held == jobs_held_.end() || held->second.input.entry_size == 0) throw std::runtime_error("the input of job " + id + " is not in " + jobs_.string());
     place = locate(held->second.input);
   }
   const std::string bytes = read(*place);

@@ -1,6 +1,7 @@
 #include "server/proto/job_request_proto.h"
 
 #include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/stubs/logging.h>
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
@@ -13,6 +14,10 @@ namespace flatcut::proto {
 // The limits are checked as the readers check them (read_limits.h), so that a protobuf request is
 // refused exactly as the same mesh in JSON or as a file.
 DecodedJobRequest decode_job_request(std::string_view bytes, const ReadLimits& limits) {
+  // libprotobuf writes a text line to stderr for each bad string field of a hostile body (invalid UTF-8),
+  // which would break flatcutd's JSON-lines log; the refusal below says what is wrong. Silenced once,
+  // process-wide: this codec is the process's only protobuf parser.
+  [[maybe_unused]] static google::protobuf::LogHandler* const previous_handler = google::protobuf::SetLogHandler(nullptr);
   check_byte_limit(bytes.size(), limits);
   google::protobuf::io::CodedInputStream stream(reinterpret_cast<const std::uint8_t*>(bytes.data()), static_cast<int>(bytes.size()));
   stream.SetTotalBytesLimit(static_cast<int>(std::min<std::uint64_t>(limits.max_bytes, INT32_MAX)));

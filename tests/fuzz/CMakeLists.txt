@@ -1,9 +1,25 @@
-# One libFuzzer target per reader; each also runs the intake on whatever the reader accepts.
+# The libFuzzer targets (clang-14, ASan + UBSan; tests/fuzz/run.sh runs them).
+function(flatcut_fuzzer name source)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+
+# One per reader; each also runs the intake on whatever the reader accepts.
 foreach(format obj off ply stl)
-  add_executable(fuzz_${format}_reader fuzz_reader.cpp)
+  flatcut_fuzzer(fuzz_${format}_reader fuzz_reader.cpp flatcut_core)
   target_compile_definitions(fuzz_${format}_reader PRIVATE FLATCUT_FUZZ_READER=read_${format}
                              FLATCUT_FUZZ_HEADER="core/io/${format}_reader.h")
-  target_compile_options(fuzz_${format}_reader PRIVATE -fsanitize=fuzzer)
-  target_link_options(fuzz_${format}_reader PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${format}_reader PRIVATE flatcut_core)
 endforeach()
+# Format detection, then the reader it picks and the intake.
+flatcut_fuzzer(fuzz_mesh_format fuzz_mesh_format.cpp flatcut_core)
+
+if(FLATCUT_SERVICE)
+  find_package(ZLIB REQUIRED)
+  # The service's request parsing (JSON envelope, protobuf, query, embedded files), base64, and the job
+  # store's start-up scan of a segment file.
+  flatcut_fuzzer(fuzz_job_request fuzz_job_request.cpp flatcut_service)
+  flatcut_fuzzer(fuzz_base64 fuzz_base64.cpp flatcut_service)
+  flatcut_fuzzer(fuzz_job_store fuzz_job_store.cpp flatcut_service ZLIB::ZLIB)
+endif()

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "flatcut.pb.h"
+#include "server/api/base64.h"
 #include "server/api/problem.h"
 
 namespace flatcut::api {
@@ -57,6 +58,21 @@ TEST(JobRequest, EmbeddedFileAsTextAndAsBase64) {
   EXPECT_EQ(decoded.soup.positions, text.soup.positions);
   EXPECT_EQ(refusal(json_input(R"({"mesh": {"format": "off", "data": "T0ZG*", "encoding": "base64"}})")),
             std::make_pair(400, std::string("invalid-base64")));
+}
+
+// Found by fuzz_base64: "QY==" was read as "A", as "QQ==" is, and "QUJD=" as "ABC".
+TEST(JobRequest, Base64HasOneTextPerDecoding) {
+  std::size_t bad = 0;
+  EXPECT_EQ(decode_base64("QUJD", bad), "ABC");
+  EXPECT_EQ(decode_base64("QQ==", bad), "A");
+  EXPECT_EQ(decode_base64("QQ", bad), "A");
+  EXPECT_EQ(decode_base64("QUI=", bad), "AB");
+  EXPECT_FALSE(decode_base64("QY==", bad));  // bits past the last byte set
+  EXPECT_EQ(bad, 1u);
+  EXPECT_FALSE(decode_base64("QUN=", bad));
+  EXPECT_FALSE(decode_base64("QQ=", bad));  // padding that does not complete the group
+  EXPECT_FALSE(decode_base64("QUJD=", bad));
+  EXPECT_FALSE(decode_base64("Q", bad));
 }
 
 TEST(JobRequest, RawFileWithQueryParameters) {

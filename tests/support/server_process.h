@@ -35,6 +35,8 @@ inline std::string raw_exchange(int port, const std::string& bytes, bool shutdow
   }
   timeval timeout{static_cast<time_t>(wait.count() / 1000), static_cast<suseconds_t>((wait.count() % 1000) * 1000)};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  // A server that stops reading a large body must not leave the test blocked in send() for good.
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
   ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
   if (shutdown_after_send) ::shutdown(fd, SHUT_WR);
   std::string answer;
