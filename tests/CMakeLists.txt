@@ -50,6 +50,7 @@ set(check_pattern ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check/check_pat
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_test(NAME check_pattern_cow COMMAND ${check_pattern} ${data}/cow.obj)
 add_test(NAME check_pattern_cow_curvature_cm COMMAND ${check_pattern} ${data}/cow.obj --strategy curvature --units cm)
+add_test(NAME check_pattern_cow_with_flips COMMAND ${check_pattern} ${data}/cow.obj --no-injective-fallback --round-iterations 3 --epsilon 2)
 add_test(NAME check_pattern_hemisphere COMMAND ${check_pattern} ${data}/hemisphere.off)
 add_test(NAME check_pattern_cube COMMAND ${check_pattern} ${data}/cube.obj)
 add_test(NAME check_pattern_tshirt COMMAND ${check_pattern} ${data}/tshirt.obj)
@@ -59,7 +60,7 @@ add_test(NAME check_pattern_longsleeve COMMAND ${check_pattern} ${data}/longslee
 # The checker itself: it must name each figure or file damaged by a little.
 add_test(NAME check_pattern_catches_damage
          COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check/check_pattern_test.py $<TARGET_FILE:flatcut> ${data}/cow.obj)
-set_tests_properties(check_pattern_cow check_pattern_cow_curvature_cm check_pattern_hemisphere check_pattern_cube
+set_tests_properties(check_pattern_cow check_pattern_cow_curvature_cm check_pattern_cow_with_flips check_pattern_hemisphere check_pattern_cube
                      check_pattern_tshirt check_pattern_fertility check_pattern_camelhead check_pattern_longsleeve
                      check_pattern_catches_damage PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 

@@ -36,6 +36,16 @@ bool triangles_overlap(const Triangle& t, const Triangle& u) {
   return !separated_by_an_edge_of(t, u) && !separated_by_an_edge_of(u, t);
 }
 
+// Face f's corners in the pattern, counter-clockwise whatever its orientation: a flipped face covers
+// the same ground, and the edge tests and the clipping take their triangles counter-clockwise (taken
+// as they were, flipped faces hid overlaps).
+Triangle counter_clockwise(const OpenedMesh& opened, std::span<const Vec2> uv, std::uint32_t f) {
+  const auto& c = opened.faces[f];
+  Triangle t{uv[c[0]], uv[c[1]], uv[c[2]]};
+  if (doubled_signed_area(t[0], t[1], t[2]) < 0) std::swap(t[1], t[2]);
+  return t;
+}
+
 }  // namespace
 
 // Candidates from a grid of cells the size of the mean 2D edge.
@@ -53,10 +63,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_face_pairs(cons
     boxes[f] = {x_low, y_low, x_high, y_high};
   }
   if (!(length_sum > 0)) return pairs;
-  const auto triangle = [&](std::uint32_t f) {
-    const auto& c = opened.faces[f];
-    return Triangle{uv[c[0]], uv[c[1]], uv[c[2]]};
-  };
+  const auto triangle = [&](std::uint32_t f) { return counter_clockwise(opened, uv, f); };
   for_each_pair_sharing_a_cell(boxes, length_sum / static_cast<double>(3 * face_count), [&](std::uint32_t f, std::uint32_t g) {
     if (opened.piece[f] != opened.piece[g]) return;
     const auto& a = opened.faces[f];
@@ -109,10 +116,9 @@ double shared_area(const OpenedMesh& opened, std::span<const Vec2> uv,
                    std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs) {
   double total = 0.0;
   for (const auto& [f, g] : pairs) {
-    const auto& a = opened.faces[f];
-    const auto& b = opened.faces[g];
-    std::vector<Vec2> polygon = {uv[a[0]], uv[a[1]], uv[a[2]]};
-    for (std::size_t k = 0; k < 3 && !polygon.empty(); ++k) polygon = clipped_left_of(polygon, uv[b[k]], uv[b[(k + 1) % 3]]);
+    const Triangle a = counter_clockwise(opened, uv, f), b = counter_clockwise(opened, uv, g);
+    std::vector<Vec2> polygon(a.begin(), a.end());
+    for (std::size_t k = 0; k < 3 && !polygon.empty(); ++k) polygon = clipped_left_of(polygon, b[k], b[(k + 1) % 3]);
     total += polygon.size() >= 3 ? polygon_area(polygon) : 0.0;
   }
   return total;

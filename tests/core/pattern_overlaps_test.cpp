@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 
 #include "analytic_meshes.h"
 #include "core/pipeline/cut_pipeline.h"
@@ -36,6 +37,21 @@ TEST(PatternOverlaps, SharedAreaOfTwoTriangles) {
   OpenedMesh apart = opened;
   apart.piece = {0, 1};
   EXPECT_TRUE(overlapping_face_pairs(apart, uv).empty());
+}
+
+// Found by tests/check/check_pattern.py: a flipped (clockwise) face hid its overlaps.
+TEST(PatternOverlaps, AFlippedFaceOverlapsAsItsGroundDoes) {
+  OpenedMesh opened = two_triangles();
+  const std::vector<Vec2> uv = {{0, 0}, {2, 0}, {0, 2}, {1, 0}, {3, 0}, {1, 2}};
+  for (const auto& order : {std::array<std::uint32_t, 3>{3, 5, 4}, std::array<std::uint32_t, 3>{4, 3, 5}}) {
+    opened.faces[1] = order;  // clockwise in the pattern
+    for (const bool flip_first : {false, true}) {
+      opened.faces[0] = flip_first ? std::array<std::uint32_t, 3>{0, 2, 1} : std::array<std::uint32_t, 3>{0, 1, 2};
+      const auto pairs = overlapping_face_pairs(opened, uv);
+      ASSERT_EQ(pairs.size(), 1u);
+      EXPECT_NEAR(shared_area(opened, uv, pairs), 0.5, 1e-15);
+    }
+  }
 }
 
 TEST(PatternOverlaps, TouchingIsNotOverlapping) {
