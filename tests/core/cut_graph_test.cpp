@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "analytic_meshes.h"
+#include "core/mesh/vector_math.h"
 #include "core/pipeline/cut_pipeline.h"
 
 namespace flatcut {
@@ -55,6 +56,17 @@ TEST(CutGraph, BumpCutsItsPeakToTheNearestBoundary) {
   EXPECT_FALSE(result.cut.candidates.empty());
   EXPECT_EQ(count_seams(result.cut, SeamReason::curvature), result.cut.seams.size());
   expect_disks_through_candidates(result);
+  // The peak is 0.7 from the side x = 2 and at least 1.0 from the others in the plane: every cut ends on
+  // that side, having run 0.7 plus the bump's slope (0.94), less than the plane distance to any other.
+  for (const Seam& seam : result.cut.seams) {
+    const Vec3& end = result.graph.positions[seam.vertices.back()];
+    EXPECT_NEAR(end[0], 2.0, 1e-12) << "a cut from vertex " << seam.vertex << " ends at x = " << end[0];
+    double length = 0.0;
+    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
+      length += distance(result.graph.positions[seam.vertices[i]], result.graph.positions[seam.vertices[i + 1]]);
+    }
+    EXPECT_LT(length, 1.0);
+  }
 }
 
 TEST(CutGraph, FlatPatchAndSaddleGetNoCuts) {

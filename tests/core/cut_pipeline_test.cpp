@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "analytic_meshes.h"
 #include "core/io/mesh_reader.h"
+#include "core/mesh/vector_math.h"
 
 namespace flatcut {
 namespace {
@@ -41,6 +44,19 @@ TEST(CutPipeline, TheCowsCutIsItsClosedSeedThroughTheSharpestVertex) {
   const CutJobResult result = run_cut_job(read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj"));
   EXPECT_EQ(testing::count_seams(result.cut, SeamReason::closed_seed), 1u);
   EXPECT_EQ(result.opened.pieces.size(), 1u);
+  // Section 4.4: the seed is the shortest edge at the vertex of largest curvature.
+  const auto sharpest = static_cast<std::uint32_t>(std::max_element(result.kappa.begin(), result.kappa.end()) - result.kappa.begin());
+  const Seam& seed = result.cut.seams.front();
+  ASSERT_EQ(seed.reason, SeamReason::closed_seed);
+  EXPECT_EQ(seed.vertex, sharpest);
+  EXPECT_EQ(seed.kappa, result.kappa[sharpest]);
+  ASSERT_GE(seed.vertices.size(), 2u);  // the seed edge, which later steps may extend
+  EXPECT_EQ(seed.vertices[0], sharpest);
+  double shortest = INFINITY;
+  for (const std::uint32_t w : result.graph.neighbours(sharpest)) {
+    shortest = std::min(shortest, distance(result.graph.positions[sharpest], result.graph.positions[w]));
+  }
+  EXPECT_EQ(distance(result.graph.positions[sharpest], result.graph.positions[seed.vertices[1]]), shortest);
   EXPECT_GT(result.timings.total, 0.0);
 }
 

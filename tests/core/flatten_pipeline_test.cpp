@@ -1,9 +1,10 @@
-// The whole flatten job on the real meshes: no flipped or crushed triangle in any final pattern, and
-// the paper's Fig. 8 claim (cuts lower the distortion) on the cow.
+// The whole flatten job on the real meshes: no flipped triangle in any final pattern and each mesh's
+// measured quality kept, and the paper's Fig. 8 claim (cuts lower the distortion) on the cow.
 #include "core/pipeline/flatten_pipeline.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "analytic_meshes.h"
@@ -14,33 +15,42 @@ namespace {
 
 std::filesystem::path test_mesh(const char* name) { return std::filesystem::path(FLATCUT_TEST_DATA) / name; }
 
-class RealMeshFlatten : public ::testing::TestWithParam<const char*> {};
+// What the default job gave on every mesh of the developer set (tests/data) but turbineblade.ply (199k
+// triangles, too long for the suite: docs/benchmarks.md has its figures), measured 2026-12-18 (commit
+// 3d9d615, Release, the 2-core development VM). The bounds: 1.5x the area distortion and 2x the
+// stretch's excess over an isometry (L2 - 1), so that a regression of half again fails while the
+// flip-cut rounds' drift with the build's arithmetic (Release against ASan) does not; 3x the largest
+// one-face stretch (L-infinity), which moves most when a cut lands one edge over. The cube's corners,
+// where three right angles meet, cannot flatten without a large area error (0.32).
+struct Measured {
+  const char* mesh;
+  double area_distortion, stretch_l2, stretch_linf;
+};
+constexpr Measured developer_set[] = {
+    {"cow.obj", 0.0572, 1.0443, 14.57},       {"spot.obj", 0.0566, 1.0299, 11.13},   {"fertility.off", 0.0323, 1.0084, 4.14},
+    {"camelhead.off", 0.0344, 1.0146, 53.77}, {"snail.obj", 0.0660, 1.0228, 1.30},   {"hemisphere.off", 0.0388, 1.0045, 1.11},
+    {"beetle.off", 0.0144, 1.0041, 11.27},    {"nefertiti.off", 0.0182, 1.0034, 1.54}, {"tshirt.obj", 0.0080, 1.0008, 1.43},
+    {"teapot.obj", 0.0524, 1.0085, 10.44},    {"longsleeve.obj", 0.0242, 1.0025, 2.61}, {"Vase.stl", 0.0598, 1.0196, 22.28},
+    {"cube.obj", 0.3187, 3.7665, 12.47},
+};
 
-TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedOrCrushedTriangle) {
-  const auto path = test_mesh(GetParam());
-  const FlattenJobResult result = run_flatten_job(read_mesh_file(path));
+class RealMeshFlatten : public ::testing::TestWithParam<Measured> {};
+
+TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedTriangleAndKeepsItsMeasuredQuality) {
+  const Measured& measured = GetParam();
+  const FlattenJobResult result = run_flatten_job(read_mesh_file(test_mesh(measured.mesh)));
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
-  // Every one of these lands well below xatlas's 0.11 on the cow; 0.2 leaves room for the cut to vary.
-  EXPECT_LT(result.metrics.area_distortion, 0.2);
-  // No triangle crushed to a sliver (relaxations that keep orientation also keep a share of each
-  // area): every one of these lands at L2 stretch <= 1.05 and L-infinity <= 35; when only
-  // orientation bounded them, the cow reached 4,772 and 1.3 million.
-  EXPECT_LT(result.metrics.stretch_l2, 1.1);
-  EXPECT_LT(result.metrics.stretch_linf, 100.0);
+  EXPECT_LT(result.metrics.area_distortion, 1.5 * measured.area_distortion);
+  EXPECT_LT(result.metrics.stretch_l2, 1.0 + 2.0 * std::max(measured.stretch_l2 - 1.0, 0.001));
+  EXPECT_LT(result.metrics.stretch_linf, 3.0 * measured.stretch_linf);
   EXPECT_LE(result.flip_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_flip_cuts));
 }
 
-// The developer set in tests/data but turbineblade.ply (199k triangles, too long for the suite:
-// docs/benchmarks.md has its figures); the open cylinder is analytic (spring_flattening_test).
-INSTANTIATE_TEST_SUITE_P(SharedMeshes, RealMeshFlatten,
-                         ::testing::Values("cow.obj", "spot.obj", "fertility.off", "camelhead.off", "snail.obj",
-                                           "hemisphere.off", "beetle.off", "nefertiti.off", "tshirt.obj",
-                                           "teapot.obj", "longsleeve.obj", "Vase.stl"),
-                         [](const auto& test_info) {
-                           std::string name = test_info.param;
-                           std::replace(name.begin(), name.end(), '.', '_');
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(DeveloperSet, RealMeshFlatten, ::testing::ValuesIn(developer_set), [](const auto& test_info) {
+  std::string name = test_info.param.mesh;
+  std::replace(name.begin(), name.end(), '.', '_');
+  return name;
+});
 
 TEST(FlattenPipeline, CutsLowerTheCowsDistortion) {
   // Fig. 8 on the cow: the pattern with only the cuts a disk needs (the closed seed) against the

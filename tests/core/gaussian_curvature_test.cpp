@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 
 #include "analytic_meshes.h"
@@ -46,11 +47,15 @@ TEST(GaussianCurvature, BoundaryVerticesCountZero) {
 TEST(GaussianCurvature, SaddleIsNegative) {
   const MeshGraph graph = graph_of(testing::height_field(8, 2.0, [](double x, double y) { return 0.3 * ((x - 1) * (x - 1) - (y - 1) * (y - 1)); }));
   const std::vector<double> kappa = gaussian_curvature(graph);
+  double most_negative = 0.0;
   for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
     if (!graph.boundary_vertex[v]) {
       EXPECT_LE(kappa[v], 0.0);
+      most_negative = std::min(most_negative, kappa[v]);
     }
   }
+  // Not merely zero: the surface's Gaussian curvature at its centre is -4 * 0.3^2 = -0.36.
+  EXPECT_LT(most_negative, -0.1);
 }
 
 TEST(GaussianCurvature, ClosedSurfaceDeficitsSumToFourPi) {

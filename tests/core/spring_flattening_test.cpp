@@ -24,15 +24,17 @@ testing::Soup gaussian_bump() {
 TEST(SpringFlattening, OpenCylinderCutAlongAGeneratorFlattensIsometrically) {
   const FlattenJobResult result = flatten(testing::open_cylinder(8, 24, 1.0, 3.0));
   ASSERT_EQ(result.cut.opened.pieces.size(), 1u);
-  EXPECT_LT(result.metrics.edge_length_distortion, 1e-6);
-  EXPECT_LT(result.metrics.area_distortion, 1e-6);
+  // An isometry exists, and the relaxation reaches it to rounding (~1e-15 measured; docs/method.md).
+  EXPECT_LT(result.metrics.edge_length_distortion, 1e-12);
+  EXPECT_LT(result.metrics.area_distortion, 1e-12);
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
 }
 
 TEST(SpringFlattening, ConeCutFromItsApexFlattensIsometrically) {
   const FlattenJobResult result = flatten(testing::cone(8, 24, 1.0, 1.2));
   ASSERT_EQ(result.cut.cut.seams.size(), 1u);
-  EXPECT_LT(result.metrics.edge_length_distortion, 1e-6);
+  EXPECT_LT(result.metrics.edge_length_distortion, 1e-12);
+  EXPECT_LT(result.metrics.area_distortion, 1e-12);
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
 }
 
