@@ -37,6 +37,7 @@ const Setting settings[] = {
     {"--max-faces", "FLATCUT_MAX_FACES", "2000000", "most faces in a mesh (413 above)"},
     {"--job-timeout-s", "FLATCUT_JOB_TIMEOUT_S", "600", "a running job fails with deadline-exceeded after this"},
     {"--result-ttl-s", "FLATCUT_RESULT_TTL_S", "86400", "finished jobs and their results are kept this long (410 after)"},
+    {"--max-attempts", "FLATCUT_MAX_ATTEMPTS", "3", "a job the service stopped during this many times fails instead of running again"},
     {"--data-dir", "FLATCUT_DATA_DIR", "flatcut-data", "folder holding jobs and results (created if missing)"},
     {"--api-keys", "FLATCUT_API_KEYS", "", "comma-separated keys; when set, /v1/ needs Authorization: Bearer KEY"},
     {"--cors-origins", "FLATCUT_CORS_ORIGINS", "", "comma-separated origins browsers may call from, or *"},
@@ -131,6 +132,7 @@ int serve(const Config& config) {
   service_options.queue_max = number(config, "--queue-max", 1, 1'000'000);
   service_options.job_timeout = std::chrono::seconds(number(config, "--job-timeout-s", 1, 86400 * 7));
   service_options.result_ttl = std::chrono::seconds(number(config, "--result-ttl-s", 1, 86400 * 365));
+  service_options.max_attempts = static_cast<int>(number(config, "--max-attempts", 1, 100));
   api::ApiOptions api_options;
   api_options.limits = limits;
   api_options.api_keys = comma_list(config["--api-keys"]);

@@ -53,7 +53,16 @@ void JobService::start() {
   {
     const std::lock_guard lock(mutex_);
     for (JobRecord& record : records) {
-      if (record.state == JobState::running) {
+      if (record.state == JobState::running && record.attempts >= options_.max_attempts) {
+        // Every attempt ended with the service (a crash it causes would otherwise loop for good).
+        record.state = JobState::failed;
+        record.stage = "failed";
+        record.finished_at_ms = unix_ms();
+        record.error = JobError{ErrorCode::internal_error, "the service stopped during each of the job's " + std::to_string(record.attempts) +
+                                                               " attempts (a crash or a restart), the most it runs a job"};
+        store_.update(record);
+        log_transition(record);
+      } else if (record.state == JobState::running) {
         // It was running when the service stopped: run it again (jobs are deterministic).
         record.state = JobState::queued;
         record.stage = "requeued";

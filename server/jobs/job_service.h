@@ -38,6 +38,7 @@ struct ServiceOptions {
   std::size_t queue_max = 1000;
   std::chrono::seconds job_timeout{300};
   std::chrono::seconds result_ttl{86400};
+  int max_attempts = 3;  // runs of a job the service stopped during; then it fails instead of running again
 };
 
 struct ServiceMetrics {

@@ -521,6 +521,29 @@ TEST(Flatcutd, FlippedBytesInTheJobStoreLoseNoFinishedJob) {
   EXPECT_NE(restarted.log().find("\"event\":\"store-damage\""), std::string::npos);
 }
 
+// A job that takes the service down with it each time (here: killed while held, twice) is not run a
+// third time with --max-attempts 2: it fails, saying why, and the service goes on.
+TEST(Flatcutd, AJobTheServiceDiesDuringFailsAfterItsAttempts) {
+  const TemporaryFolder folder("attempts");
+  std::string id;
+  const HeldJobs held(folder);
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    ServerProcess server(folder, held.flags({"--workers", "1", "--max-attempts", "2"}));
+    if (id.empty()) id = submit(server, patch_json());
+    wait_until_held(server, id);
+    EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id).json()["attempts"], attempt);
+    server.stop(SIGKILL);
+  }
+  ServerProcess restarted(folder, held.flags({"--workers", "1", "--max-attempts", "2"}));
+  const nlohmann::json status = call(restarted, "GET", "/v1/jobs/" + id).json();
+  EXPECT_EQ(status["state"], "failed");
+  EXPECT_EQ(status["attempts"], 2);
+  EXPECT_EQ(status["error"]["code"], "internal-error");
+  EXPECT_NE(status["error"]["detail"].get<std::string>().find("2 attempts"), std::string::npos) << status;
+  held.release();
+  EXPECT_EQ(wait_for(restarted, submit(restarted, patch_json(0.5)))["state"], "succeeded");
+}
+
 // SIGTERM and SIGINT alike: /readyz and new submissions 503 at once, the running job finishes within
 // the grace period, the queued one stays queued on disk.
 class FlatcutdShutdown : public ::testing::TestWithParam<int> {};
