@@ -2,13 +2,14 @@
 # The long fuzzing run, outside CI: every libFuzzer target for RUNS executions (default 10^7), growing
 # the corpus in tests/fuzz/corpus with what adds coverage (commit it), crashing inputs kept in
 # build-fuzz/crashes/TARGET/ (move each into tests/fuzz/regressions/TARGET with its fix). Prints each
-# target's executions, speed, coverage and findings for docs/testing.md.
+# target's executions, speed, coverage and findings for docs/testing.md. FLATCUT_FUZZ_TARGETS picks
+# some of the targets.
 set -euo pipefail
 runs=${1:-10000000}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 bash tests/fuzz/run.sh 1 >/dev/null  # builds the targets and replays the regressions
-for target in obj off ply stl mesh_format job_request base64 job_store; do
+for target in ${FLATCUT_FUZZ_TARGETS:-obj off ply stl mesh_format job_request base64 job_store http_framing}; do
   case "$target" in obj | off | ply | stl) program="build-fuzz/bin/fuzz_${target}_reader" ;; *) program="build-fuzz/bin/fuzz_$target" ;; esac
   scratch=$(mktemp -d)
   cp tests/fuzz/corpus/"$target"/* "$scratch/"

@@ -17,9 +17,12 @@ flatcut_fuzzer(fuzz_mesh_format fuzz_mesh_format.cpp flatcut_core)
 
 if(FLATCUT_SERVICE)
   find_package(ZLIB REQUIRED)
-  # The service's request parsing (JSON envelope, protobuf, query, embedded files), base64, and the job
+  # The service's request parsing (JSON envelope, protobuf, query, embedded files), base64, the job
   # store's start-up scan of a segment file.
   flatcut_fuzzer(fuzz_job_request fuzz_job_request.cpp flatcut_service)
   flatcut_fuzzer(fuzz_base64 fuzz_base64.cpp flatcut_service)
   flatcut_fuzzer(fuzz_job_store fuzz_job_store.cpp flatcut_service ZLIB::ZLIB)
+  # The HTTP adapter's framing, over loopback sockets to a listener in the fuzzer's process.
+  flatcut_fuzzer(fuzz_http_framing fuzz_http_framing.cpp flatcut_service)
+  target_compile_options(fuzz_http_framing PRIVATE -fno-sanitize=vptr)  # cpprestsdk, as in server/CMakeLists.txt
 endif()

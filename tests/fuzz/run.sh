@@ -18,7 +18,7 @@ for arg in "$@"; do
 done
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
-targets=(obj off ply stl mesh_format job_request base64 job_store)
+targets=(obj off ply stl mesh_format job_request base64 job_store http_framing)
 binary() { case "$1" in obj | off | ply | stl) echo "fuzz_$1_reader" ;; *) echo "fuzz_$1" ;; esac; }
 binaries=()
 for target in "${targets[@]}"; do binaries+=("$(binary "$target")"); done

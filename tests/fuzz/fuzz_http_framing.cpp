@@ -1,0 +1,82 @@
+// libFuzzer entry point for the HTTP framing of flatcutd's adapter (server/http/cpprest_listener): the
+// input goes as raw bytes down a loopback connection to one listener, started once with small limits
+// and a handler that answers 200. Whatever arrives, the listener must not crash (ASan and UBSan watch
+// it in this process), and what it answers must begin with an HTTP/1.1 status line.
+//
+// An exchange that has not ended 300 ms after the client sent everything and half-closed is a hang.
+// cpprestsdk still hangs on some framings (two Content-Length headers, issue 21), so hangs fail the
+// run only with FLATCUT_FUZZ_HANGS_FAIL=1, for whoever makes the HTTP layer enforce its own framing.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "server/http/cpprest_listener.h"
+
+namespace {
+
+flatcut::http::ListenerLimits small_limits() {
+  flatcut::http::ListenerLimits limits;
+  limits.max_body_bytes = 64 * 1024;
+  limits.max_header_count = 20;
+  limits.max_header_bytes = 2048;
+  return limits;
+}
+
+int listening_port() {
+  static const bool threads_sized = (flatcut::http::CpprestListener::use_threads(4), true);
+  static flatcut::http::CpprestListener listener(
+      "http://127.0.0.1:0", small_limits(),
+      [](const flatcut::http::HttpRequest& request) {
+        flatcut::http::HttpResponse response;
+        response.status = 200;
+        response.headers["content-type"] = "text/plain";
+        response.body = request.method + " " + request.path + " " + std::to_string(request.body.size()) + "\n";
+        return response;
+      },
+      [](flatcut::ErrorCode code, const std::string& detail) {
+        flatcut::http::HttpResponse response;
+        response.status = flatcut::kind_of(code).http_status;
+        response.body = detail;
+        return response;
+      });
+  (void)threads_sized;
+  return listener.port();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const int port = listening_port();
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) std::abort();
+  timeval timeout{0, 300'000};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
+  ::send(fd, data, size, MSG_NOSIGNAL);
+  ::shutdown(fd, SHUT_WR);
+  std::string answer;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    if (n == 0) break;  // closed: the exchange ended
+    if (n < 0) {
+      static const bool hangs_fail = std::getenv("FLATCUT_FUZZ_HANGS_FAIL") != nullptr;
+      if (hangs_fail) std::abort();
+      break;
+    }
+    answer.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  if (!answer.empty() && answer.rfind("HTTP/1.1 ", 0) != 0) std::abort();
+  return 0;
+}
