@@ -64,6 +64,15 @@ set_tests_properties(check_pattern_cow check_pattern_cow_curvature_cm check_patt
                      check_pattern_tshirt check_pattern_fertility check_pattern_camelhead check_pattern_longsleeve
                      check_pattern_catches_damage PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 
+# docs/benchmarks.md's quality table against what this build gives (scripts/quality_table.py): the
+# flip-cut rounds move with the build's arithmetic, so only an optimised build is compared, and the
+# 199k-triangle turbine blade is left to the table's --update.
+if(NOT FLATCUT_SANITIZE)
+  add_test(NAME quality_table COMMAND ${FLATCUT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/quality_table.py $<TARGET_FILE:flatcut>
+           --check ${PROJECT_SOURCE_DIR}/docs/benchmarks.md --max-faces 50000)
+  set_tests_properties(quality_table PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
+endif()
+
 if(FLATCUT_BENCHMARKS)
   add_subdirectory(bench)
 endif()

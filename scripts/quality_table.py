@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""The quality and time table of docs/benchmarks.md, made from flatcut's own result files.
+
+Runs `flatcut flatten` (default options) on every mesh of a folder and writes the table between the
+markers <!-- quality-table --> and <!-- /quality-table --> of a Markdown file, with the date, the commit
+and the machine; or, with --check, fails if the table there no longer matches what the build gives
+(the numbers within the drift the flip-cut rounds show between CPUs, the times not compared).
+
+usage: quality_table.py FLATCUT --update FILE [--meshes DIR] [--repeat N]
+       quality_table.py FLATCUT --check FILE [--meshes DIR] [--max-faces N]
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+from datetime import date
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+BEGIN, END = "<!-- quality-table -->", "<!-- /quality-table -->"
+HEADER = ("| mesh | triangles | area distortion | edge-length distortion | flipped | L∞ stretch | outline crossings "
+          "| overlap share | seam length | pieces | flip cuts | overlap splits | injective pass | time |")
+MESH_SUFFIXES = (".obj", ".off", ".ply", ".stl")
+
+
+def significant(value, digits=3):
+    """A number to `digits` significant figures, with thousands separators."""
+    if value == 0:
+        return "0"
+    rounded = float(f"{value:.{digits}g}")
+    decimals = max(0, digits - 1 - int(f"{abs(rounded):e}".split("e")[1]))
+    return f"{rounded:,.{decimals}f}"
+
+
+def seconds(ms):
+    return "< 0.01 s" if ms < 10 else f"{significant(ms / 1000, 2)} s"
+
+
+def run(flatcut, mesh, repeat):
+    """The result document of the default flatten job, and its median total time over `repeat` runs."""
+    times, result = [], None
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "result.json"
+        for _ in range(repeat):
+            subprocess.run([flatcut, "flatten", str(mesh), "-o", str(out)], check=True, capture_output=True,
+                           env=dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1"))
+            result = json.loads(out.read_text())
+            times.append(result["timings_ms"]["total"])
+    return result, sorted(times)[len(times) // 2]
+
+
+def row(mesh, result, ms):
+    m, f = result["metrics"], result["flattening"]
+    return [mesh.name, f"{result['input']['faces']:,}", f"{m['area_distortion']:.3f}", f"{m['edge_length_distortion']:.3f}",
+            str(m["flipped_triangles"]), significant(m["stretch_linf"]), str(m["outline_crossings"]),
+            f"{100 * m['overlap_share']:.2f} %", significant(result["seams"]["length"]), str(len(result["pattern"]["pieces"])),
+            str(f["flip_cuts"]), str(f["overlap_cuts"]), "yes" if f["injective_pass"] else "no", seconds(ms)]
+
+
+def table(rows, note):
+    lines = [note, "", HEADER, "|---|" + "---:|" * 11 + "---|---:|"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def commit():
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def machine():
+    model = "unknown CPU"
+    try:
+        model = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
+
+
+def parse_table(text):
+    """The rows of the table between the markers, by mesh name."""
+    start, end = text.index(BEGIN), text.index(END)
+    rows = {}
+    for line in text[start:end].splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 14 and cells[0] not in ("mesh",) and not cells[0].startswith("---"):
+            rows[cells[0]] = cells
+    return rows
+
+
+def number(cell):
+    return float(re.sub(r"[^0-9.eE+-]", "", cell.replace(",", "")) or "nan")
+
+
+def mismatches(documented, measured):
+    """Cells that moved by more than the CPU-to-CPU drift of the flip-cut rounds: metrics by 25 % (and
+    0.005 absolute), counts by 4 or 25 %; the triangle count and the injective pass exactly."""
+    found = []
+    names = HEADER.strip("| ").split(" | ")
+    for k, (doc, new) in enumerate(zip(documented, measured)):
+        name = names[k]
+        if name in ("mesh", "time"):
+            continue
+        if name in ("triangles", "injective pass", "flipped"):
+            if doc != new:
+                found.append(f"{name}: the docs say {doc}, the build gives {new}")
+            continue
+        a, b = number(doc), number(new)
+        count = name in ("outline crossings", "pieces", "flip cuts", "overlap splits")
+        allowed = max(4.0, 0.25 * a) if count else max(0.005 if "%" not in doc else 0.5, 0.25 * a)
+        if abs(a - b) > allowed:
+            found.append(f"{name}: the docs say {doc}, the build gives {new}")
+    return found
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("flatcut")
+    parser.add_argument("--update", type=Path)
+    parser.add_argument("--check", type=Path)
+    parser.add_argument("--meshes", type=Path, default=ROOT / "tests" / "data")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per mesh for the median time (--update)")
+    parser.add_argument("--max-faces", type=int, default=0, help="--check: skip the documented rows above this")
+    args = parser.parse_args()
+    if bool(args.update) == bool(args.check):
+        parser.error("give one of --update FILE and --check FILE")
+    meshes = sorted((p for p in args.meshes.iterdir() if p.suffix.lower() in MESH_SUFFIXES),
+                    key=lambda p: (p.stat().st_size, p.name))
+    if args.update:
+        rows = []
+        for mesh in meshes:
+            result, ms = run(args.flatcut, mesh, args.repeat)
+            rows.append(row(mesh, result, ms))
+            print(" | ".join(rows[-1]), file=sys.stderr)
+        rows.sort(key=lambda r: int(r[1].replace(",", "")))  # by triangle count
+        note = (f"Made by `scripts/quality_table.py` on {date.today().isoformat()} at commit {commit()} on {machine()}: "
+                f"default `auto`, one thread, the median time of {args.repeat} runs.")
+        text = args.update.read_text()
+        start, end = text.index(BEGIN) + len(BEGIN), text.index(END)
+        args.update.write_text(text[:start] + "\n" + table(rows, note) + "\n" + text[end:])
+        return 0
+    documented = parse_table(args.check.read_text())
+    failures = []
+    for mesh in meshes:
+        if mesh.name not in documented:
+            failures.append(f"{mesh.name}: no row in {args.check}")
+            continue
+        if args.max_faces and number(documented[mesh.name][1]) > args.max_faces:
+            continue
+        result, ms = run(args.flatcut, mesh, 1)
+        failures += [f"{mesh.name}: {m}" for m in mismatches(documented[mesh.name], row(mesh, result, ms))]
+    if failures:
+        print(f"{args.check} no longer matches the build (run scripts/quality_table.py --update):", *failures, sep="\n  ")
+        return 1
+    print(f"{args.check}: every row within the flip-cut rounds' drift of what the build gives")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
