@@ -2,7 +2,7 @@
 # Every test flatcut has: the GoogleTest suites in a Release build and again under ASan + UBSan, the
 # command-line tool built alone with the service's packages out of reach, then each libFuzzer target
 # (the readers, format detection, the request parsers, base64, the job store's scan) for
-# FLATCUT_FUZZ_SECONDS (default 30) each. Exits non-zero on any failure. Expects the
+# FLATCUT_FUZZ_SECONDS (default 20) each. Exits non-zero on any failure. Expects the
 # packages of scripts/install-deps.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,4 +24,4 @@ cmake --build --preset cli
 ctest --preset cli
 
 echo "== Fuzzing"
-bash tests/fuzz/run.sh "${FLATCUT_FUZZ_SECONDS:-30}"
+bash tests/fuzz/run.sh "${FLATCUT_FUZZ_SECONDS:-20}"

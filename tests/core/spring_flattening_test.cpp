@@ -198,7 +198,8 @@ TEST(SpringFlattening, RemovingFlipsStartsAgainFromTutteWhenTheWholePieceIsMirro
   remove_flips(job.cut.opened, job.positions, job.flattening);
   EXPECT_EQ(flipped_triangles(job), 0u);
   const PatternMetrics metrics = measure_pattern(job.cut.graph, job.cut.cut, job.cut.opened, job.positions, job.flattening.uv);
-  EXPECT_LT(metrics.area_distortion, 0.05);  // relaxed from the circle, not left crowded in it
+  // Relaxed from the circle, not left crowded in it: 0.0023 measured, held to 3x that.
+  EXPECT_LT(metrics.area_distortion, 0.007);
 }
 
 TEST(SpringFlattening, FurtherIterationsGiveWhatRelaxingFurtherGives) {
