@@ -1,7 +1,7 @@
 # flatcutd in two stages. The build stage runs the same install script and build commands as CI and
 # README's first command (tests/clients/compose_file_test.py checks that it runs nothing else); the
 # runtime stage holds flatcutd, the flatcut tool and the Debian libraries they link, as a non-root user.
-# From the repository root:  docker build -f docker/Dockerfile -t flatcut .   (or: docker compose up)
+# From the repository root:  docker build -f docker/Dockerfile -t flatcut .   (or, in docker/: docker-compose up)
 FROM debian:12 AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
@@ -26,7 +26,8 @@ WORKDIR /var/lib/flatcut
 ENV FLATCUT_ADDR=0.0.0.0 FLATCUT_PORT=8080 FLATCUT_DATA_DIR=/var/lib/flatcut/data
 VOLUME /var/lib/flatcut/data
 EXPOSE 8080
-HEALTHCHECK --interval=10s --timeout=3s --start-period=15s --retries=3 CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
+# Shell form, so that the probe follows FLATCUT_PORT when a deployment sets another port.
+HEALTHCHECK --interval=10s --timeout=3s --start-period=15s --retries=3 CMD curl -fsS "http://127.0.0.1:${FLATCUT_PORT}/healthz" || exit 1
 # SIGTERM drains: new jobs get 503, running ones get FLATCUT_SHUTDOWN_GRACE_S, queued ones stay on disk.
 STOPSIGNAL SIGTERM
 ENTRYPOINT ["flatcutd"]

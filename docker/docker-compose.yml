@@ -1,4 +1,5 @@
-# flatcut behind nginx:  cd docker && docker compose up --build    then  http://localhost:8080
+# flatcut behind nginx:  cd docker && docker-compose up --build    (or `docker compose`, the plugin)
+# then http://localhost:8080
 # flatcutd is reached only through the proxy, which supplies what cpprestsdk lacks on Linux: body size
 # limit, header and body timeouts against slow clients, connection caps. Configuration is by
 # FLATCUT_* variables (README, flatcutd --help); the proxy's client_max_body_size must match
@@ -28,7 +29,8 @@ services:
     restart: unless-stopped
     stop_grace_period: 40s              # more than FLATCUT_SHUTDOWN_GRACE_S, so that the drain ends first
     healthcheck:
-      test: ["CMD", "curl", "-fsS", "http://127.0.0.1:8080/healthz"]
+      # The container's own FLATCUT_PORT ($$ keeps compose from substituting it from the host's shell).
+      test: ["CMD-SHELL", "curl -fsS http://127.0.0.1:$${FLATCUT_PORT}/healthz"]
       interval: 10s
       timeout: 3s
       start_period: 15s

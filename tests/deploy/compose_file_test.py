@@ -76,9 +76,12 @@ class ComposeFileTest(unittest.TestCase):
     def test_health_checks_probe_healthz_on_the_service_port(self):
         port = dockerfile_env()["FLATCUT_PORT"]
         self.assertEqual(self.service["expose"], [port])
-        self.assertIn(f"http://127.0.0.1:{port}/healthz", self.service["healthcheck"]["test"])
+        # Both probe the port the container is configured with, not a fixed 8080.
+        self.assertEqual(self.service["healthcheck"]["test"][0], "CMD-SHELL")
+        self.assertIn("http://127.0.0.1:$${FLATCUT_PORT}/healthz", self.service["healthcheck"]["test"][1])
         runtime = dict(dockerfile_stages()[-1][2])
-        self.assertIn(f"http://127.0.0.1:{port}/healthz", runtime["HEALTHCHECK"])
+        self.assertIn('"http://127.0.0.1:${FLATCUT_PORT}/healthz"', runtime["HEALTHCHECK"])
+        self.assertNotIn(" CMD [", runtime["HEALTHCHECK"], "the exec form would not expand FLATCUT_PORT")
         self.assertEqual(self.proxy["depends_on"]["flatcutd"]["condition"], "service_healthy")
 
     def test_the_proxy_fronts_the_service_with_its_limits(self):
@@ -88,12 +91,22 @@ class ComposeFileTest(unittest.TestCase):
         listen = re.search(r"listen (\d+);", conf).group(1)
         self.assertEqual([container for _, container in published], [listen])
         port = dockerfile_env()["FLATCUT_PORT"]
-        self.assertIn(f"server flatcutd:{port};", conf)
+        self.assertIn(f"set $flatcutd flatcutd:{port};", conf)
+        self.assertIn("proxy_pass http://$flatcutd;", conf)  # resolved at run time, as the resolver says
+        self.assertRegex(conf, r"resolver 127\.0\.0\.11 valid=\d+s")
         body_mb = self.service["environment"]["FLATCUT_MAX_BODY_MB"]
         self.assertIn(f"client_max_body_size {body_mb}m;", conf)
         for directive in ("client_header_timeout", "client_body_timeout", "limit_conn ", "proxy_read_timeout", "proxy_send_timeout"):
             self.assertIn(directive, conf)
         self.assertNotIn("ports", self.service, "flatcutd is reached only through the proxy")
+
+    def test_the_build_context_ignores_the_build_trees_without_buildkit(self):
+        # The classic builder reads .dockerignore at the context's root only.
+        self.assertEqual(self.service["build"]["context"], "..")
+        ignored = read(".dockerignore").splitlines()
+        for pattern in ("build", "build-*", ".git"):
+            self.assertIn(pattern, ignored)
+        self.assertFalse(os.path.exists(os.path.join(ROOT, "docker", "Dockerfile.dockerignore")))
 
     def test_the_build_stage_runs_what_ci_runs(self):
         (build_image, name, build), (runtime_image, _, runtime) = dockerfile_stages()

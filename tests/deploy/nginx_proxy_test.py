@@ -49,7 +49,7 @@ def replace_once(text, old, new):
 def conf_for_test(folder, flatcutd_port, proxy_port):
     with open(os.path.join(ROOT, "docker", "nginx.conf")) as f:
         conf = f.read()
-    conf = replace_once(conf, "server flatcutd:8080;", f"server 127.0.0.1:{flatcutd_port};")
+    conf = replace_once(conf, "set $flatcutd flatcutd:8080;", f"set $flatcutd 127.0.0.1:{flatcutd_port};")
     conf = replace_once(conf, "listen 80;", f"listen 127.0.0.1:{proxy_port};")
     conf = replace_once(conf, "pid /var/run/nginx.pid;", f"pid {folder}/nginx.pid;")
     conf = replace_once(conf, "access_log /dev/stdout;", f"access_log {folder}/access.log;")
