@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test flatcut has: the GoogleTest suites in a Release build and again under ASan + UBSan, the
 # command-line tool built alone with the service's packages out of reach, then each libFuzzer target
-# (the readers, format detection, the request parsers, base64, the job store's scan) for
+# (the readers, format detection, the request parsers, base64, the job store's scan, the HTTP framing) for
 # FLATCUT_FUZZ_SECONDS (default 20) each. Exits non-zero on any failure. Expects the
 # packages of scripts/install-deps.sh.
 set -euo pipefail
