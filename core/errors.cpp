@@ -58,6 +58,7 @@ constexpr std::array catalog{
     ErrorKind{queue_full, "queue-full", 429, "The job queue is full"},
     ErrorKind{busy, "busy", 429, "Every synchronous slot is busy"},
     ErrorKind{shutting_down, "shutting-down", 503, "The service is shutting down"},
+    ErrorKind{store_unwritable, "store-unwritable", 503, "The service cannot store jobs now"},
 };
 
 constexpr bool in_enum_order() {

@@ -68,6 +68,7 @@ enum class ErrorCode : std::uint8_t {
   queue_full,
   busy,  // every synchronous slot taken
   shutting_down,
+  store_unwritable,  // the job store cannot write (disk full, an I/O error): retry later
 };
 
 struct ErrorKind {

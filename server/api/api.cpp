@@ -191,6 +191,7 @@ HttpResponse Api::route(const HttpRequest& request) {
   if (path == "/readyz") {
     only({"GET"});
     if (service_.draining()) return problem_response(ErrorCode::shutting_down, "the service is shutting down");
+    if (!service_.store_writable()) return problem_response(ErrorCode::store_unwritable, "the job store cannot write (disk full?)");
     return json_response(200, {{"status", "ready"}});
   }
   if (path == "/metrics") {
@@ -300,6 +301,9 @@ HttpResponse Api::submit(const HttpRequest& request) {
       case jobs::Refusal::shutting_down: throw ApiError(ErrorCode::shutting_down, refused.what());
     }
     throw;
+  } catch (const jobs::StoreUnwritable& unwritable) {
+    log_.write({{"event", "store-error"}, {"detail", unwritable.what()}, {"where", unwritable.where()}});
+    throw ApiError(ErrorCode::store_unwritable, std::string(unwritable.what()) + "; the job was not accepted, submit it again later");
   }
   HttpResponse response = json_response(202, status_json(submission.record));
   response.headers["location"] = "/v1/jobs/" + submission.record.id;

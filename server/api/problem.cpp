@@ -18,6 +18,8 @@ http::HttpResponse problem_response(ErrorCode code, const std::string& detail, c
   response.headers["content-type"] = "application/problem+json";
   // A draining service is restarting or handing over: clients (ours among them) retry after this.
   if (code == ErrorCode::shutting_down) response.headers["retry-after"] = "5";
+  // A full disk takes an operator: clients come back in half a minute.
+  if (code == ErrorCode::store_unwritable) response.headers["retry-after"] = "30";
   // Invalid UTF-8 from a hostile file name or token is replaced, never thrown on.
   response.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return response;

@@ -22,6 +22,12 @@ constexpr std::size_t max_header_bytes = 256;  // "result:json ID BYTES CRC" is 
   throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(errno));
 }
 
+// A write, flush or new segment refused (ENOSPC, EIO, ...): what clients may hear, and where, for the log.
+[[noreturn]] void fail_to_write(const std::string& what, const std::filesystem::path& path) {
+  const int error = errno;
+  throw StoreUnwritable(std::string("the job store cannot write: ") + std::strerror(error), what + " " + path.string());
+}
+
 std::shared_ptr<const int> shared_descriptor(int fd) {
   return std::shared_ptr<const int>(new int(fd), [](const int* descriptor) {
     ::close(*descriptor);
@@ -31,10 +37,10 @@ std::shared_ptr<const int> shared_descriptor(int fd) {
 
 void sync_folder(const std::filesystem::path& folder) {
   const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd < 0) fail("cannot open folder", folder);
+  if (fd < 0) fail_to_write("cannot open folder", folder);
   const int synced = ::fsync(fd);
   ::close(fd);
-  if (synced != 0) fail("cannot flush folder", folder);
+  if (synced != 0) fail_to_write("cannot flush folder", folder);
 }
 
 std::uint32_t checksum(std::string_view bytes) {
@@ -290,7 +296,7 @@ void FileJobStore::settle_damaged_jobs() {
 void FileJobStore::open_new_segment(std::uint64_t number) {
   const auto path = segment_path(number);
   const int writer = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND, 0644);
-  if (writer < 0) fail("cannot create", path);
+  if (writer < 0) fail_to_write("cannot create", path);
   writer_ = shared_descriptor(writer);
   sync_folder(jobs_);  // the segment's name must outlive a crash as its entries will
   const int reader = ::open(path.c_str(), O_RDONLY);
@@ -353,7 +359,7 @@ void FileJobStore::write_entries(const std::vector<Entry>& entries) {
   }
   if (segments_.at(current_).size > 0 && segments_.at(current_).size + bytes.size() > segment_bytes_) {
     // Roll over. What went into the old segment is made durable first: later flushes see only the new one.
-    if (::fdatasync(*writer_) != 0) fail("cannot flush", segment_path(current_));
+    if (::fdatasync(*writer_) != 0) fail_to_write("cannot flush", segment_path(current_));
     synced_.store(std::max(synced_.load(), appended_));
     open_new_segment(current_ + 1);
   }
@@ -367,7 +373,7 @@ void FileJobStore::write_entries(const std::vector<Entry>& entries) {
       // A half-written entry would end the segment's scan at the next start and hide every entry after it.
       if (::ftruncate(*writer_, static_cast<off_t>(segment.size)) != 0) open_new_segment(current_ + 1);
       errno = error;
-      fail("cannot append to", segment_path(current_));
+      fail_to_write("cannot append to", segment_path(current_));
     }
     written += static_cast<std::size_t>(n);
   }
@@ -396,7 +402,7 @@ void FileJobStore::make_durable(std::uint64_t sequence) {
     writer = writer_;
     number = current_;
   }
-  if (::fdatasync(*writer) != 0) fail("cannot flush", segment_path(number));
+  if (::fdatasync(*writer) != 0) fail_to_write("cannot flush", segment_path(number));
   std::uint64_t previous = synced_.load();
   while (previous < covered && !synced_.compare_exchange_weak(previous, covered)) {
   }
@@ -418,7 +424,7 @@ void FileJobStore::reclaim() {
         if (held.record.segment == oldest->first) moved.push_back({"record", id, held.record_json});
       }
       write_entries(moved);
-      if (::fdatasync(*writer_) != 0) fail("cannot flush", segment_path(current_));
+      if (::fdatasync(*writer_) != 0) fail_to_write("cannot flush", segment_path(current_));
       synced_.store(std::max(synced_.load(), appended_));
     }
     std::filesystem::remove(segment_path(oldest->first));
@@ -513,6 +519,12 @@ std::vector<JobRecord> FileJobStore::load_all() {
 void FileJobStore::remove(const std::string& id) {
   // Not durable: a removal lost in a crash only brings back an expired job, which expires again.
   append({{"removed", id, ""}});
+}
+
+void FileJobStore::check_writable() {
+  // A removal of no job, which the scan reads as an entry and the index ignores, with a job's worth of
+  // bytes: on a full disk a few bytes still fit in a file's last page, a job's input and result do not.
+  make_durable(append({{"removed", "-", std::string(256 * 1024, '\0')}}));
 }
 
 std::vector<StoreDamage> FileJobStore::damage() const {

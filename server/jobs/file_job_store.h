@@ -47,6 +47,7 @@ class FileJobStore : public JobStore {
   JobInput input(const std::string& id) const override;
   std::vector<JobRecord> load_all() override;
   void remove(const std::string& id) override;
+  void check_writable() override;
   std::vector<StoreDamage> damage() const override;
 
   std::size_t segment_count() const;  // for tests of reclamation

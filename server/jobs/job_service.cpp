@@ -124,7 +124,14 @@ JobService::Submission JobService::submit(const JobInput& input, const std::stri
   }
   lock.unlock();
   settled_.notify_all();
-  if (failure) std::rethrow_exception(failure);
+  if (failure) {
+    try {
+      std::rethrow_exception(failure);
+    } catch (const StoreUnwritable&) {
+      store_writable_.store(false);  // /readyz says so until a probe writes again
+      throw;
+    }
+  }
   wake_.notify_one();
   log_transition(record);
   return {record, false};
@@ -177,6 +184,12 @@ void JobService::work() {
   ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
   ::pthread_setname_np(::pthread_self(), "flatcut-worker");  // as top -H and perf show it
   for (;;) {
+    if (!store_writable()) {  // nothing could be kept: wait for the disk, probing once a second
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, std::chrono::seconds(1), [this] { return stopping_; });
+      if (stopping_) return;
+      continue;
+    }
     std::string id;
     {
       std::unique_lock lock(mutex_);
@@ -210,8 +223,13 @@ void JobService::run(const std::string& id) {
     ++entry.record.attempts;
     record = entry.record;
   }
-  // Not durable: lost in a crash, the job is simply queued at the next start and runs again.
-  store_.update(record, false);
+  try {
+    // Not durable: lost in a crash, the job is simply queued at the next start and runs again.
+    store_.update(record, false);
+  } catch (const StoreUnwritable& error) {
+    wait_for_storage(id, error);
+    return;
+  }
   log_transition(record);
   const auto deadline = std::chrono::steady_clock::now() + options_.job_timeout;
   bool timed_out = false;
@@ -227,17 +245,18 @@ void JobService::run(const std::string& id) {
     const std::lock_guard lock(mutex_);
     return jobs_.at(id).cancel_requested || stopping_;
   };
+  JobState state = JobState::failed;
+  std::optional<JobError> error;
+  std::optional<RunOutcome> outcome;
   try {
-    const RunOutcome outcome = runner_(store_.input(id), control);
-    {
-      const std::lock_guard lock(mutex_);
-      for (const auto& [stage, ms] : outcome.stage_ms) {
-        auto& [sum, count] = stage_seconds_[stage];
-        sum += ms / 1000.0;
-        ++count;
-      }
+    outcome = runner_(store_.input(id), control);
+    const std::lock_guard lock(mutex_);
+    for (const auto& [stage, ms] : outcome->stage_ms) {
+      auto& [sum, count] = stage_seconds_[stage];
+      sum += ms / 1000.0;
+      ++count;
     }
-    finish(id, JobState::succeeded, std::nullopt, &outcome.files);
+    state = JobState::succeeded;
   } catch (const JobStopped&) {
     bool shutting_down = false;
     {
@@ -246,16 +265,52 @@ void JobService::run(const std::string& id) {
     }
     if (shutting_down) return;  // stays "running" in the store: the next start runs it again
     if (timed_out) {
-      finish(id, JobState::failed,
-             JobError{ErrorCode::deadline_exceeded, "the job ran past its limit of " + std::to_string(options_.job_timeout.count()) + " s"});
+      error = JobError{ErrorCode::deadline_exceeded, "the job ran past its limit of " + std::to_string(options_.job_timeout.count()) + " s"};
     } else {
-      finish(id, JobState::cancelled, std::nullopt);
+      state = JobState::cancelled;
     }
-  } catch (const Error& error) {
-    finish(id, JobState::failed, JobError{error.code(), error.what()});
-  } catch (const std::exception& error) {
-    finish(id, JobState::failed, JobError{ErrorCode::internal_error, error.what()});
+  } catch (const Error& failure) {
+    error = JobError{failure.code(), failure.what()};
+  } catch (const std::exception& failure) {
+    error = JobError{ErrorCode::internal_error, failure.what()};
   }
+  try {
+    finish(id, state, std::move(error), outcome ? &outcome->files : nullptr);
+  } catch (const StoreUnwritable& failure) {
+    wait_for_storage(id, failure);
+  }
+}
+
+// The store refused the job's progress or its result: the job goes back to the end of the queue, to
+// run again (it is deterministic) once the store writes. A job the service accepted is never failed
+// for the store's own faults.
+void JobService::wait_for_storage(const std::string& id, const StoreUnwritable& error) {
+  store_writable_.store(false);
+  log_.write({{"event", "store-error"}, {"id", id}, {"detail", error.what()}, {"where", error.where()}});
+  const std::lock_guard lock(mutex_);
+  JobRecord& record = jobs_.at(id).record;
+  record.state = JobState::queued;
+  record.stage = "waiting-for-storage";
+  record.progress = 0.0;
+  queue_.push_back(id);
+}
+
+bool JobService::store_writable() {
+  if (store_writable_.load()) return true;
+  const std::lock_guard probing(probe_mutex_);
+  if (store_writable_.load()) return true;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_probe_ < std::chrono::seconds(1)) return false;  // at most one probe a second
+  last_probe_ = now;
+  try {
+    store_.check_writable();
+  } catch (const StoreUnwritable&) {
+    return false;
+  }
+  store_writable_.store(true);
+  log_.write({{"event", "store-writable"}});
+  wake_.notify_all();
+  return true;
 }
 
 void JobService::finish(const std::string& id, JobState state, std::optional<JobError> error, const ResultFiles* files) {

@@ -88,6 +88,9 @@ class JobService {
   // ones. What is still queued stays queued in the store for the next start.
   void drain(std::chrono::milliseconds grace);
   bool draining() const { return draining_.load(); }
+  // Whether the store writes: false after a write it refused, until a probe (at most one a second,
+  // made here) writes again. /readyz answers 503 meanwhile, and submissions are refused with 503.
+  bool store_writable();
   ServiceMetrics metrics() const;
   // Drops final jobs whose results outlived the TTL (also done by the workers as they go).
   void expire_results();
@@ -100,6 +103,7 @@ class JobService {
   };
   void work();
   void run(const std::string& id);
+  void wait_for_storage(const std::string& id, const StoreUnwritable& error);
   // Writes the final record (with the outputs of a job that succeeded) and hands it to the committer;
   // the worker goes on to its next job without waiting for the flush.
   void finish(const std::string& id, JobState state, std::optional<JobError> error, const ResultFiles* files = nullptr);
@@ -126,6 +130,9 @@ class JobService {
   std::size_t running_ = 0;
   std::map<std::string, std::pair<double, std::uint64_t>> stage_seconds_;
   std::atomic<bool> draining_{false};
+  std::atomic<bool> store_writable_{true};
+  std::mutex probe_mutex_;
+  std::chrono::steady_clock::time_point last_probe_;
   std::atomic<std::int64_t> last_expiry_ms_{0};
   bool stopping_ = false;
   std::vector<std::thread> workers_;

@@ -1,4 +1,5 @@
 // Where jobs live between requests and across restarts. Every call returns once its change is durable,
+// or throws StoreUnwritable when it cannot be written,
 // so that the service can acknowledge a job (202) only after it is safe. An interface, so that a shared
 // store (Redis, say) can serve several replicas later; FileJobStore is the one there is.
 #pragma once
@@ -6,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,17 @@ struct StoreDamage {
                               // never acknowledged, so not a loss
 };
 
+// The store could not write (disk full, an I/O error). what() is for clients and names no path;
+// where() says which file and call, for the log.
+class StoreUnwritable : public std::runtime_error {
+ public:
+  StoreUnwritable(const std::string& detail, std::string where) : std::runtime_error(detail), where_(std::move(where)) {}
+  const std::string& where() const { return where_; }
+
+ private:
+  std::string where_;
+};
+
 class JobStore {
  public:
   virtual ~JobStore() = default;
@@ -44,6 +57,9 @@ class JobStore {
   // to run again; a job that lost what it still needs (its input) comes back failed, saying so.
   virtual std::vector<JobRecord> load_all() = 0;
   virtual void remove(const std::string& id) = 0;
+  // Writes and flushes an entry that changes nothing, as large as a small job's; throws StoreUnwritable
+  // if the store cannot.
+  virtual void check_writable() = 0;
   // The damaged stretches skipped when the store was opened, for the log and /metrics.
   virtual std::vector<StoreDamage> damage() const { return {}; }
 };

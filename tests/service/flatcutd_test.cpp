@@ -544,6 +544,60 @@ TEST(Flatcutd, AJobTheServiceDiesDuringFailsAfterItsAttempts) {
   EXPECT_EQ(wait_for(restarted, submit(restarted, patch_json(0.5)))["state"], "succeeded");
 }
 
+// A data folder on a small tmpfs that fills up. Issue 21 measured 500s naming the folder's path, five of
+// six accepted jobs failed for good, and /readyz 200 meanwhile. Mounting needs root, as CI runs.
+TEST(Flatcutd, AFullDiskRefusesNewJobsAndFinishesTheAcceptedOnesOnceSpaceReturns) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root (CI runs the suite as root)";
+  const TemporaryFolder folder("full-disk");
+  const std::filesystem::path data = std::filesystem::path(folder) / "data";
+  std::filesystem::create_directories(data);
+  ASSERT_EQ(std::system(("mount -t tmpfs -o size=4m tmpfs " + data.string()).c_str()), 0);
+  struct Unmount {
+    std::string path;
+    ~Unmount() { [[maybe_unused]] const int status = std::system(("umount -l " + path).c_str()); }
+  } unmount{data.string()};
+  const std::filesystem::path hold_file = std::filesystem::path(folder) / "hold-jobs";  // off the tmpfs
+  std::ofstream(hold_file) << "held\n";
+  ServerProcess server(data, {"--workers", "1", "--test-hold-file", hold_file.string()});
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) ids.push_back(submit(server, patch_json(0.1 * (i + 1))));
+  wait_until_held(server, ids[0]);
+
+  const std::filesystem::path filler = data / "filler";
+  {
+    std::ofstream fill(filler, std::ios::binary);
+    const std::string block(64 * 1024, 'x');
+    while (fill.write(block.data(), static_cast<std::streamsize>(block.size())) && fill.flush()) {
+    }
+  }
+  const Reply refused = call(server, "POST", "/v1/jobs", patch_json(0.9), "application/json");
+  EXPECT_EQ(refused.status, 503) << refused.body;
+  EXPECT_EQ(refused.json()["code"], "store-unwritable");
+  EXPECT_EQ(refused.headers.at("retry-after"), "30");
+  EXPECT_EQ(refused.body.find(data.string()), std::string::npos) << "the answer names the data folder: " << refused.body;
+  wait_for_status(server, "/readyz", 503);
+
+  // The accepted jobs run, cannot keep their results, and wait: none fails.
+  std::filesystem::remove(hold_file);
+  for (int i = 0; i < 3000; ++i) {
+    if (call(server, "GET", "/v1/jobs/" + ids[0]).json()["stage"] == "waiting-for-storage") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (const std::string& id : ids) {
+    const nlohmann::json status = call(server, "GET", "/v1/jobs/" + id).json();
+    EXPECT_TRUE(status["state"] == "queued" || status["state"] == "running") << status;
+  }
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + ids[0]).json()["stage"], "waiting-for-storage");
+
+  std::filesystem::remove(filler);
+  wait_for_status(server, "/readyz", 200);
+  for (const std::string& id : ids) {
+    EXPECT_EQ(wait_for(server, id)["state"], "succeeded") << id;
+    EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result?format=svg").status, 200) << id;
+  }
+  EXPECT_EQ(wait_for(server, submit(server, patch_json(0.9)))["state"], "succeeded");
+}
+
 // SIGTERM and SIGINT alike: /readyz and new submissions 503 at once, the running job finishes within
 // the grace period, the queued one stays queued on disk.
 class FlatcutdShutdown : public ::testing::TestWithParam<int> {};
