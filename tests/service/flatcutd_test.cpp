@@ -274,10 +274,10 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "text/csv"}}).status, 406);
   EXPECT_EQ(call(server, "DELETE", "/v1/jobs/" + id).status, 409);
   std::this_thread::sleep_for(std::chrono::milliseconds(3500));
-  call(server, "GET", "/healthz");
-  const std::string other = submit(server, patch_json(0.4));  // a worker pass expires the first
+  const std::string other = submit(server, patch_json(0.4));  // the worker's pass after it expires the first
   wait_for(server, other);
-  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id).status, 410);
+  // The pass runs after the job is published as finished: wait for it rather than race it.
+  wait_for_status(server, "/v1/jobs/" + id, 410);
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result").status, 410);
 }
 
