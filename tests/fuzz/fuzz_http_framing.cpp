@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -58,7 +59,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   address.sin_family = AF_INET;
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   address.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) std::abort();
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+    std::perror("fuzz_http_framing: connect to the listener");
+    std::abort();
+  }
   timeval timeout{0, 300'000};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
   ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
@@ -71,12 +75,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (n == 0) break;  // closed: the exchange ended
     if (n < 0) {
       static const bool hangs_fail = std::getenv("FLATCUT_FUZZ_HANGS_FAIL") != nullptr;
-      if (hangs_fail) std::abort();
+      if (hangs_fail) {
+        std::fprintf(stderr, "fuzz_http_framing: no end 300 ms after the half-close\n");
+        std::abort();
+      }
       break;
     }
     answer.append(buffer, static_cast<std::size_t>(n));
   }
   ::close(fd);
-  if (!answer.empty() && answer.rfind("HTTP/1.1 ", 0) != 0) std::abort();
+  if (!answer.empty() && answer.rfind("HTTP/1.1 ", 0) != 0) {
+    std::fprintf(stderr, "fuzz_http_framing: an answer that is no HTTP/1.1 status line: %.80s\n", answer.c_str());
+    std::abort();
+  }
   return 0;
 }
