@@ -12,6 +12,7 @@
 
 #include "server/api/job_request.h"
 #include "server/api/problem.h"
+#include "tests/fuzz/fuzz_limits.h"
 
 namespace {
 
@@ -40,11 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   input.content_type = content_types[data[0] % std::size(content_types)];
   input.query = parse_query(bytes.substr(0, query_end));
   input.body = std::string(bytes.substr(std::min(query_end + 1, bytes.size())));
-  flatcut::ReadLimits limits;
-  limits.max_bytes = 1 << 20;
-  limits.max_vertices = 100'000;
-  limits.max_faces = 100'000;
-  limits.max_face_vertices = 64;
+  const flatcut::ReadLimits limits = flatcut::fuzzing::fuzz_limits();
   try {
     flatcut::api::parse_job_request(input, limits);
   } catch (const flatcut::api::ApiError&) {

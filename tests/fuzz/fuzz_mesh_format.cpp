@@ -7,14 +7,11 @@
 
 #include "core/io/mesh_reader.h"
 #include "core/mesh/intake.h"
+#include "tests/fuzz/fuzz_limits.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  flatcut::ReadLimits limits;
-  limits.max_bytes = 1 << 20;
-  limits.max_vertices = 100'000;
-  limits.max_faces = 100'000;
-  limits.max_face_vertices = 64;
+  const flatcut::ReadLimits limits = flatcut::fuzzing::fuzz_limits();
   try {
     const flatcut::PolygonSoup soup = flatcut::read_mesh(bytes, flatcut::sniff_format(bytes), limits);
     flatcut::IntakeOptions options;

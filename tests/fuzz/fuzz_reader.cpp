@@ -6,13 +6,10 @@
 
 #include FLATCUT_FUZZ_HEADER
 #include "core/mesh/intake.h"
+#include "tests/fuzz/fuzz_limits.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  flatcut::ReadLimits limits;
-  limits.max_bytes = 1 << 20;
-  limits.max_vertices = 100'000;
-  limits.max_faces = 100'000;
-  limits.max_face_vertices = 64;
+  const flatcut::ReadLimits limits = flatcut::fuzzing::fuzz_limits();
   try {
     const flatcut::PolygonSoup soup =
         flatcut::FLATCUT_FUZZ_READER(std::string_view(reinterpret_cast<const char*>(data), size), limits);
