@@ -12,6 +12,7 @@ add_library(flatcut_core
   cut/seam_path.cpp
   errors.cpp
   export/pattern_files.cpp
+  flatten/conformal_map.cpp
   flatten/flip_removal.cpp
   flatten/foldover_untangling.cpp
   flatten/piece_layout.cpp
@@ -37,6 +38,7 @@ add_library(flatcut_core
   numerics/anderson_acceleration.cpp
   numerics/nested_dissection.cpp
   numerics/planar_solver.cpp
+  pattern/face_strain.cpp
   pattern/pattern_layout.cpp
   pattern/pattern_metrics.cpp
   pattern/pattern_overlaps.cpp

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <span>
+
+#include "core/numerics/anderson_acceleration.h"
 
 namespace flatcut::flattening {
 
-Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor) {
+Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated) {
   Unfolding result;
   const auto& faces = layout.faces();
   std::vector<Vec2>& uv = layout.uv;
@@ -42,20 +46,21 @@ Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor) {
     result.solver_failed = true;
     return result;
   }
-  // The global step's residual b - A x: what each edge's rotated flat copy pulls beyond where the edge
-  // is (the held vertex's side of A x cancels against its side of b).
-  std::vector<Vec2> residual(n);
-  for (int iteration = 0; iteration < iterations; ++iteration) {
+  // The local step at `at`: each face's best rotation of its flat copy, from the weighted covariance of
+  // its edges (flat copy against current: cosine and sine are (a + d, cc - b) normalised); writes the
+  // global step's residual b - A x (what each edge's rotated copy pulls beyond where the edge is; the
+  // held vertex's side of A x cancels against its side of b) and returns the energy
+  // sum w |R e_flat - e|^2 with those rotations.
+  const auto local_step = [&](const std::vector<Vec2>& at, std::vector<Vec2>& residual) {
     std::fill(residual.begin(), residual.end(), Vec2{0.0, 0.0});
+    double energy = 0.0;
     for (std::size_t f = 0; f < faces.size(); ++f) {
       const auto& c = faces[f];
-      // Best rotation, from the weighted covariance of the face's edges (flat copy against current): its
-      // cosine and sine are (a + d, cc - b) normalised.
       double a = 0, b = 0, cc = 0, d = 0;
       std::array<Vec2, 3> now;  // edge k as it lies
       for (std::size_t k = 0; k < 3; ++k) {
         const double w = flat[f].weight[k], ex = flat[f].edge[k][0], ey = flat[f].edge[k][1];
-        const Vec2 &from = uv[c[k]], &to = uv[c[(k + 1) % 3]];
+        const Vec2 &from = at[c[k]], &to = at[c[(k + 1) % 3]];
         now[k] = {from[0] - to[0], from[1] - to[1]};
         a += w * now[k][0] * ex, b += w * now[k][0] * ey, cc += w * now[k][1] * ex, d += w * now[k][1] * ey;
       }
@@ -63,14 +68,42 @@ Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor) {
       const double cs = length > 0 ? (a + d) / length : 1.0, sn = length > 0 ? (cc - b) / length : 0.0;
       for (std::size_t k = 0; k < 3; ++k) {
         const double w = flat[f].weight[k], ex = flat[f].edge[k][0], ey = flat[f].edge[k][1];
-        const double rx = w * (cs * ex - sn * ey - now[k][0]), ry = w * (sn * ex + cs * ey - now[k][1]);
+        const double dx = cs * ex - sn * ey - now[k][0], dy = sn * ex + cs * ey - now[k][1];
+        energy += w * (dx * dx + dy * dy);
+        const double rx = w * dx, ry = w * dy;
         const std::uint32_t from = c[k], to = c[(k + 1) % 3];
         if (from > 0) residual[from - 1][0] += rx, residual[from - 1][1] += ry;
         if (to > 0) residual[to - 1][0] -= rx, residual[to - 1][1] -= ry;
       }
     }
+    return energy;
+  };
+  // Anderson acceleration (anderson_acceleration.h) over the last 5 steps when asked, its iterate kept
+  // only when its energy is below the plain step's, so that the energy still falls monotonically.
+  std::optional<AndersonAcceleration> anderson;
+  if (accelerated) anderson.emplace(2 * static_cast<std::size_t>(n), 5);
+  const auto unknowns_of = [n](std::vector<Vec2>& points) { return std::span<double>(points[1].data(), 2 * static_cast<std::size_t>(n)); };
+  std::vector<Vec2> residual(n), next_residual(n), candidate_residual(n);
+  std::vector<Vec2> next, candidate(uv.size());
+  local_step(uv, residual);
+  for (int iteration = 0; iteration < iterations; ++iteration) {
     solver.solve_in_place(residual);
-    for (std::uint32_t i = 0; i < n; ++i) uv[i + 1][0] += residual[i][0], uv[i + 1][1] += residual[i][1];
+    next = uv;
+    for (std::uint32_t i = 0; i < n; ++i) next[i + 1][0] += residual[i][0], next[i + 1][1] += residual[i][1];
+    if (!accelerated && iteration + 1 == iterations) {
+      uv.swap(next);
+      break;
+    }
+    double energy = local_step(next, next_residual);
+    if (anderson) {
+      candidate[0] = uv[0];
+      if (anderson->accelerate(unknowns_of(uv), unknowns_of(next), unknowns_of(candidate))) {
+        const double candidate_energy = local_step(candidate, candidate_residual);
+        if (candidate_energy < energy) next.swap(candidate), next_residual.swap(candidate_residual), energy = candidate_energy;
+      }
+    }
+    uv.swap(next);
+    residual.swap(next_residual);
   }
   if (keep_factor) result.factor.emplace(std::move(solver));
   return result;

@@ -18,7 +18,9 @@ struct Unfolding {
 
 // `iterations` steps on layout.uv, vertex 0 held. keep_factor: return the factorised Laplacian, rounded
 // to float (that halves the memory each solve reads; the global steps, taken as corrections from the
-// current layout, reach the exact steps' fixed point all the same).
-Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor);
+// current layout, reach the exact steps' fixed point all the same). accelerated: Anderson acceleration
+// of the steps (anderson_acceleration.h), each accelerated iterate kept only where it lowers the
+// energy; it costs a second local step per step and converges in several times fewer.
+Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated = false);
 
 }  // namespace flatcut::flattening
