@@ -260,7 +260,17 @@ def check_outline_file(name, loops_found, loops, uv, seam_lines, seam_outline, t
     found = sorted(seam_lines)
     check(len(found) == len(expected), f"{name}: {len(found)} seam lines, the pattern has {len(expected)} seam sides")
     if len(found) == len(expected):
-        worst = max((np.abs(np.array(f) - np.array(e)).max() for f, e in zip(found, expected)), default=0.0)
+        # Each line against its nearest unmatched seam side, either way round: where coordinates tie
+        # to within rounding (a cube's unfolding lines up many ends), sorting pairs them wrongly and
+        # canonical() may order a line's ends either way.
+        remaining = np.array(expected).reshape(-1, 4)
+        worst = 0.0
+        for line in found:
+            forward, backward = np.array(line), np.array(line)[[2, 3, 0, 1]]
+            gaps = np.minimum(np.abs(remaining - forward).max(axis=1), np.abs(remaining - backward).max(axis=1))
+            nearest = int(np.argmin(gaps))
+            worst = max(worst, float(gaps[nearest]))
+            remaining = np.delete(remaining, nearest, axis=0)
         check(worst <= tolerance, f"{name}: a seam line is {worst} off the pattern")
 
 

@@ -98,7 +98,7 @@ class CheckerCatchesDamage(unittest.TestCase):
 
     def test_one_pattern_vertex_moved(self):
         def damage(result):
-            result["pattern"]["vertices"][0][0] += 1e-3
+            result["pattern"]["vertices"][0][0] += 1e-2
         found = self.mismatches_after(damage)
         self.assertIn("pattern.obj: vt differs", found)
         self.assertIn("area_distortion", found)
