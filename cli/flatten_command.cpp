@@ -17,10 +17,12 @@ namespace flatcut::cli {
 
 std::string flatten_help() {
   return "usage: flatcut flatten MESH -o RESULT.json [options]\n"
-         "Cuts MESH (as 'flatcut cut' does), flattens every piece by the spring-mass energy model, adds cuts\n"
-         "from flipped triangles while any remain (strategy auto or flips), splits pieces that overlap\n"
-         "themselves, lays the pieces out side by side at true scale and writes the result document with\n"
-         "pattern.vertices and metrics.\n"
+         "Cuts MESH open where flattening it would stretch the surface past --max-strain (strategy strain, the\n"
+         "default), or as the paper does (curvature, flips, auto), flattens every piece by the spring-mass\n"
+         "energy model, splits pieces that overlap themselves, lays the pieces out side by side at true scale\n"
+         "and writes the result document with pattern.vertices, metrics and each piece against the strain\n"
+         "bound. A pattern that is not fit to use (a piece over the bound, flipped triangles, area distortion\n"
+         "over 1) says so on the last line and in the result's verdict.\n"
          "options:\n"
          "  -o, --output FILE     where to write the result document ('-' for standard output; required)\n"
          "  --svg FILE            the pattern as SVG at true scale: outlines, seams in red\n"
@@ -78,12 +80,17 @@ int run_flatten(std::span<char*> args) {
       std::cerr << mesh.path << ": curvature spread evenly (" << result.cut.cut.candidates.size()
                 << " candidates): no curvature cuts, the flip cuts decide\n";
     }
-    std::cerr << mesh.path << ": " << result.cut.cut.seams.size() << " seams (" << result.flip_cuts << " from flips, "
-              << result.overlap_cuts << " splitting overlaps), "
+    std::cerr << mesh.path << ": " << result.cut.cut.seams.size() << " seams (" << result.strain_cuts << " for strain, "
+              << result.flip_cuts << " from flips, " << result.overlap_cuts << " splitting overlaps), "
               << result.cut.opened.pieces.size() << " pieces; area distortion " << m.area_distortion
               << ", edge-length distortion " << m.edge_length_distortion << ", " << m.flipped_triangles
               << " flipped triangles, " << m.outline_crossings << " outline crossings, overlap share " << m.overlap_share << "; "
               << result.cut.timings.total << " ms\n";
+    if (!result.verdict.good) {
+      std::cerr << mesh.path << ": NOT A GOOD PATTERN:";
+      for (std::size_t i = 0; i < result.verdict.problems.size(); ++i) std::cerr << (i ? "; " : " ") << result.verdict.problems[i];
+      std::cerr << '\n';
+    }
     return exit_ok;
   } catch (const Error& error) {
     std::cerr << "flatcut: " << mesh.path << ": " << error.what() << '\n';

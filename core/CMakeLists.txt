@@ -10,6 +10,7 @@ add_library(flatcut_core
   cut/open_along_seams.cpp
   cut/overlap_split.cpp
   cut/seam_path.cpp
+  cut/strain_cuts.cpp
   errors.cpp
   export/pattern_files.cpp
   flatten/conformal_map.cpp
@@ -17,6 +18,7 @@ add_library(flatcut_core
   flatten/foldover_untangling.cpp
   flatten/piece_layout.cpp
   flatten/placement.cpp
+  flatten/rigid_map.cpp
   flatten/spring_flattening.cpp
   flatten/spring_relaxation.cpp
   flatten/symmetric_dirichlet.cpp

@@ -10,14 +10,14 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr std::array<std::string_view, 3> strategy_choices{"curvature", "flips", "auto"};
+constexpr std::array<std::string_view, 4> strategy_choices{"strain", "curvature", "flips", "auto"};
 constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
 
 // Iteration counts and cut budgets: past these a job would run for hours, never better.
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 12> table{{
+const std::array<Parameter, 15> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -60,13 +60,43 @@ const std::array<Parameter, 12> table{{
     {.name = "strategy",
      .type = ParameterType::string,
      .scope = ParameterScope::flatten,
-     .help = "curvature: cuts through high-curvature vertices only (section 4.2); flips: disk cuts, then "
-             "cuts from flipped triangles (4.4); auto: both, but no curvature cuts where curvature is "
-             "spread evenly (more than a tenth of the interior vertices, and more than 32, are candidates; "
-             "the result's curvature.spread).",
+     .help = "strain: disk cuts, then cuts from where a fast flattening stretches the surface past "
+             "max_strain, a few rounds of them; curvature: cuts through high-curvature vertices only (the "
+             "paper's section 4.2); flips: disk cuts, then cuts from flipped triangles (4.4); auto: both, but "
+             "no curvature cuts where curvature is spread evenly (more than a tenth of the interior vertices, "
+             "and more than 32, are candidates; the result's curvature.spread).",
      .choices = strategy_choices,
      .read = [](const JobSettings& s) -> json { return to_string(s.options.strategy); },
      .write = [](JobSettings& s, const json& v) { s.options.strategy = *parse_cut_strategy(v.get<std::string>()); }},
+    {.name = "max_strain",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The strain bound: how much any direction of the surface may stretch or shrink in the pattern "
+             "(0.05 is 5 %; woven fabric wants 0.02-0.03, knits 0.1). The strain strategy cuts until it holds; "
+             "every result reports each piece against it.",
+     .minimum = 0.0,
+     .maximum = 1.0,
+     .exclusive_minimum = true,
+     .read = [](const JobSettings& s) -> json { return s.options.max_strain; },
+     .write = [](JobSettings& s, const json& v) { s.options.max_strain = v.get<double>(); }},
+    {.name = "strain_quantile",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The share of each piece's area on which max_strain must hold, so that a sliver triangle does "
+             "not force a cut.",
+     .minimum = 0.0,
+     .maximum = 1.0,
+     .exclusive_minimum = true,
+     .read = [](const JobSettings& s) -> json { return s.options.strain_quantile; },
+     .write = [](JobSettings& s, const json& v) { s.options.strain_quantile = v.get<double>(); }},
+    {.name = "max_cuts",
+     .type = ParameterType::integer,
+     .scope = ParameterScope::flatten,
+     .help = "Strain cuts added at most (strategy strain).",
+     .minimum = 0.0,
+     .maximum = max_cut_budget,
+     .read = [](const JobSettings& s) -> json { return s.options.max_cuts; },
+     .write = [](JobSettings& s, const json& v) { s.options.max_cuts = v.get<int>(); }},
     {.name = "max_flip_cuts",
      .type = ParameterType::integer,
      .scope = ParameterScope::flatten,

@@ -112,15 +112,27 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
                          {"face_max_strain", m.face_max_strain},
                          {"seam_sides", seam_sides}};
   nlohmann::json pieces = nlohmann::json::array();
-  for (const PieceFlattening& piece : result.flattening.pieces) {
+  for (std::size_t p = 0; p < result.flattening.pieces.size(); ++p) {
+    const PieceFlattening& piece = result.flattening.pieces[p];
+    const PieceReport& report = result.piece_reports[p];
     pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
                       {"iterations", piece.iterations}, {"converged", piece.converged},
-                      {"status", to_string(piece.status)}, {"solver_failures", piece.solver_failures}});
+                      {"status", to_string(piece.status)}, {"solver_failures", piece.solver_failures},
+                      {"area", report.strain.area},
+                      {"strain", {{"at_quantile", report.strain.at_quantile},
+                                  {"largest", report.strain.largest},
+                                  {"share_over_bound", report.strain.share_over_bound},
+                                  {"status", to_string(report.status)},
+                                  {"why", report.why},
+                                  {"rounds", report.rounds}}}});
   }
   out["flattening"] = {{"pieces", pieces},
                             {"flip_cuts", result.flip_cuts},
                             {"injective_pass", result.injective_pass},
-                            {"overlap_cuts", result.overlap_cuts}};
+                            {"overlap_cuts", result.overlap_cuts},
+                            {"strain_cuts", result.strain_cuts},
+                            {"strain_rounds", result.strain_rounds}};
+  out["verdict"] = {{"good", result.verdict.good}, {"problems", result.verdict.problems}};
   out["timings_ms"]["flatten"] = result.flatten_ms;
   const FlattenTimings& parts = result.flatten_timings;
   out["timings_ms"]["flatten_rounds"] = parts.rounds;

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """The quality and time table of docs/benchmarks.md, made from flatcut's own result files.
 
-Runs `flatcut flatten` (default options) on every mesh of a folder and writes the table between the
-markers <!-- quality-table --> and <!-- /quality-table --> of a Markdown file, with the date, the commit
-and the machine; or, with --check, fails if the table there no longer matches what the build gives
-(the numbers within the drift the flip-cut rounds show between CPUs, the times not compared).
+Runs `flatcut flatten` (default options, or another --strategy) on every mesh of a folder and writes the
+table between the markers <!-- quality-table --> and <!-- /quality-table --> of a Markdown file
+(<!-- quality-table auto --> and <!-- /quality-table auto --> for --strategy auto), with the date, the
+commit and the machine; or, with --check, fails if the table there no longer matches what the build
+gives (the numbers within the drift the rounds show between CPUs, the times not compared).
 
-usage: quality_table.py FLATCUT --update FILE [--meshes DIR] [--repeat N]
-       quality_table.py FLATCUT --check FILE [--meshes DIR] [--max-faces N]
+usage: quality_table.py FLATCUT --update FILE [--strategy NAME] [--meshes DIR] [--repeat N]
+       quality_table.py FLATCUT --check FILE [--strategy NAME] [--meshes DIR] [--max-faces N]
 """
 import argparse
 import json
@@ -21,9 +22,15 @@ from datetime import date
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-BEGIN, END = "<!-- quality-table -->", "<!-- /quality-table -->"
 HEADER = ("| mesh | triangles | area distortion | edge-length distortion | flipped | L∞ stretch | outline crossings "
-          "| overlap share | seam length | pieces | flip cuts | overlap splits | injective pass | time |")
+          "| overlap share | seam length | pieces | strain cuts | flip cuts | overlap splits | injective pass "
+          "| worst strain | pieces over bound | time |")
+COLUMNS = HEADER.strip("| ").split(" | ")
+
+
+def markers(strategy):
+    suffix = f" {strategy}" if strategy else ""
+    return f"<!-- quality-table{suffix} -->", f"<!-- /quality-table{suffix} -->"
 MESH_SUFFIXES = (".obj", ".off", ".ply", ".stl")
 
 
@@ -40,13 +47,14 @@ def seconds(ms):
     return "< 0.01 s" if ms < 10 else f"{significant(ms / 1000, 2)} s"
 
 
-def run(flatcut, mesh, repeat):
-    """The result document of the default flatten job, and its median total time over `repeat` runs."""
+def run(flatcut, mesh, repeat, strategy):
+    """The result document of the flatten job, and its median total time over `repeat` runs."""
     times, result = [], None
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "result.json"
         for _ in range(repeat):
-            subprocess.run([flatcut, "flatten", str(mesh), "-o", str(out)], check=True, capture_output=True,
+            strategy_flag = ["--strategy", strategy] if strategy else []
+            subprocess.run([flatcut, "flatten", str(mesh), "-o", str(out)] + strategy_flag, check=True, capture_output=True,
                            env=dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1"))
             result = json.loads(out.read_text())
             times.append(result["timings_ms"]["total"])
@@ -55,14 +63,17 @@ def run(flatcut, mesh, repeat):
 
 def row(mesh, result, ms):
     m, f = result["metrics"], result["flattening"]
+    strains = [p["strain"] for p in f["pieces"]]
     return [mesh.name, f"{result['input']['faces']:,}", f"{m['area_distortion']:.3f}", f"{m['edge_length_distortion']:.3f}",
             str(m["flipped_triangles"]), significant(m["stretch_linf"]), str(m["outline_crossings"]),
             f"{100 * m['overlap_share']:.2f} %", significant(result["seams"]["length"]), str(len(result["pattern"]["pieces"])),
-            str(f["flip_cuts"]), str(f["overlap_cuts"]), "yes" if f["injective_pass"] else "no", seconds(ms)]
+            str(f["strain_cuts"]), str(f["flip_cuts"]), str(f["overlap_cuts"]), "yes" if f["injective_pass"] else "no",
+            f"{max(s['at_quantile'] for s in strains):.3f}", str(sum(s["status"] != "converged" for s in strains)),
+            seconds(ms)]
 
 
 def table(rows, note):
-    lines = [note, "", HEADER, "|---|" + "---:|" * 11 + "---|---:|"]
+    lines = [note, "", HEADER, "|---|" + "---:|" * 12 + "---|---:|---:|---:|"]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
     return "\n".join(lines)
 
@@ -83,13 +94,14 @@ def machine():
     return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
 
 
-def parse_table(text):
+def parse_table(text, strategy):
     """The rows of the table between the markers, by mesh name."""
-    start, end = text.index(BEGIN), text.index(END)
+    begin, end_marker = markers(strategy)
+    start, end = text.index(begin), text.index(end_marker)
     rows = {}
     for line in text[start:end].splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) == 14 and cells[0] not in ("mesh",) and not cells[0].startswith("---"):
+        if len(cells) == len(COLUMNS) and cells[0] not in ("mesh",) and not cells[0].startswith("---"):
             rows[cells[0]] = cells
     return rows
 
@@ -99,12 +111,11 @@ def number(cell):
 
 
 def mismatches(documented, measured):
-    """Cells that moved by more than the CPU-to-CPU drift of the flip-cut rounds: metrics by 25 % (and
-    0.005 absolute), counts by 4 or 25 %; the triangle count and the injective pass exactly."""
+    """Cells that moved by more than the CPU-to-CPU drift of the rounds: metrics by 25 % (and 0.005
+    absolute), counts by 4 or 25 %; the triangle count and the injective pass exactly."""
     found = []
-    names = HEADER.strip("| ").split(" | ")
     for k, (doc, new) in enumerate(zip(documented, measured)):
-        name = names[k]
+        name = COLUMNS[k]
         if name in ("mesh", "time"):
             continue
         if name in ("triangles", "injective pass", "flipped"):
@@ -112,7 +123,7 @@ def mismatches(documented, measured):
                 found.append(f"{name}: the docs say {doc}, the build gives {new}")
             continue
         a, b = number(doc), number(new)
-        count = name in ("outline crossings", "pieces", "flip cuts", "overlap splits")
+        count = name in ("outline crossings", "pieces", "strain cuts", "flip cuts", "overlap splits", "pieces over bound")
         allowed = max(4.0, 0.25 * a) if count else max(0.005 if "%" not in doc else 0.5, 0.25 * a)
         if abs(a - b) > allowed:
             found.append(f"{name}: the docs say {doc}, the build gives {new}")
@@ -127,6 +138,7 @@ def main():
     parser.add_argument("--meshes", type=Path, default=ROOT / "tests" / "data")
     parser.add_argument("--repeat", type=int, default=3, help="runs per mesh for the median time (--update)")
     parser.add_argument("--max-faces", type=int, default=0, help="--check: skip the documented rows above this")
+    parser.add_argument("--strategy", default="", help="the strategy's own table (default: the default strategy's)")
     args = parser.parse_args()
     if bool(args.update) == bool(args.check):
         parser.error("give one of --update FILE and --check FILE")
@@ -135,17 +147,18 @@ def main():
     if args.update:
         rows = []
         for mesh in meshes:
-            result, ms = run(args.flatcut, mesh, args.repeat)
+            result, ms = run(args.flatcut, mesh, args.repeat, args.strategy)
             rows.append(row(mesh, result, ms))
             print(" | ".join(rows[-1]), file=sys.stderr)
         rows.sort(key=lambda r: int(r[1].replace(",", "")))  # by triangle count
         note = (f"Made by `scripts/quality_table.py` on {date.today().isoformat()} at commit {commit()} on {machine()}: "
-                f"default `auto`, one thread, the median time of {args.repeat} runs.")
+                f"strategy `{args.strategy or 'default'}`, one thread, the median time of {args.repeat} runs.")
         text = args.update.read_text()
-        start, end = text.index(BEGIN) + len(BEGIN), text.index(END)
+        begin, end_marker = markers(args.strategy)
+        start, end = text.index(begin) + len(begin), text.index(end_marker)
         args.update.write_text(text[:start] + "\n" + table(rows, note) + "\n" + text[end:])
         return 0
-    documented = parse_table(args.check.read_text())
+    documented = parse_table(args.check.read_text(), args.strategy)
     failures = []
     for mesh in meshes:
         if mesh.name not in documented:
@@ -153,12 +166,12 @@ def main():
             continue
         if args.max_faces and number(documented[mesh.name][1]) > args.max_faces:
             continue
-        result, ms = run(args.flatcut, mesh, 1)
+        result, ms = run(args.flatcut, mesh, 1, args.strategy)
         failures += [f"{mesh.name}: {m}" for m in mismatches(documented[mesh.name], row(mesh, result, ms))]
     if failures:
         print(f"{args.check} no longer matches the build (run scripts/quality_table.py --update):", *failures, sep="\n  ")
         return 1
-    print(f"{args.check}: every row within the flip-cut rounds' drift of what the build gives")
+    print(f"{args.check}: every row within the rounds' drift of what the build gives")
     return 0
 
 

@@ -25,7 +25,7 @@ foreach(name
     cut_graph_test open_along_seams_test cut_pipeline_test planar_solver_test anderson_acceleration_test
     nested_dissection_test spring_flattening_test symmetric_dirichlet_test foldover_untangling_test
     flatten_pipeline_test pattern_metrics_test grid_pairs_test huge_pages_test pattern_overlaps_test lbfgs_test
-    overlap_split_test pattern_files_test face_strain_test conformal_map_test unfolding_test)
+    overlap_split_test pattern_files_test face_strain_test conformal_map_test unfolding_test strain_cuts_test)
   flatcut_test(core ${name} LIBRARIES flatcut_core)
 endforeach()
 
@@ -64,13 +64,15 @@ set_tests_properties(check_pattern_cow check_pattern_cow_curvature_cm check_patt
                      check_pattern_tshirt check_pattern_fertility check_pattern_camelhead check_pattern_longsleeve
                      check_pattern_catches_damage PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 
-# docs/benchmarks.md's quality table against what this build gives (scripts/quality_table.py): the
-# flip-cut rounds move with the build's arithmetic, so only an optimised build is compared, and the
-# 199k-triangle turbine blade is left to the table's --update.
+# docs/benchmarks.md's quality tables, of the default strategy and of `auto`, against what this build
+# gives (scripts/quality_table.py): the rounds move with the build's arithmetic, so only an optimised
+# build is compared, and the 199k-triangle turbine blade is left to the tables' --update.
 if(NOT FLATCUT_SANITIZE)
   add_test(NAME quality_table COMMAND ${FLATCUT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/quality_table.py $<TARGET_FILE:flatcut>
            --check ${PROJECT_SOURCE_DIR}/docs/benchmarks.md --max-faces 50000)
-  set_tests_properties(quality_table PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
+  add_test(NAME quality_table_auto COMMAND ${FLATCUT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/quality_table.py $<TARGET_FILE:flatcut>
+           --check ${PROJECT_SOURCE_DIR}/docs/benchmarks.md --strategy auto --max-faces 50000)
+  set_tests_properties(quality_table quality_table_auto PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 endif()
 
 if(FLATCUT_BENCHMARKS)

@@ -10,8 +10,11 @@ export declare const MESH_TYPES: Readonly<Record<MeshFormat, string>>;
 
 /** Cutting and flattening parameters; README lists each with its range. */
 export interface Params {
-  strategy?: "curvature" | "flips" | "auto";
+  strategy?: "strain" | "curvature" | "flips" | "auto";
   units?: string;
+  max_strain?: number;
+  strain_quantile?: number;
+  max_cuts?: number;
   max_flip_cuts?: number;
   epsilon_ratio?: number;
   epsilon?: number;

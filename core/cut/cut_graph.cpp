@@ -20,6 +20,7 @@ const char* to_string(SeamReason reason) {
     case SeamReason::handle: return "handle";
     case SeamReason::flip: return "flip";
     case SeamReason::overlap: return "overlap";
+    case SeamReason::strain: return "strain";
   }
   return "unknown";
 }

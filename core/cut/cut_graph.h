@@ -22,6 +22,7 @@ enum class SeamReason {
   handle,       // a shortest non-contractible loop through the cuts, one per handle generator
   flip,         // from a region of flipped triangles after a flattening, through it to the cut (section 4.4)
   overlap,      // across a piece whose pattern overlaps itself, rim to rim, splitting it (overlap_split.h)
+  strain,       // from where a flattening stretched the surface past the strain bound, to the cut (strain_cuts.h)
 };
 
 const char* to_string(SeamReason reason);

@@ -119,15 +119,21 @@ class PieceSolver {
 
 }  // namespace
 
-namespace {
-
 std::vector<std::vector<std::uint32_t>> faces_by_piece(const OpenedMesh& opened) {
   std::vector<std::vector<std::uint32_t>> faces(opened.pieces.size());
   for (std::uint32_t f = 0; f < opened.faces.size(); ++f) faces[opened.piece[f]].push_back(f);
   return faces;
 }
 
-}  // namespace
+bool keep_settled_piece(const OpenedMesh& opened, const std::vector<std::uint32_t>& faces, std::span<const Vec2> start,
+                        std::span<const std::optional<PieceFlattening>> settled, std::size_t piece, Flattening& result) {
+  if (piece >= settled.size() || !settled[piece]) return false;
+  for (std::uint32_t f : faces) {
+    for (std::uint32_t v : opened.faces[f]) result.uv[v] = start[v];
+  }
+  result.pieces.push_back(*settled[piece]);
+  return true;
+}
 
 Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, const FlatteningOptions& options,
                           std::span<const Vec2> start, std::span<const std::optional<PieceFlattening>> settled,
@@ -136,13 +142,7 @@ Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positi
   result.uv.assign(opened.source_vertex.size(), {0.0, 0.0});
   const auto pieces = faces_by_piece(opened);
   for (std::size_t p = 0; p < pieces.size(); ++p) {
-    if (p < settled.size() && settled[p]) {
-      for (std::uint32_t f : pieces[p]) {
-        for (std::uint32_t v : opened.faces[f]) result.uv[v] = start[v];
-      }
-      result.pieces.push_back(*settled[p]);
-      continue;
-    }
+    if (keep_settled_piece(opened, pieces[p], start, settled, p, result)) continue;
     PieceSolver solver(opened, positions, pieces[p], options);
     PieceFlattening report = start.empty() ? solver.flatten(result.uv) : solver.flatten_from(start, result.uv);
     if (further_iterations > 0 && !report.converged) solver.relax_on(report, further_iterations, result.uv);

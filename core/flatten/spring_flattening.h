@@ -81,6 +81,15 @@ Flattening flatten_pieces(const OpenedMesh& opened, std::span<const Vec3> positi
                           std::span<const Vec2> start = {}, std::span<const std::optional<PieceFlattening>> settled = {},
                           int further_iterations = 0);
 
+// The faces of each piece of `opened`, by piece.
+std::vector<std::vector<std::uint32_t>> faces_by_piece(const OpenedMesh& opened);
+
+// For the flattenings that keep settled pieces: if `settled` has a report for `piece` (whose faces are
+// `faces`), copies its layout from `start` into result.uv, appends the report to result.pieces and
+// returns true.
+bool keep_settled_piece(const OpenedMesh& opened, const std::vector<std::uint32_t>& faces, std::span<const Vec2> start,
+                        std::span<const std::optional<PieceFlattening>> settled, std::size_t piece, Flattening& result);
+
 // Relaxes every piece of `flattening` that has not converged by up to options.max_iterations more
 // steps: in a piece with no flipped triangle, steps that turn none over (so it gains none) and shrink
 // none below a tenth of its 3D area (so none is crushed to a sliver); a piece

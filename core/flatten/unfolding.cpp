@@ -9,7 +9,7 @@
 
 namespace flatcut::flattening {
 
-Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated) {
+Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated, double relative_tolerance) {
   Unfolding result;
   const auto& faces = layout.faces();
   std::vector<Vec2>& uv = layout.uv;
@@ -85,7 +85,7 @@ Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool acc
   const auto unknowns_of = [n](std::vector<Vec2>& points) { return std::span<double>(points[1].data(), 2 * static_cast<std::size_t>(n)); };
   std::vector<Vec2> residual(n), next_residual(n), candidate_residual(n);
   std::vector<Vec2> next, candidate(uv.size());
-  local_step(uv, residual);
+  double current = local_step(uv, residual);
   for (int iteration = 0; iteration < iterations; ++iteration) {
     solver.solve_in_place(residual);
     next = uv;
@@ -104,7 +104,14 @@ Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool acc
     }
     uv.swap(next);
     residual.swap(next_residual);
+    result.steps = iteration + 1;
+    // The energy is never below 0 and falls by every step; stop once a step takes off less than the
+    // tolerance's share of it.
+    const bool settled = current - energy <= relative_tolerance * current;
+    current = energy;
+    if (settled) break;
   }
+  if (!accelerated) result.steps = iterations;
   if (keep_factor) result.factor.emplace(std::move(solver));
   return result;
 }

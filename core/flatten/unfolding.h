@@ -14,13 +14,16 @@ namespace flatcut::flattening {
 struct Unfolding {
   bool solver_failed = false;             // the Laplacian could not be factorised: the layout is unchanged
   std::optional<PlanarSolver> factor;     // kept when asked, for the spring relaxation's preconditioner
+  int steps = 0;                          // taken
 };
 
 // `iterations` steps on layout.uv, vertex 0 held. keep_factor: return the factorised Laplacian, rounded
 // to float (that halves the memory each solve reads; the global steps, taken as corrections from the
 // current layout, reach the exact steps' fixed point all the same). accelerated: Anderson acceleration
 // of the steps (anderson_acceleration.h), each accelerated iterate kept only where it lowers the
-// energy; it costs a second local step per step and converges in several times fewer.
-Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated = false);
+// energy; it costs a second local step per step and converges in several times fewer. An accelerated
+// run stops early once a step lowers the energy by no more than relative_tolerance of it.
+Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated = false,
+                 double relative_tolerance = 0.0);
 
 }  // namespace flatcut::flattening

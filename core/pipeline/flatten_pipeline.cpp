@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <utility>
 
 #include "core/cut/overlap_split.h"
+#include "core/cut/strain_cuts.h"
+#include "core/flatten/rigid_map.h"
 
 namespace flatcut {
 
@@ -13,6 +16,17 @@ const char* to_string(CutStrategy strategy) {
     case CutStrategy::curvature: return "curvature";
     case CutStrategy::flips: return "flips";
     case CutStrategy::automatic: return "auto";
+    case CutStrategy::strain: return "strain";
+  }
+  return "unknown";
+}
+
+const char* to_string(PieceStatus status) {
+  switch (status) {
+    case PieceStatus::converged: return "converged";
+    case PieceStatus::iteration_cap: return "iteration-cap";
+    case PieceStatus::bound_not_met: return "bound-not-met";
+    case PieceStatus::solver_failed: return "solver-failed";
   }
   return "unknown";
 }
@@ -21,6 +35,7 @@ std::optional<CutStrategy> parse_cut_strategy(std::string_view name) {
   if (name == "curvature") return CutStrategy::curvature;
   if (name == "flips") return CutStrategy::flips;
   if (name == "auto") return CutStrategy::automatic;
+  if (name == "strain") return CutStrategy::strain;
   return std::nullopt;
 }
 
@@ -73,6 +88,16 @@ std::vector<Vec3> opened_positions(const MeshGraph& graph, const OpenedMesh& ope
   return positions;
 }
 
+// Carries a layout over to the mesh opened further: face k is face k in both openings, so a new
+// vertex copy starts where its face's corner was.
+std::vector<Vec2> carry_over(const OpenedMesh& from, const OpenedMesh& to, std::span<const Vec2> uv) {
+  std::vector<Vec2> carried(to.source_vertex.size(), Vec2{0.0, 0.0});
+  for (std::size_t f = 0; f < to.faces.size(); ++f) {
+    for (std::size_t k = 0; k < 3; ++k) carried[to.faces[f][k]] = uv[from.faces[f][k]];
+  }
+  return carried;
+}
+
 // Splits the pieces of a pattern with no flipped triangle that overlap themselves, then relaxes the
 // halves apart by steps that turn no triangle over, until no piece overlaps itself (no outline edges
 // cross: a flip-free disk whose outline is simple lies flat) or max_overlap_cuts are made.
@@ -93,10 +118,7 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
     // Face k is face k in both openings; a piece that was not split keeps its report, the halves of a
     // split one start afresh from their part of its layout.
     Flattening next;
-    next.uv.assign(further.source_vertex.size(), {0.0, 0.0});
-    for (std::size_t f = 0; f < further.faces.size(); ++f) {
-      for (std::size_t k = 0; k < 3; ++k) next.uv[further.faces[f][k]] = result.flattening.uv[opened.faces[f][k]];
-    }
+    next.uv = carry_over(opened, further, result.flattening.uv);
     std::vector<std::uint32_t> became(opened.pieces.size(), UINT32_MAX);
     std::vector<bool> split(opened.pieces.size(), false);
     for (std::size_t f = 0; f < further.faces.size(); ++f) {
@@ -117,11 +139,185 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
   }
 }
 
+// Why the strain strategy's rounds stopped before the bound held on every piece.
+struct StrainStop {
+  bool rounds_ran_out = false;
+  std::string why;
+};
+
+// The strain strategy's rounds: each piece flattened fast (map_pieces_rigidly), its strain measured;
+// the pieces whose layout overlaps itself split (overlap_split.h), and cuts into the regions over the
+// bound of every other piece that does not meet it (strain_cuts.h), all in one batch; then only the
+// pieces cut flattened again, the halves of a split one afresh, the others from their last layout.
+// Leaves the pattern of the last round in `result`; the faces' round counts in `face_rounds`.
+StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& options, const JobControl& control,
+                          FlattenJobResult& result, std::vector<int>& face_rounds) {
+  result.positions = opened_positions(graph, result.cut.opened);
+  result.flattening = map_pieces_rigidly(result.cut.opened, result.positions, options.rigid_iterations, options.rigid_tolerance);
+  face_rounds.assign(graph.face_count(), 1);
+  result.strain_rounds = 1;
+  double over_before = INFINITY;  // 3D area over the bound after the previous round
+  for (;;) {
+    control.checkpoint("flatten", 0.05 + 0.8 * result.strain_rounds / std::max(1, options.max_strain_rounds));
+    const OpenedMesh& opened = result.cut.opened;
+    const std::vector<double> strain = face_strain(opened, result.positions, result.flattening.uv);
+    const std::vector<PieceStrain> pieces =
+        piece_strain(opened, result.positions, strain, options.strain_quantile, options.max_strain);
+    std::vector<bool> to_cut(pieces.size(), false);
+    double over = 0.0;
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+      to_cut[p] = pieces[p].at_quantile > options.max_strain;
+      if (to_cut[p]) over += pieces[p].share_over_bound * pieces[p].area;
+    }
+    if (std::none_of(to_cut.begin(), to_cut.end(), [](bool b) { return b; })) return {};
+    if (result.strain_cuts >= static_cast<std::size_t>(options.max_cuts)) {
+      return {false, "max_cuts (" + std::to_string(options.max_cuts) + ") strain cuts were made"};
+    }
+    // A round of strain cuts alone that did not take at least a fiftieth off the area over the bound:
+    // more of the same would cut without relieving. (After a split the halves start afresh, and
+    // their first flattening may well be worse than the whole's last.)
+    if (over > 0.98 * over_before) return {false, "a round of cuts no longer lowered the strain"};
+    if (result.strain_rounds >= options.max_strain_rounds) {
+      return {true, "the " + std::to_string(options.max_strain_rounds) + " rounds of strain cuts ran out"};
+    }
+    over_before = over;
+    // A piece whose layout overlaps itself is split first (overlap_split.h): its halves start afresh
+    // from their own conformal maps, which no slit would give them.
+    const std::size_t seams_before = result.cut.cut.seams.size();
+    std::size_t split = 0;
+    if (result.overlap_cuts < static_cast<std::size_t>(options.max_overlap_cuts) &&
+        measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv, false).outline_crossings > 0) {
+      split = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
+                               static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts);
+      result.overlap_cuts += split;
+    }
+    // Each new cut runs inside one piece (it stops at the first vertex on the cut, or, splitting, on
+    // its rim).
+    const auto piece_of_seam = [&](std::size_t k) {
+      const auto& path = result.cut.cut.seams[k].vertices;
+      const std::uint32_t edge = graph.edge_between(path[0], path[1]);
+      return opened.piece[graph.edge_faces[edge][0] != no_face ? graph.edge_faces[edge][0] : graph.edge_faces[edge][1]];
+    };
+    std::vector<bool> piece_split(opened.pieces.size(), false), piece_cut(opened.pieces.size(), false);
+    for (std::size_t k = seams_before; k < result.cut.cut.seams.size(); ++k) {
+      piece_split[piece_of_seam(k)] = piece_cut[piece_of_seam(k)] = true;
+      to_cut[piece_of_seam(k)] = false;
+    }
+    StrainCutOptions cut_options;
+    cut_options.bound = options.max_strain;
+    cut_options.budget = static_cast<std::size_t>(options.max_cuts) - result.strain_cuts;
+    cut_options.map = options.cut.cut.map;
+    const std::size_t added = add_strain_cuts(graph, opened, strain, to_cut, result.cut.cut, cut_options);
+    if (added + split == 0) return {false, "no vertex off the cut is over the bound: the strain lies along the cut"};
+    if (split > 0) over_before = INFINITY;
+    result.strain_cuts += added;
+    for (std::size_t k = seams_before + split; k < result.cut.cut.seams.size(); ++k) piece_cut[piece_of_seam(k)] = true;
+    OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
+    const std::vector<Vec2> carried = carry_over(opened, further, result.flattening.uv);
+    // A piece no cut touched is one piece of the mesh opened further, as it was: it keeps its layout.
+    std::vector<std::optional<PieceFlattening>> settled(further.pieces.size());
+    std::vector<bool> fresh(further.pieces.size(), false);
+    for (std::size_t f = 0; f < further.faces.size(); ++f) {
+      const std::uint32_t was = opened.piece[f];
+      if (!piece_cut[was]) {
+        settled[further.piece[f]] = result.flattening.pieces[was];
+      } else {
+        ++face_rounds[f];
+        if (piece_split[was]) fresh[further.piece[f]] = true;
+      }
+    }
+    result.cut.opened = std::move(further);
+    result.positions = opened_positions(graph, result.cut.opened);
+    result.flattening =
+        map_pieces_rigidly(result.cut.opened, result.positions, options.rigid_iterations, options.rigid_tolerance,
+                           carried, settled, fresh);
+    ++result.strain_rounds;
+  }
+}
+
+// The strain strategy's final relaxation: the springs (eq. 4) by steps that turn no triangle over
+// where none is (pieces with flips freely, only when no fallback removes their flips after). The
+// springs weigh every edge's length, not the strain: a piece whose last round's layout met the bound
+// and that they would move past it keeps that layout.
+void relax_for_the_bound(const FlattenJobOptions& options, FlattenJobResult& result) {
+  const OpenedMesh& opened = result.cut.opened;
+  const Flattening rounds = result.flattening;
+  relax_further(opened, result.positions, result.flattening, options.flattening, !options.injective_fallback);
+  const auto strain_of = [&](const Flattening& flattening) {
+    return piece_strain(opened, result.positions, face_strain(opened, result.positions, flattening.uv),
+                        options.strain_quantile, options.max_strain);
+  };
+  const std::vector<PieceStrain> before = strain_of(rounds), after = strain_of(result.flattening);
+  std::vector<bool> keep_rounds(before.size(), false);
+  for (std::size_t p = 0; p < before.size(); ++p) {
+    keep_rounds[p] = before[p].at_quantile <= options.max_strain && after[p].at_quantile > options.max_strain;
+    if (keep_rounds[p]) result.flattening.pieces[p] = rounds.pieces[p];
+  }
+  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+    if (!keep_rounds[opened.piece[f]]) continue;
+    for (std::uint32_t v : opened.faces[f]) result.flattening.uv[v] = rounds.uv[v];
+  }
+}
+
+// Every piece of the final pattern against the strain bound, and the verdict on the whole pattern.
+void report_pieces(const FlattenJobOptions& options, const std::vector<int>& face_rounds, const StrainStop& stop,
+                   FlattenJobResult& result) {
+  const OpenedMesh& opened = result.cut.opened;
+  const std::vector<double> strain = face_strain(opened, result.positions, result.flattening.uv);
+  const std::vector<PieceStrain> pieces =
+      piece_strain(opened, result.positions, strain, options.strain_quantile, options.max_strain);
+  result.piece_reports.assign(pieces.size(), PieceReport{});
+  for (std::size_t f = 0; f < opened.faces.size() && f < face_rounds.size(); ++f) {
+    int& rounds = result.piece_reports[opened.piece[f]].rounds;
+    rounds = std::max(rounds, face_rounds[f]);
+  }
+  std::size_t not_converged = 0;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    PieceReport& report = result.piece_reports[p];
+    report.strain = pieces[p];
+    if (result.flattening.pieces[p].status == RelaxationStatus::solver_failed) {
+      report.status = PieceStatus::solver_failed;
+    } else if (pieces[p].at_quantile > options.max_strain) {
+      if (options.strategy != CutStrategy::strain) {
+        report.status = PieceStatus::bound_not_met;
+        report.why = std::string("strategy ") + to_string(options.strategy) + " does not cut for strain";
+      } else if (stop.why.empty()) {
+        // The rounds met the bound; the final relaxation or an overlap split moved the piece past it.
+        report.status = PieceStatus::bound_not_met;
+        report.why = "the final relaxation moved the piece past the bound";
+      } else {
+        report.status = stop.rounds_ran_out ? PieceStatus::iteration_cap : PieceStatus::bound_not_met;
+        report.why = stop.why;
+      }
+    }
+    if (report.status != PieceStatus::converged) ++not_converged;
+  }
+  PatternVerdict& verdict = result.verdict;
+  verdict = {};
+  const auto figure = [](double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", value);
+    return std::string(text);
+  };
+  if (result.metrics.area_distortion > 1.0) {
+    verdict.problems.push_back("area distortion " + figure(result.metrics.area_distortion) +
+                               " is over 1: the pattern is far from its surface");
+  }
+  if (result.metrics.flipped_triangles > 0) {
+    verdict.problems.push_back(std::to_string(result.metrics.flipped_triangles) + " triangles are flipped");
+  }
+  if (not_converged > 0) {
+    verdict.problems.push_back(std::to_string(not_converged) + " of " + std::to_string(pieces.size()) +
+                               " pieces did not meet the strain bound " + figure(options.max_strain));
+  }
+  verdict.good = verdict.problems.empty();
+}
+
 }  // namespace
 
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options) {
   CutJobOptions cut_options = options.cut;
-  cut_options.cut.curvature_cuts = options.strategy != CutStrategy::flips;
+  cut_options.cut.curvature_cuts = options.strategy == CutStrategy::curvature || options.strategy == CutStrategy::automatic;
   if (options.strategy == CutStrategy::automatic && !cut_options.cut.max_candidate_share) {
     cut_options.cut.max_candidate_share = 0.1;  // see CutOptions: the real meshes stay at 0.1 % or less
   }
@@ -132,7 +328,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   result.cut = run_cut_job(soup, cut_options);
   const auto start = std::chrono::steady_clock::now();
   const MeshGraph& graph = result.cut.graph;
-  const bool flip_cuts_wanted = options.strategy != CutStrategy::curvature;
+  const bool flip_cuts_wanted = options.strategy == CutStrategy::flips || options.strategy == CutStrategy::automatic;
   // Each round's relaxation only has to show where triangles flip.
   FlatteningOptions round_options = options.flattening;
   if (flip_cuts_wanted) round_options.max_iterations = std::min(options.round_iterations, round_options.max_iterations);
@@ -147,7 +343,19 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     return std::chrono::duration<double, std::milli>(now - std::exchange(since, now)).count();
   };
   auto since = start;
-  for (;;) {
+  std::vector<int> face_rounds;
+  StrainStop strain_stop;
+  if (options.strategy == CutStrategy::strain) {
+    strain_stop = cut_for_strain(graph, options, control, result, face_rounds);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
+    result.flatten_timings.rounds = lap(since);
+    // The final relaxation by the springs (eq. 4), by steps that turn no triangle over where none is;
+    // pieces with flips are relaxed freely only when no fallback removes their flips after.
+    control.checkpoint("flatten", 0.9);
+    relax_for_the_bound(options, result);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
+  }
+  for (; options.strategy != CutStrategy::strain;) {
     // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
     control.checkpoint("flatten", 0.05 + 0.85 * static_cast<double>(result.flip_cuts) / std::max(1, options.max_flip_cuts));
     const OpenedMesh& opened = result.cut.opened;
@@ -165,11 +373,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     if (added == 0) break;
     result.flip_cuts += added;
     OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
-    // Face k is face k in both openings: a new vertex copy starts where its face's corner was.
-    carried_over.assign(further.source_vertex.size(), {0.0, 0.0});
-    for (std::size_t f = 0; f < further.faces.size(); ++f) {
-      for (std::size_t k = 0; k < 3; ++k) carried_over[further.faces[f][k]] = result.flattening.uv[opened.faces[f][k]];
-    }
+    carried_over = carry_over(opened, further, result.flattening.uv);
     // Flip cuts start in flipped faces and end on their own piece's rim, so a piece with no flip is
     // one piece of the mesh opened further, as it was.
     std::vector<bool> piece_flipped(opened.pieces.size(), false);
@@ -183,7 +387,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     }
     result.cut.opened = std::move(further);
   }
-  result.flatten_timings.rounds = lap(since);
+  if (options.strategy != CutStrategy::strain) result.flatten_timings.rounds = lap(since);
   if (flip_cuts_wanted && !options.injective_fallback && result.metrics.flipped_triangles > 0) {
     // The rounds stopped relaxing the pieces with flips early; with no final pass to relax them, the
     // whole allowance goes to them here.
@@ -209,6 +413,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   // the pieces' layout moves each rigidly, which changes no metric.
   result.metrics.overlap_share = overlap_share_of(result.metrics, result.cut.opened, result.flattening.uv);
   lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
+  report_pieces(options, face_rounds, strain_stop, result);
   result.flatten_timings.layout = lap(since);
   result.flatten_ms = std::chrono::duration<double, std::milli>(since - start).count();
   result.cut.timings.total += result.flatten_ms;

@@ -1,10 +1,14 @@
-// A flatten job end to end: the cut job, then spring-mass flattening, flip cuts (section 4.4) while
-// flipped triangles remain, splits of pieces that overlap themselves, layout and metrics.
+// A flatten job end to end: the cut job, then the strategy's rounds of flattening and cutting (strain
+// cuts where the strain exceeds its bound, or the paper's flip cuts, section 4.4, while flipped
+// triangles remain), the final spring-mass relaxation (eq. 4), splits of pieces that overlap
+// themselves, layout and metrics.
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 
+#include "core/pattern/face_strain.h"
 #include "core/pattern/pattern_layout.h"
 #include "core/pattern/pattern_metrics.h"
 #include "core/flatten/spring_flattening.h"
@@ -14,6 +18,10 @@
 namespace flatcut {
 
 enum class CutStrategy {
+  // The cuts that make disks, then rounds of a fast flattening and strain cuts (strain_cuts.h) from
+  // where it stretched the surface past max_strain, until the bound holds, a round no longer lowers
+  // the strain, or max_cuts are made.
+  strain,
   curvature,  // section 4.2 only: cuts through the high-curvature vertices
   flips,      // section 4.4 only: the cuts that make disks, then cuts from flipped triangles
   automatic,  // "auto": curvature cuts, then flip cuts while any triangle is flipped
@@ -28,7 +36,16 @@ struct FlattenJobOptions {
   LayoutOptions layout;
   // With `auto`, cut.cut.max_candidate_share is 0.1 unless set: no curvature cuts where curvature is
   // spread evenly, the flip cuts deciding there.
-  CutStrategy strategy = CutStrategy::automatic;
+  CutStrategy strategy = CutStrategy::strain;
+  // The strain bound (face_strain.h): strain 0.05 lets any direction stretch or shrink by 5 %. The
+  // strain strategy cuts until it holds on strain_quantile of each piece's area; every strategy's
+  // result reports each piece against it.
+  double max_strain = 0.05;
+  double strain_quantile = 0.99;
+  int max_cuts = 64;           // strain cuts added at most
+  int max_strain_rounds = 6;   // rounds of flattening and strain cuts at most
+  int rigid_iterations = 30;   // as-rigid-as-possible steps of each round's flattening at most (rigid_map.h)
+  double rigid_tolerance = 1e-3;  // ... which stops once a step lowers its energy by this share or less
   int max_flip_cuts = 64;  // flip cuts added at most before the pattern is taken as it is
   // Spring steps of each flattening before its flips are counted, with flip cuts (strategies flips
   // and auto); the final pattern is then relaxed by up to flattening.max_iterations more. A round only
@@ -42,10 +59,33 @@ struct FlattenJobOptions {
 
 // Milliseconds of wall time in the parts of the flatten job after the cut; flatten_ms is their whole.
 struct FlattenTimings {
-  double rounds = 0.0;          // the flattenings, one per round of flip cuts, and the cuts between them
+  double rounds = 0.0;          // the flattenings, one per round of strain or flip cuts, and the cuts between them
   double final_pass = 0.0;      // removing the flips the rounds left (or relaxing them on without it)
   double overlap_splits = 0.0;  // splitting pieces that overlap themselves and relaxing the halves apart
   double layout = 0.0;          // the overlap share, and the pieces turned and laid side by side
+};
+
+// Where a piece stands against the strain bound, and why.
+enum class PieceStatus {
+  converged,      // the bound holds on strain_quantile of its area
+  iteration_cap,  // the bound does not hold, and the strain strategy's rounds ran out
+  bound_not_met,  // the bound does not hold, and `why` says what stopped the cuts
+  solver_failed,  // a factorisation of its flattening failed: its layout is the last one that worked
+};
+const char* to_string(PieceStatus status);  // "converged", "iteration-cap", "bound-not-met", "solver-failed"
+
+struct PieceReport {
+  PieceStrain strain;
+  PieceStatus status = PieceStatus::converged;
+  std::string why;  // for bound_not_met and iteration_cap
+  int rounds = 0;   // flattenings of the strain strategy it went through
+};
+
+// Whether the pattern is fit to use: not when it is far from its surface (area distortion over 1), has
+// flipped triangles, or a piece that did not converge; `problems` says which, in words.
+struct PatternVerdict {
+  bool good = true;
+  std::vector<std::string> problems;
 };
 
 struct FlattenJobResult {
@@ -54,6 +94,10 @@ struct FlattenJobResult {
   Flattening flattening;            // 2D per opened vertex, laid out
   PatternMetrics metrics;
   std::size_t flip_cuts = 0;
+  std::size_t strain_cuts = 0;
+  int strain_rounds = 0;            // flattenings of the strain strategy
+  std::vector<PieceReport> piece_reports;  // per piece of the final pattern
+  PatternVerdict verdict;
   bool injective_pass = false;      // flips remained after the flip cuts; the final pass kept orientation
   std::size_t overlap_cuts = 0;     // pieces split because they overlapped themselves
   double flatten_ms = 0.0;          // flattening, flip cuts and layout

@@ -1,6 +1,8 @@
 // Cut and flatten (the whole flatten job after reading) on the paper's cow, the hemisphere, the
-// hemisphere subdivided one to four times (14.4k, 57.6k, 230k and 921.6k triangles), and its triangles
-// split 17 x 17 ways (1,040,400 triangles: the 1M).
+// hemisphere subdivided one to four times (14.4k, 57.6k, 230k and 921.6k triangles), its triangles
+// split 17 x 17 ways (1,040,400 triangles: the 1M), and the developer set's spot, tshirt,
+// camelhead, beetle, turbineblade and turbineblade split 1:4 at its edge midpoints (796k triangles,
+// its vertices not moved: curvature only at the original ones).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -18,6 +20,11 @@ PolygonSoup mesh_for(std::int64_t which) {
   const std::filesystem::path meshes = FLATCUT_TEST_DATA;
   if (which == 0) return read_mesh_file(meshes / "cow.obj");
   if (which == 6) return split_triangles(read_mesh_file(meshes / "hemisphere.off"), 17);
+  if (which >= 7) {
+    constexpr const char* named[] = {"spot.obj", "tshirt.obj", "camelhead.off", "beetle.off", "turbineblade.ply", "turbineblade.ply"};
+    PolygonSoup soup = read_mesh_file(meshes / named[which - 7]);
+    return which == 12 ? subdivided(std::move(soup), 1) : soup;
+  }
   return subdivided(read_mesh_file(meshes / "hemisphere.off"), static_cast<int>(which - 1));
 }
 
@@ -50,10 +57,13 @@ void BM_CutAndFlatten(benchmark::State& state) {
 
 }  // namespace
 
-// Arguments: mesh (0 cow, 1 hemisphere, 2 to 5 its subdivisions, 6 its 17-way split), strategy (0
-// curvature, 2 auto).
+// Arguments: mesh (0 cow, 1 hemisphere, 2 to 5 its subdivisions, 6 its 17-way split, 7 spot, 8 tshirt,
+// 9 camelhead, 10 beetle, 11 turbineblade, 12 turbineblade split 1:4), strategy (CutStrategy: 0 strain,
+// the default, 1 curvature, 3 auto).
 BENCHMARK(BM_CutAndFlatten)
-    ->Args({0, 0})->Args({0, 2})->Args({1, 2})->Args({2, 2})->Args({3, 2})->Args({4, 2})->Args({5, 2})->Args({6, 2})
+    ->Args({0, 0})->Args({7, 0})->Args({8, 0})->Args({9, 0})->Args({10, 0})->Args({11, 0})->Args({12, 0})
+    ->Args({1, 0})->Args({6, 0})
+    ->Args({0, 1})->Args({0, 3})->Args({1, 3})->Args({2, 3})->Args({3, 3})->Args({4, 3})->Args({5, 3})->Args({6, 3})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 int main(int argc, char** argv) {
   flatcut::keep_freed_memory_for_reuse();  // as the tool and the service do

@@ -15,18 +15,26 @@ namespace {
 
 std::filesystem::path test_mesh(const char* name) { return std::filesystem::path(FLATCUT_TEST_DATA) / name; }
 
-// What the default job gave on every mesh of the developer set (tests/data) but turbineblade.ply (199k
-// triangles, too long for the suite: docs/benchmarks.md has its figures), measured 2026-12-18 (commit
-// 3d9d615, Release, the 2-core development VM). The bounds: 1.5x the area distortion and 2x the
-// stretch's excess over an isometry (L2 - 1), so that a regression of half again fails while the
-// flip-cut rounds' drift with the build's arithmetic (Release against ASan) does not; 3x the largest
-// one-face stretch (L-infinity), which moves most when a cut lands one edge over. The cube's corners,
-// where three right angles meet, cannot flatten without a large area error (0.32).
+// What each strategy's job gave on every mesh of the developer set (tests/data) but turbineblade.ply
+// (199k triangles, too long for the suite: docs/benchmarks.md has its figures), Release, the 2-core
+// development VM: `auto` measured 2026-12-18 at commit 3d9d615, the default `strain` 2026-12-18 as it
+// was added. The bounds: 1.5x the area distortion and 2x the stretch's excess over an isometry
+// (L2 - 1), so that a regression of half again fails while the rounds' drift with the build's
+// arithmetic (Release against ASan) does not; 3x the largest one-face stretch (L-infinity), which
+// moves most when a cut lands one edge over. The cube's corners, where three right angles meet, cannot
+// flatten under `auto` without a large area error (0.32); `strain` cuts it into an unfolded net.
 struct Measured {
   const char* mesh;
   double area_distortion, stretch_l2, stretch_linf;
 };
-constexpr Measured developer_set[] = {
+constexpr Measured strain_developer_set[] = {
+    {"cow.obj", 0.0722, 1.0655, 27.87},       {"spot.obj", 0.0501, 1.0304, 13.29},   {"fertility.off", 0.0291, 1.0089, 10.38},
+    {"camelhead.off", 0.0312, 1.0069, 31.84}, {"snail.obj", 0.0091, 1.0011, 1.06},   {"hemisphere.off", 0.0080, 1.0005, 1.03},
+    {"beetle.off", 0.0122, 1.0027, 11.79},    {"nefertiti.off", 0.0103, 1.0004, 1.17}, {"tshirt.obj", 0.0071, 1.0002, 1.19},
+    {"teapot.obj", 0.0188, 1.0019, 10.71},    {"longsleeve.obj", 0.0215, 1.0049, 10.22}, {"Vase.stl", 0.0524, 1.0287, 12.48},
+    {"cube.obj", 0.0010, 1.0000, 1.00},
+};
+constexpr Measured auto_developer_set[] = {
     {"cow.obj", 0.0572, 1.0443, 14.57},       {"spot.obj", 0.0566, 1.0299, 11.13},   {"fertility.off", 0.0323, 1.0084, 4.14},
     {"camelhead.off", 0.0344, 1.0146, 53.77}, {"snail.obj", 0.0660, 1.0228, 1.30},   {"hemisphere.off", 0.0388, 1.0045, 1.11},
     {"beetle.off", 0.0144, 1.0041, 11.27},    {"nefertiti.off", 0.0182, 1.0034, 1.54}, {"tshirt.obj", 0.0080, 1.0008, 1.43},
@@ -34,23 +42,47 @@ constexpr Measured developer_set[] = {
     {"cube.obj", 0.3187, 3.7665, 12.47},
 };
 
-class RealMeshFlatten : public ::testing::TestWithParam<Measured> {};
-
-TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedTriangleAndKeepsItsMeasuredQuality) {
-  const Measured& measured = GetParam();
-  const FlattenJobResult result = run_flatten_job(read_mesh_file(test_mesh(measured.mesh)));
+void expect_measured_quality(const FlattenJobResult& result, const Measured& measured) {
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
   EXPECT_LT(result.metrics.area_distortion, 1.5 * measured.area_distortion);
   EXPECT_LT(result.metrics.stretch_l2, 1.0 + 2.0 * std::max(measured.stretch_l2 - 1.0, 0.001));
   EXPECT_LT(result.metrics.stretch_linf, 3.0 * measured.stretch_linf);
-  EXPECT_LE(result.flip_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_flip_cuts));
 }
 
-INSTANTIATE_TEST_SUITE_P(DeveloperSet, RealMeshFlatten, ::testing::ValuesIn(developer_set), [](const auto& test_info) {
-  std::string name = test_info.param.mesh;
+std::string test_name(const ::testing::TestParamInfo<Measured>& info) {
+  std::string name = info.param.mesh;
   std::replace(name.begin(), name.end(), '.', '_');
   return name;
-});
+}
+
+class RealMeshFlatten : public ::testing::TestWithParam<Measured> {};
+
+TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedTriangleAndKeepsItsMeasuredQuality) {
+  const FlattenJobResult result = run_flatten_job(read_mesh_file(test_mesh(GetParam().mesh)));
+  expect_measured_quality(result, GetParam());
+  EXPECT_LE(result.strain_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_cuts));
+  EXPECT_EQ(result.flip_cuts, 0u);
+  ASSERT_EQ(result.piece_reports.size(), result.cut.opened.pieces.size());
+  // The verdict is the piece reports' and the metrics' in one word.
+  const bool all_converged = std::all_of(result.piece_reports.begin(), result.piece_reports.end(),
+                                         [](const PieceReport& r) { return r.status == PieceStatus::converged; });
+  EXPECT_EQ(result.verdict.good, all_converged && result.metrics.area_distortion <= 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(DeveloperSet, RealMeshFlatten, ::testing::ValuesIn(strain_developer_set), test_name);
+
+class RealMeshFlattenAuto : public ::testing::TestWithParam<Measured> {};
+
+TEST_P(RealMeshFlattenAuto, FinalPatternHasNoFlippedTriangleAndKeepsItsMeasuredQuality) {
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::automatic;
+  const FlattenJobResult result = run_flatten_job(read_mesh_file(test_mesh(GetParam().mesh)), options);
+  expect_measured_quality(result, GetParam());
+  EXPECT_LE(result.flip_cuts, static_cast<std::size_t>(options.max_flip_cuts));
+  EXPECT_EQ(result.strain_cuts, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(DeveloperSet, RealMeshFlattenAuto, ::testing::ValuesIn(auto_developer_set), test_name);
 
 TEST(FlattenPipeline, CutsLowerTheCowsDistortion) {
   // Fig. 8 on the cow: the pattern with only the cuts a disk needs (the closed seed) against the
@@ -71,10 +103,12 @@ TEST(FlattenPipeline, CutsLowerTheCowsDistortion) {
 
 TEST(FlattenPipeline, SplitsTheCowWhereItsPatternOverlapsItself) {
   const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
-  FlattenJobOptions keep_overlaps;
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::automatic;
+  FlattenJobOptions keep_overlaps = options;
   keep_overlaps.max_overlap_cuts = 0;
   const FlattenJobResult one_piece = run_flatten_job(cow, keep_overlaps);
-  const FlattenJobResult split = run_flatten_job(cow);
+  const FlattenJobResult split = run_flatten_job(cow, options);
   ASSERT_EQ(one_piece.cut.opened.pieces.size(), 1u);
   EXPECT_EQ(one_piece.overlap_cuts, 0u);
   ASSERT_GT(one_piece.metrics.outline_crossings, 0u);
@@ -109,7 +143,9 @@ TEST(FlattenPipeline, CurvatureStrategyMakesNoFlipCuts) {
 // vertex, as `curvature` does.
 TEST(FlattenPipeline, AutoStrategyDoesNotCutEvenlySpreadCurvature) {
   const PolygonSoup cap = testing::spherical_cap(24).polygon_soup();
-  const FlattenJobResult automatic = run_flatten_job(cap);
+  FlattenJobOptions auto_options;
+  auto_options.strategy = CutStrategy::automatic;
+  const FlattenJobResult automatic = run_flatten_job(cap, auto_options);
   EXPECT_TRUE(automatic.cut.cut.curvature_spread);
   EXPECT_EQ(testing::count_seams(automatic.cut.cut, SeamReason::curvature), 0u);
   EXPECT_EQ(automatic.metrics.flipped_triangles, 0u);
@@ -124,7 +160,9 @@ TEST(FlattenPipeline, AutoStrategyDoesNotCutEvenlySpreadCurvature) {
 // A closed sphere, every vertex a candidate: cut through each, a 5,120-triangle icosphere came out as
 // 2,586 seams in 26 pieces; the flip cuts make a few.
 TEST(FlattenPipeline, AutoStrategyOpensASphereWithAFewCuts) {
-  const FlattenJobResult result = run_flatten_job(testing::icosphere(3).polygon_soup());
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::automatic;
+  const FlattenJobResult result = run_flatten_job(testing::icosphere(3).polygon_soup(), options);
   EXPECT_TRUE(result.cut.cut.curvature_spread);
   EXPECT_LT(result.cut.cut.seams.size(), 40u);
   EXPECT_LE(result.cut.opened.pieces.size(), 3u);
@@ -167,6 +205,94 @@ TEST(FlattenPipeline, ReportsItsStagesAndStopsWhenAsked) {
   control.stop_requested = [&checkpoints] { return ++checkpoints > 2; };
   EXPECT_THROW(run_flatten_job(cow, options), JobStopped);
   EXPECT_EQ(checkpoints, 3);
+}
+
+// The strain strategy against its bound (max_strain at strain_quantile of each piece's area).
+bool every_piece_converged(const FlattenJobResult& result) {
+  return std::all_of(result.piece_reports.begin(), result.piece_reports.end(),
+                     [](const PieceReport& r) { return r.status == PieceStatus::converged; });
+}
+
+// The hemisphere flattened whole reaches strain 0.33 on 99 % of its area (its rim shrinks round its
+// circumference): under a looser bound it gets no cut, under 5 % cuts that meet it, under 2 % the
+// rounds run out before they meet it and the result says so.
+TEST(StrainStrategy, CutsTheHemisphereOnlyAsTheBoundAsks) {
+  const PolygonSoup hemisphere = read_mesh_file(test_mesh("hemisphere.off"));
+  FlattenJobOptions loose;
+  loose.max_strain = 0.35;
+  const FlattenJobResult whole = run_flatten_job(hemisphere, loose);
+  EXPECT_EQ(whole.strain_cuts, 0u);
+  EXPECT_EQ(whole.cut.opened.pieces.size(), 1u);
+  EXPECT_TRUE(every_piece_converged(whole));
+  EXPECT_TRUE(whole.verdict.good);
+
+  const FlattenJobResult cut = run_flatten_job(hemisphere);
+  EXPECT_GT(cut.strain_cuts, 0u);
+  EXPECT_LE(cut.strain_rounds, FlattenJobOptions{}.max_strain_rounds);
+  EXPECT_EQ(cut.metrics.flipped_triangles, 0u);
+  EXPECT_TRUE(every_piece_converged(cut));
+  for (const PieceReport& piece : cut.piece_reports) EXPECT_LE(piece.strain.at_quantile, 0.05);
+  EXPECT_TRUE(cut.verdict.good);
+  EXPECT_LT(cut.metrics.area_distortion, 0.25 * whole.metrics.area_distortion);
+
+  FlattenJobOptions tight;
+  tight.max_strain = 0.02;
+  const FlattenJobResult tighter = run_flatten_job(hemisphere, tight);
+  EXPECT_GT(tighter.strain_cuts, cut.strain_cuts);
+  for (const PieceReport& piece : tighter.piece_reports) {
+    if (piece.strain.at_quantile > 0.02) {
+      EXPECT_NE(piece.status, PieceStatus::converged);
+      EXPECT_FALSE(piece.why.empty());
+    }
+  }
+  EXPECT_EQ(tighter.verdict.good, every_piece_converged(tighter));
+}
+
+// A developable surface flattens within any bound with the cuts that make it a disk alone.
+TEST(StrainStrategy, LeavesADevelopableSurfaceUncut) {
+  const FlattenJobResult result = run_flatten_job(testing::open_cylinder(8, 24, 0.5, 1.0).polygon_soup());
+  EXPECT_EQ(result.strain_cuts, 0u);
+  EXPECT_EQ(result.strain_rounds, 1);
+  ASSERT_EQ(result.piece_reports.size(), 1u);
+  EXPECT_LT(result.piece_reports[0].strain.largest, 0.05);
+  EXPECT_TRUE(result.verdict.good);
+}
+
+// With no cut allowed, the cow stays over the bound, and the result says why, piece by piece and in
+// its verdict.
+TEST(StrainStrategy, ReportsABoundItCouldNotMeet) {
+  FlattenJobOptions options;
+  options.max_cuts = 0;
+  options.max_overlap_cuts = 0;
+  const FlattenJobResult result = run_flatten_job(read_mesh_file(test_mesh("cow.obj")), options);
+  EXPECT_EQ(result.strain_cuts, 0u);
+  ASSERT_EQ(result.piece_reports.size(), 1u);
+  EXPECT_GT(result.piece_reports[0].strain.at_quantile, 0.05);
+  EXPECT_GT(result.piece_reports[0].strain.share_over_bound, 0.0);
+  EXPECT_EQ(result.piece_reports[0].status, PieceStatus::bound_not_met);
+  EXPECT_NE(result.piece_reports[0].why.find("max_cuts"), std::string::npos);
+  EXPECT_FALSE(result.verdict.good);
+  ASSERT_FALSE(result.verdict.problems.empty());
+  EXPECT_NE(result.verdict.problems.back().find("strain bound"), std::string::npos);
+}
+
+// A vented CAD part: a closed plate of genus 24 (a 6 x 4 grid of square holes). Every handle needs a
+// cut; the pattern keeps its area within a tenth (0.05-0.06 measured), with fewer pieces than `auto`
+// makes of it.
+TEST(StrainStrategy, FlattensAPlateOfGenus24) {
+  const PolygonSoup plate = testing::perforated_plate(6, 4, 2).polygon_soup();
+  const FlattenJobResult result = run_flatten_job(plate);
+  ASSERT_EQ(result.cut.graph.component_genus[0], 24);
+  EXPECT_EQ(testing::count_seams(result.cut.cut, SeamReason::handle), 48u);
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);
+  EXPECT_LT(result.metrics.area_distortion, 0.1);
+  for (const ComponentInfo& piece : result.cut.opened.pieces) {
+    EXPECT_EQ(piece.euler_characteristic, 1);
+    EXPECT_EQ(piece.boundary_loops, 1u);
+  }
+  FlattenJobOptions paper;
+  paper.strategy = CutStrategy::automatic;
+  EXPECT_LT(result.cut.opened.pieces.size(), run_flatten_job(plate, paper).cut.opened.pieces.size());
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ TEST_F(PatternFiles, ObjReloadsThroughTheIntakeWithTheSameFaces) {
   const IntakeResult intake = build_mesh(reloaded);
   EXPECT_EQ(intake.mesh.topology.n_faces(), result.cut.graph.face_count());
   EXPECT_EQ(intake.mesh.topology.n_vertices(), result.cut.graph.vertex_count());
-  EXPECT_EQ(intake.mesh.components.size(), result.cut.opened.pieces.size());
+  EXPECT_EQ(intake.mesh.components.size(), result.cut.graph.component_count());
 }
 
 }  // namespace

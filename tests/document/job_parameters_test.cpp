@@ -72,7 +72,10 @@ TEST(JobParameters, NamesAreUniqueAndFlagsFollowThem) {
 TEST(JobParameters, DefaultsAreTheCoreOptionsDefaults) {
   const FlattenJobOptions core;
   EXPECT_EQ(default_value(*find_parameter("max_flip_cuts")), core.max_flip_cuts);
-  EXPECT_EQ(default_value(*find_parameter("strategy")), "auto");
+  EXPECT_EQ(default_value(*find_parameter("strategy")), "strain");
+  EXPECT_EQ(default_value(*find_parameter("max_strain")), core.max_strain);
+  EXPECT_EQ(default_value(*find_parameter("strain_quantile")), core.strain_quantile);
+  EXPECT_EQ(default_value(*find_parameter("max_cuts")), core.max_cuts);
   EXPECT_EQ(default_value(*find_parameter("epsilon_ratio")), core.cut.cut.epsilon_ratio);
   EXPECT_TRUE(default_value(*find_parameter("epsilon")).is_null());
   EXPECT_EQ(default_value(*find_parameter("unfold_iterations")), core.flattening.unfold_iterations);

@@ -209,6 +209,45 @@ inline Soup two_holed_slab() {
   return voxel_surface(voxels);
 }
 
+// Quads with corners on an integer lattice, each split into n x n quads; corners shared across quads
+// stay shared.
+inline Soup subdivided_quads(const Soup& quads, int n) {
+  Soup soup;
+  std::map<std::tuple<long, long, long>, std::int64_t> lattice;
+  auto vertex = [&](const Vec3& p) {
+    const std::tuple<long, long, long> key{std::lround(p[0] * n), std::lround(p[1] * n), std::lround(p[2] * n)};
+    auto [it, inserted] = lattice.try_emplace(key, 0);
+    if (inserted) it->second = soup.add(p);
+    return it->second;
+  };
+  for (const auto& quad : quads.faces) {
+    const Vec3 &a = quads.vertices[quad[0]], &b = quads.vertices[quad[1]], &d = quads.vertices[quad[3]];
+    auto at = [&](int i, int j) {
+      const double u = double(i) / n, v = double(j) / n;
+      return vertex({a[0] + u * (b[0] - a[0]) + v * (d[0] - a[0]), a[1] + u * (b[1] - a[1]) + v * (d[1] - a[1]),
+                     a[2] + u * (b[2] - a[2]) + v * (d[2] - a[2])});
+    };
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) soup.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+  return soup;
+}
+
+// A plate of (2 columns + 1) x (2 rows + 1) x 1 voxels with a square hole through every other voxel
+// of its inner rows and columns: a closed surface of genus columns x rows (a vented CAD part), each
+// voxel face split into n x n quads.
+inline Soup perforated_plate(int columns, int rows, int n) {
+  std::vector<std::tuple<int, int, int>> voxels;
+  for (int x = 0; x < 2 * columns + 1; ++x) {
+    for (int y = 0; y < 2 * rows + 1; ++y) {
+      if (x % 2 == 1 && y % 2 == 1) continue;
+      voxels.emplace_back(x, y, 0);
+    }
+  }
+  return subdivided_quads(voxel_surface(voxels), n);
+}
+
 // A cube whose every side is split into 4 triangles around its centre: all 8 corners alike.
 inline Soup symmetric_cube() {
   std::vector<std::tuple<int, int, int>> one = {{0, 0, 0}};
