@@ -24,8 +24,8 @@ constexpr int max_attempts_per_piece = 4;
 class PieceSplitter {
  public:
   PieceSplitter(const MeshGraph& graph, const OpenedMesh& opened, CutGraph& cut,
-                std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs)
-      : graph_(graph), opened_(opened), cut_(cut) {
+                std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs, double min_part_area)
+      : graph_(graph), opened_(opened), cut_(cut), min_part_area_(min_part_area) {
     std::vector<bool> overlapping(graph.face_count(), false);
     for (const auto& [f, g] : pairs) overlapping[f] = overlapping[g] = true;
     // The faces' graph across uncut edges, and the faces on a piece's rim.
@@ -83,7 +83,7 @@ class PieceSplitter {
 
   // Splits the piece of faces f and g between their layers (between the two faces, if one layer
   // holds both); false, changing nothing, if it cannot, or if either part would keep fewer than
-  // smallest_part faces or a hundredth of the piece.
+  // smallest_part faces or a hundredth of the piece, or less than min_part_area.
   bool split_between(std::uint32_t f, std::uint32_t g) {
     const std::uint32_t piece = opened_.piece[f];
     std::vector<bool> in_s(graph_.face_count(), false), in_t(graph_.face_count(), false);
@@ -103,6 +103,16 @@ class PieceSplitter {
     const std::vector<bool> with_f = faces_joined(f, cut_edge);
     const auto kept = static_cast<std::size_t>(std::count(with_f.begin(), with_f.end(), true));
     if (with_f[g] || std::min(kept, piece_faces - kept) < std::max(smallest_part, piece_faces / 100)) return false;
+    if (min_part_area_ > 0) {
+      double kept_area = 0.0, other_area = 0.0;
+      for (std::uint32_t a = 0; a < graph_.face_count(); ++a) {
+        if (opened_.piece[a] != piece) continue;
+        const auto& c = graph_.faces[a];
+        (with_f[a] ? kept_area : other_area) +=
+            0.5 * doubled_area(graph_.positions[c[0]], graph_.positions[c[1]], graph_.positions[c[2]]);
+      }
+      if (std::min(kept_area, other_area) < min_part_area_) return false;
+    }
     for (std::uint32_t e = 0; e < graph_.edge_count(); ++e) {
       if (cut_edge[e]) cut_.seam_edge[e] = true;
     }
@@ -252,6 +262,7 @@ class PieceSplitter {
   const OpenedMesh& opened_;
   CutGraph& cut_;
   std::vector<std::vector<Neighbour>> neighbours_;  // per face, across uncut edges
+  double min_part_area_;
   std::vector<bool> rim_face_;
   std::vector<std::uint32_t> layer_;     // per face: its layer of overlapping faces, or no_face
   std::vector<std::size_t> layer_size_;  // per layer: its faces
@@ -260,9 +271,9 @@ class PieceSplitter {
 }  // namespace
 
 std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const Vec2> uv, CutGraph& cut,
-                             std::size_t budget) {
+                             std::size_t budget, double min_part_area) {
   const auto pairs = overlapping_face_pairs(opened, uv);
-  PieceSplitter splitter(graph, opened, cut, pairs);
+  PieceSplitter splitter(graph, opened, cut, pairs, min_part_area);
   // One candidate per pair of overlapping layers (its first pair of faces), the largest of each piece
   // first.
   struct Candidate {

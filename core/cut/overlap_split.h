@@ -23,8 +23,9 @@ namespace flatcut {
 // most `budget` of them, and returns how many. A layer is a region of overlapping faces joined across
 // uncut edges that lies in one sheet of the pattern (faces that overlap each other are told apart by
 // colouring the overlap pairs). A pair is left as it is when its layers cannot both reach the rim
-// apart, meet the rim alternately, or a part would keep too few faces.
+// apart, meet the rim alternately, or a part would keep too few faces (32, and a hundredth of the
+// piece's) or less 3D area than min_part_area.
 std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const Vec2> uv, CutGraph& cut,
-                             std::size_t budget);
+                             std::size_t budget, double min_part_area = 0.0);
 
 }  // namespace flatcut

@@ -98,6 +98,15 @@ std::vector<Vec2> carry_over(const OpenedMesh& from, const OpenedMesh& to, std::
   return carried;
 }
 
+// The least 3D area a split may leave a part with: for the strain strategy a hundredth of the
+// surface, so that no split leaves a crumb (the paper's strategies keep their own limit, in faces).
+double smallest_strain_piece(const MeshGraph& graph, const FlattenJobOptions& options) {
+  if (options.strategy != CutStrategy::strain) return 0.0;
+  double area = 0.0;
+  for (const auto& c : graph.faces) area += 0.5 * doubled_area(graph.positions[c[0]], graph.positions[c[1]], graph.positions[c[2]]);
+  return 0.01 * area;
+}
+
 // Splits the pieces of a pattern with no flipped triangle that overlap themselves, then relaxes the
 // halves apart by steps that turn no triangle over, until no piece overlaps itself (no outline edges
 // cross: a flip-free disk whose outline is simple lies flat) or max_overlap_cuts are made.
@@ -106,7 +115,8 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
     const OpenedMesh& opened = result.cut.opened;
     const CutGraph before = result.cut.cut;
     const std::size_t added = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
-                                               static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts);
+                                               static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts,
+                                               smallest_strain_piece(graph, options));
     if (added == 0) break;
     OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
     const bool all_disks = std::all_of(further.pieces.begin(), further.pieces.end(),
@@ -188,7 +198,8 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
     if (result.overlap_cuts < static_cast<std::size_t>(options.max_overlap_cuts) &&
         measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv, false).outline_crossings > 0) {
       split = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
-                               static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts);
+                               static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts,
+                               smallest_strain_piece(graph, options));
       result.overlap_cuts += split;
     }
     // Each new cut runs inside one piece (it stops at the first vertex on the cut, or, splitting, on

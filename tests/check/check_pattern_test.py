@@ -6,6 +6,7 @@ each test damages one figure or one file by a little and expects the checker to 
 usage: check_pattern_test.py FLATCUT MESH
 """
 import json
+from collections import defaultdict
 import re
 import shutil
 import sys
@@ -98,7 +99,14 @@ class CheckerCatchesDamage(unittest.TestCase):
 
     def test_one_pattern_vertex_moved(self):
         def damage(result):
-            result["pattern"]["vertices"][0][0] += 1e-2
+            # A vertex on the outline: moving an interior one keeps its fan's total area, which leaves
+            # the area distortion as it was where every face of the fan is stretched (or every one shrunk).
+            uses = defaultdict(int)
+            for face in result["pattern"]["faces"]:
+                for k in range(3):
+                    uses[tuple(sorted((face[k], face[(k + 1) % 3])))] += 1
+            vertex = min(a for (a, b), n in uses.items() if n == 1)
+            result["pattern"]["vertices"][vertex][0] += 1e-2
         found = self.mismatches_after(damage)
         self.assertIn("pattern.obj: vt differs", found)
         self.assertIn("area_distortion", found)

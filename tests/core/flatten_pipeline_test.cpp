@@ -28,10 +28,10 @@ struct Measured {
   double area_distortion, stretch_l2, stretch_linf;
 };
 constexpr Measured strain_developer_set[] = {
-    {"cow.obj", 0.0722, 1.0655, 27.87},       {"spot.obj", 0.0501, 1.0304, 13.29},   {"fertility.off", 0.0291, 1.0089, 10.38},
-    {"camelhead.off", 0.0312, 1.0069, 31.84}, {"snail.obj", 0.0091, 1.0011, 1.06},   {"hemisphere.off", 0.0080, 1.0005, 1.03},
+    {"cow.obj", 0.0751, 1.0672, 31.90},       {"spot.obj", 0.0486, 1.0283, 10.64},   {"fertility.off", 0.0273, 1.0120, 15.93},
+    {"camelhead.off", 0.0317, 1.0073, 31.84}, {"snail.obj", 0.0091, 1.0011, 1.06},   {"hemisphere.off", 0.0080, 1.0005, 1.03},
     {"beetle.off", 0.0122, 1.0027, 11.79},    {"nefertiti.off", 0.0103, 1.0004, 1.17}, {"tshirt.obj", 0.0071, 1.0002, 1.19},
-    {"teapot.obj", 0.0188, 1.0019, 10.71},    {"longsleeve.obj", 0.0215, 1.0049, 10.22}, {"Vase.stl", 0.0524, 1.0287, 12.48},
+    {"teapot.obj", 0.0188, 1.0021, 10.23},    {"longsleeve.obj", 0.0215, 1.0049, 10.22}, {"Vase.stl", 0.0454, 1.0203, 10.87},
     {"cube.obj", 0.0010, 1.0000, 1.00},
 };
 constexpr Measured auto_developer_set[] = {
@@ -62,6 +62,14 @@ TEST_P(RealMeshFlatten, FinalPatternHasNoFlippedTriangleAndKeepsItsMeasuredQuali
   expect_measured_quality(result, GetParam());
   EXPECT_LE(result.strain_cuts, static_cast<std::size_t>(FlattenJobOptions{}.max_cuts));
   EXPECT_EQ(result.flip_cuts, 0u);
+  // No split leaves a crumb: every piece cut from a connected piece of the input keeps at least a
+  // hundredth of the surface (the developer set's meshes are one piece each, but longsleeve's parts
+  // that its non-manifold edges detach, which the intake reports).
+  if (result.cut.graph.component_count() == 1) {
+    double area = 0.0;
+    for (const PieceReport& piece : result.piece_reports) area += piece.strain.area;
+    for (const PieceReport& piece : result.piece_reports) EXPECT_GE(piece.strain.area, 0.0099 * area);
+  }
   ASSERT_EQ(result.piece_reports.size(), result.cut.opened.pieces.size());
   // The verdict is the piece reports' and the metrics' in one word.
   const bool all_converged = std::all_of(result.piece_reports.begin(), result.piece_reports.end(),

@@ -55,6 +55,16 @@ TEST_F(OverlapSplit, SplitsAcrossTheStripByOneEdge) {
   EXPECT_EQ(std::count(overlapping.begin(), overlapping.end(), true), 0);
 }
 
+// The strip is 3 pi long and its split falls between pi and 2 pi: a part must keep a third of its
+// area at least, so a limit of two fifths of the strip's area refuses the split.
+TEST_F(OverlapSplit, LeavesNoPartUnderTheLeastArea) {
+  const double area = 3 * pi * width;
+  CutGraph cut = job.cut;
+  EXPECT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, testing::on_spiral), cut, 8, 0.4 * area), 0u);
+  EXPECT_EQ(cut.seams.size(), job.cut.seams.size());
+  EXPECT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, testing::on_spiral), cut, 8, 0.2 * area), 1u);
+}
+
 TEST_F(OverlapSplit, LeavesAPieceThatLiesFlat) {
   CutGraph cut = job.cut;
   EXPECT_EQ(add_overlap_cuts(job.graph, job.opened, layout(job.opened, [](double s, double t) { return Vec2{s, t}; }), cut, 8), 0u);
