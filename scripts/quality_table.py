@@ -152,7 +152,8 @@ def main():
             print(" | ".join(rows[-1]), file=sys.stderr)
         rows.sort(key=lambda r: int(r[1].replace(",", "")))  # by triangle count
         note = (f"Made by `scripts/quality_table.py` on {date.today().isoformat()} at commit {commit()} on {machine()}: "
-                f"strategy `{args.strategy or 'default'}`, one thread, the median time of {args.repeat} runs.")
+                f"{f'strategy `{args.strategy}`' if args.strategy else 'the default strategy'}, one thread, "
+                f"the median time of {args.repeat} runs.")
         text = args.update.read_text()
         begin, end_marker = markers(args.strategy)
         start, end = text.index(begin) + len(begin), text.index(end_marker)
