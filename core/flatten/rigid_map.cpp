@@ -11,8 +11,7 @@ using namespace flattening;
 
 Flattening map_pieces_rigidly(const OpenedMesh& opened, std::span<const Vec3> positions, int iterations,
                               double relative_tolerance,
-                              std::span<const Vec2> start, std::span<const std::optional<PieceFlattening>> settled,
-                              const std::vector<bool>& fresh) {
+                              std::span<const Vec2> start, std::span<const std::optional<PieceFlattening>> settled) {
   Flattening result;
   result.uv.assign(opened.source_vertex.size(), {0.0, 0.0});
   const auto pieces = faces_by_piece(opened);
@@ -20,7 +19,7 @@ Flattening map_pieces_rigidly(const OpenedMesh& opened, std::span<const Vec3> po
     if (keep_settled_piece(opened, pieces[p], start, settled, p, result)) continue;
     PieceLayout layout(opened, positions, pieces[p]);
     PieceFlattening report;
-    if (!start.empty() && !(p < fresh.size() && fresh[p])) {
+    if (!start.empty()) {
       layout.take_layout(start);
     } else if (!conformal_map(layout)) {
       ++report.solver_failures;

@@ -158,7 +158,7 @@ struct StrainStop {
 // The strain strategy's rounds: each piece flattened fast (map_pieces_rigidly), its strain measured;
 // the pieces whose layout overlaps itself split (overlap_split.h), and cuts into the regions over the
 // bound of every other piece that does not meet it (strain_cuts.h), all in one batch; then only the
-// pieces cut flattened again, the halves of a split one afresh, the others from their last layout.
+// pieces cut flattened again, from their last layout.
 // Leaves the pattern of the last round in `result`; the faces' round counts in `face_rounds`.
 StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& options, const JobControl& control,
                           FlattenJobResult& result, std::vector<int>& face_rounds) {
@@ -184,15 +184,15 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
       return {false, "max_cuts (" + std::to_string(options.max_cuts) + ") strain cuts were made"};
     }
     // A round of strain cuts alone that did not take at least a fiftieth off the area over the bound:
-    // more of the same would cut without relieving. (After a split the halves start afresh, and
-    // their first flattening may well be worse than the whole's last.)
+    // more of the same would cut without relieving. (After a split the halves, no longer held by each
+    // other, may take a round to settle, their strain first rising.)
     if (over > 0.98 * over_before) return {false, "a round of cuts no longer lowered the strain"};
     if (result.strain_rounds >= options.max_strain_rounds) {
       return {true, "the " + std::to_string(options.max_strain_rounds) + " rounds of strain cuts ran out"};
     }
     over_before = over;
-    // A piece whose layout overlaps itself is split first (overlap_split.h): its halves start afresh
-    // from their own conformal maps, which no slit would give them.
+    // A piece whose layout overlaps itself is split first (overlap_split.h): each half, no longer held
+    // by the other, relaxes on from its part of the layout.
     const std::size_t seams_before = result.cut.cut.seams.size();
     std::size_t split = 0;
     if (result.overlap_cuts < static_cast<std::size_t>(options.max_overlap_cuts) &&
@@ -209,9 +209,9 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
       const std::uint32_t edge = graph.edge_between(path[0], path[1]);
       return opened.piece[graph.edge_faces[edge][0] != no_face ? graph.edge_faces[edge][0] : graph.edge_faces[edge][1]];
     };
-    std::vector<bool> piece_split(opened.pieces.size(), false), piece_cut(opened.pieces.size(), false);
+    std::vector<bool> piece_cut(opened.pieces.size(), false);
     for (std::size_t k = seams_before; k < result.cut.cut.seams.size(); ++k) {
-      piece_split[piece_of_seam(k)] = piece_cut[piece_of_seam(k)] = true;
+      piece_cut[piece_of_seam(k)] = true;
       to_cut[piece_of_seam(k)] = false;
     }
     StrainCutOptions cut_options;
@@ -227,21 +227,18 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
     const std::vector<Vec2> carried = carry_over(opened, further, result.flattening.uv);
     // A piece no cut touched is one piece of the mesh opened further, as it was: it keeps its layout.
     std::vector<std::optional<PieceFlattening>> settled(further.pieces.size());
-    std::vector<bool> fresh(further.pieces.size(), false);
     for (std::size_t f = 0; f < further.faces.size(); ++f) {
       const std::uint32_t was = opened.piece[f];
       if (!piece_cut[was]) {
         settled[further.piece[f]] = result.flattening.pieces[was];
       } else {
         ++face_rounds[f];
-        if (piece_split[was]) fresh[further.piece[f]] = true;
       }
     }
     result.cut.opened = std::move(further);
     result.positions = opened_positions(graph, result.cut.opened);
-    result.flattening =
-        map_pieces_rigidly(result.cut.opened, result.positions, options.rigid_iterations, options.rigid_tolerance,
-                           carried, settled, fresh);
+    result.flattening = map_pieces_rigidly(result.cut.opened, result.positions, options.rigid_iterations,
+                                           options.rigid_tolerance, carried, settled);
     ++result.strain_rounds;
   }
 }

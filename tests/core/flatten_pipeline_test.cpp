@@ -28,10 +28,10 @@ struct Measured {
   double area_distortion, stretch_l2, stretch_linf;
 };
 constexpr Measured strain_developer_set[] = {
-    {"cow.obj", 0.0751, 1.0672, 31.90},       {"spot.obj", 0.0486, 1.0283, 10.64},   {"fertility.off", 0.0273, 1.0120, 15.93},
-    {"camelhead.off", 0.0317, 1.0073, 31.84}, {"snail.obj", 0.0091, 1.0011, 1.06},   {"hemisphere.off", 0.0080, 1.0005, 1.03},
-    {"beetle.off", 0.0122, 1.0027, 11.79},    {"nefertiti.off", 0.0103, 1.0004, 1.17}, {"tshirt.obj", 0.0071, 1.0002, 1.19},
-    {"teapot.obj", 0.0188, 1.0021, 10.23},    {"longsleeve.obj", 0.0215, 1.0049, 10.22}, {"Vase.stl", 0.0454, 1.0203, 10.87},
+    {"cow.obj", 0.0558, 1.0562, 35.48},       {"spot.obj", 0.0490, 1.0292, 10.93},   {"fertility.off", 0.0253, 1.0115, 12.04},
+    {"camelhead.off", 0.0268, 1.0076, 12.48}, {"snail.obj", 0.0091, 1.0011, 1.06},   {"hemisphere.off", 0.0080, 1.0005, 1.03},
+    {"beetle.off", 0.0121, 1.0022, 11.79},    {"nefertiti.off", 0.0102, 1.0004, 1.17}, {"tshirt.obj", 0.0053, 1.0001, 1.39},
+    {"teapot.obj", 0.0187, 1.0021, 10.23},    {"longsleeve.obj", 0.0190, 1.0036, 10.21}, {"Vase.stl", 0.0402, 1.0181, 11.00},
     {"cube.obj", 0.0010, 1.0000, 1.00},
 };
 constexpr Measured auto_developer_set[] = {
