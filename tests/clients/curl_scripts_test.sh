@@ -25,8 +25,10 @@ clients/curl/flatten.sh "$work/patch.obj" "$work/patch.dxf" dxf
 check 'import sys, ezdxf; doc = ezdxf.readfile(sys.argv[1]); assert len(doc.modelspace().query("POLYLINE")) > 0' "$work/patch.dxf"
 if clients/curl/flatten.sh "$work/patch.obj" "$work/x" png 2>/dev/null; then echo "FAILED: png accepted" >&2; exit 1; fi
 
-# cancel.sh: a job queued behind a running one.
+# cancel.sh: a job queued behind a running one, held running (with_server.py's hold file) so that the
+# second cannot start before it is cancelled.
 submit() { curl -sS --fail-with-body -H 'Expect:' -H 'Content-Type: model/obj' --data-binary @tests/data/cow.obj "$FLATCUT_URL/v1/jobs" | sed -n 's/.*"id":"\([^"]*\)".*/\1/p'; }
+touch "$FLATCUT_TEST_HOLD_FILE"
 first=$(submit)
 second=$(submit)
 clients/curl/cancel.sh "$second" > "$work/cancel.json"
@@ -36,4 +38,5 @@ printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n' > "$work/bad.obj"
 if clients/curl/submit.sh "$work/bad.obj" "$work/bad.svg" "$work/bad.json" > "$work/bad.out" 2>&1; then echo "FAILED: bad mesh accepted" >&2; exit 1; fi
 grep -q '"code":"invalid-mesh"' "$work/bad.out"
 clients/curl/cancel.sh "$first" > /dev/null
+rm -f "$FLATCUT_TEST_HOLD_FILE"
 echo "curl scripts: all checks passed"
