@@ -94,6 +94,26 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(result["pattern"]["pieces"][0]["faces"], len(faces))
         self.assertLess(result["metrics"]["area_distortion"], 0.05)
 
+    def test_the_strain_bound_goes_through_and_every_piece_is_reported_against_it(self):
+        vertices, faces = curved_patch()
+        job = self.client.submit_arrays(vertices, faces, max_strain=0.02, strain_quantile=0.9, max_cuts=5)
+        self.client.wait(job["id"], timeout=60)
+        result = self.client.result(job["id"])
+        params = result["params"]
+        self.assertEqual((params["strategy"], params["max_strain"], params["strain_quantile"], params["max_cuts"]),
+                         ("strain", 0.02, 0.9, 5))
+        self.assertLessEqual(result["flattening"]["strain_cuts"], 5)
+        pieces = result["flattening"]["pieces"]
+        self.assertEqual(len(pieces), len(result["pattern"]["pieces"]))
+        for piece in pieces:
+            strain = piece["strain"]
+            self.assertIn(strain["status"], ("converged", "iteration-cap", "bound-not-met", "solver-failed"))
+            self.assertEqual(strain["status"] == "converged", strain["at_quantile"] <= 0.02)
+            self.assertLessEqual(strain["at_quantile"], strain["largest"])
+        converged = all(p["strain"]["status"] == "converged" for p in pieces)
+        self.assertEqual(result["verdict"]["good"], converged and result["metrics"]["area_distortion"] <= 1)
+        self.assertEqual(result["verdict"]["good"], not result["verdict"]["problems"])
+
     def test_a_retry_with_the_same_key_returns_the_first_job(self):
         vertices, faces = curved_patch()
         key = str(uuid.uuid4())
