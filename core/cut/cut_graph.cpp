@@ -285,34 +285,40 @@ class CutBuilder {
 
 }  // namespace
 
-bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
-                          DistanceMapMethod method) {
-  std::vector<std::uint32_t> seeds;
-  std::vector<bool> on_cut(graph.vertex_count(), false);
-  for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) on_cut[v] = graph.boundary_vertex[v];
+std::vector<std::uint32_t> cut_vertices(const MeshGraph& graph, const CutGraph& cut) {
+  std::vector<bool> on_cut(graph.boundary_vertex);
   for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
     if (cut.seam_edge[e]) on_cut[graph.edges[e][0]] = on_cut[graph.edges[e][1]] = true;
   }
+  std::vector<std::uint32_t> vertices;
   for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
-    if (on_cut[v]) seeds.push_back(v);
+    if (on_cut[v]) vertices.push_back(v);
   }
+  return vertices;
+}
+
+void add_descended_seam(const MeshGraph& graph, CutGraph& cut, SeamPath path, SeamReason reason, std::uint32_t source) {
+  cut.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
+  for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) {
+    cut.seam_edge[seam_edge_between(graph, path.vertices[i], path.vertices[i + 1])] = true;
+  }
+  cut.seams.push_back({std::move(path.vertices), reason, source, 0.0});
+}
+
+bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
+                          DistanceMapMethod method) {
   DistanceMap map(graph, method);
-  map.reset(seeds);
+  map.reset(cut_vertices(graph, cut));
   // The paper's step 3 starts from the vertex of smallest map value; from a large folded region that
   // cut only nicks its near edge and the fold stays; from the farthest vertex the cut runs through the
   // fold (docs/decisions.md, "flip cuts from the farthest vertex").
   std::uint32_t start = UINT32_MAX;
   for (std::uint32_t v : vertices) {
-    if (on_cut[v]) continue;
+    if (map.is_seed(v)) continue;
     if (start == UINT32_MAX || map[v] > map[start] || (map[v] == map[start] && v < start)) start = v;
   }
   if (start == UINT32_MAX) return false;
-  SeamPath path = descend_to_seeds(graph, map, start);
-  cut.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
-  for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) {
-    cut.seam_edge[seam_edge_between(graph, path.vertices[i], path.vertices[i + 1])] = true;
-  }
-  cut.seams.push_back({std::move(path.vertices), SeamReason::flip, start, 0.0});
+  add_descended_seam(graph, cut, descend_to_seeds(graph, map, start), SeamReason::flip, start);
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/cut/distance_map.h"
+#include "core/cut/seam_path.h"
 #include "core/mesh/mesh_graph.h"
 
 namespace flatcut {
@@ -67,6 +68,15 @@ struct CutGraph {
 
 // kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.
 CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options = {});
+
+// The vertices on the cut: on the mesh's boundary or on a seam of `cut`, by id. The seeds of the
+// distance map that later cuts descend to.
+std::vector<std::uint32_t> cut_vertices(const MeshGraph& graph, const CutGraph& cut);
+
+// Adds a path that descend_to_seeds() found from `source` as a seam of `cut`: its edges cut, its
+// fallback to the exact path counted. A step that is not an edge is a bug of the path's maker (throws
+// std::logic_error).
+void add_descended_seam(const MeshGraph& graph, CutGraph& cut, SeamPath path, SeamReason reason, std::uint32_t source);
 
 // Section 4.4's extra cut: of `vertices` (those of a region of flipped triangles), the one farthest
 // from the cut by the map from the boundary and all seams so far, cut to the cut by PathGeneration;

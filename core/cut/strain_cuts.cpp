@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/cut/seam_path.h"
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {
@@ -11,11 +10,8 @@ namespace flatcut {
 std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const double> strain,
                             const std::vector<bool>& cut_piece, CutGraph& cut, const StrainCutOptions& options) {
   const std::size_t n = graph.vertex_count();
-  std::vector<bool> on_cut(n, false);
-  for (std::uint32_t v = 0; v < n; ++v) on_cut[v] = graph.boundary_vertex[v];
-  for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
-    if (cut.seam_edge[e]) on_cut[graph.edges[e][0]] = on_cut[graph.edges[e][1]] = true;
-  }
+  DistanceMap to_cut(graph, options.map);
+  to_cut.reset(cut_vertices(graph, cut));
   // Per vertex, the largest strain of its faces in the pieces to cut, and the piece (a vertex off the
   // cut has all its faces in one piece).
   std::vector<double> vertex_strain(n, 0.0);
@@ -31,19 +27,12 @@ std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, st
       vertex_piece[v] = piece;
     }
   }
-  std::vector<std::uint32_t> seeds;
-  for (std::uint32_t v = 0; v < n; ++v) {
-    if (on_cut[v]) seeds.push_back(v);
-  }
-  DistanceMap to_cut(graph, options.map);
-  to_cut.reset(seeds);
   std::vector<std::uint32_t> sources;
   for (std::uint32_t v = 0; v < n; ++v) {
-    if (!on_cut[v] && vertex_piece[v] != UINT32_MAX && vertex_strain[v] > options.bound) sources.push_back(v);
+    if (!to_cut.is_seed(v) && vertex_piece[v] != UINT32_MAX && vertex_strain[v] > options.bound) sources.push_back(v);
   }
-  const std::vector<double> from_cut = to_cut.values();
   std::sort(sources.begin(), sources.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return from_cut[a] != from_cut[b] ? from_cut[a] > from_cut[b] : a < b;
+    return to_cut[a] != to_cut[b] ? to_cut[a] > to_cut[b] : a < b;
   });
   DistanceMap to_round_cuts(graph, DistanceMapMethod::exact);  // this round's cuts only
   to_round_cuts.reset({});
@@ -53,13 +42,9 @@ std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, st
     if (to_cut.is_seed(source)) continue;  // an earlier cut of the round passed through it
     if (to_round_cuts[source] < options.spacing * std::sqrt(piece_area[vertex_piece[source]])) continue;
     SeamPath path = descend_to_seeds(graph, to_cut, source);
-    cut.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
-    for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) {
-      cut.seam_edge[graph.edge_between(path.vertices[i], path.vertices[i + 1])] = true;
-    }
     to_cut.add_seeds(path.vertices);
     to_round_cuts.add_seeds(path.vertices);
-    cut.seams.push_back({std::move(path.vertices), SeamReason::strain, source, 0.0});
+    add_descended_seam(graph, cut, std::move(path), SeamReason::strain, source);
     ++added;
   }
   return added;
