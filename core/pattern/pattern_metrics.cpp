@@ -19,8 +19,9 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
   return ((c_side > 0 && d_side < 0) || (c_side < 0 && d_side > 0)) && ((a_side > 0 && b_side < 0) || (a_side < 0 && b_side > 0));
 }
 
-// Pairs of outline edges of the same piece that cross; the candidates from a grid of cells the size of
-// the mean outline edge.
+}  // namespace
+
+// The candidates from a grid of cells the size of the mean outline edge.
 std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Vec2> uv) {
   struct Edge {
     std::uint32_t a, b, piece;
@@ -47,8 +48,6 @@ std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Ve
   });
   return crossings;
 }
-
-}  // namespace
 
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                                std::span<const Vec3> positions, std::span<const Vec2> uv, bool with_overlap_share) {

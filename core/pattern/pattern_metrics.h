@@ -53,6 +53,9 @@ struct PatternMetrics {
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                                std::span<const Vec3> positions, std::span<const Vec2> uv, bool with_overlap_share = true);
 
+// The metric outline_crossings alone: the pairs of outline edges of one piece that cross in `uv`.
+std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Vec2> uv);
+
 // The metric overlap_share of `uv`, given its other metrics: 0 without a search where no triangle is
 // flipped and no outline crosses itself, since then as many of a piece's triangles lie over a point
 // as its outline winds around it (each counts once, positive, in the degree of the map), which for an

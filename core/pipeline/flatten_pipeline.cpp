@@ -196,7 +196,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
     const std::size_t seams_before = result.cut.cut.seams.size();
     std::size_t split = 0;
     if (result.overlap_cuts < static_cast<std::size_t>(options.max_overlap_cuts) &&
-        measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv, false).outline_crossings > 0) {
+        count_outline_crossings(opened, result.flattening.uv) > 0) {
       split = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
                                static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts,
                                smallest_strain_piece(graph, options));
