@@ -11,6 +11,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "server/http/cpprest_listener.h"
+#include "tests/support/loopback_socket.h"
 
 namespace {
 
@@ -54,18 +56,11 @@ int listening_port() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const int port = listening_port();
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+  const int fd = flatcut::testing::connect_to_loopback(port, std::chrono::milliseconds(300));
+  if (fd < 0) {
     std::perror("fuzz_http_framing: connect to the listener");
     std::abort();
   }
-  timeval timeout{0, 300'000};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
   ::send(fd, data, size, MSG_NOSIGNAL);
   ::shutdown(fd, SHUT_WR);
   std::string answer;

@@ -18,25 +18,16 @@
 #include <thread>
 #include <vector>
 
+#include "loopback_socket.h"
+
 namespace flatcut::testing {
 
 // Sends `bytes` as they are and returns everything the server answers before it closes or `wait`
 // passes; shutdown_after_send half-closes the connection (a client that went away).
 inline std::string raw_exchange(int port, const std::string& bytes, bool shutdown_after_send = false,
                                 std::chrono::milliseconds wait = std::chrono::milliseconds(3000)) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-    ::close(fd);
-    throw std::runtime_error("cannot connect");
-  }
-  timeval timeout{static_cast<time_t>(wait.count() / 1000), static_cast<suseconds_t>((wait.count() % 1000) * 1000)};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  // A server that stops reading a large body must not leave the test blocked in send() for good.
-  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
+  const int fd = connect_to_loopback(port, wait);
+  if (fd < 0) throw std::runtime_error("cannot connect");
   ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
   if (shutdown_after_send) ::shutdown(fd, SHUT_WR);
   std::string answer;
