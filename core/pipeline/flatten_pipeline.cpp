@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <utility>
 
 #include "core/cut/overlap_split.h"
@@ -166,7 +167,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
   result.flattening = map_pieces_rigidly(result.cut.opened, result.positions, options.rigid_iterations, options.rigid_tolerance);
   face_rounds.assign(graph.face_count(), 1);
   result.strain_rounds = 1;
-  double over_before = INFINITY;  // 3D area over the bound after the previous round
+  double over_before = std::numeric_limits<double>::infinity();  // 3D area over the bound after the previous round
   for (;;) {
     control.checkpoint("flatten", 0.05 + 0.8 * result.strain_rounds / std::max(1, options.max_strain_rounds));
     const OpenedMesh& opened = result.cut.opened;
@@ -220,7 +221,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
     cut_options.map = options.cut.cut.map;
     const std::size_t added = add_strain_cuts(graph, opened, strain, to_cut, result.cut.cut, cut_options);
     if (added + split == 0) return {false, "no vertex off the cut is over the bound: the strain lies along the cut"};
-    if (split > 0) over_before = INFINITY;
+    if (split > 0) over_before = std::numeric_limits<double>::infinity();
     result.strain_cuts += added;
     for (std::size_t k = seams_before + split; k < result.cut.cut.seams.size(); ++k) piece_cut[piece_of_seam(k)] = true;
     OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
