@@ -356,15 +356,12 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   StrainStop strain_stop;
   if (options.strategy == CutStrategy::strain) {
     strain_stop = cut_for_strain(graph, options, control, result, face_rounds);
-    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
     result.flatten_timings.rounds = lap(since);
-    // The final relaxation by the springs (eq. 4), by steps that turn no triangle over where none is;
-    // pieces with flips are relaxed freely only when no fallback removes their flips after.
     control.checkpoint("flatten", 0.9);
     relax_for_the_bound(options, result);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
   }
-  for (; options.strategy != CutStrategy::strain;) {
+  while (options.strategy != CutStrategy::strain) {
     // Flip-cut rounds take most of the time; each is counted as a share of the cuts still allowed.
     control.checkpoint("flatten", 0.05 + 0.85 * static_cast<double>(result.flip_cuts) / std::max(1, options.max_flip_cuts));
     const OpenedMesh& opened = result.cut.opened;
