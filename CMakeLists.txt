@@ -16,7 +16,7 @@ option(FLATCUT_SANITIZE "Build everything with AddressSanitizer and UndefinedBeh
 option(FLATCUT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(FLATCUT_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FLATCUT_TESTS "Build the GoogleTest suites" ON)
-option(FLATCUT_SERVICE "Build the HTTP service flatcutd (needs cpprestsdk, Protobuf, OpenSSL, zlib)" ON)
+option(FLATCUT_SERVICE "Build the HTTP service flatcutd (needs Boost.Beast, Protobuf, OpenSSL, zlib; its tests cpprestsdk)" ON)
 
 add_library(flatcut_warnings INTERFACE)
 target_compile_options(flatcut_warnings INTERFACE

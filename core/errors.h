@@ -55,6 +55,10 @@ enum class ErrorCode : std::uint8_t {
   headers_too_large,
   truncated_body,  // the connection ended inside the body
   invalid_target,  // the path or query is not valid percent-encoding
+  target_too_long,
+  malformed_request,     // not HTTP/1.1: a bad request line, header or chunk, conflicting lengths
+  request_timeout,       // the headers or the body did not arrive in time
+  too_many_connections,  // every connection slot holds a request in progress
   // Resources and the service's state.
   unauthorized,
   not_found,  // no resource at the path

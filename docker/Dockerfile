@@ -13,7 +13,7 @@ FROM debian:12-slim AS runtime
 # The shared libraries of flatcutd and flatcut (the test checks this list against ldd), curl for the
 # health check.
 RUN apt-get update \
- && apt-get install -y --no-install-recommends libcpprest2.10 libopenmesh1 libprotobuf32 libssl3 libbrotli1 zlib1g \
+ && apt-get install -y --no-install-recommends libopenmesh1 libprotobuf32 libssl3 zlib1g \
       libcholmod3 libamd2 libcamd2 libccolamd2 libcolamd2 libsuitesparseconfig5 libmetis5 libopenblas0-pthread \
       libgfortran5 libgomp1 libquadmath0 curl \
  && rm -rf /var/lib/apt/lists/*

@@ -1,7 +1,7 @@
 # flatcut behind nginx:  cd docker && docker-compose up --build    (or `docker compose`, the plugin)
 # then http://localhost:8080
-# flatcutd is reached only through the proxy, which supplies what cpprestsdk lacks on Linux: body size
-# limit, header and body timeouts against slow clients, connection caps. Configuration is by
+# flatcutd is reached only through the proxy, which buffers uploads and caps connections per client in
+# front of flatcutd's own limits (docs/api.md): body size, header and body timeouts, connections. Configuration is by
 # FLATCUT_* variables (README, flatcutd --help); the proxy's client_max_body_size must match
 # FLATCUT_MAX_BODY_MB.
 services:

@@ -9,7 +9,7 @@ runs=${1:-10000000}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz  # every target, http_framing included, which run.sh leaves out
+cmake --build --preset fuzz
 bash tests/fuzz/run.sh 1 >/dev/null  # replays the regressions
 for target in ${FLATCUT_FUZZ_TARGETS:-obj off ply stl mesh_format job_request base64 job_store http_framing}; do
   case "$target" in obj | off | ply | stl) program="build-fuzz/bin/fuzz_${target}_reader" ;; *) program="build-fuzz/bin/fuzz_$target" ;; esac

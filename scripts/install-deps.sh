@@ -9,7 +9,8 @@ packages=(
   libopenmesh-dev           # halfedge topology of the cleaned mesh
   libeigen3-dev             # sparse solvers for flattening
   libsuitesparse-dev libopenblas-dev  # CHOLMOD's supernodal Cholesky on BLAS, for the large pieces
-  libcpprest-dev libssl-dev # the HTTP service
+  libboost-dev libssl-dev   # the HTTP service (Boost.Beast)
+  libcpprest-dev            # the HTTP client of the service's C++ tests
   zlib1g-dev                # CRC-32 of the job store's entries
   nlohmann-json3-dev        # JSON documents at the edges (CLI, server)
   libprotobuf-dev protobuf-compiler

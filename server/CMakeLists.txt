@@ -1,6 +1,6 @@
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Protobuf REQUIRED)
-find_package(cpprestsdk REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Beast and Asio, header-only: the HTTP layer
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC-32 of the job store's entries
@@ -30,7 +30,7 @@ add_library(flatcut_service
   api/result_files.cpp
   api/strict_json.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
-  http/cpprest_listener.cpp
+  http/beast_listener.cpp
   http/http_message.cpp
   jobs/file_job_store.cpp
   jobs/job.cpp
@@ -38,13 +38,7 @@ add_library(flatcut_service
   jobs/json_log.cpp)
 target_link_libraries(flatcut_service
   PUBLIC flatcut_core flatcut_document flatcut_protobuf_codec nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto ZLIB::ZLIB flatcut_warnings)
-
-# cpprestsdk's stream classes are instantiated both in its library (no RTTI merged with ours) and in
-# this file, so UBSan's vptr check reports every call on them as a type mismatch; it is off here only.
-if(FLATCUT_SANITIZE OR FLATCUT_FUZZ)
-  set_source_files_properties(http/cpprest_listener.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
-endif()
+  PRIVATE Boost::headers OpenSSL::Crypto ZLIB::ZLIB flatcut_warnings)
 
 add_executable(flatcutd daemon/main.cpp)
 target_link_libraries(flatcutd PRIVATE flatcut_service flatcut_warnings)

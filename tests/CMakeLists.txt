@@ -91,8 +91,13 @@ find_package(OpenSSL REQUIRED)
 flatcut_test(service flatcutd_test LIBRARIES flatcut_service cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(flatcutd_test PRIVATE FLATCUT_DAEMON="$<TARGET_FILE:flatcutd>")
 add_dependencies(flatcutd_test flatcutd)
+flatcut_test(service http_limits_test)
+target_compile_definitions(http_limits_test PRIVATE FLATCUT_DAEMON="$<TARGET_FILE:flatcutd>")
+add_dependencies(http_limits_test flatcutd)
 if(FLATCUT_SANITIZE)
-  target_compile_options(flatcutd_test PRIVATE -fno-sanitize=vptr)  # cpprestsdk, as in server/CMakeLists.txt
+  # cpprestsdk's stream classes are instantiated both in its library (no RTTI merged with ours) and in
+  # this test, so UBSan's vptr check reports every call on them as a type mismatch.
+  target_compile_options(flatcutd_test PRIVATE -fno-sanitize=vptr)
 endif()
 
 # The clients and the curl scripts against a real flatcutd on loopback, and the deployment files.

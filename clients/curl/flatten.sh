@@ -12,6 +12,6 @@ case "$format" in
   json) accept=application/json ;; svg) accept=image/svg+xml ;; obj) accept=model/obj ;; dxf) accept=image/vnd.dxf ;;
   *) echo "flatten.sh: format is json, svg, obj or dxf, not $format" >&2; exit 2 ;;
 esac
-curl -sS --fail-with-body "${auth[@]}" -H 'Expect:' -H "Content-Type: application/octet-stream" -H "Accept: $accept" \
+curl -sS --fail-with-body "${auth[@]}" -H "Content-Type: application/octet-stream" -H "Accept: $accept" \
   --data-binary @"$mesh" -o "$out" "$url/v1/flatten?format=${mesh##*.}&${FLATCUT_QUERY:-}"
 echo "$out" >&2

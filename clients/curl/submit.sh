@@ -21,8 +21,7 @@ call() {
   printf '%s' "$answer"
 }
 
-# -H 'Expect:': curl would wait a second for a "100 Continue" that the service never sends.
-job=$(call -H 'Expect:' -H "Content-Type: $type" \
+job=$(call -H "Content-Type: $type" \
   -H "Idempotency-Key: $(cat /proc/sys/kernel/random/uuid 2>/dev/null || date +%s%N)" \
   --data-binary @"$mesh" "$url/v1/jobs?${FLATCUT_QUERY:-}")
 id=$(printf '%s' "$job" | sed -n 's/.*"id":"\([^"]*\)".*/\1/p')

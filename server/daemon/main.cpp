@@ -2,6 +2,7 @@
 // --help lists them all.
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
 
 #include <charconv>
 #include <cstdlib>
@@ -13,7 +14,7 @@
 #include "core/platform/heap_policy.h"
 #include "server/api/api.h"
 #include "server/api/problem.h"
-#include "server/http/cpprest_listener.h"
+#include "server/http/beast_listener.h"
 #include "server/jobs/file_job_store.h"
 
 namespace {
@@ -32,6 +33,10 @@ const Setting settings[] = {
     {"--port", "FLATCUT_PORT", "8080", "TCP port (0: one the system picks, given in the log's listening line)"},
     {"--workers", "FLATCUT_WORKERS", "0", "worker threads running jobs (0: one per core)"},
     {"--http-threads", "FLATCUT_HTTP_THREADS", "0", "threads answering requests (0: two per core, plus one per --workers)"},
+    {"--max-connections", "FLATCUT_MAX_CONNECTIONS", "1000", "open connections at most (the open-file limit lowers it); at the cap the longest idle one is closed"},
+    {"--header-timeout-s", "FLATCUT_HEADER_TIMEOUT_S", "10", "a request's line and headers must arrive within this (an idle keep-alive connection is closed after it)"},
+    {"--body-timeout-s", "FLATCUT_BODY_TIMEOUT_S", "30", "longest pause inside a request body, and the slack of --min-body-rate"},
+    {"--min-body-rate", "FLATCUT_MIN_BODY_RATE", "1024", "bytes a second a body must average after its first --body-timeout-s (408 below)"},
     {"--queue-max", "FLATCUT_QUEUE_MAX", "1000", "queued jobs at most; more are refused with 429"},
     {"--max-body-mb", "FLATCUT_MAX_BODY_MB", "64", "largest request body, in MiB (413 above)"},
     {"--max-faces", "FLATCUT_MAX_FACES", "2000000", "most faces in a mesh (413 above)"},
@@ -114,6 +119,21 @@ std::vector<std::string> comma_list(const std::string& text) {
   return items;
 }
 
+// Raises the open-file limit to its hard limit and returns how many connections fit under it, leaving
+// room for the job store's files, the log and the workers.
+std::uint64_t connections_the_file_limit_allows() {
+  constexpr rlim_t kept_for_the_rest = 64;
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) != 0) return 1'000'000;
+  if (files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &files);
+    ::getrlimit(RLIMIT_NOFILE, &files);
+  }
+  if (files.rlim_cur == RLIM_INFINITY) return 1'000'000;
+  return files.rlim_cur > 2 * kept_for_the_rest ? files.rlim_cur - kept_for_the_rest : files.rlim_cur / 2;
+}
+
 int serve(const Config& config) {
   // Signals go to the main thread only, which waits for them below.
   sigset_t signals;
@@ -143,8 +163,15 @@ int serve(const Config& config) {
   // Synchronous flattens (POST /v1/flatten) run on these threads, so each slot gets one of its own.
   const auto http_threads = number(config, "--http-threads", 0, 1024);
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  http::CpprestListener::use_threads(http_threads > 0 ? http_threads : 2 * cores + static_cast<std::size_t>(api_options.sync_slots));
+  const std::size_t listener_threads = http_threads > 0 ? http_threads : 2 * cores + static_cast<std::size_t>(api_options.sync_slots);
   const auto port = number(config, "--port", 0, 65535);
+  http::ListenerLimits listener_limits;
+  listener_limits.max_body_bytes = limits.max_bytes;
+  listener_limits.header_timeout = std::chrono::seconds(number(config, "--header-timeout-s", 1, 3600));
+  listener_limits.body_timeout = std::chrono::seconds(number(config, "--body-timeout-s", 1, 3600));
+  listener_limits.min_body_bytes_per_second = number(config, "--min-body-rate", 1, 1ull << 40);
+  listener_limits.max_connections = std::min<std::uint64_t>(number(config, "--max-connections", 1, 1'000'000),
+                                                            connections_the_file_limit_allows());
 
   jobs::JsonLog log(std::cerr);
   jobs::FileJobStore store(config["--data-dir"]);
@@ -158,15 +185,12 @@ int serve(const Config& config) {
   jobs::JobService service(store, runner, service_options, log);
   service.start();
   api::Api api(service, api_options, log);
-  const std::string address = "http://" + config["--addr"] + ":" + std::to_string(port);
-  http::ListenerLimits listener_limits;
-  listener_limits.max_body_bytes = limits.max_bytes;
-  http::CpprestListener listener(address, listener_limits, [&api](const http::HttpRequest& request) { return api.handle(request); },
-                                 [](ErrorCode code, const std::string& detail) {
-                                   return api::problem_response(code, detail);
-                                 });
-  log.write({{"event", "listening"}, {"address", address}, {"port", listener.port()}, {"workers", service_options.workers},
-             {"data_dir", config["--data-dir"]}});
+  http::BeastListener listener(
+      config["--addr"], static_cast<int>(port), listener_threads, listener_limits,
+      [&api](const http::HttpRequest& request) { return api.handle(request); },
+      [](ErrorCode code, const std::string& detail) { return api::problem_response(code, detail); });
+  log.write({{"event", "listening"}, {"address", config["--addr"]}, {"port", listener.port()}, {"workers", service_options.workers},
+             {"max_connections", listener_limits.max_connections}, {"data_dir", config["--data-dir"]}});
 
   int received = 0;
   sigwait(&signals, &received);

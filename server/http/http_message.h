@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace flatcut::http {
@@ -34,5 +35,12 @@ struct HttpResponse {
 };
 
 std::string lower_case(std::string text);
+
+// Strict percent-decoding (RFC 3986): every '%' is followed by two hex digits, or nullopt. '+' stays '+'.
+std::optional<std::string> percent_decode(std::string_view text);
+
+// Splits an origin-form request target ("/v1/jobs?limit=5&state=queued") into `request`'s decoded path
+// and query; a query item without '=' has an empty value. False if either is not valid percent-encoding.
+bool read_target(std::string_view target, HttpRequest& request);
 
 }  // namespace flatcut::http

@@ -24,5 +24,4 @@ if(FLATCUT_SERVICE)
   flatcut_fuzzer(fuzz_job_store fuzz_job_store.cpp flatcut_service ZLIB::ZLIB)
   # The HTTP adapter's framing, over loopback sockets to a listener in the fuzzer's process.
   flatcut_fuzzer(fuzz_http_framing fuzz_http_framing.cpp flatcut_service)
-  target_compile_options(fuzz_http_framing PRIVATE -fno-sanitize=vptr)  # cpprestsdk, as in server/CMakeLists.txt
 endif()

@@ -1,11 +1,12 @@
-// libFuzzer entry point for the HTTP framing of flatcutd's adapter (server/http/cpprest_listener): the
+// libFuzzer entry point for the HTTP framing of flatcutd's adapter (server/http/beast_listener): the
 // input goes as raw bytes down a loopback connection to one listener, started once with small limits
 // and a handler that answers 200. Whatever arrives, the listener must not crash (ASan and UBSan watch
-// it in this process), and what it answers must begin with an HTTP/1.1 status line.
-//
-// An exchange that has not ended 300 ms after the client sent everything and half-closed is a hang.
-// cpprestsdk still hangs on some framings (two Content-Length headers, issue 21), so hangs fail the
-// run only with FLATCUT_FUZZ_HANGS_FAIL=1, for whoever makes the HTTP layer enforce its own framing.
+// it in this process), what it answers must begin with an HTTP/1.1 status line, and the exchange must
+// end within 1.5 s of the client's half-close (the listener answers or closes; it never waits on a
+// client that has said it sends nothing more; its own deadlines are 2 s and more). Exchanges take a
+// millisecond or two; the margin is for the kernel: tens of thousands of loopback connections a minute
+// leave their ports in TIME_WAIT, and about one exchange in 25,000 then waits a TCP retransmission
+// (300 ms) (measured 2026-12-18 with a latency histogram in this harness).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -18,7 +19,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "server/http/cpprest_listener.h"
+#include "server/http/beast_listener.h"
 #include "tests/support/loopback_socket.h"
 
 namespace {
@@ -32,9 +33,8 @@ flatcut::http::ListenerLimits small_limits() {
 }
 
 int listening_port() {
-  static const bool threads_sized = (flatcut::http::CpprestListener::use_threads(4), true);
-  static flatcut::http::CpprestListener listener(
-      "http://127.0.0.1:0", small_limits(),
+  static flatcut::http::BeastListener listener(
+      "127.0.0.1", 0, 4, small_limits(),
       [](const flatcut::http::HttpRequest& request) {
         flatcut::http::HttpResponse response;
         response.status = 200;
@@ -48,7 +48,6 @@ int listening_port() {
         response.body = detail;
         return response;
       });
-  (void)threads_sized;
   return listener.port();
 }
 
@@ -56,7 +55,7 @@ int listening_port() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const int port = listening_port();
-  const int fd = flatcut::testing::connect_to_loopback(port, std::chrono::milliseconds(300));
+  const int fd = flatcut::testing::connect_to_loopback(port, std::chrono::milliseconds(1500));
   if (fd < 0) {
     std::perror("fuzz_http_framing: connect to the listener");
     std::abort();
@@ -69,12 +68,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
     if (n == 0) break;  // closed: the exchange ended
     if (n < 0) {
-      static const bool hangs_fail = std::getenv("FLATCUT_FUZZ_HANGS_FAIL") != nullptr;
-      if (hangs_fail) {
-        std::fprintf(stderr, "fuzz_http_framing: no end 300 ms after the half-close\n");
-        std::abort();
-      }
-      break;
+      std::fprintf(stderr, "fuzz_http_framing: no end 1.5 s after the half-close\n");
+      std::abort();
     }
     answer.append(buffer, static_cast<std::size_t>(n));
   }

@@ -18,9 +18,7 @@ for arg in "$@"; do
 done
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
-# http_framing runs in scripts/fuzz-long.sh, not here: in CI (2026-12-18, under the suite's load) it
-# aborted once on an input that did not abort again alone; its harness now says which check failed.
-targets=(obj off ply stl mesh_format job_request base64 job_store)
+targets=(obj off ply stl mesh_format job_request base64 job_store http_framing)
 binary() { case "$1" in obj | off | ply | stl) echo "fuzz_$1_reader" ;; *) echo "fuzz_$1" ;; esac; }
 binaries=()
 for target in "${targets[@]}"; do binaries+=("$(binary "$target")"); done

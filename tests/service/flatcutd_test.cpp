@@ -230,7 +230,7 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
   const Reply put = call(server, "PUT", "/v1/jobs", "x", "text/plain");
   EXPECT_EQ(put.status, 405);
   EXPECT_EQ(put.headers.at("allow"), "GET, POST");
-  // Percent-encoding cpprestsdk cannot decode: 400 with a problem, not a bare 500.
+  // Percent-encoding that does not decode: 400 with a problem, not a bare 500.
   const std::string bad_query = testing::raw_exchange(server.port(), "GET /v1/jobs?limit=%zz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(status_of_raw(bad_query), 400) << bad_query;
   EXPECT_NE(bad_query.find("invalid-target"), std::string::npos) << bad_query;
@@ -244,13 +244,12 @@ TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
   r = call(server, "POST", "/v1/jobs", patch_json(), "application/json", {{"Idempotency-Key", std::string(300, 'k')}});
   EXPECT_EQ(r.status, 400);
 
-  // Over the socket: no Content-Length (chunked), a declared body over the limit, a truncated body.
-  const std::string chunked = testing::raw_exchange(server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n"
-                                                                   "Transfer-Encoding: chunked\r\n\r\n5\r\nv 0 0\r\n0\r\n\r\n");
-  EXPECT_EQ(status_of_raw(chunked), 411) << chunked;
-  // cpprestsdk answers only once the declared body is in; the server drops it as it comes.
+  // Over the socket: a body without a length, a declared body over the limit (answered before it is
+  // sent), a truncated body. tests/service/http_limits_test has the rest of the HTTP layer's limits.
+  const std::string unframed = testing::raw_exchange(server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n\r\n");
+  EXPECT_EQ(status_of_raw(unframed), 411) << unframed;
   const std::string large = testing::raw_exchange(server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n"
-                                                                 "Content-Length: 5000000\r\n\r\n" + std::string(5000000, '#'));
+                                                                 "Content-Length: 5000000\r\n\r\n");
   EXPECT_EQ(status_of_raw(large), 413) << large;
   EXPECT_NE(large.find("1048576"), std::string::npos) << large;  // the limit is stated
   const std::string truncated = testing::raw_exchange(
