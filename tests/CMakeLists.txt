@@ -104,7 +104,8 @@ endif()
 # Node for the JS client.
 find_program(FLATCUT_NODE NAMES node nodejs REQUIRED)
 find_program(FLATCUT_NGINX NAMES nginx PATHS /usr/sbin /usr/bin REQUIRED)
-set(with_server ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/with_server.py $<TARGET_FILE:flatcutd> --workers 1 --)
+# The clients list jobs: keyless, that needs --list-jobs.
+set(with_server ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/with_server.py $<TARGET_FILE:flatcutd> --workers 1 --list-jobs 1 --)
 add_test(NAME python_client COMMAND ${with_server} ${FLATCUT_PYTHON3} -m unittest -v test_flatcut_client
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/clients/python)
 add_test(NAME js_client COMMAND ${with_server} ${FLATCUT_NODE} --test ${PROJECT_SOURCE_DIR}/clients/js/)

@@ -202,7 +202,7 @@ HttpResponse Api::route(const HttpRequest& request) {
     return response;
   }
   if (path.rfind("/v1/", 0) != 0) throw ApiError(ErrorCode::not_found, "no resource at " + path);
-  authorise(request);
+  const std::string owner = authorise(request);
   if (path == "/v1/openapi.json") {
     only({"GET"});
     HttpResponse response;
@@ -212,7 +212,7 @@ HttpResponse Api::route(const HttpRequest& request) {
   }
   if (path == "/v1/jobs") {
     only({"GET", "POST"});
-    return method == "POST" ? submit(request) : list(request);
+    return method == "POST" ? submit(request, owner) : list(request, owner);
   }
   if (path == "/v1/flatten") {
     only({"POST"});
@@ -224,18 +224,18 @@ HttpResponse Api::route(const HttpRequest& request) {
     const std::string id = rest.substr(0, slash);
     if (slash == std::string::npos) {
       only({"GET", "DELETE"});
-      return method == "GET" ? job_status(id) : cancel(id);
+      return method == "GET" ? job_status(id, owner) : cancel(id, owner);
     }
     if (rest.substr(slash) == "/result") {
       only({"GET"});
-      return job_result(id, request);
+      return job_result(id, request, owner);
     }
   }
   throw ApiError(ErrorCode::not_found, "no resource at " + path);
 }
 
-void Api::authorise(const HttpRequest& request) const {
-  if (options_.api_keys.empty()) return;
+std::string Api::authorise(const HttpRequest& request) const {
+  if (options_.api_keys.empty()) return {};
   const auto header = request.header("authorization");
   // The scheme's name is case-insensitive (RFC 9110, 11.1): "bearer KEY" is as good as "Bearer KEY".
   const std::string prefix = "bearer ";
@@ -246,6 +246,7 @@ void Api::authorise(const HttpRequest& request) const {
   bool known = false;
   for (const std::string& candidate : options_.api_keys) known |= equal_in_constant_time(key, candidate);
   if (!known) throw ApiError(ErrorCode::unauthorized, "the API key is not one of this service's");
+  return sha256_hex(key).substr(0, 32);  // the store keeps who owns a job, not the key
 }
 
 void Api::add_cors(const HttpRequest& request, HttpResponse& response) const {
@@ -272,7 +273,7 @@ jobs::JobInput Api::job_input(const HttpRequest& request) const {
   return {media_type(*type), request.query, request.body};
 }
 
-HttpResponse Api::submit(const HttpRequest& request) {
+HttpResponse Api::submit(const HttpRequest& request, const std::string& owner) {
   if (service_.draining()) throw ApiError(ErrorCode::shutting_down, "the service is shutting down; submit again later");
   std::string key;
   if (const auto header = request.header("idempotency-key")) {
@@ -289,7 +290,7 @@ HttpResponse Api::submit(const HttpRequest& request) {
   const std::string digest = sha256_hex(input.content_type + "\n" + query + "\n" + input.body);
   jobs::JobService::Submission submission;
   try {
-    submission = service_.submit(input, key, digest);
+    submission = service_.submit(input, owner, key, digest);
   } catch (const jobs::SubmitRefused& refused) {
     switch (refused.why()) {
       case jobs::Refusal::queue_full: {
@@ -352,36 +353,41 @@ void Api::unknown_job(const std::string& id) const {
   throw ApiError(ErrorCode::job_not_found, "no job " + id);
 }
 
-HttpResponse Api::job_status(const std::string& id) {
-  const auto record = service_.find(id);
-  if (!record) unknown_job(id);
-  HttpResponse response = json_response(200, status_json(*record));
-  if (!is_final(record->state)) response.headers["retry-after"] = "1";
+JobRecord Api::owned_job(const std::string& id, const std::string& owner) const {
+  auto record = service_.find(id);
+  if (!record || record->owner != owner) unknown_job(id);  // another key's job is no job of this one's
+  return *record;
+}
+
+HttpResponse Api::job_status(const std::string& id, const std::string& owner) {
+  const JobRecord record = owned_job(id, owner);
+  HttpResponse response = json_response(200, status_json(record));
+  if (!is_final(record.state)) response.headers["retry-after"] = "1";
   return response;
 }
 
-HttpResponse Api::job_result(const std::string& id, const HttpRequest& request) {
+HttpResponse Api::job_result(const std::string& id, const HttpRequest& request, const std::string& owner) {
   const std::string kind = wanted_kind(request, true);
-  const auto record = service_.find(id);
-  if (!record) unknown_job(id);
-  if (!is_final(record->state)) {
-    HttpResponse response = problem_response(ErrorCode::job_not_finished, "job " + id + " is " + to_string(record->state) + "; poll /v1/jobs/" + id,
-                                             {{"state", to_string(record->state)}});
+  const JobRecord record = owned_job(id, owner);
+  if (!is_final(record.state)) {
+    HttpResponse response = problem_response(ErrorCode::job_not_finished, "job " + id + " is " + to_string(record.state) + "; poll /v1/jobs/" + id,
+                                             {{"state", to_string(record.state)}});
     response.headers["retry-after"] = "1";
     return response;
   }
-  if (record->state != JobState::succeeded) {
-    nlohmann::json extra = {{"state", to_string(record->state)}};
-    if (record->error) extra["job_error"] = {{"code", to_string(record->error->code)}, {"detail", record->error->detail}};
-    return problem_response(record->state == JobState::failed ? ErrorCode::job_failed : ErrorCode::job_cancelled,
-                            "job " + id + " is " + to_string(record->state) + (record->error ? ": " + record->error->detail : std::string()), extra);
+  if (record.state != JobState::succeeded) {
+    nlohmann::json extra = {{"state", to_string(record.state)}};
+    if (record.error) extra["job_error"] = {{"code", to_string(record.error->code)}, {"detail", record.error->detail}};
+    return problem_response(record.state == JobState::failed ? ErrorCode::job_failed : ErrorCode::job_cancelled,
+                            "job " + id + " is " + to_string(record.state) + (record.error ? ": " + record.error->detail : std::string()), extra);
   }
   auto bytes = service_.result(id, kind);
   if (!bytes) unknown_job(id);  // expired between the two lookups
   return file_response(kind, std::move(*bytes));
 }
 
-HttpResponse Api::cancel(const std::string& id) {
+HttpResponse Api::cancel(const std::string& id, const std::string& owner) {
+  owned_job(id, owner);
   const auto record = service_.cancel(id);
   if (!record) unknown_job(id);
   if (record->state == JobState::succeeded || record->state == JobState::failed) {
@@ -391,7 +397,11 @@ HttpResponse Api::cancel(const std::string& id) {
   return json_response(record->state == JobState::running ? 202 : 200, status_json(*record));
 }
 
-HttpResponse Api::list(const HttpRequest& request) {
+HttpResponse Api::list(const HttpRequest& request, const std::string& owner) {
+  if (options_.api_keys.empty() && !options_.list_jobs) {
+    throw ApiError(ErrorCode::not_found, "listing jobs is off without API keys, so that a job's id is the only way to it; "
+                                         "start flatcutd with FLATCUT_LIST_JOBS=1 to turn it on");
+  }
   std::optional<JobState> state;
   std::size_t limit = 100;
   std::string after;
@@ -411,7 +421,7 @@ HttpResponse Api::list(const HttpRequest& request) {
       throw ApiError(ErrorCode::unknown_parameter, "unknown parameter '" + name + "'; use state, limit, after", {{"parameter", name}});
     }
   }
-  const std::vector<JobRecord> page = service_.list(state, limit + 1, after);
+  const std::vector<JobRecord> page = service_.list(owner, state, limit + 1, after);
   nlohmann::json jobs = nlohmann::json::array();
   for (std::size_t i = 0; i < std::min(limit, page.size()); ++i) jobs.push_back(status_json(page[i]));
   const nlohmann::json next = page.size() > limit ? nlohmann::json(page[limit - 1].id) : nlohmann::json(nullptr);

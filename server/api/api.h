@@ -19,7 +19,8 @@ namespace flatcut::api {
 
 struct ApiOptions {
   ReadLimits limits;                       // body bytes, vertices, faces of an upload
-  std::vector<std::string> api_keys;       // empty: no key needed
+  std::vector<std::string> api_keys;       // empty: no key needed; else each job belongs to the key that made it
+  bool list_jobs = false;                  // GET /v1/jobs without API keys (with keys, each lists its own)
   std::vector<std::string> cors_origins;   // origins allowed to call from a browser; "*" for any
   std::chrono::seconds sync_timeout{30};   // POST /v1/flatten gives up after this
   int sync_slots = 2;                      // POST /v1/flatten requests running at once
@@ -41,14 +42,19 @@ class Api {
 
  private:
   http::HttpResponse route(const http::HttpRequest& request);
-  http::HttpResponse submit(const http::HttpRequest& request);
+  http::HttpResponse submit(const http::HttpRequest& request, const std::string& owner);
   http::HttpResponse flatten_now(const http::HttpRequest& request);
-  http::HttpResponse job_status(const std::string& id);
-  http::HttpResponse job_result(const std::string& id, const http::HttpRequest& request);
-  http::HttpResponse cancel(const std::string& id);
-  http::HttpResponse list(const http::HttpRequest& request);
+  http::HttpResponse job_status(const std::string& id, const std::string& owner);
+  http::HttpResponse job_result(const std::string& id, const http::HttpRequest& request, const std::string& owner);
+  http::HttpResponse cancel(const std::string& id, const std::string& owner);
+  http::HttpResponse list(const http::HttpRequest& request, const std::string& owner);
+  // The job if `owner` made it; else 404 (or 410 for an id older than the result lifetime), as for
+  // an id that never existed.
+  jobs::JobRecord owned_job(const std::string& id, const std::string& owner) const;
   jobs::JobInput job_input(const http::HttpRequest& request) const;
-  void authorise(const http::HttpRequest& request) const;
+  // Checks the API key when the service has keys, and returns the caller's owner name: a digest of
+  // the key, or empty without keys.
+  std::string authorise(const http::HttpRequest& request) const;
   void add_cors(const http::HttpRequest& request, http::HttpResponse& response) const;
   [[noreturn]] void unknown_job(const std::string& id) const;
 

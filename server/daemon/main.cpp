@@ -45,6 +45,7 @@ const Setting settings[] = {
     {"--max-attempts", "FLATCUT_MAX_ATTEMPTS", "3", "a job the service stopped during this many times fails instead of running again"},
     {"--data-dir", "FLATCUT_DATA_DIR", "flatcut-data", "folder holding jobs and results (created if missing)"},
     {"--api-keys", "FLATCUT_API_KEYS", "", "comma-separated keys; when set, /v1/ needs Authorization: Bearer KEY"},
+    {"--list-jobs", "FLATCUT_LIST_JOBS", "0", "1: GET /v1/jobs lists the jobs when there are no API keys (with keys, each key lists its own)"},
     {"--cors-origins", "FLATCUT_CORS_ORIGINS", "", "comma-separated origins browsers may call from, or *"},
     {"--sync-timeout-s", "FLATCUT_SYNC_TIMEOUT_S", "30", "time limit of POST /v1/flatten"},
     {"--shutdown-grace-s", "FLATCUT_SHUTDOWN_GRACE_S", "30", "on SIGTERM/SIGINT, how long running jobs may finish"},
@@ -157,6 +158,7 @@ int serve(const Config& config) {
   api_options.limits = limits;
   api_options.api_keys = comma_list(config["--api-keys"]);
   api_options.cors_origins = comma_list(config["--cors-origins"]);
+  api_options.list_jobs = number(config, "--list-jobs", 0, 1) == 1;
   api_options.sync_timeout = std::chrono::seconds(number(config, "--sync-timeout-s", 1, 3600));
   api_options.sync_slots = service_options.workers;
   const auto grace = std::chrono::seconds(number(config, "--shutdown-grace-s", 0, 3600));

@@ -139,6 +139,7 @@ nlohmann::json record_json(const JobRecord& r) {
                         {"created_at_ms", r.created_at_ms},
                         {"started_at_ms", r.started_at_ms},
                         {"finished_at_ms", r.finished_at_ms},
+                        {"owner", r.owner},
                         {"idempotency_key", r.idempotency_key},
                         {"body_digest", r.body_digest},
                         {"attempts", r.attempts}};
@@ -155,6 +156,7 @@ JobRecord record_from(const nlohmann::json& in) {
   r.created_at_ms = in.at("created_at_ms").get<std::int64_t>();
   r.started_at_ms = in.at("started_at_ms").get<std::int64_t>();
   r.finished_at_ms = in.at("finished_at_ms").get<std::int64_t>();
+  r.owner = in.value("owner", std::string());  // stores written before owners had none
   r.idempotency_key = in.at("idempotency_key").get<std::string>();
   r.body_digest = in.at("body_digest").get<std::string>();
   r.attempts = in.at("attempts").get<int>();

@@ -42,7 +42,8 @@ struct JobRecord {
   std::int64_t started_at_ms = 0;    // 0: not yet
   std::int64_t finished_at_ms = 0;   // 0: not yet
   std::optional<JobError> error;     // failed jobs
-  std::string idempotency_key;       // empty: none given
+  std::string owner;                 // who made it: a digest of its API key; empty without keys
+  std::string idempotency_key;       // empty: none given; each owner has keys of its own
   std::string body_digest;           // of the request, to tell a retry from another request
   int attempts = 0;                  // times started; above 1 after a restart re-ran it
 };

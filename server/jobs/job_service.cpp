@@ -1,26 +1,37 @@
 #include "server/jobs/job_service.h"
 
 #include <pthread.h>
+#include <sys/random.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <exception>
-#include <random>
+#include <stdexcept>
 
 #include "core/platform/heap_policy.h"
 #include "server/jobs/hex.h"
 
 namespace flatcut::jobs {
 
-// Ids are 12 hex digits of the creation time in milliseconds, '-', 16 random hex digits: they sort by
-// age and cannot be guessed.
+namespace {
+
+// Idempotency keys are each owner's own: two API keys may use the same one for different jobs.
+std::string idempotency_slot(const std::string& owner, const std::string& key) { return owner + '\n' + key; }
+
+}  // namespace
+
+// Ids are 12 hex digits of the creation time in milliseconds, '-', 16 hex digits from the kernel's
+// random source: they sort by age, and one id says nothing of the next (a seeded generator would).
 std::string JobService::new_id(std::int64_t created_at_ms) {
-  static thread_local std::mt19937_64 random{std::random_device{}()};
+  std::uint64_t random = 0;
+  if (::getrandom(&random, sizeof random, 0) != static_cast<ssize_t>(sizeof random)) {
+    throw std::runtime_error("the kernel gave no random bytes for a job id");
+  }
   std::string id;
   append_hex(id, static_cast<std::uint64_t>(created_at_ms), 12);
   id += '-';
-  append_hex(id, random(), 16);
+  append_hex(id, random, 16);
   return id;
 }
 
@@ -71,7 +82,7 @@ void JobService::start() {
         log_.write({{"event", "job"}, {"id", record.id}, {"state", "queued"}, {"stage", "requeued"}});
       }
       if (record.state == JobState::queued) queue_.push_back(record.id);
-      if (!record.idempotency_key.empty()) by_key_[record.idempotency_key] = record.id;
+      if (!record.idempotency_key.empty()) by_key_[idempotency_slot(record.owner, record.idempotency_key)] = record.id;
       jobs_[record.id] = Entry{record, false};
     }
   }
@@ -80,12 +91,14 @@ void JobService::start() {
   for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { work(); });
 }
 
-JobService::Submission JobService::submit(const JobInput& input, const std::string& idempotency_key, const std::string& body_digest) {
+JobService::Submission JobService::submit(const JobInput& input, const std::string& owner, const std::string& idempotency_key,
+                                          const std::string& body_digest) {
+  const std::string slot = idempotency_slot(owner, idempotency_key);
   std::unique_lock lock(mutex_);
   if (!idempotency_key.empty()) {
     // A retry racing the first request waits for it to be written, then gets its job.
-    settled_.wait(lock, [&] { return !accepting_keys_.count(idempotency_key); });
-    const auto known = by_key_.find(idempotency_key);
+    settled_.wait(lock, [&] { return !accepting_keys_.count(slot); });
+    const auto known = by_key_.find(slot);
     if (known != by_key_.end()) {
       const JobRecord& first = jobs_.at(known->second).record;
       if (first.body_digest != body_digest) {
@@ -101,10 +114,11 @@ JobService::Submission JobService::submit(const JobInput& input, const std::stri
   JobRecord record;
   record.created_at_ms = unix_ms();
   record.id = new_id(record.created_at_ms);
+  record.owner = owner;
   record.idempotency_key = idempotency_key;
   record.body_digest = body_digest;
   ++accepting_;
-  if (!idempotency_key.empty()) accepting_keys_.insert(idempotency_key);
+  if (!idempotency_key.empty()) accepting_keys_.insert(slot);
   lock.unlock();
   // Durable before anyone hears of it, and outside the lock: flushing takes a millisecond or more,
   // and workers and status requests need the lock meanwhile.
@@ -116,10 +130,10 @@ JobService::Submission JobService::submit(const JobInput& input, const std::stri
   }
   lock.lock();
   --accepting_;
-  accepting_keys_.erase(idempotency_key);
+  accepting_keys_.erase(slot);
   if (!failure) {
     jobs_[record.id] = Entry{record, false};
-    if (!idempotency_key.empty()) by_key_[idempotency_key] = record.id;
+    if (!idempotency_key.empty()) by_key_[slot] = record.id;
     queue_.push_back(record.id);
   }
   lock.unlock();
@@ -144,11 +158,13 @@ std::optional<JobRecord> JobService::find(const std::string& id) const {
   return it->second.record;
 }
 
-std::vector<JobRecord> JobService::list(std::optional<JobState> state, std::size_t limit, const std::string& after) const {
+std::vector<JobRecord> JobService::list(const std::string& owner, std::optional<JobState> state, std::size_t limit,
+                                        const std::string& after) const {
   const std::lock_guard lock(mutex_);
   std::vector<JobRecord> page;
   for (auto it = after.empty() ? jobs_.begin() : jobs_.upper_bound(after); it != jobs_.end() && page.size() < limit; ++it) {
-    if (!state || it->second.record.state == *state) page.push_back(it->second.record);
+    const JobRecord& record = it->second.record;
+    if (record.owner == owner && (!state || record.state == *state)) page.push_back(record);
   }
   return page;
 }
@@ -387,7 +403,7 @@ void JobService::expire_results() {
     for (auto it = jobs_.begin(); it != jobs_.end();) {
       const JobRecord& r = it->second.record;
       if (is_final(r.state) && r.finished_at_ms + ttl_ms <= now) {
-        if (!r.idempotency_key.empty()) by_key_.erase(r.idempotency_key);
+        if (!r.idempotency_key.empty()) by_key_.erase(idempotency_slot(r.owner, r.idempotency_key));
         expired.push_back(it->first);
         it = jobs_.erase(it);
       } else {

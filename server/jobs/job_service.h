@@ -74,12 +74,13 @@ class JobService {
     JobRecord record;
     bool existing = false;  // an idempotent retry: the first job, unchanged
   };
-  // body_digest: of the whole request, so that the same Idempotency-Key with another body is refused.
-  Submission submit(const JobInput& input, const std::string& idempotency_key, const std::string& body_digest);
+  // owner: the record's (a digest of the caller's API key, or empty); an Idempotency-Key is the
+  // owner's own. body_digest: of the whole request, so that the same key with another body is refused.
+  Submission submit(const JobInput& input, const std::string& owner, const std::string& idempotency_key, const std::string& body_digest);
 
   std::optional<JobRecord> find(const std::string& id) const;
-  // Jobs created after the job `after` (if given), oldest first, at most `limit`.
-  std::vector<JobRecord> list(std::optional<JobState> state, std::size_t limit, const std::string& after) const;
+  // The owner's jobs created after the job `after` (if given), oldest first, at most `limit`.
+  std::vector<JobRecord> list(const std::string& owner, std::optional<JobState> state, std::size_t limit, const std::string& after) const;
   // Queued: cancelled at once. Running: asked to stop at its next stage. Final: returned as it is.
   std::optional<JobRecord> cancel(const std::string& id);
   std::optional<std::string> result(const std::string& id, const std::string& kind) const;
@@ -121,7 +122,7 @@ class JobService {
   std::condition_variable wake_;
   std::condition_variable idle_;
   std::map<std::string, Entry> jobs_;
-  std::map<std::string, std::string> by_key_;  // idempotency key -> job id
+  std::map<std::string, std::string> by_key_;  // idempotency_slot(owner, key) -> job id
   std::size_t store_damage_ = 0;
   std::size_t accepting_ = 0;                  // submissions being written to the store
   std::set<std::string> accepting_keys_;       // and their idempotency keys

@@ -146,7 +146,7 @@ std::string submit(const ServerProcess& server, const std::string& body, const s
 
 TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
   const TemporaryFolder folder("forms");
-  ServerProcess server(folder);
+  ServerProcess server(folder, {"--list-jobs", "1"});
   // Raw OBJ with query parameters.
   const Reply accepted = call(server, "POST", "/v1/jobs?units=cm", cow, "model/obj");
   ASSERT_EQ(accepted.status, 202) << accepted.body;
@@ -219,7 +219,7 @@ int status_of_raw(const std::string& answer) { return answer.size() > 12 ? std::
 
 TEST(Flatcutd, EveryErrorCodeFromARealBadRequest) {
   const TemporaryFolder folder("errors");
-  ServerProcess server(folder, {"--max-body-mb", "1", "--max-faces", "1000", "--result-ttl-s", "2", "--workers", "1"});
+  ServerProcess server(folder, {"--list-jobs", "1", "--max-body-mb", "1", "--max-faces", "1000", "--result-ttl-s", "2", "--workers", "1"});
   const auto code_of = [](const Reply& reply) { return reply.json().value("code", std::string()); };
   Reply r = call(server, "POST", "/v1/jobs", "{\"mesh\": [", "application/json");
   EXPECT_EQ(r.status, 400);
@@ -311,6 +311,58 @@ TEST(Flatcutd, ApiKeysAndCors) {
   EXPECT_EQ(refused.headers.at("access-control-allow-origin"), "https://cad.example");
 }
 
+// Issue 21: any key could read, cancel and list every key's jobs. A job belongs to the key that made it.
+TEST(Flatcutd, EachApiKeySeesOnlyItsOwnJobs) {
+  const TemporaryFolder folder("owners");
+  const std::map<std::string, std::string> alpha = {{"Authorization", "Bearer alpha"}}, beta = {{"Authorization", "Bearer beta"}};
+  std::string id;
+  {
+    ServerProcess server(folder, {"--api-keys", "alpha,beta"});
+    const Reply made = call(server, "POST", "/v1/jobs", patch_json(), "application/json", alpha);
+    ASSERT_EQ(made.status, 202) << made.body;
+    id = made.json()["id"];
+    for (int i = 0; i < 600 && call(server, "GET", "/v1/jobs/" + id, {}, {}, alpha).json()["state"] != "succeeded"; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, alpha).status, 200);
+  }
+  // After a restart too: the store keeps the owner (a digest of the key, not the key).
+  ServerProcess server(folder, {"--api-keys", "alpha,beta"});
+  for (const auto& store_file : std::filesystem::recursive_directory_iterator(server.data_dir())) {
+    if (store_file.is_regular_file()) EXPECT_EQ(read_file(store_file.path().string()).find("alpha"), std::string::npos) << store_file.path();
+  }
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id, {}, {}, alpha).status, 200);
+  const Reply foreign = call(server, "GET", "/v1/jobs/" + id, {}, {}, beta);
+  EXPECT_EQ(foreign.status, 404);
+  EXPECT_EQ(foreign.json()["code"], "job-not-found");
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, beta).status, 404);
+  EXPECT_EQ(call(server, "DELETE", "/v1/jobs/" + id, {}, {}, beta).status, 404);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, alpha).json()["jobs"].size(), 1u);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs", {}, {}, beta).json()["jobs"].size(), 0u);
+  // The same Idempotency-Key from two keys makes two jobs, and neither learns of the other's.
+  auto with_key = [](std::map<std::string, std::string> headers) {
+    headers["Idempotency-Key"] = "order-17";
+    return headers;
+  };
+  const Reply first = call(server, "POST", "/v1/jobs", patch_json(0.1), "application/json", with_key(alpha));
+  const Reply second = call(server, "POST", "/v1/jobs", patch_json(0.2), "application/json", with_key(beta));
+  ASSERT_EQ(first.status, 202) << first.body;
+  ASSERT_EQ(second.status, 202) << second.body;
+  EXPECT_NE(first.json()["id"], second.json()["id"]);
+  EXPECT_FALSE(second.headers.count("idempotent-replayed"));
+  EXPECT_EQ(call(server, "POST", "/v1/jobs", patch_json(0.1), "application/json", with_key(alpha)).json()["id"], first.json()["id"]);
+}
+
+TEST(Flatcutd, WithoutApiKeysListingJobsIsOffUnlessAskedFor) {
+  const TemporaryFolder folder("listing-off");
+  ServerProcess server(folder);
+  const Reply off = call(server, "GET", "/v1/jobs");
+  EXPECT_EQ(off.status, 404);
+  EXPECT_NE(off.json()["detail"].get<std::string>().find("FLATCUT_LIST_JOBS=1"), std::string::npos) << off.body;
+  const std::string id = submit(server, patch_json());
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id).status, 200);  // the id is the way to a job
+}
+
 TEST(Flatcutd, CorsForAnyOrigin) {
   const TemporaryFolder folder("cors-any");
   ServerProcess server(folder, {"--cors-origins", "*"});
@@ -328,7 +380,7 @@ TEST(Flatcutd, CorsForAnyOrigin) {
 
 TEST(Flatcutd, ListsJobsPageByPage) {
   const TemporaryFolder folder("paging");
-  ServerProcess server(folder, {"--workers", "1"});
+  ServerProcess server(folder, {"--workers", "1", "--list-jobs", "1"});
   std::vector<std::string> ids;
   for (int i = 0; i < 5; ++i) ids.push_back(submit(server, patch_json(0.1 * (i + 1))));
   std::vector<std::string> listed;
@@ -449,7 +501,7 @@ TEST(Flatcutd, ASynchronousFlattenPastItsLimitIs504) {
 
 TEST(Flatcutd, ThreeHundredJobsFromEightThreadsNoneLostOrDuplicated) {
   const TemporaryFolder folder("load");
-  ServerProcess server(folder, {"--workers", "2"});
+  ServerProcess server(folder, {"--workers", "2", "--list-jobs", "1"});
   std::mutex mutex;
   std::vector<std::string> ids;
   std::vector<std::thread> threads;
