@@ -55,6 +55,16 @@ JobService::~JobService() {
 
 void JobService::start() {
   std::vector<JobRecord> records = store_.load_all();
+  // A full disk must not keep the service from starting: a record that cannot be rewritten now keeps
+  // its new state in memory, and the store's older one leads to the same state at the next start.
+  const auto update_if_possible = [this](const JobRecord& record) {
+    try {
+      store_.update(record);
+    } catch (const StoreUnwritable& error) {
+      store_writable_.store(false);
+      log_.write({{"event", "store-error"}, {"id", record.id}, {"detail", error.what()}, {"where", error.where()}});
+    }
+  };
   for (const StoreDamage& damage : store_.damage()) {
     log_.write({{"event", "store-damage"}, {"segment", damage.where}, {"offset", damage.offset}, {"bytes", damage.bytes},
                 {"reason", damage.reason}, {"torn_tail", damage.torn_tail}});
@@ -71,14 +81,14 @@ void JobService::start() {
         record.finished_at_ms = unix_ms();
         record.error = JobError{ErrorCode::internal_error, "the service stopped during each of the job's " + std::to_string(record.attempts) +
                                                                " attempts (a crash or a restart), the most it runs a job"};
-        store_.update(record);
+        update_if_possible(record);
         log_transition(record);
       } else if (record.state == JobState::running) {
         // It was running when the service stopped: run it again (jobs are deterministic).
         record.state = JobState::queued;
         record.stage = "requeued";
         record.progress = 0.0;
-        store_.update(record);
+        update_if_possible(record);
         log_.write({{"event", "job"}, {"id", record.id}, {"state", "queued"}, {"stage", "requeued"}});
       }
       if (record.state == JobState::queued) queue_.push_back(record.id);
@@ -308,6 +318,8 @@ void JobService::wait_for_storage(const std::string& id, const StoreUnwritable& 
   record.state = JobState::queued;
   record.stage = "waiting-for-storage";
   record.progress = 0.0;
+  // Not an attempt the service stopped during: it must not bring the job nearer max_attempts.
+  if (record.attempts > 0) --record.attempts;
   queue_.push_back(id);
 }
 

@@ -615,12 +615,13 @@ TEST(Flatcutd, AFullDiskRefusesNewJobsAndFinishesTheAcceptedOnesOnceSpaceReturns
   wait_until_held(server, ids[0]);
 
   const std::filesystem::path filler = data / "filler";
-  {
+  const auto fill_up = [&filler] {
     std::ofstream fill(filler, std::ios::binary);
     const std::string block(64 * 1024, 'x');
     while (fill.write(block.data(), static_cast<std::streamsize>(block.size())) && fill.flush()) {
     }
-  }
+  };
+  fill_up();
   const Reply refused = call(server, "POST", "/v1/jobs", patch_json(0.9), "application/json");
   EXPECT_EQ(refused.status, 503) << refused.body;
   EXPECT_EQ(refused.json()["code"], "store-unwritable");
@@ -643,10 +644,25 @@ TEST(Flatcutd, AFullDiskRefusesNewJobsAndFinishesTheAcceptedOnesOnceSpaceReturns
   std::filesystem::remove(filler);
   wait_for_status(server, "/readyz", 200);
   for (const std::string& id : ids) {
-    EXPECT_EQ(wait_for(server, id)["state"], "succeeded") << id;
+    const nlohmann::json status = wait_for(server, id);
+    EXPECT_EQ(status["state"], "succeeded") << id;
+    EXPECT_EQ(status["attempts"], 1) << "a run put back for the disk counted as an attempt: " << status;
     EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result?format=svg").status, 200) << id;
   }
   EXPECT_EQ(wait_for(server, submit(server, patch_json(0.9)))["state"], "succeeded");
+
+  // A start on a full disk: the job a kill left running is queued again, and the service starts.
+  std::ofstream(hold_file) << "held\n";
+  const std::string interrupted = submit(server, patch_json(0.7));
+  wait_until_held(server, interrupted);
+  fill_up();
+  server.stop(SIGKILL);
+  server.start();
+  wait_for_status(server, "/readyz", 503);
+  std::filesystem::remove(hold_file);
+  std::filesystem::remove(filler);
+  wait_for_status(server, "/readyz", 200);
+  EXPECT_EQ(wait_for(server, interrupted)["state"], "succeeded");
 }
 
 // SIGTERM and SIGINT alike: /readyz and new submissions 503 at once, the running job finishes within

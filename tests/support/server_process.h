@@ -55,14 +55,18 @@ class ServerProcess {
       : data_dir_(std::move(data_dir)), flags_(std::move(flags)) {
     start();
   }
-  ~ServerProcess() { stop(SIGKILL); }
+  ~ServerProcess() {
+    stop(SIGKILL);
+    std::error_code ignored;
+    std::filesystem::remove(log_path(), ignored);
+  }
 
   // Starts flatcutd with --port 0 and takes the port it reports in its log's "listening" line, so that no
   // other process can take the port between a choice and the bind. Throws, with the log, if the daemon
   // exits or does not answer /healthz within 20 s.
   void start() {
     std::filesystem::create_directories(data_dir_);
-    const std::filesystem::path log = data_dir_ / "flatcutd.log";
+    const std::filesystem::path log = log_path();
     std::error_code missing;
     const auto earlier_runs = std::filesystem::file_size(log, missing);  // a restart appends to the log
     const std::uintmax_t from = missing ? 0 : earlier_runs;
@@ -125,10 +129,12 @@ class ServerProcess {
 
  private:
   std::string log_since(std::uintmax_t offset) const {
-    std::ifstream in(data_dir_ / "flatcutd.log", std::ios::binary);
+    std::ifstream in(log_path(), std::ios::binary);
     in.seekg(static_cast<std::streamoff>(offset));
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
+  // Beside the data folder, not in it: a test that fills the data folder's disk still reads the log.
+  std::filesystem::path log_path() const { return data_dir_.string() + ".log"; }
   // The port of the log's "listening" line (flatcutd's JSON log keeps its keys sorted), 0 before it.
   static int reported_port(const std::string& log) {
     const auto line = log.find("\"event\":\"listening\"");
