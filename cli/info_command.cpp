@@ -63,6 +63,12 @@ void print_text(std::ostream& out, const MeshArguments& arguments, const Polygon
     out << "  " << to_string(r.kind) << ": " << r.detail << '\n';
     print_elements(out, r.elements);
   }
+  if (!intake.report.skipped_statements.empty()) {
+    out << "skipped statements:\n";
+    for (const SkippedStatement& s : intake.report.skipped_statements) {
+      out << "  '" << s.keyword << "' x" << s.count << ", first on line " << s.first_line << '\n';
+    }
+  }
 }
 
 }  // namespace

@@ -47,6 +47,10 @@ nlohmann::json input_summary_json(const IntakeResult& intake) {
   for (const Defect& d : intake.report.defects) defects.push_back(to_json(d));
   nlohmann::json repairs = nlohmann::json::array();
   for (const Repair& r : intake.report.repairs) repairs.push_back(to_json(r));
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const SkippedStatement& s : intake.report.skipped_statements) {
+    skipped.push_back({{"keyword", s.keyword}, {"count", s.count}, {"first_line", s.first_line}});
+  }
   return {{"file_vertices", intake.report.input_vertices},
           {"file_faces", intake.report.input_faces},
           {"vertices", mesh.topology.n_vertices()},
@@ -56,7 +60,8 @@ nlohmann::json input_summary_json(const IntakeResult& intake) {
           {"boundary_loops", loops},
           {"pieces", components},
           {"defects", defects},
-          {"repairs", repairs}};
+          {"repairs", repairs},
+          {"skipped_statements", skipped}};
 }
 
 nlohmann::json error_json(const Error& error) {

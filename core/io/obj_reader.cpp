@@ -9,15 +9,37 @@
 namespace flatcut {
 namespace {
 
-// Statements of the OBJ specification (and ARCSim's `nl`) that carry nothing flatcut uses.
-constexpr std::array<std::string_view, 31> skipped_statements = {
+// Statements of the OBJ specification (and ARCSim's `nl`) that carry nothing flatcut uses. Others
+// (a simulator's `vv`, an exporter's own) are skipped as well, as OBJ readers do: the format is a
+// family. A file with no face whose statements are all unknown to the specification is no OBJ file.
+constexpr std::array<std::string_view, 31> specified_statements = {
     "vt", "vn", "vp", "mtllib", "usemtl", "o", "g", "s", "l", "p", "mg", "nl",
     "cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim", "hole",
     "scrv", "sp", "end", "con", "bevel", "c_interp", "d_interp", "lod", "maplib"};
 
-bool is_skipped(std::string_view keyword) {
-  return std::find(skipped_statements.begin(), skipped_statements.end(), keyword) !=
-         skipped_statements.end();
+bool is_specified(std::string_view keyword) {
+  return std::find(specified_statements.begin(), specified_statements.end(), keyword) != specified_statements.end();
+}
+
+// Distinct keywords kept in the report; the rest of a garbage file counts under the last entry.
+constexpr std::size_t most_skipped_keywords = 32;
+constexpr std::size_t longest_reported_keyword = 32;
+
+void count_skipped(std::vector<SkippedStatement>& skipped, std::string_view keyword, std::uint32_t line) {
+  const std::string name = printable(keyword.substr(0, longest_reported_keyword));
+  for (SkippedStatement& entry : skipped) {
+    if (entry.keyword == name) {
+      ++entry.count;
+      return;
+    }
+  }
+  if (skipped.size() < most_skipped_keywords) {
+    skipped.push_back({name, 1, line});
+  } else if (skipped.size() == most_skipped_keywords) {
+    skipped.push_back({"(other)", 1, line});
+  } else {
+    ++skipped.back().count;
+  }
 }
 
 // The vertex part of a face corner "v", "v/t", "v//n" or "v/t/n", resolved to a 0-based index.
@@ -68,9 +90,16 @@ PolygonSoup read_obj(std::string_view text, const ReadLimits& limits) {
       }
       soup.close_polygon();
       soup.polygon_lines.push_back(static_cast<std::uint32_t>(scanner.line_number()));
-    } else if (!is_skipped(keyword)) {
-      scanner.fail("unknown statement '" + printable(keyword) + "'");
+    } else {
+      count_skipped(soup.skipped_statements, keyword, static_cast<std::uint32_t>(scanner.line_number()));
     }
+  }
+  const bool only_unknown = std::none_of(soup.skipped_statements.begin(), soup.skipped_statements.end(),
+                                         [](const SkippedStatement& s) { return is_specified(s.keyword); });
+  if (soup.polygon_count() == 0 && soup.positions.empty() && !soup.skipped_statements.empty() && only_unknown) {
+    const SkippedStatement& first = soup.skipped_statements.front();
+    throw ParseError(ErrorCode::parse_error, "line " + std::to_string(first.first_line) + ": not an OBJ file: no vertex or face, and no statement "
+                                             "of the OBJ format (the first is '" + first.keyword + "')");
   }
   return soup;
 }

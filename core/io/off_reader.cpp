@@ -127,18 +127,65 @@ PolygonSoup read_ascii_body(TextScanner& scanner, const OffLayout& layout, std::
   return soup;
 }
 
+// Smallest binary face record: a count, three indices and a colour count.
+constexpr std::uint64_t smallest_binary_face_bytes = 20;
+
+struct BinaryCounts {
+  std::int32_t vertices = 0;
+  std::int32_t faces = 0;
+};
+
+BinaryCounts read_counts(std::string_view bytes, std::size_t start, std::endian order) {
+  ByteReader reader(bytes, start, order);
+  BinaryCounts counts;
+  counts.vertices = reader.read<std::int32_t>("the vertex count");
+  counts.faces = reader.read<std::int32_t>("the face count");
+  reader.read<std::int32_t>("the edge count");
+  return counts;
+}
+
+// Whether the counts' smallest records fit in the bytes after them.
+bool counts_fit(BinaryCounts counts, std::uint64_t remaining, std::uint64_t vertex_bytes) {
+  return counts.vertices >= 0 && counts.faces >= 0 &&
+         static_cast<std::uint64_t>(counts.vertices) * vertex_bytes +
+                 static_cast<std::uint64_t>(counts.faces) * smallest_binary_face_bytes <=
+             remaining;
+}
+
+// The format's binary OFF is big-endian, but pmp-library and others write it little-endian without
+// saying so: the byte order whose counts fit the file wins, big-endian when both do.
+std::endian binary_byte_order(std::string_view bytes, std::size_t start, std::uint64_t vertex_bytes) {
+  const std::uint64_t remaining = bytes.size() > start + 12 ? bytes.size() - start - 12 : 0;
+  const BinaryCounts big = read_counts(bytes, start, std::endian::big);
+  if (counts_fit(big, remaining, vertex_bytes)) return std::endian::big;
+  const BinaryCounts little = read_counts(bytes, start, std::endian::little);
+  if (counts_fit(little, remaining, vertex_bytes)) return std::endian::little;
+  const auto reading = [](BinaryCounts counts) {
+    return std::to_string(counts.vertices) + " vertices and " + std::to_string(counts.faces) + " faces";
+  };
+  const std::string other_order = "; read little-endian they are " + reading(little) + ", which do not fit either";
+  if (big.vertices >= 0 && big.faces >= 0) {  // most likely a file cut short
+    const std::uint64_t needed = static_cast<std::uint64_t>(big.vertices) * vertex_bytes +
+                                 static_cast<std::uint64_t>(big.faces) * smallest_binary_face_bytes;
+    throw ParseError(ErrorCode::truncated_file, "the OFF header declares " + reading(big) +
+                                                    " (read big-endian, the format's order), which need at least " +
+                                                    std::to_string(needed) + " bytes, but only " + std::to_string(remaining) +
+                                                    " follow the header" + other_order);
+  }
+  throw ParseError(ErrorCode::parse_error, "the binary OFF header's counts read big-endian (the format's order) as " + reading(big) +
+                                               "; read little-endian they are " + reading(little) + "; in neither order do they fit the " +
+                                               std::to_string(remaining) + " bytes that follow");
+}
+
 PolygonSoup read_binary_body(std::string_view bytes, std::size_t start, const OffLayout& layout,
                              const ReadLimits& limits) {
-  ByteReader reader(bytes, start, std::endian::big);
+  const int floats_per_vertex = 3 + extra_vertex_numbers(layout) + (layout.colour ? 4 : 0);
+  ByteReader reader(bytes, start, binary_byte_order(bytes, start, 4u * static_cast<std::uint64_t>(floats_per_vertex)));
   const auto vertices = reader.read<std::int32_t>("the vertex count");
   const auto faces = reader.read<std::int32_t>("the face count");
   reader.read<std::int32_t>("the edge count");
-  if (vertices < 0 || faces < 0) {
-    throw ParseError(ErrorCode::parse_error, "binary OFF declares a negative vertex or face count");
-  }
-  const int floats_per_vertex = 3 + extra_vertex_numbers(layout) + (layout.colour ? 4 : 0);
   check_declared(static_cast<std::uint64_t>(vertices), static_cast<std::uint64_t>(faces),
-                 reader.remaining(), 4u * static_cast<std::uint64_t>(floats_per_vertex), 20, limits);
+                 reader.remaining(), 4u * static_cast<std::uint64_t>(floats_per_vertex), smallest_binary_face_bytes, limits);
 
   PolygonSoup soup;
   soup.format = MeshFormat::off;

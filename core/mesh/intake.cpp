@@ -66,6 +66,7 @@ std::string join_summary(const std::vector<Defect>& defects) {
 void Intake::run() {
   report_.input_vertices = soup_.vertex_count();
   report_.input_faces = soup_.polygon_count();
+  report_.skipped_statements = soup_.skipped_statements;
   check_indices_and_coordinates();
   triangulate();
   weld_duplicate_positions();

@@ -32,6 +32,7 @@ struct IntakeReport {
   std::uint64_t input_faces = 0;     // polygons as in the file
   std::vector<Defect> defects;       // every defect found, repaired or not
   std::vector<Repair> repairs;       // every change made (empty in strict mode)
+  std::vector<SkippedStatement> skipped_statements;  // the reader's, as in the soup
 };
 
 struct IntakeResult {

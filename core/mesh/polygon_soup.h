@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace flatcut {
@@ -14,6 +15,14 @@ using Vec3 = std::array<double, 3>;
 enum class MeshFormat { obj, off, ply, stl, arrays };
 
 const char* to_string(MeshFormat format);
+
+// Statements of a text format the reader passed over (an OBJ's `vt`, `g`, or a keyword it does not
+// know): one entry per keyword, in the order first seen.
+struct SkippedStatement {
+  std::string keyword;           // printable, at most 32 characters
+  std::uint64_t count = 0;
+  std::uint32_t first_line = 0;  // 1-based
+};
 
 struct PolygonSoup {
   MeshFormat format = MeshFormat::arrays;
@@ -26,6 +35,7 @@ struct PolygonSoup {
   // Text formats only: 1-based source line of each vertex and polygon (empty for binary and arrays).
   std::vector<std::uint32_t> vertex_lines;
   std::vector<std::uint32_t> polygon_lines;
+  std::vector<SkippedStatement> skipped_statements;
 
   std::size_t vertex_count() const { return positions.size(); }
   std::size_t polygon_count() const { return polygon_offsets.size() - 1; }

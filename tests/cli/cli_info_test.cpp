@@ -50,6 +50,19 @@ TEST(CliInfo, JsonOutputParsesAndCarriesTheRepairs) {
   EXPECT_EQ(document["repairs"][0]["count"], 27273);
 }
 
+TEST(CliInfo, ReportsTheStatementsItSkipped) {
+  const auto path = std::filesystem::temp_directory_path() / "flatcut_cli_info_skipped.obj";
+  std::ofstream(path) << "v 0 0 0\nvv 1 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvv 0 0 0\nf 1 2 3\n";
+  const CliRun text = run("info " + path.string());
+  EXPECT_EQ(text.exit_code, 0) << text.out;
+  EXPECT_NE(text.out.find("'vv' x2, first on line 2"), std::string::npos) << text.out;
+  const CliRun json = run("info --json " + path.string() + " 2>/dev/null");
+  ASSERT_EQ(json.exit_code, 0) << json.out;
+  const auto skipped = nlohmann::json::parse(json.out)["skipped_statements"];
+  EXPECT_EQ(skipped, nlohmann::json::parse(R"([{"keyword": "vv", "count": 2, "first_line": 2}, {"keyword": "vt", "count": 1, "first_line": 5}])"));
+  std::filesystem::remove(path);
+}
+
 TEST(CliInfo, ExitsThreeOnBadInputNamingTheLine) {
   const auto path = std::filesystem::temp_directory_path() / "flatcut_cli_info_bad.obj";
   std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n";

@@ -41,6 +41,33 @@ TEST(ObjReader, SkipsAttributesMaterialsAndGroupsAndNeverOpensReferencedFiles) {
   EXPECT_EQ(soup.polygon_count(), 1u);
 }
 
+// Issue 22: a simulator's `vv` lines made the whole file refused at line 2. Statements flatcut does not
+// know are skipped and counted by keyword, with their first line.
+TEST(ObjReader, SkipsAndCountsStatementsOfOtherTools) {
+  const PolygonSoup soup = read_obj(
+      "# written by a cloth simulator\nv 0 0 0\nvv 0.1 0 0\nv 1 0 0\nvv 0 0.2 0\nv 0 1 0\nms 3 1.5\n"
+      "vt 0 0\nl 1 2\np 3\ncurv 0 1 1 2\nvv 0 0 0\nf 1 2 3\n");
+  EXPECT_EQ(soup.vertex_count(), 3u);
+  EXPECT_EQ(soup.polygon_count(), 1u);
+  ASSERT_EQ(soup.skipped_statements.size(), 6u);
+  EXPECT_EQ(soup.skipped_statements[0].keyword, "vv");
+  EXPECT_EQ(soup.skipped_statements[0].count, 3u);
+  EXPECT_EQ(soup.skipped_statements[0].first_line, 3u);
+  EXPECT_EQ(soup.skipped_statements[1].keyword, "ms");
+  EXPECT_EQ(soup.skipped_statements[1].first_line, 7u);
+  EXPECT_EQ(soup.skipped_statements[5].keyword, "curv");
+  // Only malformed v and f lines are errors; a file of nothing but unknown keywords is no OBJ file.
+  expect_error([] { read_obj("vv 0 0 0\nv 1 zero 0\n"); }, "parse-error", "line 2: expected a vertex coordinate");
+  expect_error([] { read_obj("PK\x03\x04 zipped\nbogus 1 2 3\n"); }, "parse-error", "line 1: not an OBJ file");
+  // Garbage with thousands of distinct keywords keeps a bounded report.
+  std::string noisy = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  for (int i = 0; i < 5000; ++i) noisy += "k" + std::to_string(i) + " 1\n";
+  const PolygonSoup bounded = read_obj(noisy);
+  EXPECT_EQ(bounded.skipped_statements.size(), 33u);
+  EXPECT_EQ(bounded.skipped_statements.back().keyword, "(other)");
+  EXPECT_EQ(bounded.skipped_statements.back().count, 5000u - 32u);
+}
+
 TEST(ObjReader, AcceptsCrlfBomAndLineContinuations) {
   const PolygonSoup soup = read_obj("\xEF\xBB\xBFv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 \\\r\n 2 3\r\n");
   EXPECT_EQ(soup.polygon_count(), 1u);
@@ -51,7 +78,6 @@ TEST(ObjReader, RefusesMalformedStatementsWithTheirLine) {
   expect_error([] { read_obj("v 1 2\n"); }, "parse-error", "line 1: expected a vertex coordinate");
   expect_error([] { read_obj("v 0 0 0\nv 1 zero 0\n"); }, "parse-error", "line 2: expected a vertex coordinate, found 'zero'");
   expect_error([] { read_obj("v 0 0 0\nv 1 0 0\nf 1 2\n"); }, "parse-error", "line 3: face with 2 vertices");
-  expect_error([] { read_obj("v 0 0 0\nbogus 1 2 3\n"); }, "parse-error", "line 2: unknown statement 'bogus'");
   expect_error([] { read_obj("v 0 0 0\nf 1 a 3\n"); }, "parse-error", "line 2: expected a vertex index");
   expect_error([] { read_obj("v 1e400 0 0\n"); }, "parse-error", "line 1: a vertex coordinate '1e400' overflows");
   expect_error([] { read_obj("v 0 0 0 1 2 3 4 5\n"); }, "parse-error", "too many numbers");

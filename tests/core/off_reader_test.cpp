@@ -63,8 +63,8 @@ TEST(OffReader, RefusesTruncatedAndMalformedRecords) {
                "ends after 1 of 2 faces");
 }
 
-std::string binary_triangle(float nan_or_x = 1.0f) {
-  BinaryBuilder off(std::endian::big, "OFF BINARY\n");
+std::string binary_triangle(float nan_or_x = 1.0f, std::endian order = std::endian::big) {
+  BinaryBuilder off(order, "OFF BINARY\n");
   off.put<std::int32_t>(3).put<std::int32_t>(1).put<std::int32_t>(0);
   off.put(0.0f).put(0.0f).put(0.0f).put(nan_or_x).put(0.0f).put(0.0f).put(0.0f).put(1.0f).put(0.0f);
   off.put<std::int32_t>(3).put<std::int32_t>(0).put<std::int32_t>(1).put<std::int32_t>(2).put<std::int32_t>(0);
@@ -77,6 +77,29 @@ TEST(OffReader, ReadsBigEndianBinary) {
   EXPECT_EQ(soup.polygon(0)[2], 2);
   EXPECT_TRUE(soup.polygon_lines.empty());
   EXPECT_TRUE(std::isnan(read_off(binary_triangle(NAN)).positions[1][0]));  // the intake names it
+}
+
+// pmp-library and others write OFF BINARY little-endian (issue 22: 4,983 vertices read as 1,997,733,888).
+TEST(OffReader, ReadsLittleEndianBinaryByTheCountsThatFit) {
+  const PolygonSoup soup = read_off(binary_triangle(1.0f, std::endian::little));
+  EXPECT_EQ(soup.positions[1], (Vec3{1, 0, 0}));
+  EXPECT_EQ(soup.polygon(0)[1], 1);
+  // 4,983 vertices and 9,962 faces, little-endian: each count byte-swapped is over a billion.
+  BinaryBuilder bunny(std::endian::little, "OFF BINARY\n");
+  bunny.put<std::int32_t>(4983).put<std::int32_t>(9962).put<std::int32_t>(0);
+  for (int v = 0; v < 4983; ++v) bunny.put(static_cast<float>(v % 83)).put(static_cast<float>(v / 83)).put(0.0f);
+  for (int f = 0; f < 9962; ++f) {
+    const int a = (f / 2) % 4900;
+    bunny.put<std::int32_t>(3).put<std::int32_t>(a).put<std::int32_t>(a + 1).put<std::int32_t>(a + 83).put<std::int32_t>(0);
+  }
+  const PolygonSoup read = read_off(bunny.bytes());
+  EXPECT_EQ(read.positions.size(), 4983u);
+  EXPECT_EQ(read.polygon_count(), 9962u);
+  // Counts that fit in neither order: both readings are named.
+  BinaryBuilder neither(std::endian::big, "OFF BINARY\n");
+  neither.put<std::int32_t>(-5).put<std::int32_t>(7).put<std::int32_t>(0).put<std::int32_t>(0);
+  expect_error([&] { read_off(neither.bytes()); }, "parse-error",
+               "read big-endian (the format's order) as -5 vertices and 7 faces; read little-endian they are");
 }
 
 TEST(OffReader, RefusesTruncatedBinary) {
