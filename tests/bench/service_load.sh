@@ -102,7 +102,7 @@ PY
 
 # Status latency while both workers run: 32 cow jobs (0.4-0.5 s each, so that they outlast wrk's 4 s
 # on two workers), one job's status polled.
-for _ in $(seq 32); do curl -s -o /dev/null -H 'Expect:' -H 'Content-Type: model/obj' --data-binary @tests/data/cow.obj "$url/v1/jobs"; done
+for _ in $(seq 32); do curl -s -o /dev/null -H 'Content-Type: model/obj' --data-binary @tests/data/cow.obj "$url/v1/jobs"; done
 id=$(curl -s -H 'Content-Type: application/json' --data-binary @"$body" "$url/v1/jobs" | job_id)
 sleep 0.3
 echo "busy workers during the status run: $(metric flatcut_workers_busy)"

@@ -27,7 +27,7 @@ if clients/curl/flatten.sh "$work/patch.obj" "$work/x" png 2>/dev/null; then ech
 
 # cancel.sh: a job queued behind a running one, held running (with_server.py's hold file) so that the
 # second cannot start before it is cancelled.
-submit() { curl -sS --fail-with-body -H 'Expect:' -H 'Content-Type: model/obj' --data-binary @tests/data/cow.obj "$FLATCUT_URL/v1/jobs" | sed -n 's/.*"id":"\([^"]*\)".*/\1/p'; }
+submit() { curl -sS --fail-with-body -H 'Content-Type: model/obj' --data-binary @tests/data/cow.obj "$FLATCUT_URL/v1/jobs" | sed -n 's/.*"id":"\([^"]*\)".*/\1/p'; }
 touch "$FLATCUT_TEST_HOLD_FILE"
 first=$(submit)
 second=$(submit)

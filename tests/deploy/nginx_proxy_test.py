@@ -71,7 +71,7 @@ class NginxProxyTest(unittest.TestCase):
         os.chmod(cls.folder, 0o777)  # nginx's workers run as nobody when the test runs as root
         data = os.path.join(cls.folder, "data")
         os.mkdir(data)
-        cls.daemon, cls.direct_url = start_daemon(DAEMON, ["--workers", "1"], data)
+        cls.daemon, cls.direct_url = start_daemon(DAEMON, ["--workers", "1", "--list-jobs", "1"], data)
         cls.proxy_port = free_port()
         conf = os.path.join(cls.folder, "nginx.conf")
         with open(conf, "w") as f:
