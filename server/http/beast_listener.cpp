@@ -137,6 +137,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   void read_header() {
     const ListenerLimits& limits = state_->limits;
     parser_.emplace();
+    answering_head_ = false;
     parser_->header_limit(static_cast<std::uint32_t>(limits.max_target_bytes + request_line_slack + limits.max_header_bytes +
                                                      4 * limits.max_header_count + 2));
     parser_->body_limit(limits.max_body_bytes);
@@ -165,6 +166,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     if (error) return refuse(ErrorCode::malformed_request, "the request is not valid HTTP/1.1 (" + error.message() + ")");
 
     const auto& request = parser_->get();
+    answering_head_ = request.method() == bhttp::verb::head;
     if (request.target().size() > limits.max_target_bytes) return refuse_long_target();
     std::size_t header_count = 0;
     std::size_t header_bytes = 0;
@@ -282,6 +284,11 @@ class Connection : public std::enable_shared_from_this<Connection> {
     }
     response->keep_alive(keep_alive);
     response->prepare_payload();
+    if (answering_head_) {  // the headers a GET would get, without the body (RFC 9110 9.3.2)
+      const std::uint64_t length = response->body().size();
+      response->body().clear();
+      response->content_length(length);
+    }
     arm_deadline(Clock::now() + time_at_least_rate(response->body().size(), limits));
     bhttp::async_write(stream_, *response, [self = shared_from_this(), response, keep_alive](beast::error_code error, std::size_t) {
       self->on_sent(error, keep_alive);
@@ -336,6 +343,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   Clock::time_point linger_deadline_;
   std::size_t lingered_ = 0;
   bool counted_in_flight_ = false;
+  bool answering_head_ = false;
   std::atomic<Clock::rep> waiting_since_{0};
   std::atomic<bool> evicted_{false};
   std::shared_ptr<ListenerState> state_;
@@ -420,7 +428,7 @@ struct BeastListener::Server {
 
 BeastListener::BeastListener(const std::string& host, int port, std::size_t threads, ListenerLimits limits, Handler handler,
                              RefusalWriter refuse)
-    : server_(std::make_shared<Server>()) {
+    : server_(std::make_unique<Server>()) {
   server_->state->limits = limits;
   server_->state->handler = std::move(handler);
   server_->state->refuse = std::move(refuse);

@@ -68,7 +68,7 @@ class BeastListener {
 
  private:
   struct Server;
-  std::shared_ptr<Server> server_;
+  std::unique_ptr<Server> server_;
 };
 
 }  // namespace flatcut::http

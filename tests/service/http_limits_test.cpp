@@ -107,6 +107,14 @@ TEST(HttpLimits, PipelinedRequestsAreAnsweredInOrder) {
   EXPECT_EQ(statuses_in(answer), (std::vector<int>{200, 404, 404})) << answer;
   EXPECT_NE(answer.find("job-not-found"), std::string::npos);
   EXPECT_LT(answer.find("job-not-found"), answer.find("\"not-found\""));
+  // A HEAD answer has the headers alone, so the answer after it is read where it starts.
+  Client head(server.port());
+  ASSERT_TRUE(head.send("HEAD /healthz HTTP/1.1\r\nHost: x\r\n\r\nGET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+  const std::string both = head.receive_all();
+  const std::size_t second = both.find("HTTP/1.1 200", 1);
+  ASSERT_NE(second, std::string::npos) << both;
+  EXPECT_EQ(both.rfind("\r\n\r\n", second), second - 4) << both;  // nothing between the HEAD's headers and the next answer
+  EXPECT_NE(both.substr(0, second).find("Content-Length: "), std::string::npos) << both;
 }
 
 TEST(HttpLimits, ConflictingOrInvalidLengthsAre400AndCloseTheConnection) {
