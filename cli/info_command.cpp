@@ -63,6 +63,9 @@ void print_text(std::ostream& out, const MeshArguments& arguments, const Polygon
     out << "  " << to_string(r.kind) << ": " << r.detail << '\n';
     print_elements(out, r.elements);
   }
+  if (intake.report.coincident_vertices_kept > 0) {
+    out << "coincident vertices kept apart (weld off): " << intake.report.coincident_vertices_kept << '\n';
+  }
   if (!intake.report.skipped_statements.empty()) {
     out << "skipped statements:\n";
     for (const SkippedStatement& s : intake.report.skipped_statements) {

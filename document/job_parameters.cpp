@@ -12,12 +12,13 @@ using json = nlohmann::json;
 
 constexpr std::array<std::string_view, 4> strategy_choices{"strain", "curvature", "flips", "auto"};
 constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
+constexpr std::array<std::string_view, 2> weld_choices{"exact", "off"};
 
 // Iteration counts and cut budgets: past these a job would run for hours, never better.
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 15> table{{
+const std::array<Parameter, 16> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -27,6 +28,17 @@ const std::array<Parameter, 15> table{{
          [](JobSettings& s, const json& v) {
            s.options.cut.intake.mode = v.get<bool>() ? IntakeMode::strict : IntakeMode::repair;
          }},
+    {.name = "weld",
+     .type = ParameterType::string,
+     .scope = ParameterScope::intake,
+     .help = "exact: vertices stored at bit-identical positions become one (the input's "
+             "duplicate-vertex-position, repaired by merged_vertices); off: every stored vertex stays its own "
+             "and the coincident ones are counted (input.coincident_vertices_kept), for meshes that are "
+             "manifold and consistently oriented as stored. An STL is always welded: its facets share no "
+             "vertex as stored.",
+     .choices = weld_choices,
+     .read = [](const JobSettings& s) -> json { return to_string(s.options.cut.intake.weld); },
+     .write = [](JobSettings& s, const json& v) { s.options.cut.intake.weld = *parse_weld_mode(v.get<std::string>()); }},
     {.name = "epsilon_ratio",
      .type = ParameterType::number,
      .scope = ParameterScope::cut,

@@ -61,7 +61,8 @@ nlohmann::json input_summary_json(const IntakeResult& intake) {
           {"pieces", components},
           {"defects", defects},
           {"repairs", repairs},
-          {"skipped_statements", skipped}};
+          {"skipped_statements", skipped},
+          {"coincident_vertices_kept", intake.report.coincident_vertices_kept}};
 }
 
 nlohmann::json error_json(const Error& error) {

@@ -19,6 +19,7 @@ export interface Params {
   epsilon_ratio?: number;
   epsilon?: number;
   map?: "adaptive" | "basic" | "exact";
+  weld?: "exact" | "off";
   strict?: boolean;
   max_iterations?: number;
   unfold_iterations?: number;

@@ -15,6 +15,14 @@
 #include "core/mesh/vector_math.h"
 
 namespace flatcut {
+
+const char* to_string(WeldMode mode) { return mode == WeldMode::off ? "off" : "exact"; }
+
+std::optional<WeldMode> parse_weld_mode(std::string_view name) {
+  if (name == "exact") return WeldMode::exact;
+  if (name == "off") return WeldMode::off;
+  return std::nullopt;
+}
 namespace intake_steps {
 
 EdgeTable build_edge_table(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
@@ -206,8 +214,10 @@ void Intake::add_quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::ui
 }
 
 // Welds used vertices at bit-identical positions into the lowest-numbered one (an open-addressing hash
-// on the coordinate bits; -0.0 and 0.0 are the same position).
+// on the coordinate bits; -0.0 and 0.0 are the same position). With weld off (not for an STL, whose
+// facets share no vertex as stored) they are only counted.
 void Intake::weld_duplicate_positions() {
+  const bool count_only = options_.weld == WeldMode::off && soup_.format != MeshFormat::stl;
   const std::size_t vertex_count = soup_.vertex_count();
   weld_.resize(vertex_count);
   std::iota(weld_.begin(), weld_.end(), 0u);
@@ -236,6 +246,10 @@ void Intake::weld_duplicate_positions() {
         break;
       }
       if (same(table[slot], v)) {
+        if (count_only) {
+          ++report_.coincident_vertices_kept;
+          break;
+        }
         weld_[v] = table[slot];
         if (merged.vertices.empty()) {
           first_detail = vertex_name(v) + " has the same position as " + vertex_name(table[slot]);

@@ -3,6 +3,8 @@
 // user's numbering; every change is reported.
 #pragma once
 
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "core/errors.h"
@@ -18,8 +20,21 @@ enum class IntakeMode {
   repair,  // fix what can be fixed safely, report each repair; refuse only what cannot be fixed
 };
 
+// Whether vertices stored at the same position become one vertex.
+enum class WeldMode {
+  exact,  // used vertices at bit-identical positions are welded (an STL is read this way whatever is set)
+  off,    // every stored vertex stays a vertex of its own; coincident ones are only counted
+};
+
+const char* to_string(WeldMode mode);
+std::optional<WeldMode> parse_weld_mode(std::string_view name);
+
 struct IntakeOptions {
   IntakeMode mode = IntakeMode::repair;
+  // exact: what every earlier release did. off: for a mesh that is manifold and consistently oriented
+  // as stored, whose coincident vertices welding would damage (a closed surface with a vertex stored
+  // twice gains a 4-face edge; a body mesh loses faces as duplicates).
+  WeldMode weld = WeldMode::exact;
   // A triangle whose doubled area is at most this times the squared bounding-box diagonal counts as zero
   // area: it is rounding noise on collinear corners, not a real (if thin) triangle.
   double zero_area_tolerance = 1e-14;
@@ -33,6 +48,7 @@ struct IntakeReport {
   std::vector<Defect> defects;       // every defect found, repaired or not
   std::vector<Repair> repairs;       // every change made (empty in strict mode)
   std::vector<SkippedStatement> skipped_statements;  // the reader's, as in the soup
+  std::uint64_t coincident_vertices_kept = 0;        // weld off: used vertices left apart at another's position
 };
 
 struct IntakeResult {
