@@ -151,9 +151,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     const ListenerLimits& limits = state_->limits;
     waiting_since_ = 0;
     if (error == bhttp::error::header_limit) return refuse_oversized_header();
-    if (error == bhttp::error::body_limit) {
-      return refuse(ErrorCode::body_too_large, "the body is over the limit of " + std::to_string(limits.max_body_bytes) + " bytes");
-    }
+    if (error == bhttp::error::body_limit) return refuse_oversized_body();
     if (timed_out(error)) {
       if (buffer_.size() == 0) return close();  // an idle keep-alive connection: nothing to answer
       return refuse(ErrorCode::request_timeout, "the request's headers did not arrive within " +
@@ -213,9 +211,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   void on_body(beast::error_code error, std::size_t bytes) {
     const ListenerLimits& limits = state_->limits;
     body_received_ += bytes;
-    if (error == bhttp::error::body_limit) {
-      return refuse(ErrorCode::body_too_large, "the body is over the limit of " + std::to_string(limits.max_body_bytes) + " bytes");
-    }
+    if (error == bhttp::error::body_limit) return refuse_oversized_body();
     if (timed_out(error)) {
       return refuse(ErrorCode::request_timeout, "the body stopped for " + std::to_string(limits.body_timeout.count()) +
                                                     " ms or came slower than " + std::to_string(limits.min_body_bytes_per_second) +
@@ -249,6 +245,10 @@ class Connection : public std::enable_shared_from_this<Connection> {
     const auto connection = answer.headers.find("connection");
     const bool keep_alive = parser_->keep_alive() && (connection == answer.headers.end() || lower_case(connection->second) != "close");
     send(std::move(answer), keep_alive);
+  }
+
+  void refuse_oversized_body() {
+    refuse(ErrorCode::body_too_large, "the body is over the limit of " + std::to_string(state_->limits.max_body_bytes) + " bytes");
   }
 
   void refuse_long_target() {
@@ -472,11 +472,6 @@ void BeastListener::close(std::chrono::milliseconds grace) {
 }
 
 std::size_t BeastListener::in_flight() const { return server_->state->in_flight.load(); }
-
-std::size_t BeastListener::open_connections() const {
-  const std::lock_guard lock(server_->state->open_mutex);
-  return server_->state->open.size();
-}
 
 int BeastListener::port() const { return server_->port; }
 

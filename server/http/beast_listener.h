@@ -63,7 +63,6 @@ class BeastListener {
   void close(std::chrono::milliseconds grace);
   // Requests read and not yet answered.
   std::size_t in_flight() const;
-  std::size_t open_connections() const;
   int port() const;
 
  private:
