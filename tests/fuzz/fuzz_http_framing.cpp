@@ -62,10 +62,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ::send(fd, data, size, MSG_NOSIGNAL);
   ::shutdown(fd, SHUT_WR);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
   std::string answer;
   char buffer[4096];
   for (;;) {
-    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    const long n = flatcut::testing::receive_until(fd, buffer, sizeof buffer, deadline);
     if (n == 0) break;  // closed: the exchange ended
     if (n < 0) {
       std::fprintf(stderr, "fuzz_http_framing: no end 1.5 s after the half-close\n");

@@ -41,11 +41,16 @@ for target in "${targets[@]}"; do
     fi
   fi
   echo "fuzzing $target for ${seconds}s"
-  if ! (cd "$scratch" && "$program" "${options[@]}" -max_total_time="$seconds" -print_final_stats=1 "$scratch/$target" 2>&1 |
-        tail -n 12); then
+  log="$scratch/$target.log"
+  if ! (cd "$scratch" && "$program" "${options[@]}" -max_total_time="$seconds" -print_final_stats=1 "$scratch/$target" \
+        >"$log" 2>&1); then
+    tail -n 12 "$log"
+    echo "what failed (the harness's message and the sanitizer's first lines):"
+    grep -E -m 6 -A 3 '^fuzz_|ERROR|runtime error|timeout' "$log" || true
     for input in "$crashes"*; do echo "kept $input; base64: $(base64 -w0 "$input")"; done
     exit 1
   fi
+  tail -n 12 "$log"
   if $grow; then
     "$program" -merge=1 "${options[@]}" tests/fuzz/corpus/"$target" "$scratch/$target" 2>&1 | tail -n 1
   fi
