@@ -64,7 +64,7 @@ void print_text(std::ostream& out, const MeshArguments& arguments, const Polygon
     print_elements(out, r.elements);
   }
   if (intake.report.coincident_vertices_kept > 0) {
-    out << "coincident vertices kept apart (weld off): " << intake.report.coincident_vertices_kept << '\n';
+    out << "coincident vertices kept apart (not welded): " << intake.report.coincident_vertices_kept << '\n';
   }
   if (!intake.report.skipped_statements.empty()) {
     out << "skipped statements:\n";

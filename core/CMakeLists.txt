@@ -35,6 +35,7 @@ add_library(flatcut_core
   mesh/defect.cpp
   mesh/intake.cpp
   mesh/intake_topology.cpp
+  mesh/intake_weld.cpp
   mesh/mesh_graph.cpp
   mesh/polygon_soup.cpp
   numerics/anderson_acceleration.cpp

@@ -12,13 +12,13 @@ using json = nlohmann::json;
 
 constexpr std::array<std::string_view, 4> strategy_choices{"strain", "curvature", "flips", "auto"};
 constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
-constexpr std::array<std::string_view, 2> weld_choices{"exact", "off"};
+constexpr std::array<std::string_view, 4> weld_choices{"auto", "tolerance", "exact", "off"};
 
 // Iteration counts and cut budgets: past these a job would run for hours, never better.
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 16> table{{
+const std::array<Parameter, 17> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -31,14 +31,24 @@ const std::array<Parameter, 16> table{{
     {.name = "weld",
      .type = ParameterType::string,
      .scope = ParameterScope::intake,
-     .help = "exact: vertices stored at bit-identical positions become one (the input's "
-             "duplicate-vertex-position, repaired by merged_vertices); off: every stored vertex stays its own "
-             "and the coincident ones are counted (input.coincident_vertices_kept), for meshes that are "
-             "manifold and consistently oriented as stored. An STL is always welded: its facets share no "
-             "vertex as stored.",
+     .help = "auto: vertices stored at one position are welded where that joins boundary edges in pairs "
+             "(an unwelded seam, an OBJ exported per panel) and makes no non-manifold edge or vertex, no "
+             "collapsed or duplicate face and no non-orientable piece; the others stay apart "
+             "(input.coincident_vertices_kept). tolerance: as auto, positions within weld_tolerance counting "
+             "as one. exact: every vertex at a bit-identical position welded, whatever it makes. off: none "
+             "welded. An STL is always welded exactly: its facets share no vertex as stored.",
      .choices = weld_choices,
      .read = [](const JobSettings& s) -> json { return to_string(s.options.cut.intake.weld); },
      .write = [](JobSettings& s, const json& v) { s.options.cut.intake.weld = *parse_weld_mode(v.get<std::string>()); }},
+    {.name = "weld_tolerance",
+     .type = ParameterType::number,
+     .scope = ParameterScope::intake,
+     .help = "With weld=tolerance: the largest distance between vertices welded as one, as a share of the "
+             "bounding box's diagonal.",
+     .minimum = 1e-12,
+     .maximum = 0.01,
+     .read = [](const JobSettings& s) -> json { return s.options.cut.intake.weld_tolerance; },
+     .write = [](JobSettings& s, const json& v) { s.options.cut.intake.weld_tolerance = v.get<double>(); }},
     {.name = "epsilon_ratio",
      .type = ParameterType::number,
      .scope = ParameterScope::cut,

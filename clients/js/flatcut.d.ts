@@ -19,7 +19,8 @@ export interface Params {
   epsilon_ratio?: number;
   epsilon?: number;
   map?: "adaptive" | "basic" | "exact";
-  weld?: "exact" | "off";
+  weld?: "auto" | "tolerance" | "exact" | "off";
+  weld_tolerance?: number;
   strict?: boolean;
   max_iterations?: number;
   unfold_iterations?: number;

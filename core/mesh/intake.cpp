@@ -16,11 +16,20 @@
 
 namespace flatcut {
 
-const char* to_string(WeldMode mode) { return mode == WeldMode::off ? "off" : "exact"; }
+const char* to_string(WeldMode mode) {
+  switch (mode) {
+    case WeldMode::automatic: return "auto";
+    case WeldMode::tolerance: return "tolerance";
+    case WeldMode::exact: return "exact";
+    case WeldMode::off: return "off";
+  }
+  return "auto";
+}
 
 std::optional<WeldMode> parse_weld_mode(std::string_view name) {
-  if (name == "exact") return WeldMode::exact;
-  if (name == "off") return WeldMode::off;
+  for (WeldMode mode : {WeldMode::automatic, WeldMode::tolerance, WeldMode::exact, WeldMode::off}) {
+    if (name == to_string(mode)) return mode;
+  }
   return std::nullopt;
 }
 namespace intake_steps {
@@ -211,65 +220,6 @@ void Intake::add_quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::ui
     add_triangle(a, b, c, source);
     add_triangle(a, c, d, source);
   }
-}
-
-// Welds used vertices at bit-identical positions into the lowest-numbered one (an open-addressing hash
-// on the coordinate bits; -0.0 and 0.0 are the same position). With weld off (not for an STL, whose
-// facets share no vertex as stored) they are only counted.
-void Intake::weld_duplicate_positions() {
-  const bool count_only = options_.weld == WeldMode::off && soup_.format != MeshFormat::stl;
-  const std::size_t vertex_count = soup_.vertex_count();
-  weld_.resize(vertex_count);
-  std::iota(weld_.begin(), weld_.end(), 0u);
-  std::size_t capacity = 16;
-  while (capacity < 2 * vertex_count) capacity *= 2;
-  std::vector<std::uint32_t> table(capacity, no_index);
-  auto bits = [&](std::uint32_t v, int axis) {
-    double c = position(v)[static_cast<std::size_t>(axis)];
-    if (c == 0.0) c = 0.0;
-    return std::bit_cast<std::uint64_t>(c);
-  };
-  auto same = [&](std::uint32_t a, std::uint32_t b) {
-    return bits(a, 0) == bits(b, 0) && bits(a, 1) == bits(b, 1) && bits(a, 2) == bits(b, 2);
-  };
-  Elements merged;
-  std::string first_detail;
-  for (std::uint32_t v = 0; v < vertex_count; ++v) {
-    if (!referenced_[v]) continue;
-    std::uint64_t hash = bits(v, 0) * 0x9E3779B97F4A7C15ull;
-    hash = (hash ^ (hash >> 29) ^ bits(v, 1)) * 0xBF58476D1CE4E5B9ull;
-    hash = (hash ^ (hash >> 32) ^ bits(v, 2)) * 0x94D049BB133111EBull;
-    hash ^= hash >> 31;
-    for (std::size_t slot = hash & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
-      if (table[slot] == no_index) {
-        table[slot] = v;
-        break;
-      }
-      if (same(table[slot], v)) {
-        if (count_only) {
-          ++report_.coincident_vertices_kept;
-          break;
-        }
-        weld_[v] = table[slot];
-        if (merged.vertices.empty()) {
-          first_detail = vertex_name(v) + " has the same position as " + vertex_name(table[slot]);
-        }
-        merged.vertices.push_back(v);
-        break;
-      }
-    }
-  }
-  if (merged.vertices.empty()) return;
-  for (Triangle& t : triangles_) {
-    for (std::uint32_t& v : t) v = weld_[v];
-  }
-  const auto count = merged.vertices.size();
-  // STL stores every facet's corners separately: welding is how the format is read, not a defect.
-  if (soup_.format != MeshFormat::stl) {
-    add_defect({DefectKind::duplicate_vertex_position, count, merged, first_detail});
-  }
-  add_repair(RepairKind::merged_vertices, std::move(merged), count,
-             std::to_string(count) + " vertices welded into an earlier vertex at the same position");
 }
 
 void Intake::drop_degenerate_triangles() {

@@ -20,10 +20,16 @@ enum class IntakeMode {
   repair,  // fix what can be fixed safely, report each repair; refuse only what cannot be fixed
 };
 
-// Whether vertices stored at the same position become one vertex.
+// Whether vertices stored at the same position become one vertex (core/mesh/intake_weld.cpp).
 enum class WeldMode {
-  exact,  // used vertices at bit-identical positions are welded (an STL is read this way whatever is set)
-  off,    // every stored vertex stays a vertex of its own; coincident ones are only counted
+  // "auto": coincident vertices on the boundary are welded where that repairs, joining boundary edges
+  // in pairs into interior edges, with no non-manifold edge or vertex, collapsed or duplicate face, or
+  // non-orientable piece made; the rest (vertices inside the surface, welds that would harm) stay apart
+  // and are counted (coincident_vertices_kept). A mesh that is fine as stored is left as stored.
+  automatic,
+  tolerance,  // as auto, with positions within weld_tolerance of each other counting as coincident
+  exact,      // every used vertex at a bit-identical position welded, whatever it makes (an STL is read so)
+  off,        // every stored vertex stays a vertex of its own; coincident ones are only counted
 };
 
 const char* to_string(WeldMode mode);
@@ -31,10 +37,10 @@ std::optional<WeldMode> parse_weld_mode(std::string_view name);
 
 struct IntakeOptions {
   IntakeMode mode = IntakeMode::repair;
-  // exact: what every earlier release did. off: for a mesh that is manifold and consistently oriented
-  // as stored, whose coincident vertices welding would damage (a closed surface with a vertex stored
-  // twice gains a 4-face edge; a body mesh loses faces as duplicates).
-  WeldMode weld = WeldMode::exact;
+  WeldMode weld = WeldMode::automatic;
+  // weld=tolerance: the largest distance between vertices that count as coincident, as a share of the
+  // bounding box's diagonal.
+  double weld_tolerance = 1e-6;
   // A triangle whose doubled area is at most this times the squared bounding-box diagonal counts as zero
   // area: it is rounding noise on collinear corners, not a real (if thin) triangle.
   double zero_area_tolerance = 1e-14;
@@ -48,7 +54,9 @@ struct IntakeReport {
   std::vector<Defect> defects;       // every defect found, repaired or not
   std::vector<Repair> repairs;       // every change made (empty in strict mode)
   std::vector<SkippedStatement> skipped_statements;  // the reader's, as in the soup
-  std::uint64_t coincident_vertices_kept = 0;        // weld off: used vertices left apart at another's position
+  // Used vertices left apart at another's position (weld auto, tolerance or off): per cluster of
+  // coincident vertices, its vertices after welding but one.
+  std::uint64_t coincident_vertices_kept = 0;
 };
 
 struct IntakeResult {

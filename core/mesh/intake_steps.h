@@ -96,9 +96,17 @@ class Intake {
 
   void add_quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d, std::uint32_t source);
 
-  // Welds used vertices at bit-identical positions into the lowest-numbered one (an open-addressing hash
-  // on the coordinate bits; -0.0 and 0.0 are the same position).
+  // Per stored vertex, the lowest-numbered used vertex at its position (itself if none is): bit-identical
+  // positions, or with weld=tolerance positions within weld_tolerance, chained.
+  std::vector<std::uint32_t> coincident_vertices() const;
+
+  // Fills weld_ by options_.weld (exact for an STL) and rewrites triangles_ in the welded numbering;
+  // reports the welds and the coincident vertices kept apart.
   void weld_duplicate_positions();
+
+  // weld=auto and tolerance: welds only the coincident clusters (from coincident_vertices) whose weld
+  // repairs, into weld_. See intake_weld.cpp.
+  void weld_where_it_repairs(const std::vector<std::uint32_t>& first);
 
   void drop_degenerate_triangles();
 

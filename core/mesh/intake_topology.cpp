@@ -84,6 +84,13 @@ void Intake::orient_and_label_components() {
       for (std::uint32_t t : queue) flipped_[t] = !flipped_[t];
     }
   }
+  // A piece that exact welding closed into a Moebius band was orientable as stored: say so.
+  const bool welded = std::any_of(report_.repairs.begin(), report_.repairs.end(),
+                                  [](const Repair& r) { return r.kind == RepairKind::merged_vertices; });
+  if (non_orientable.count > 0 && welded && options_.weld == WeldMode::exact && soup_.format != MeshFormat::stl) {
+    non_orientable.detail += ", once coincident vertices were welded (weld=exact welds every one; weld=auto "
+                             "only where the result stays orientable)";
+  }
   add_defect(std::move(non_orientable));
   refuse_if(false);
   Elements reoriented;

@@ -157,43 +157,6 @@ TEST(Intake, WeldingAnStlIsNotADefectEvenInStrictMode) {
   EXPECT_EQ(build_mesh(read_stl("solid s\n" + facet_a + facet_b + "endsolid s\n")).report.repairs[0].count, 2u);
 }
 
-// Issue 22: two closed surfaces that touch along an edge, each with its own vertices: manifold as
-// stored. Welding makes a 4-face edge (here split back into the two surfaces, but reported as defects,
-// so strict mode refuses a valid mesh); with weld off nothing is changed and strict mode accepts it.
-TEST(Intake, WeldOffKeepsCoincidentVerticesApart) {
-  std::vector<Vec3> vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  std::vector<std::vector<std::int64_t>> faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                                                  {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  // The mirror image across the plane x + y = 1, which holds the edge from (1,0,0) to (0,1,0): its
-  // faces reversed, since a mirror turns them inside out.
-  for (std::size_t v = 0; v < 6; ++v) vertices.push_back({1 - vertices[v][1], 1 - vertices[v][0], vertices[v][2]});
-  for (std::size_t f = 0; f < 8; ++f) faces.push_back({faces[f][2] + 6, faces[f][1] + 6, faces[f][0] + 6});
-  const PolygonSoup soup = soup_from_arrays(vertices, faces);
-
-  const IntakeResult welded = build_mesh(soup);
-  EXPECT_NE(find_defect(welded.report, DefectKind::non_manifold_edge), nullptr);
-  EXPECT_NE(find_repair(welded.report, RepairKind::merged_vertices), nullptr);
-
-  IntakeOptions options;
-  options.weld = WeldMode::off;
-  options.mode = IntakeMode::strict;
-  const IntakeResult apart = build_mesh(soup, options);
-  ASSERT_EQ(apart.mesh.components.size(), 2u);
-  for (const ComponentInfo& c : apart.mesh.components) {
-    EXPECT_EQ(c.boundary_loops, 0u);
-    EXPECT_EQ(c.euler_characteristic, 2);
-  }
-  EXPECT_EQ(apart.mesh.topology.n_faces(), 16u);
-  EXPECT_EQ(apart.report.coincident_vertices_kept, 2u);
-  EXPECT_EQ(find_repair(apart.report, RepairKind::merged_vertices), nullptr);
-  EXPECT_TRUE(apart.report.defects.empty());
-  // An STL is welded whatever weld says: its facets share no vertex as stored.
-  options.mode = IntakeMode::repair;
-  const std::string facet_a = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n";
-  const std::string facet_b = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\n";
-  EXPECT_EQ(build_mesh(read_stl("solid s\n" + facet_a + facet_b + "endsolid s\n"), options).mesh.topology.n_vertices(), 4u);
-}
-
 TEST(Intake, RemovesUnreferencedVerticesKeepingTheUsersNumbering) {
   const std::string obj = "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 2 3 4\nf 2 4 5\n";
   const Defect d = expect_refused(obj, DefectKind::unreferenced_vertex, IntakeMode::strict);

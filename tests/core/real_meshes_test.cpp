@@ -116,11 +116,21 @@ TEST(DefectiveMeshes, VaseSoupIsWeldedIntoAClosedGoblet) {
   EXPECT_EQ(result.mesh.components[0].genus, 0);
 }
 
-TEST(DefectiveMeshes, BeetlesDuplicatePositionsAreReportedAndLeaveItsElevenLoops) {
-  const IntakeResult result = build_mesh(read_mesh_file(data_dir() / "beetle.off"));
-  EXPECT_EQ(find_repair(result.report, RepairKind::merged_vertices)->elements.vertices,
+// The beetle stores vertices 386 and 387 at the positions of 14 and 40, each with a fan of its own
+// that meets the other's at a point only: exact welding made two bowties, split back at once; auto
+// leaves them apart and reports them, and the surface keeps its eleven loops either way.
+TEST(DefectiveMeshes, BeetlesCoincidentVerticesStayApartAndLeaveItsElevenLoops) {
+  const IntakeResult kept = build_mesh(read_mesh_file(data_dir() / "beetle.off"));
+  EXPECT_EQ(kept.report.coincident_vertices_kept, 2u);
+  EXPECT_TRUE(kept.report.repairs.empty());
+  EXPECT_EQ(kept.mesh.components[0].boundary_loops, 11u);
+  IntakeOptions exact;
+  exact.weld = WeldMode::exact;
+  const IntakeResult welded = build_mesh(read_mesh_file(data_dir() / "beetle.off"), exact);
+  ASSERT_NE(find_repair(welded.report, RepairKind::merged_vertices), nullptr);
+  EXPECT_EQ(find_repair(welded.report, RepairKind::merged_vertices)->elements.vertices,
             (std::vector<std::uint32_t>{386, 387}));
-  EXPECT_EQ(result.mesh.components[0].boundary_loops, 11u);
+  EXPECT_EQ(welded.mesh.components[0].boundary_loops, 11u);
 }
 
 }  // namespace

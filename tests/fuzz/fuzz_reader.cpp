@@ -15,6 +15,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         flatcut::FLATCUT_FUZZ_READER(std::string_view(reinterpret_cast<const char*>(data), size), limits);
     flatcut::IntakeOptions options;
     options.limits = limits;
+    // Inputs of odd length take the tolerance weld, wide enough that near vertices cluster in chains.
+    if (size % 2 == 1) {
+      options.weld = flatcut::WeldMode::tolerance;
+      options.weld_tolerance = 1e-3;
+    }
     flatcut::build_mesh(soup, options);
   } catch (const flatcut::Error&) {
     // Refusing bad input is the expected outcome.

@@ -329,7 +329,8 @@ TEST(Flatcutd, EachApiKeySeesOnlyItsOwnJobs) {
   // After a restart too: the store keeps the owner (a digest of the key, not the key).
   ServerProcess server(folder, {"--api-keys", "alpha,beta"});
   for (const auto& store_file : std::filesystem::recursive_directory_iterator(server.data_dir())) {
-    if (store_file.is_regular_file()) EXPECT_EQ(read_file(store_file.path().string()).find("alpha"), std::string::npos) << store_file.path();
+    if (!store_file.is_regular_file()) continue;
+    EXPECT_EQ(read_file(store_file.path().string()).find("alpha"), std::string::npos) << store_file.path();
   }
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id, {}, {}, alpha).status, 200);
   const Reply foreign = call(server, "GET", "/v1/jobs/" + id, {}, {}, beta);

@@ -182,7 +182,7 @@ TEST(HttpLimits, LongTargetsAre414) {
   const TemporaryFolder folder("targets");
   ServerProcess server(folder);
   // Issue 21: a 100 KB path got a 404 echoing the whole id, a 1 MB query a 200.
-  for (const std::string target : {"/v1/jobs/" + std::string(100'000, 'a'), "/v1/jobs?limit=5&x=" + std::string(1'000'000, 'b')}) {
+  for (const std::string& target : {"/v1/jobs/" + std::string(100'000, 'a'), "/v1/jobs?limit=5&x=" + std::string(1'000'000, 'b')}) {
     Client client(server.port());
     client.send("GET " + target + " HTTP/1.1\r\nHost: x\r\n\r\n");
     const std::string answer = client.receive_all();
