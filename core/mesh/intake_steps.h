@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/mesh/intake.h"
+#include "core/mesh/union_find.h"
 
 namespace flatcut::intake_steps {
 
@@ -115,11 +116,20 @@ class Intake {
   // Two triangles on one edge with the same opposite vertex have the same vertex set.
   void drop_duplicate_triangles();
 
+  // Pairs the faces of every edge of three or more faces into sheets (sheet_twin_); see intake_topology.cpp.
   void find_non_manifold_edges();
 
-  // The other halfedge of a two-face edge, or no_index on a boundary or non-manifold edge.
+  // Corners joined across twin() edges: per vertex, each set is one fan of faces.
+  UnionFind corner_fans() const;
+
+  // Unpairs the sheets that would leave a split edge with three faces after all (intake_topology.cpp).
+  void drop_unsound_sheets();
+
+  // The other halfedge of a two-face edge, or of h's sheet on an edge of three or more faces
+  // (find_non_manifold_edges); no_index on a boundary edge or for a face detached there.
   std::uint32_t twin(std::uint32_t h) const {
     const std::uint32_t e = edges_.halfedge_edge[h];
+    if (edges_.face_count(e) > 2) return sheet_twin_[h];
     if (edges_.face_count(e) != 2) return no_index;
     const std::uint32_t first = edges_.halfedges[edges_.offsets[e]];
     return first == h ? edges_.halfedges[edges_.offsets[e] + 1] : first;
@@ -147,6 +157,7 @@ class Intake {
   std::vector<std::uint32_t> triangle_source_;
   Elements dropped_degenerate_;
   EdgeTable edges_;
+  std::vector<std::uint32_t> sheet_twin_;  // per halfedge on an edge of 3+ faces: its sheet's other halfedge
   std::vector<std::uint32_t> triangle_component_;
   std::vector<bool> flipped_;
   std::uint32_t component_count_ = 0;

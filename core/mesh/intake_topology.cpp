@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "core/mesh/component_summary.h"
 #include "core/mesh/union_find.h"
@@ -15,21 +16,227 @@
 
 namespace flatcut::intake_steps {
 
+UnionFind Intake::corner_fans() const {
+  const auto corner_count = static_cast<std::uint32_t>(3 * triangles_.size());
+  UnionFind fans(corner_count);
+  for (std::uint32_t h = 0; h < corner_count; ++h) {
+    const std::uint32_t other = twin(h);
+    if (other == no_index || other < h) continue;
+    // Corner h sits at h's start vertex; the twin's next corner sits at the same vertex (and vice versa),
+    // whichever way the two faces were oriented in the file.
+    const std::uint32_t next_h = 3 * (h / 3) + (h % 3 + 1) % 3;
+    const std::uint32_t next_other = 3 * (other / 3) + (other % 3 + 1) % 3;
+    const bool same_direction = halfedge_from(triangles_, h) == halfedge_from(triangles_, other);
+    fans.unite(h, same_direction ? other : next_other);
+    fans.unite(next_h, same_direction ? next_other : other);
+  }
+  return fans;
+}
+
+// A sheet pairing is only sound if every face detached at the edge ends up, at one end at least, in
+// another fan than the pair: otherwise the split vertices would give that edge three faces again (three
+// pages whose faces meet around both ends by other routes). Such edges lose their pairs; when an edge
+// in conflict has none, the pairs at the split edges around its ends go, until no conflict is left.
+// Two faces that end up sharing both split vertices without a pair become one, if their directions
+// allow; two that run the same way are a conflict too.
+void Intake::drop_unsound_sheets() {
+  std::vector<std::uint32_t> split_edges;
+  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+    if (edges_.face_count(e) > 2) split_edges.push_back(e);
+  }
+  if (split_edges.empty()) return;
+  std::vector<std::vector<std::uint32_t>> split_edges_at(soup_.vertex_count());
+  for (std::uint32_t e : split_edges) {
+    for (std::uint32_t end : edges_.ends[e]) split_edges_at[end].push_back(e);
+  }
+  auto unpair_edge = [&](std::uint32_t e) {
+    bool any = false;
+    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) {
+      std::uint32_t& partner = sheet_twin_[edges_.halfedges[i]];
+      any = any || partner != no_index;
+      partner = no_index;
+    }
+    return any;
+  };
+  struct Side {
+    std::uint32_t from_fan, to_fan, halfedge;
+  };
+  std::vector<Side> sides;
+  // The split edges whose faces would not make sound mesh edges; with `adopt`, two faces left sharing
+  // a mesh edge the right way round become a sheet instead (joined by their fans at both ends, they
+  // must agree in orientation).
+  auto unsound_edges = [&](UnionFind& fans, bool adopt) {
+    std::vector<std::uint32_t> conflicts;
+    for (std::uint32_t e : split_edges) {
+      sides.clear();
+      for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) {
+        const std::uint32_t h = edges_.halfedges[i];
+        std::uint32_t from_fan = fans.find(h), to_fan = fans.find(3 * (h / 3) + (h % 3 + 1) % 3);
+        if (halfedge_from(triangles_, h) != edges_.ends[e][0]) std::swap(from_fan, to_fan);
+        sides.push_back({from_fan, to_fan, h});
+      }
+      std::sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) {
+        return std::tie(a.from_fan, a.to_fan) < std::tie(b.from_fan, b.to_fan);
+      });
+      for (std::size_t i = 0; i < sides.size();) {
+        std::size_t j = i;
+        while (j < sides.size() && sides[j].from_fan == sides[i].from_fan && sides[j].to_fan == sides[i].to_fan) ++j;
+        // One mesh edge: sound if it holds one face, a sheet, or two faces that run over it in
+        // opposite directions (a pair's faces share their fans at both ends, so a group of two with
+        // a face paired holds its pair).
+        if (j - i == 2) {
+          const std::uint32_t a = sides[i].halfedge, b = sides[i + 1].halfedge;
+          if (halfedge_from(triangles_, a) != halfedge_from(triangles_, b)) {
+            if (adopt && sheet_twin_[a] == no_index) {
+              sheet_twin_[a] = b;
+              sheet_twin_[b] = a;
+            }
+            i = j;
+            continue;
+          }
+        }
+        if (j - i > 1) {
+          conflicts.push_back(e);
+          break;
+        }
+        i = j;
+      }
+    }
+    return conflicts;
+  };
+  for (;;) {
+    UnionFind fans = corner_fans();
+    const std::vector<std::uint32_t> conflicts = unsound_edges(fans, false);
+    if (conflicts.empty()) {
+      unsound_edges(fans, true);
+      return;
+    }
+    bool changed = false;
+    for (std::uint32_t e : conflicts) {
+      if (unpair_edge(e)) {
+        changed = true;
+        continue;
+      }
+      for (std::uint32_t end : edges_.ends[e]) {
+        for (std::uint32_t near : split_edges_at[end]) changed = unpair_edge(near) || changed;
+      }
+    }
+    if (!changed) {
+      // Every pair near the conflicts is gone: drop them all rather than leave an unsound one.
+      for (std::uint32_t e : split_edges) changed = unpair_edge(e) || changed;
+      if (!changed) return;
+    }
+  }
+}
+
+// At an edge of three or more faces, the faces are paired into sheets. Two faces may stay joined when
+// they run over the edge in opposite directions (consistently oriented) and open at least a right
+// angle. Which pair is chosen must agree along a junction line (a pocket's two layers meeting the
+// garment along one seam open within a few degrees of each other, so an edge-by-edge choice would
+// flip between them and stitch the layers into each other): each edge first votes for the patches
+// (regions joined by ordinary edges) its flattest pair joins, and then every edge joins the pairs of
+// patches with the most votes, the flattest first, the rest of its faces detached.
 void Intake::find_non_manifold_edges() {
   Defect non_manifold{DefectKind::non_manifold_edge, 0, {}, {}};
+  sheet_twin_.assign(3 * triangles_.size(), no_index);
+  struct Pairing {
+    double flatness;  // 180 degrees less the opening, in radians
+    std::uint32_t first, second;  // halfedges
+    std::uint64_t patches;        // the two faces' patches, as one key
+    std::uint32_t votes = 0;
+  };
+  std::vector<Pairing> pairings;  // per split edge, its candidate pairs: split_start[i] .. split_start[i+1]
+  std::vector<std::uint32_t> split_start{0};
+  struct Page {
+    std::uint32_t halfedge;
+    bool forward;    // runs from the edge's smaller vertex to its larger
+    Vec3 direction;  // from the edge towards the face's far corner, across the edge's axis
+  };
+  std::vector<Page> pages;
+  // Patches: faces joined across two-face edges.
+  UnionFind patches(static_cast<std::uint32_t>(triangles_.size()));
+  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+    if (edges_.face_count(e) == 2) patches.unite(edges_.halfedges[edges_.offsets[e]] / 3, edges_.halfedges[edges_.offsets[e] + 1] / 3);
+  }
+  std::vector<std::uint32_t> split_edges;
   for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
     const std::uint32_t faces = edges_.face_count(e);
     if (faces <= 2) continue;
+    split_edges.push_back(e);
+    const auto [low, high] = edges_.ends[e];
+    const Vec3 axis = minus(position(high), position(low));
+    const double axis_squared = dot(axis, axis);
+    pages.clear();
+    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) {
+      const std::uint32_t h = edges_.halfedges[i];
+      const Vec3 to_far = minus(position(opposite_corner(h)), position(low));
+      const double along = dot(to_far, axis) / axis_squared;
+      pages.push_back({h, halfedge_from(triangles_, h) == low,
+                       minus(to_far, {along * axis[0], along * axis[1], along * axis[2]})});
+    }
+    for (std::uint32_t i = 0; i < pages.size(); ++i) {
+      for (std::uint32_t j = i + 1; j < pages.size(); ++j) {
+        if (pages[i].forward == pages[j].forward) continue;
+        const double lengths = norm(pages[i].direction) * norm(pages[j].direction);
+        if (!(lengths > 0.0)) continue;
+        const double opening = std::acos(std::clamp(dot(pages[i].direction, pages[j].direction) / lengths, -1.0, 1.0));
+        if (opening < M_PI / 2) continue;
+        const std::uint64_t p = patches.find(pages[i].halfedge / 3), q = patches.find(pages[j].halfedge / 3);
+        pairings.push_back({M_PI - opening, pages[i].halfedge, pages[j].halfedge, std::min(p, q) << 32 | std::max(p, q)});
+      }
+    }
+    split_start.push_back(static_cast<std::uint32_t>(pairings.size()));
     if (non_manifold.count++ == 0) {
       non_manifold.detail = edge_name(edges_.ends[e]) + " is shared by " + std::to_string(faces) + " faces";
     }
     non_manifold.elements.edges.push_back(edges_.ends[e]);
   }
+  // Takes an edge's pairs in `order`, each face joined at most once.
+  auto pair_greedily = [&](std::size_t edge, auto order, auto take) {
+    std::sort(pairings.begin() + split_start[edge], pairings.begin() + split_start[edge + 1], order);
+    for (std::uint32_t i = split_start[edge]; i < split_start[edge + 1]; ++i) {
+      const Pairing& pairing = pairings[i];
+      if (sheet_twin_[pairing.first] != no_index || sheet_twin_[pairing.second] != no_index) continue;
+      sheet_twin_[pairing.first] = pairing.second;
+      sheet_twin_[pairing.second] = pairing.first;
+      take(pairing);
+    }
+  };
+  auto flattest = [](const Pairing& a, const Pairing& b) {
+    return std::tie(a.flatness, a.first, a.second) < std::tie(b.flatness, b.first, b.second);
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> votes;  // (patches, votes), sorted
+  for (std::size_t edge = 0; edge < split_edges.size(); ++edge) {
+    pair_greedily(edge, flattest, [&](const Pairing& pairing) { votes.emplace_back(pairing.patches, 1); });
+  }
+  std::sort(votes.begin(), votes.end());
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> tally;
+  for (const auto& [key, one] : votes) {
+    if (tally.empty() || tally.back().first != key) tally.emplace_back(key, 0);
+    tally.back().second += one;
+  }
+  for (Pairing& pairing : pairings) {
+    auto it = std::lower_bound(tally.begin(), tally.end(), std::pair<std::uint64_t, std::uint32_t>{pairing.patches, 0});
+    pairing.votes = it != tally.end() && it->first == pairing.patches ? it->second : 0;
+  }
+  std::fill(sheet_twin_.begin(), sheet_twin_.end(), no_index);
+  for (std::size_t edge = 0; edge < split_edges.size(); ++edge) {
+    pair_greedily(
+        edge,
+        [&](const Pairing& a, const Pairing& b) { return a.votes != b.votes ? a.votes > b.votes : flattest(a, b); },
+        [](const Pairing&) {});
+  }
+  drop_unsound_sheets();
+  std::uint64_t detached_faces = 0;
+  for (std::uint32_t e : split_edges) {
+    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) detached_faces += sheet_twin_[edges_.halfedges[i]] == no_index;
+  }
   const auto count = non_manifold.count;
   Elements split = non_manifold.elements;
   add_defect(std::move(non_manifold));
   add_repair(RepairKind::split_nonmanifold_edges, std::move(split), count,
-             std::to_string(count) + " edges with more than two faces split: their faces no longer join there");
+             std::to_string(count) + " edges with more than two faces split into sheets: the faces that continue "
+             "each other stay joined in pairs, " + std::to_string(detached_faces) + " faces in all detached there");
 }
 
 // Breadth-first over faces joined by two-face edges: labels components and gives every face the
@@ -109,18 +316,7 @@ void Intake::orient_and_label_components() {
 // edges) and drops unused vertices, numbering the mesh vertices in the order of the user's vertices.
 void Intake::split_fans_and_compact() {
   const auto corner_count = static_cast<std::uint32_t>(3 * triangles_.size());
-  UnionFind fans(corner_count);
-  for (std::uint32_t h = 0; h < corner_count; ++h) {
-    const std::uint32_t other = twin(h);
-    if (other == no_index || other < h) continue;
-    // Corner h sits at h's start vertex; the twin's next corner sits at the same vertex (and vice versa),
-    // whichever way the two faces were oriented in the file.
-    const std::uint32_t next_h = 3 * (h / 3) + (h % 3 + 1) % 3;
-    const std::uint32_t next_other = 3 * (other / 3) + (other % 3 + 1) % 3;
-    const bool same_direction = halfedge_from(triangles_, h) == halfedge_from(triangles_, other);
-    fans.unite(h, same_direction ? other : next_other);
-    fans.unite(next_h, same_direction ? next_other : other);
-  }
+  UnionFind fans = corner_fans();
   // Corners grouped by vertex (counting sort).
   const std::size_t vertex_count = soup_.vertex_count();
   std::vector<std::uint32_t> start(vertex_count + 1, 0);
@@ -191,10 +387,17 @@ void Intake::split_fans_and_compact() {
 
 void Intake::build_topology() {
   TriMesh& topology = mesh_.topology;
-  // Exact edge count: every face on a split edge gets an edge of its own there.
+  // Exact edge count: every sheet on a split edge gets an edge of its own there.
   std::size_t edge_count = 0;
   for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
-    edge_count += edges_.face_count(e) <= 2 ? 1 : edges_.face_count(e);
+    if (edges_.face_count(e) <= 2) {
+      ++edge_count;
+      continue;
+    }
+    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) {
+      const std::uint32_t h = edges_.halfedges[i];
+      if (sheet_twin_[h] == no_index || sheet_twin_[h] > h) ++edge_count;
+    }
   }
   topology.reserve(mesh_.source_vertex.size(), edge_count, triangles_.size());
   for (std::uint32_t source : mesh_.source_vertex) {

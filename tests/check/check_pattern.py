@@ -152,6 +152,13 @@ def check_metrics(result, positions, uv, faces, piece):
     return outline
 
 
+def split_edges(result):
+    """The input's non-manifold edges that the intake split into sheets, by input ids: a seam along one
+    shares its ids with the edge of a face detached there."""
+    return {frozenset(e) for r in result["input"]["repairs"] if r["kind"] == "split_nonmanifold_edges"
+            for e in r.get("edges", [])}
+
+
 def check_seams(result, input_positions, source, faces, uv):
     seams = result["seams"]
     input_edges = set()
@@ -172,6 +179,7 @@ def check_seams(result, input_positions, source, faces, uv):
             sides_of[(int(source[a]), int(source[b]))].append(float(np.linalg.norm(uv[a] - uv[b])))
     sides = result["metrics"]["seam_sides"]
     check(len(sides) == len(seams["paths"]), f"{len(sides)} seam_sides for {len(seams['paths'])} seams")
+    split = split_edges(result)
     path_edges = set()
     for n, (path, reported) in enumerate(zip(seams["paths"], sides)):
         left = right = 0.0
@@ -179,6 +187,8 @@ def check_seams(result, input_positions, source, faces, uv):
             path_edges.add(frozenset((a, b)))
             left += sum(sides_of[(a, b)])
             right += sum(sides_of[(b, a)])
+        if any(frozenset(e) in split for e in zip(path["vertices"], path["vertices"][1:])):
+            continue  # a face detached at a split edge has the seam's input ids too: not told apart here
         close(reported["left"], left, f"seam_sides[{n}].left")
         close(reported["right"], right, f"seam_sides[{n}].right")
         close(reported["difference"], abs(left - right), f"seam_sides[{n}].difference")
@@ -242,9 +252,10 @@ def same_cycle(points, expected, tolerance):
     return False
 
 
-def check_outline_file(name, loops_found, loops, uv, seam_lines, seam_outline, tolerance):
+def check_outline_file(name, loops_found, loops, uv, seam_lines, seam_outline, tolerance, seam_outline_maybe=()):
     """loops_found: (piece or None, [[u, v], ...]) per loop read back from a file, in pattern coordinates;
-    seam_lines and seam_outline: the read-back and the expected seam segments, each canonical()."""
+    seam_lines and seam_outline: the read-back and the expected seam segments, each canonical();
+    seam_outline_maybe: outline segments at split edges, which may be seam sides or detached faces."""
     check(len(loops_found) == len(loops), f"{name}: {len(loops_found)} outlines, the pattern has {len(loops)} loops")
     by_size = defaultdict(list)
     for piece, loop in loops:
@@ -257,13 +268,16 @@ def check_outline_file(name, loops_found, loops, uv, seam_lines, seam_outline, t
         if match is not None:
             candidates.pop(match)
     expected = sorted(tuple(float(x) for x in line) for line in seam_outline)
+    maybe = sorted(tuple(float(x) for x in line) for line in seam_outline_maybe)
     found = sorted(seam_lines)
-    check(len(found) == len(expected), f"{name}: {len(found)} seam lines, the pattern has {len(expected)} seam sides")
-    if len(found) == len(expected):
+    check(len(expected) <= len(found) <= len(expected) + len(maybe),
+          f"{name}: {len(found)} seam lines, the pattern has {len(expected)} seam sides"
+          + (f" and {len(maybe)} outline edges at split edges" if maybe else ""))
+    if len(expected) <= len(found) <= len(expected) + len(maybe):
         # Each line against its nearest unmatched seam side, either way round: where coordinates tie
         # to within rounding (a cube's unfolding lines up many ends), sorting pairs them wrongly and
         # canonical() may order a line's ends either way.
-        remaining = np.array(expected).reshape(-1, 4)
+        remaining = np.array(expected + maybe).reshape(-1, 4)
         worst = 0.0
         for line in found:
             forward, backward = np.array(line), np.array(line)[[2, 3, 0, 1]]
@@ -306,7 +320,9 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     piece_of_vertex[faces.ravel()] = np.repeat(piece, 3)
     loops = [(int(piece_of_vertex[loop[0]]), loop) for loop in boundary_loops(outline)]
     seam_edges = {frozenset(e) for e in result["seams"]["edges"]}
-    seam_outline = [(a, b) for a, b in outline if frozenset((int(source[a]), int(source[b]))) in seam_edges]
+    split = split_edges(result)
+    seam_outline = [(a, b) for a, b in outline if frozenset((int(source[a]), int(source[b]))) in seam_edges - split]
+    seam_outline_maybe = [(a, b) for a, b in outline if frozenset((int(source[a]), int(source[b]))) in seam_edges & split]
 
     # SVG: true scale (width and height in the units), y flipped, a margin of 2 % of the larger extent.
     svg = ElementTree.parse(folder / "pattern.svg").getroot()
@@ -332,7 +348,8 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
                  for line in svg.find("svg:g[@id='seams']", ns).findall("svg:line", ns)]
     # Seam lines compared as segments, whichever end a file writes first.
     check_outline_file("pattern.svg", svg_loops, loops, uv, sorted(canonical(s) for s in svg_seams),
-                       [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance)
+                       [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance,
+                       [canonical_edge(uv, a, b) for a, b in seam_outline_maybe])
 
     # DXF, read by ezdxf: closed polylines on OUTLINE at the pattern's own coordinates, LINEs on SEAM.
     document = ezdxf.readfile(folder / "pattern.dxf")
@@ -344,7 +361,8 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     dxf_seams = [canonical((line.dxf.start.x, line.dxf.start.y, line.dxf.end.x, line.dxf.end.y))
                  for line in space.query("LINE[layer=='SEAM']")]
     check_outline_file("pattern.dxf", dxf_loops, loops, uv, sorted(dxf_seams),
-                       [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance)
+                       [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance,
+                       [canonical_edge(uv, a, b) for a, b in seam_outline_maybe])
 
 
 def canonical(line):

@@ -31,14 +31,14 @@ constexpr Measured strain_developer_set[] = {
     {"cow.obj", 0.0558, 1.0562, 35.48},       {"spot.obj", 0.0490, 1.0292, 10.93},   {"fertility.off", 0.0253, 1.0115, 12.04},
     {"camelhead.off", 0.0268, 1.0076, 12.48}, {"snail.obj", 0.0091, 1.0011, 1.06},   {"hemisphere.off", 0.0080, 1.0005, 1.03},
     {"beetle.off", 0.0121, 1.0022, 11.79},    {"nefertiti.off", 0.0102, 1.0004, 1.17}, {"tshirt.obj", 0.0053, 1.0001, 1.39},
-    {"teapot.obj", 0.0187, 1.0021, 10.23},    {"longsleeve.obj", 0.0190, 1.0036, 10.21}, {"Vase.stl", 0.0402, 1.0181, 11.00},
+    {"teapot.obj", 0.0187, 1.0021, 10.23},    {"longsleeve.obj", 0.0170, 1.0029, 10.41}, {"Vase.stl", 0.0402, 1.0181, 11.00},
     {"cube.obj", 0.0010, 1.0000, 1.00},
 };
 constexpr Measured auto_developer_set[] = {
     {"cow.obj", 0.0572, 1.0443, 14.57},       {"spot.obj", 0.0566, 1.0299, 11.13},   {"fertility.off", 0.0323, 1.0084, 4.14},
     {"camelhead.off", 0.0344, 1.0146, 53.77}, {"snail.obj", 0.0660, 1.0228, 1.30},   {"hemisphere.off", 0.0388, 1.0045, 1.11},
     {"beetle.off", 0.0144, 1.0041, 11.27},    {"nefertiti.off", 0.0182, 1.0034, 1.54}, {"tshirt.obj", 0.0080, 1.0008, 1.43},
-    {"teapot.obj", 0.0524, 1.0085, 10.44},    {"longsleeve.obj", 0.0242, 1.0025, 2.61}, {"Vase.stl", 0.0598, 1.0196, 22.28},
+    {"teapot.obj", 0.0524, 1.0085, 10.44},    {"longsleeve.obj", 0.0253, 1.0029, 9.87}, {"Vase.stl", 0.0598, 1.0196, 22.28},
     {"cube.obj", 0.3187, 3.7665, 12.47},
 };
 

@@ -167,17 +167,62 @@ TEST(Intake, RemovesUnreferencedVerticesKeepingTheUsersNumbering) {
   EXPECT_EQ(repaired.mesh.topology.n_faces(), 2u);
 }
 
-TEST(Intake, SplitsNonManifoldEdges) {
+TEST(Intake, SplitsNonManifoldEdgesIntoSheets) {
   // Three triangles on the edge 1-2 (a "book" with three pages).
   const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
   const Defect d = expect_refused(obj, DefectKind::non_manifold_edge, IntakeMode::strict);
   EXPECT_EQ(d.elements.edges, (std::vector<std::array<std::uint32_t, 2>>{{0, 1}}));
   EXPECT_EQ(d.detail, "edge 0-1 is shared by 3 faces");
+  // Issue 22: faces 1 and 2 lie flat across the edge (y > 0 and y < 0, run over it both ways), so they
+  // stay one sheet; the upright face 3 is detached.
   const IntakeResult repaired = intake_obj(obj);
   EXPECT_EQ(repaired.mesh.topology.n_faces(), 3u);
-  EXPECT_EQ(repaired.mesh.components.size(), 3u);
+  ASSERT_EQ(repaired.mesh.components.size(), 2u);
+  EXPECT_EQ(repaired.mesh.face_component[0], repaired.mesh.face_component[1]);
+  EXPECT_NE(repaired.mesh.face_component[0], repaired.mesh.face_component[2]);
   EXPECT_EQ(find_defect(repaired.report, DefectKind::non_manifold_vertex), nullptr);
   for (auto v : repaired.mesh.topology.vertices()) EXPECT_TRUE(repaired.mesh.topology.is_manifold(v));
+}
+
+// Issue 22: a sheet with a square hole and two caps over the hole sharing its rim (a pocket's two
+// layers on a garment): at each rim edge three faces meet, and the caps open within a few degrees of
+// each other, flatter one or the other depending on the edge. The sheet must continue into one whole
+// cap, the other detached whole, rather than be stitched to some faces of each.
+TEST(Intake, SheetsAgreeAlongAJunctionLine) {
+  std::string obj;
+  auto id = [](int i, int j) { return 1 + 7 * j + i; };
+  for (int j = 0; j <= 6; ++j) {
+    for (int i = 0; i <= 6; ++i) obj += "v " + std::to_string(i) + " " + std::to_string(j) + " 0\n";
+  }
+  obj += "v 3 3 0.3\nv 3.6 3 0.3\n";  // the caps' apexes: 50 and 51
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i < 6; ++i) {
+      if (i >= 2 && i < 4 && j >= 2 && j < 4) continue;  // the hole
+      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      obj += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
+      obj += "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
+    }
+  }
+  const int rim[] = {id(2, 2), id(3, 2), id(4, 2), id(4, 3), id(4, 4), id(3, 4), id(2, 4), id(2, 3)};
+  for (int apex : {50, 51}) {
+    for (int k = 0; k < 8; ++k) {
+      obj += "f " + std::to_string(rim[k]) + " " + std::to_string(rim[(k + 1) % 8]) + " " + std::to_string(apex) + "\n";
+    }
+  }
+  const IntakeResult result = intake_obj(obj);
+  ASSERT_EQ(result.mesh.components.size(), 2u);
+  const std::size_t sheet_faces = 2 * 32;  // the 6 x 6 cells but the 4 of the hole
+  const std::uint32_t sheet = result.mesh.face_component[0];
+  // One cap joined to the sheet, all of it; the other on its own.
+  std::size_t with_sheet[2] = {0, 0};
+  for (std::size_t f = 0; f < result.mesh.face_component.size(); ++f) {
+    const std::uint32_t source = result.mesh.source_face[f];
+    if (source >= sheet_faces) with_sheet[(source - sheet_faces) / 8] += result.mesh.face_component[f] == sheet;
+  }
+  EXPECT_TRUE((with_sheet[0] == 8 && with_sheet[1] == 0) || (with_sheet[0] == 0 && with_sheet[1] == 8))
+      << with_sheet[0] << " and " << with_sheet[1] << " faces of the caps joined to the sheet";
+  for (auto v : result.mesh.topology.vertices()) EXPECT_TRUE(result.mesh.topology.is_manifold(v));
+  EXPECT_EQ(find_defect(result.report, DefectKind::non_manifold_vertex), nullptr);
 }
 
 TEST(Intake, SplitsBowtieVertices) {

@@ -102,6 +102,14 @@ TEST(DefectiveMeshes, LongsleevesNonManifoldEdgesAreSplit) {
   EXPECT_EQ(split->count, 102u);
   EXPECT_EQ(result.mesh.topology.n_faces(), 10501u);
   for (auto v : result.mesh.topology.vertices()) ASSERT_TRUE(result.mesh.topology.is_manifold(v));
+  // Issue 22: with every face detached at those edges it came out in 25 pieces, 24 of them crumbs;
+  // paired into sheets, 10, the garment holding 99 % of the faces (the rest: three pocket layers
+  // of about 23 faces, each the second layer where two meet the garment along one seam, and six flaps
+  // of 1 to 6 faces hanging off a fold).
+  EXPECT_EQ(result.mesh.components.size(), 10u);
+  std::uint32_t largest = 0;
+  for (const ComponentInfo& c : result.mesh.components) largest = std::max<std::uint32_t>(largest, c.faces);
+  EXPECT_GE(largest, 0.99 * 10501);
   IntakeOptions strict;
   strict.mode = IntakeMode::strict;
   EXPECT_THROW(build_mesh(read_mesh_file(data_dir() / "longsleeve.obj"), strict), InvalidMeshError);
