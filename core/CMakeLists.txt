@@ -34,6 +34,7 @@ add_library(flatcut_core
   mesh/component_summary.cpp
   mesh/defect.cpp
   mesh/intake.cpp
+  mesh/intake_collapse.cpp
   mesh/intake_topology.cpp
   mesh/intake_weld.cpp
   mesh/mesh_graph.cpp

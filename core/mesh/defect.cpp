@@ -26,6 +26,7 @@ const char* to_string(RepairKind kind) {
     case RepairKind::merged_vertices: return "merged_vertices";
     case RepairKind::removed_unreferenced: return "removed_unreferenced";
     case RepairKind::dropped_degenerate: return "dropped_degenerate";
+    case RepairKind::collapsed_zero_area: return "collapsed_zero_area";
     case RepairKind::dropped_duplicate_faces: return "dropped_duplicate_faces";
     case RepairKind::split_nonmanifold_edges: return "split_nonmanifold_edges";
     case RepairKind::split_nonmanifold_vertices: return "split_nonmanifold_vertices";

@@ -29,6 +29,7 @@ enum class RepairKind {
   merged_vertices,             // duplicate positions welded into the first vertex at that position
   removed_unreferenced,        // vertices no remaining face uses, dropped
   dropped_degenerate,          // faces with a repeated vertex or zero area, dropped
+  collapsed_zero_area,         // zero-area faces taken out by an edge collapse or a split, leaving no hole
   dropped_duplicate_faces,     // later copies of a face, dropped
   split_nonmanifold_edges,     // faces on an edge with 3+ faces no longer joined there
   split_nonmanifold_vertices,  // one vertex copy per fan of faces

@@ -87,6 +87,7 @@ void Intake::run() {
   check_indices_and_coordinates();
   triangulate();
   weld_duplicate_positions();
+  collapse_zero_area_faces();
   drop_degenerate_triangles();
   edges_ = build_edge_table(triangles_, soup_.vertex_count());
   drop_duplicate_triangles();
@@ -233,7 +234,7 @@ void Intake::drop_degenerate_triangles() {
   }
   const double diagonal = norm(minus(high, low));
   const double tolerance = options_.zero_area_tolerance * diagonal * diagonal;
-  Defect zero_area{DefectKind::zero_area_face, 0, {}, {}};
+  Defect zero_area = std::move(zero_area_collapsed_);
   std::size_t kept = 0;
   for (std::size_t t = 0; t < triangles_.size(); ++t) {
     const Triangle& tri = triangles_[t];
@@ -253,6 +254,11 @@ void Intake::drop_degenerate_triangles() {
   }
   triangles_.resize(kept);
   triangle_source_.resize(kept);
+  // A face split by a cap's collapse can be found again through its halves: each face once.
+  auto& zero_faces = zero_area.elements.faces;
+  std::sort(zero_faces.begin(), zero_faces.end());
+  zero_faces.erase(std::unique(zero_faces.begin(), zero_faces.end()), zero_faces.end());
+  zero_area.count = zero_faces.size();
   add_defect(std::move(zero_area));
   const auto count = dropped_degenerate_.faces.size();
   add_repair(RepairKind::dropped_degenerate, std::move(dropped_degenerate_), count,

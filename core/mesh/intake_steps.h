@@ -109,6 +109,9 @@ class Intake {
   // repairs, into weld_. See intake_weld.cpp.
   void weld_where_it_repairs(const std::vector<std::uint32_t>& first);
 
+  // Repair mode: zero-area faces taken out of the surface without a hole (intake_collapse.cpp).
+  void collapse_zero_area_faces();
+
   void drop_degenerate_triangles();
 
   std::uint32_t opposite_corner(std::uint32_t h) const { return triangles_[h / 3][(h % 3 + 2) % 3]; }
@@ -153,9 +156,11 @@ class Intake {
 
   std::vector<bool> referenced_;     // per user vertex: named by some polygon
   std::vector<std::uint32_t> weld_;  // per user vertex: the vertex it was welded into
+  std::vector<std::uint32_t> coincident_first_;  // per user vertex: coincident_vertices()
   std::vector<Triangle> triangles_;  // in user vertex numbers (after welding)
   std::vector<std::uint32_t> triangle_source_;
   Elements dropped_degenerate_;
+  Defect zero_area_collapsed_{DefectKind::zero_area_face, 0, {}, {}};  // collapse_zero_area_faces' finds
   EdgeTable edges_;
   std::vector<std::uint32_t> sheet_twin_;  // per halfedge on an edge of 3+ faces: its sheet's other halfedge
   std::vector<std::uint32_t> triangle_component_;

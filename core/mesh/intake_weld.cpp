@@ -158,7 +158,8 @@ std::vector<std::uint32_t> Intake::coincident_vertices() const {
 
 void Intake::weld_duplicate_positions() {
   const std::size_t vertex_count = soup_.vertex_count();
-  const std::vector<std::uint32_t> first = coincident_vertices();
+  coincident_first_ = coincident_vertices();
+  const std::vector<std::uint32_t>& first = coincident_first_;
   weld_.resize(vertex_count);
   std::iota(weld_.begin(), weld_.end(), 0u);
   // STL stores every facet's corners separately: welding them all is how the format is read.

@@ -268,6 +268,33 @@ inline Soup symmetric_cube() {
 // The unit sphere as an icosahedron whose faces are split in 4 `levels` times, the new vertices pushed
 // out onto the sphere (20 * 4^levels triangles): closed and curved evenly, every vertex's kappa within
 // a fifth of the largest.
+// The unit sphere as rings x sectors latitude-longitude cells (a pole vertex at each end), its positions
+// rounded to multiples of `step` as a scanner's fixed-point output is: near the poles neighbouring
+// vertices fall onto one position and rows of faces get zero area (needles where two corners meet,
+// caps where a corner lands on the opposite edge). step 0 keeps the exact positions.
+inline Soup quantised_sphere(int rings, int sectors, double step) {
+  Soup soup;
+  auto rounded = [&](double x) { return step > 0 ? std::round(x / step) * step : x; };
+  auto add = [&](double theta, double phi) {
+    return soup.add({rounded(std::sin(theta) * std::cos(phi)), rounded(std::sin(theta) * std::sin(phi)), rounded(std::cos(theta))});
+  };
+  const std::int64_t north = add(0, 0);
+  for (int i = 1; i < rings; ++i) {
+    for (int j = 0; j < sectors; ++j) add(M_PI * i / rings, 2 * M_PI * j / sectors);
+  }
+  const std::int64_t south = add(M_PI, 0);
+  auto id = [&](int i, int j) { return static_cast<std::int64_t>(1 + (i - 1) * sectors + j % sectors); };
+  for (int j = 0; j < sectors; ++j) soup.faces.push_back({north, id(1, j), id(1, j + 1)});
+  for (int i = 1; i + 1 < rings; ++i) {
+    for (int j = 0; j < sectors; ++j) {
+      soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  for (int j = 0; j < sectors; ++j) soup.faces.push_back({id(rings - 1, j), south, id(rings - 1, j + 1)});
+  return soup;
+}
+
 inline Soup icosphere(int levels) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   Soup soup;
