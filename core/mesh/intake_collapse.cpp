@@ -49,6 +49,7 @@ void Intake::collapse_zero_area_faces() {
     return dot(d, d);
   };
 
+  if (std::none_of(triangles_.begin(), triangles_.end(), zero_area)) return;
   Elements collapsed;
   // The zero-area faces collapsed are the input's zero-area-face defects still: drop_degenerate_triangles
   // reports them with the ones it drops.

@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(intake_benchmark intake_benchmark.cpp)
 target_link_libraries(intake_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
+target_compile_definitions(intake_benchmark PRIVATE FLATCUT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 add_executable(cut_benchmark cut_benchmark.cpp)
 target_link_libraries(cut_benchmark PRIVATE flatcut_core benchmark::benchmark flatcut_warnings)
 target_compile_definitions(cut_benchmark PRIVATE FLATCUT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")

@@ -1,14 +1,20 @@
 // Reading, validating and building meshes of about 100k and 1M triangles: a wavy height field on an
-// n x n grid, written once as binary PLY and as OBJ text, then read back through the whole intake.
+// n x n grid, written once as binary PLY and as OBJ text, then read back through the whole intake; and
+// the cow (tests/data/cow.obj) through what a job's `load` stage times: read, intake, mesh graph.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstring>
 #include <string>
 
+#include <fstream>
+#include <sstream>
+
 #include "core/io/obj_reader.h"
 #include "core/io/ply_reader.h"
 #include "core/mesh/intake.h"
+#include "core/mesh/mesh_graph.h"
+#include "core/platform/heap_policy.h"
 
 namespace {
 
@@ -84,10 +90,30 @@ void BM_ReadValidateBuildObj(benchmark::State& state) {
   state.counters["triangles"] = 2.0 * static_cast<double>(state.range(0) * state.range(0));
 }
 
+void BM_LoadCow(benchmark::State& state) {
+  std::ifstream file(FLATCUT_TEST_DATA "/cow.obj", std::ios::binary);
+  std::stringstream contents;
+  contents << file.rdbuf();
+  const std::string text = contents.str();
+  for (auto _ : state) {
+    const flatcut::IntakeResult intake = flatcut::build_mesh(flatcut::read_obj(text));
+    benchmark::DoNotOptimize(flatcut::build_mesh_graph(intake.mesh));
+  }
+  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(text.size()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 }  // namespace
 
+BENCHMARK(BM_LoadCow)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadPly)->Arg(grid_100k)->Arg(grid_1m)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadValidateBuildPly)->Arg(grid_100k)->Arg(grid_1m)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadObj)->Arg(grid_100k)->Arg(grid_1m)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadValidateBuildObj)->Arg(grid_100k)->Arg(grid_1m)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+
+int main(int argc, char** argv) {
+  flatcut::keep_freed_memory_for_reuse();  // as the tool and the service do
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
