@@ -69,24 +69,28 @@ constexpr int grid_1m = 708;
 void BM_ReadPly(benchmark::State& state) {
   const std::string bytes = grid_ply(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(flatcut::read_ply(bytes));
+  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(bytes.size()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["triangles"] = 2.0 * static_cast<double>(state.range(0) * state.range(0));
 }
 
 void BM_ReadValidateBuildPly(benchmark::State& state) {
   const std::string bytes = grid_ply(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(flatcut::build_mesh(flatcut::read_ply(bytes)));
+  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(bytes.size()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["triangles"] = 2.0 * static_cast<double>(state.range(0) * state.range(0));
 }
 
 void BM_ReadObj(benchmark::State& state) {
   const std::string text = grid_obj(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(flatcut::read_obj(text));
+  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(text.size()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["triangles"] = 2.0 * static_cast<double>(state.range(0) * state.range(0));
 }
 
 void BM_ReadValidateBuildObj(benchmark::State& state) {
   const std::string text = grid_obj(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(flatcut::build_mesh(flatcut::read_obj(text)));
+  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(text.size()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["triangles"] = 2.0 * static_cast<double>(state.range(0) * state.range(0));
 }
 
