@@ -127,8 +127,9 @@ PolygonSoup read_ascii_body(TextScanner& scanner, const OffLayout& layout, std::
   return soup;
 }
 
-// Smallest binary face record: a count, three indices and a colour count.
-constexpr std::uint64_t smallest_binary_face_bytes = 20;
+// Smallest binary face record: a count and three indices (OpenMesh writes no colour count after them;
+// the format's description, and pmp-library, put one there).
+constexpr std::uint64_t smallest_binary_face_bytes = 16;
 
 struct BinaryCounts {
   std::int32_t vertices = 0;
@@ -200,26 +201,46 @@ PolygonSoup read_binary_body(std::string_view bytes, std::size_t start, const Of
     for (int i = layout.homogeneous ? 4 : 3; i < floats_per_vertex; ++i) reader.read_unchecked<float>();
     soup.positions.push_back(dehomogenised(position, w));
   }
-  for (std::int32_t f = 0; f < faces; ++f) {
-    const auto corners = reader.read<std::int32_t>("a face's vertex count");
-    if (corners < 3) {
-      throw ParseError(ErrorCode::parse_error, "binary OFF face " + std::to_string(f) + " has " +
-                                          std::to_string(corners) + " vertices: a face needs at least 3");
+  // Each face as the format describes it (its indices, then a colour count and that many colours), or
+  // as OpenMesh writes it (no colour count): the first layout that reads the rest of the file exactly.
+  const ByteReader faces_start = reader;
+  const std::size_t corners_before = soup.polygon_vertices.size();
+  auto read_faces = [&](bool colour_counts) {
+    reader = faces_start;
+    soup.polygon_vertices.resize(corners_before);
+    soup.polygon_offsets.resize(1);
+    for (std::int32_t f = 0; f < faces; ++f) {
+      const auto corners = reader.read<std::int32_t>("a face's vertex count");
+      if (corners < 3) {
+        throw ParseError(ErrorCode::parse_error, "binary OFF face " + std::to_string(f) + " has " +
+                                            std::to_string(corners) + " vertices: a face needs at least 3");
+      }
+      check_face_size_limit(static_cast<std::uint64_t>(corners), limits, "a face");
+      reader.require(4u * static_cast<std::uint64_t>(corners) + (colour_counts ? 4u : 0u), "a face record");
+      for (std::int32_t i = 0; i < corners; ++i) soup.add_polygon_corner(reader.read_unchecked<std::int32_t>());
+      if (colour_counts) {
+        const auto colour_count = reader.read_unchecked<std::int32_t>();
+        if (colour_count < 0 || colour_count > 4) {
+          throw ParseError(ErrorCode::parse_error, "binary OFF face " + std::to_string(f) + " declares " +
+                                              std::to_string(colour_count) + " colour components (0 to 4 allowed)");
+        }
+        reader.skip(4u * static_cast<std::uint64_t>(colour_count), "a face colour");
+      }
+      soup.close_polygon();
     }
-    check_face_size_limit(static_cast<std::uint64_t>(corners), limits, "a face");
-    reader.require(4u * static_cast<std::uint64_t>(corners) + 4u, "a face record");
-    for (std::int32_t i = 0; i < corners; ++i) soup.add_polygon_corner(reader.read_unchecked<std::int32_t>());
-    const auto colour_count = reader.read_unchecked<std::int32_t>();
-    if (colour_count < 0 || colour_count > 4) {
-      throw ParseError(ErrorCode::parse_error, "binary OFF face " + std::to_string(f) + " declares " +
-                                          std::to_string(colour_count) + " colour components (0 to 4 allowed)");
+    if (reader.remaining() != 0) {
+      throw ParseError(ErrorCode::parse_error, std::to_string(reader.remaining()) +
+                                          " unexpected bytes after the last declared face of the binary OFF");
     }
-    reader.skip(4u * static_cast<std::uint64_t>(colour_count), "a face colour");
-    soup.close_polygon();
-  }
-  if (reader.remaining() != 0) {
-    throw ParseError(ErrorCode::parse_error, std::to_string(reader.remaining()) +
-                                        " unexpected bytes after the last declared face of the binary OFF");
+  };
+  try {
+    read_faces(true);
+  } catch (const ParseError& with_colour_counts) {
+    try {
+      read_faces(false);
+    } catch (const ParseError&) {
+      throw with_colour_counts;  // the format's own layout: its error names what is wrong there
+    }
   }
   return soup;
 }

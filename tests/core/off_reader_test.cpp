@@ -105,12 +105,13 @@ TEST(OffReader, ReadsLittleEndianBinaryByTheCountsThatFit) {
 TEST(OffReader, RefusesTruncatedBinary) {
   const std::string full = binary_triangle();
   expect_error([&] { read_off(full.substr(0, full.size() - 6)); }, "truncated-file",
-               "need at least 56 bytes, but only 50 follow the header");
-  // A quad passes the header check (a face takes at least 20 bytes) and ends inside its own record.
+               "need at least 52 bytes, but only 50 follow the header");
+  // A quad passes the header check (a face takes at least 16 bytes) and ends inside its own record,
+  // in both face layouts (with a colour count, as the format says, and without, as OpenMesh writes).
   BinaryBuilder quad(std::endian::big, full.substr(0, full.size() - 20));
-  quad.put<std::int32_t>(4).put<std::int32_t>(0).put<std::int32_t>(1).put<std::int32_t>(2).put<std::int32_t>(0);
+  quad.put<std::int32_t>(4).put<std::int32_t>(0).put<std::int32_t>(1).put<std::int32_t>(2);
   expect_error([&] { read_off(quad.bytes()); }, "truncated-file",
-               "file ends inside a face record at byte 63: needs 20 more bytes, 16 remain");
+               "file ends inside a face record at byte 63: needs 20 more bytes, 12 remain");
   expect_error([&] { read_off(full + "x"); }, "parse-error", "1 unexpected bytes");
 }
 
