@@ -155,6 +155,17 @@ void Intake::check_indices_and_coordinates() {
   add_defect(std::move(non_finite));
   add_defect(std::move(too_large));
   refuse_if(false);
+  used_low_ = {DBL_MAX, DBL_MAX, DBL_MAX};
+  used_high_ = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+  for (std::uint32_t v = 0; v < vertex_count; ++v) {
+    if (!referenced_[v]) continue;
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      used_low_[axis] = std::min(used_low_[axis], position(v)[axis]);
+      used_high_[axis] = std::max(used_high_[axis], position(v)[axis]);
+    }
+  }
+  const double diagonal = norm(minus(used_high_, used_low_));
+  zero_area_limit_ = options_.zero_area_tolerance * diagonal * diagonal;
 }
 
 void Intake::add_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t source) {
@@ -224,22 +235,12 @@ void Intake::add_quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::ui
 }
 
 void Intake::drop_degenerate_triangles() {
-  Vec3 low{DBL_MAX, DBL_MAX, DBL_MAX}, high{-DBL_MAX, -DBL_MAX, -DBL_MAX};
-  for (std::uint32_t v = 0; v < soup_.vertex_count(); ++v) {
-    if (!referenced_[v]) continue;
-    for (std::size_t axis = 0; axis < 3; ++axis) {
-      low[axis] = std::min(low[axis], position(v)[axis]);
-      high[axis] = std::max(high[axis], position(v)[axis]);
-    }
-  }
-  const double diagonal = norm(minus(high, low));
-  const double tolerance = options_.zero_area_tolerance * diagonal * diagonal;
   Defect zero_area = std::move(zero_area_collapsed_);
   std::size_t kept = 0;
   for (std::size_t t = 0; t < triangles_.size(); ++t) {
     const Triangle& tri = triangles_[t];
-    const bool coincident = tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2];
-    if (coincident || doubled_area(position(tri[0]), position(tri[1]), position(tri[2])) <= tolerance) {
+    if (is_degenerate(tri)) {
+      const bool coincident = tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2];
       const std::uint32_t source = triangle_source_[t];
       if (zero_area.count++ == 0) {
         zero_area.detail = face_name(source) + (coincident ? " has coincident corners" : " has zero area");

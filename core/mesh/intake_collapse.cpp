@@ -11,7 +11,6 @@
 // independent repairs only (no two touch one vertex), and rounds run until none is left to do; what
 // cannot be collapsed is dropped after, as before.
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
 #include <string>
 
@@ -29,27 +28,13 @@ constexpr int max_collapse_rounds = 32;
 void Intake::collapse_zero_area_faces() {
   if (options_.mode != IntakeMode::repair) return;
   const std::size_t vertex_count = soup_.vertex_count();
-  // What counts as zero area: drop_degenerate_triangles' rule.
-  Vec3 low{DBL_MAX, DBL_MAX, DBL_MAX}, high{-DBL_MAX, -DBL_MAX, -DBL_MAX};
-  for (std::uint32_t v = 0; v < vertex_count; ++v) {
-    if (!referenced_[v]) continue;
-    for (std::size_t axis = 0; axis < 3; ++axis) {
-      low[axis] = std::min(low[axis], position(v)[axis]);
-      high[axis] = std::max(high[axis], position(v)[axis]);
-    }
-  }
-  const double diagonal = norm(minus(high, low));
-  const double tolerance = options_.zero_area_tolerance * diagonal * diagonal;
   auto at = [&](std::uint32_t v) -> const Vec3& { return position(v); };
-  auto zero_area = [&](const Triangle& t) {
-    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || doubled_area(at(t[0]), at(t[1]), at(t[2])) <= tolerance;
-  };
   auto edge_length_squared = [&](std::uint32_t a, std::uint32_t b) {
     const Vec3 d = minus(at(a), at(b));
     return dot(d, d);
   };
 
-  if (std::none_of(triangles_.begin(), triangles_.end(), zero_area)) return;
+  if (std::none_of(triangles_.begin(), triangles_.end(), [&](const Triangle& t) { return is_degenerate(t); })) return;
   Elements collapsed;
   // The zero-area faces collapsed are the input's zero-area-face defects still: drop_degenerate_triangles
   // reports them with the ones it drops.
@@ -111,7 +96,7 @@ void Intake::collapse_zero_area_faces() {
     std::size_t repairs = 0, left = 0;
     for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
       const Triangle& tri = triangles_[t];
-      if (!zero_area(tri) || removed[t]) continue;
+      if (!is_degenerate(tri) || removed[t]) continue;
       ++left;
       // Its edges by length: k is the edge from corner k to corner k+1.
       std::array<double, 3> length;
@@ -142,7 +127,7 @@ void Intake::collapse_zero_area_faces() {
         rename[b] = a;
         for (std::uint32_t i = edges.offsets[e]; i < edges.offsets[e + 1]; ++i) {
           const std::uint32_t face = edges.halfedges[i] / 3;
-          if (zero_area(triangles_[face])) note_zero_area(face);
+          if (is_degenerate(triangles_[face])) note_zero_area(face);
           removed[face] = 1;
           collapsed.faces.push_back(triangle_source_[face]);
         }

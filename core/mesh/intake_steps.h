@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/mesh/intake.h"
+#include "core/mesh/vector_math.h"
 #include "core/mesh/union_find.h"
 
 namespace flatcut::intake_steps {
@@ -84,7 +85,15 @@ class Intake {
     }
   }
 
+  // Also takes the used vertices' bounding box, which the tolerances are relative to.
   void check_indices_and_coordinates();
+
+  // A repeated corner, or doubled area at most zero_area_tolerance times the squared box diagonal: what
+  // collapse_zero_area_faces takes out and drop_degenerate_triangles drops.
+  bool is_degenerate(const Triangle& t) const {
+    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
+           doubled_area(position(t[0]), position(t[1]), position(t[2])) <= zero_area_limit_;
+  }
 
   const Vec3& position(std::uint32_t v) const { return soup_.positions[v]; }
 
@@ -155,6 +164,8 @@ class Intake {
   SurfaceMesh& mesh_;
 
   std::vector<bool> referenced_;     // per user vertex: named by some polygon
+  Vec3 used_low_{}, used_high_{};    // the bounding box of the used vertices
+  double zero_area_limit_ = 0.0;     // is_degenerate's doubled-area bound
   std::vector<std::uint32_t> weld_;  // per user vertex: the vertex it was welded into
   std::vector<std::uint32_t> coincident_first_;  // per user vertex: coincident_vertices()
   std::vector<Triangle> triangles_;  // in user vertex numbers (after welding)

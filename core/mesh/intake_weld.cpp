@@ -11,7 +11,6 @@
 // stored twice, or a scan whose quantised positions coincide, stays as stored.
 #include <algorithm>
 #include <bit>
-#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -77,15 +76,8 @@ std::vector<std::uint32_t> Intake::coincident_vertices() const {
   std::vector<std::uint32_t> first(vertex_count);
   std::iota(first.begin(), first.end(), 0u);
   if (options_.weld == WeldMode::tolerance && soup_.format != MeshFormat::stl) {
-    Vec3 low{DBL_MAX, DBL_MAX, DBL_MAX}, high{-DBL_MAX, -DBL_MAX, -DBL_MAX};
-    for (std::uint32_t v = 0; v < vertex_count; ++v) {
-      if (!referenced_[v]) continue;
-      for (std::size_t axis = 0; axis < 3; ++axis) {
-        low[axis] = std::min(low[axis], position(v)[axis]);
-        high[axis] = std::max(high[axis], position(v)[axis]);
-      }
-    }
-    const double radius = options_.weld_tolerance * norm(minus(high, low));
+    const Vec3& low = used_low_;
+    const double radius = options_.weld_tolerance * norm(minus(used_high_, used_low_));
     if (radius > 0.0) {
       // Cells one radius wide, keyed relative to the box's corner: a vertex's partners lie in its own
       // cell or the 26 around it. Cell indices stay below 1 / weld_tolerance per axis.
