@@ -70,6 +70,18 @@ EdgeTable build_edge_table(const std::vector<Triangle>& triangles, std::size_t v
   return table;
 }
 
+CornersByVertex group_corners_by_vertex(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
+  const auto corner_count = static_cast<std::uint32_t>(3 * triangles.size());
+  CornersByVertex grouped;
+  grouped.start.assign(vertex_count + 1, 0);
+  for (std::uint32_t c = 0; c < corner_count; ++c) ++grouped.start[triangles[c / 3][c % 3] + 1];
+  std::partial_sum(grouped.start.begin(), grouped.start.end(), grouped.start.begin());
+  grouped.corners.resize(corner_count);
+  std::vector<std::uint32_t> fill(grouped.start.begin(), grouped.start.end() - 1);
+  for (std::uint32_t c = 0; c < corner_count; ++c) grouped.corners[fill[triangles[c / 3][c % 3]]++] = c;
+  return grouped;
+}
+
 std::string join_summary(const std::vector<Defect>& defects) {
   std::string message = "mesh refused: ";
   for (std::size_t i = 0; i < defects.size(); ++i) {

@@ -53,22 +53,12 @@ void Intake::collapse_zero_area_faces() {
     for (std::uint32_t e = 0; e + 1 < edges.offsets.size(); ++e) {
       if (edges.face_count(e) == 1) on_boundary[edges.ends[e][0]] = on_boundary[edges.ends[e][1]] = 1;
     }
-    // Faces around each vertex (CSR), for the link condition.
-    std::vector<std::uint32_t> face_start(vertex_count + 1, 0), faces_at(3 * triangles_.size());
-    for (const Triangle& t : triangles_) {
-      for (std::uint32_t v : t) ++face_start[v + 1];
-    }
-    for (std::size_t v = 0; v < vertex_count; ++v) face_start[v + 1] += face_start[v];
-    {
-      std::vector<std::uint32_t> fill(face_start.begin(), face_start.end() - 1);
-      for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
-        for (std::uint32_t v : triangles_[t]) faces_at[fill[v]++] = t;
-      }
-    }
+    // Faces around each vertex, for the link condition.
+    const CornersByVertex around = group_corners_by_vertex(triangles_, vertex_count);
     auto neighbours = [&](std::uint32_t v, std::vector<std::uint32_t>& out) {
       out.clear();
-      for (std::uint32_t k = face_start[v]; k < face_start[v + 1]; ++k) {
-        for (std::uint32_t w : triangles_[faces_at[k]]) {
+      for (std::uint32_t k = around.start[v]; k < around.start[v + 1]; ++k) {
+        for (std::uint32_t w : triangles_[around.face(k)]) {
           if (w != v) out.push_back(w);
         }
       }
@@ -84,8 +74,8 @@ void Intake::collapse_zero_area_faces() {
       touched[v] = 1;
     };
     auto touch_around = [&](std::uint32_t v) {
-      for (std::uint32_t k = face_start[v]; k < face_start[v + 1]; ++k) {
-        for (std::uint32_t w : triangles_[faces_at[k]]) touch(w);
+      for (std::uint32_t k = around.start[v]; k < around.start[v + 1]; ++k) {
+        for (std::uint32_t w : triangles_[around.face(k)]) touch(w);
       }
     };
     removed.assign(triangles_.size(), 0);

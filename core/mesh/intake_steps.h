@@ -38,6 +38,17 @@ inline std::uint32_t halfedge_to(const std::vector<Triangle>& triangles, std::ui
 
 EdgeTable build_edge_table(const std::vector<Triangle>& triangles, std::size_t vertex_count);
 
+// The corners 3·t+k of a triangle list grouped by their vertex, in linear time (a counting sort):
+// vertex v's are corners[start[v] .. start[v+1]), in increasing order.
+struct CornersByVertex {
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint32_t> corners;
+
+  std::uint32_t face(std::uint32_t i) const { return corners[i] / 3; }  // the face of the i-th corner
+};
+
+CornersByVertex group_corners_by_vertex(const std::vector<Triangle>& triangles, std::size_t vertex_count);
+
 // "mesh refused: " and every defect's detail.
 std::string join_summary(const std::vector<Defect>& defects);
 

@@ -317,16 +317,10 @@ void Intake::orient_and_label_components() {
 void Intake::split_fans_and_compact() {
   const auto corner_count = static_cast<std::uint32_t>(3 * triangles_.size());
   UnionFind fans = corner_fans();
-  // Corners grouped by vertex (counting sort).
   const std::size_t vertex_count = soup_.vertex_count();
-  std::vector<std::uint32_t> start(vertex_count + 1, 0);
-  for (std::uint32_t c = 0; c < corner_count; ++c) ++start[triangles_[c / 3][c % 3] + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> corners(corner_count);
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::uint32_t c = 0; c < corner_count; ++c) corners[fill[triangles_[c / 3][c % 3]]++] = c;
-  }
+  const CornersByVertex grouped = group_corners_by_vertex(triangles_, vertex_count);
+  const std::vector<std::uint32_t>& start = grouped.start;
+  const std::vector<std::uint32_t>& corners = grouped.corners;
   std::vector<bool> on_non_manifold_edge(vertex_count, false);
   for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
     if (edges_.face_count(e) > 2) on_non_manifold_edge[edges_.ends[e][0]] = on_non_manifold_edge[edges_.ends[e][1]] = true;

@@ -230,18 +230,8 @@ void Intake::weld_where_it_repairs(const std::vector<std::uint32_t>& first) {
       if (stored.face_count(e) > 2) on_non_manifold[end] = 1;
     }
   }
-  // Faces around each vertex (CSR).
-  std::vector<std::uint32_t> face_start(vertex_count + 1, 0), faces_at(3 * std::size_t{triangle_count});
-  for (const Triangle& t : triangles_) {
-    for (std::uint32_t v : t) ++face_start[v + 1];
-  }
-  std::partial_sum(face_start.begin(), face_start.end(), face_start.begin());
-  {
-    std::vector<std::uint32_t> fill(face_start.begin(), face_start.end() - 1);
-    for (std::uint32_t t = 0; t < triangle_count; ++t) {
-      for (std::uint32_t v : triangles_[t]) faces_at[fill[v]++] = t;
-    }
-  }
+  // Faces around each vertex.
+  const CornersByVertex around = group_corners_by_vertex(triangles_, vertex_count);
 
   // Start with every cluster's boundary vertices welded into its lowest boundary vertex.
   std::vector<std::uint32_t>& target = weld_;
@@ -302,8 +292,8 @@ void Intake::weld_where_it_repairs(const std::vector<std::uint32_t>& first) {
     for (std::uint32_t i = begin; i < end; ++i) {
       const std::uint32_t v = cluster_members[i];
       if (!is_merged[i - begin]) continue;
-      for (std::uint32_t k = face_start[v]; k < face_start[v + 1]; ++k) {
-        const std::uint32_t f = faces_at[k];
+      for (std::uint32_t k = around.start[v]; k < around.start[v + 1]; ++k) {
+        const std::uint32_t f = around.face(k);
         const Triangle& t = triangles_[f];
         const std::uint32_t at = t[0] == v ? 0 : t[1] == v ? 1 : 2;
         const std::uint32_t into = target[v];
@@ -372,8 +362,8 @@ void Intake::weld_where_it_repairs(const std::vector<std::uint32_t>& first) {
   auto recheck_neighbours = [&](std::uint32_t c) {
     for (std::uint32_t i = cluster_start[c]; i < cluster_start[c + 1]; ++i) {
       const std::uint32_t v = cluster_members[i];
-      for (std::uint32_t k = face_start[v]; k < face_start[v + 1]; ++k) {
-        for (std::uint32_t w : triangles_[faces_at[k]]) {
+      for (std::uint32_t k = around.start[v]; k < around.start[v + 1]; ++k) {
+        for (std::uint32_t w : triangles_[around.face(k)]) {
           const std::uint32_t neighbour = cluster_of[w];
           if (neighbour == no_index || neighbour == c || is_pending[neighbour]) continue;
           is_pending[neighbour] = 1;
