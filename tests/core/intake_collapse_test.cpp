@@ -9,21 +9,14 @@
 #include "analytic_meshes.h"
 #include "core/mesh/intake.h"
 #include "core/pipeline/flatten_pipeline.h"
+#include "intake_report.h"
 
 namespace flatcut {
 namespace {
 
+using testing::find_defect;
+using testing::find_repair;
 using testing::Soup;
-
-const Defect* find_defect(const IntakeReport& report, DefectKind kind) {
-  auto it = std::find_if(report.defects.begin(), report.defects.end(), [&](const Defect& d) { return d.kind == kind; });
-  return it == report.defects.end() ? nullptr : &*it;
-}
-
-const Repair* find_repair(const IntakeReport& report, RepairKind kind) {
-  auto it = std::find_if(report.repairs.begin(), report.repairs.end(), [&](const Repair& r) { return r.kind == kind; });
-  return it == report.repairs.end() ? nullptr : &*it;
-}
 
 // A flat 4 x 4 grid whose interior vertex (2, 2) is stored at its neighbour (3, 2)'s position: the two
 // faces on the edge between them have zero area (needles). Dropping them left a slit; collapsing the

@@ -9,24 +9,18 @@
 #include "core/io/obj_reader.h"
 #include "core/io/stl_reader.h"
 #include "expect_error.h"
+#include "intake_report.h"
 
 namespace flatcut {
 namespace {
+
+using testing::find_defect;
+using testing::find_repair;
 
 IntakeResult intake_obj(const std::string& obj, IntakeMode mode = IntakeMode::repair) {
   IntakeOptions options;
   options.mode = mode;
   return build_mesh(read_obj(obj), options);
-}
-
-const Defect* find_defect(const IntakeReport& report, DefectKind kind) {
-  auto it = std::find_if(report.defects.begin(), report.defects.end(), [&](const Defect& d) { return d.kind == kind; });
-  return it == report.defects.end() ? nullptr : &*it;
-}
-
-const Repair* find_repair(const IntakeReport& report, RepairKind kind) {
-  auto it = std::find_if(report.repairs.begin(), report.repairs.end(), [&](const Repair& r) { return r.kind == kind; });
-  return it == report.repairs.end() ? nullptr : &*it;
 }
 
 // Refused with `kind` among the defects; returns the defect for closer checks.

@@ -8,21 +8,14 @@
 #include "analytic_meshes.h"
 #include "core/io/stl_reader.h"
 #include "core/mesh/intake.h"
+#include "intake_report.h"
 
 namespace flatcut {
 namespace {
 
+using testing::find_defect;
+using testing::find_repair;
 using testing::Soup;
-
-const Defect* find_defect(const IntakeReport& report, DefectKind kind) {
-  auto it = std::find_if(report.defects.begin(), report.defects.end(), [&](const Defect& d) { return d.kind == kind; });
-  return it == report.defects.end() ? nullptr : &*it;
-}
-
-const Repair* find_repair(const IntakeReport& report, RepairKind kind) {
-  auto it = std::find_if(report.repairs.begin(), report.repairs.end(), [&](const Repair& r) { return r.kind == kind; });
-  return it == report.repairs.end() ? nullptr : &*it;
-}
 
 IntakeResult intake(const Soup& soup, WeldMode weld, IntakeMode mode = IntakeMode::repair) {
   IntakeOptions options;

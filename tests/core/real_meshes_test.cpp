@@ -7,9 +7,12 @@
 
 #include "core/io/mesh_reader.h"
 #include "core/mesh/intake.h"
+#include "intake_report.h"
 
 namespace flatcut {
 namespace {
+
+using testing::find_repair;
 
 struct Expected {
   const char* file;
@@ -39,13 +42,6 @@ const Expected shared_meshes[] = {
 };
 
 std::filesystem::path data_dir() { return FLATCUT_TEST_DATA; }
-
-const Repair* find_repair(const IntakeReport& report, RepairKind kind) {
-  for (const Repair& r : report.repairs) {
-    if (r.kind == kind) return &r;
-  }
-  return nullptr;
-}
 
 class SharedMesh : public ::testing::TestWithParam<Expected> {};
 
