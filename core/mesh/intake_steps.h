@@ -145,8 +145,9 @@ class Intake {
   // Corners joined across twin() edges: per vertex, each set is one fan of faces.
   UnionFind corner_fans() const;
 
-  // Unpairs the sheets that would leave a split edge with three faces after all (intake_topology.cpp).
-  void drop_unsound_sheets();
+  // Unpairs the sheets that would leave a split edge (one of `split_edges`, the edges of 3+ faces)
+  // with three faces after all (intake_topology.cpp).
+  void drop_unsound_sheets(const std::vector<std::uint32_t>& split_edges);
 
   // The other halfedge of a two-face edge, or of h's sheet on an edge of three or more faces
   // (find_non_manifold_edges); no_index on a boundary edge or for a face detached there.

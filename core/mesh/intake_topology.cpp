@@ -39,11 +39,7 @@ UnionFind Intake::corner_fans() const {
 // in conflict has none, the pairs at the split edges around its ends go, until no conflict is left.
 // Two faces that end up sharing both split vertices without a pair become one, if their directions
 // allow; two that run the same way are a conflict too.
-void Intake::drop_unsound_sheets() {
-  std::vector<std::uint32_t> split_edges;
-  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
-    if (edges_.face_count(e) > 2) split_edges.push_back(e);
-  }
+void Intake::drop_unsound_sheets(const std::vector<std::uint32_t>& split_edges) {
   if (split_edges.empty()) return;
   std::vector<std::vector<std::uint32_t>> split_edges_at(soup_.vertex_count());
   for (std::uint32_t e : split_edges) {
@@ -226,7 +222,7 @@ void Intake::find_non_manifold_edges() {
         [&](const Pairing& a, const Pairing& b) { return a.votes != b.votes ? a.votes > b.votes : flattest(a, b); },
         [](const Pairing&) {});
   }
-  drop_unsound_sheets();
+  drop_unsound_sheets(split_edges);
   std::uint64_t detached_faces = 0;
   for (std::uint32_t e : split_edges) {
     for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) detached_faces += sheet_twin_[edges_.halfedges[i]] == no_index;
