@@ -100,6 +100,7 @@ void Intake::run() {
   triangulate();
   weld_duplicate_positions();
   collapse_zero_area_faces();
+  count_coincident_vertices_kept();
   drop_degenerate_triangles();
   edges_ = build_edge_table(triangles_, soup_.vertex_count());
   drop_duplicate_triangles();

@@ -183,23 +183,6 @@ void Intake::collapse_zero_area_faces() {
     while (weld_[target] != target) target = weld_[target];
     weld_[v] = target;
   }
-  // Coincident vertices that a collapse merged are no longer kept apart: per cluster of coincident
-  // vertices, its distinct final vertices but one.
-  if (report_.coincident_vertices_kept > 0 && !collapsed.faces.empty()) {
-    std::vector<std::uint8_t> in_cluster(vertex_count, 0);
-    for (std::uint32_t v = 0; v < vertex_count; ++v) {
-      if (coincident_first_[v] != v) in_cluster[v] = in_cluster[coincident_first_[v]] = 1;
-    }
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> cluster_vertices;  // (cluster's first, final vertex)
-    for (std::uint32_t v = 0; v < vertex_count; ++v) {
-      if (in_cluster[v] && referenced_[v]) cluster_vertices.emplace_back(coincident_first_[v], weld_[v]);
-    }
-    std::sort(cluster_vertices.begin(), cluster_vertices.end());
-    cluster_vertices.erase(std::unique(cluster_vertices.begin(), cluster_vertices.end()), cluster_vertices.end());
-    std::uint64_t kept = 0;
-    for (std::size_t i = 1; i < cluster_vertices.size(); ++i) kept += cluster_vertices[i].first == cluster_vertices[i - 1].first;
-    report_.coincident_vertices_kept = kept;
-  }
   std::sort(collapsed.faces.begin(), collapsed.faces.end());
   collapsed.faces.erase(std::unique(collapsed.faces.begin(), collapsed.faces.end()), collapsed.faces.end());
   const auto count = collapsed.faces.size();

@@ -122,7 +122,7 @@ class Intake {
   std::vector<std::uint32_t> coincident_vertices() const;
 
   // Fills weld_ by options_.weld (exact for an STL) and rewrites triangles_ in the welded numbering;
-  // reports the welds and the coincident vertices kept apart.
+  // reports the welds (count_coincident_vertices_kept counts what stayed apart, after the collapse).
   void weld_duplicate_positions();
 
   // weld=auto and tolerance: welds only the coincident clusters (from coincident_vertices) whose weld
@@ -131,6 +131,10 @@ class Intake {
 
   // Repair mode: zero-area faces taken out of the surface without a hole (intake_collapse.cpp).
   void collapse_zero_area_faces();
+
+  // report_.coincident_vertices_kept once welds and collapses are done: per cluster of coincident
+  // vertices, its distinct vertices left but one (intake_weld.cpp).
+  void count_coincident_vertices_kept();
 
   void drop_degenerate_triangles();
 

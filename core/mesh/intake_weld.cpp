@@ -164,20 +164,13 @@ void Intake::weld_duplicate_positions() {
   Elements merged;
   std::string first_detail;
   for (std::uint32_t v = 0; v < vertex_count; ++v) {
-    if (first[v] == v) continue;
-    if (weld_[v] != v) {
-      if (merged.vertices.empty()) {
-        first_detail = vertex_name(v) + (mode == WeldMode::tolerance ? " lies within weld_tolerance of "
-                                                                      : " has the same position as ") +
-                       vertex_name(weld_[v]);
-      }
-      merged.vertices.push_back(v);
-      continue;
+    if (first[v] == v || weld_[v] == v) continue;
+    if (merged.vertices.empty()) {
+      first_detail = vertex_name(v) + (mode == WeldMode::tolerance ? " lies within weld_tolerance of "
+                                                                    : " has the same position as ") +
+                     vertex_name(weld_[v]);
     }
-    // A cluster's first vertex is never welded into another (exact welds into it; auto welds into the
-    // lowest boundary vertex, which is the first when the first is on the boundary at all), so the
-    // vertices left apart beside it are the cluster's distinct vertices but one.
-    ++report_.coincident_vertices_kept;
+    merged.vertices.push_back(v);
   }
   if (merged.vertices.empty()) return;
   for (Triangle& t : triangles_) {
@@ -190,6 +183,27 @@ void Intake::weld_duplicate_positions() {
   add_repair(RepairKind::merged_vertices, std::move(merged), count,
              std::to_string(count) + (mode == WeldMode::tolerance ? " vertices welded into a nearby earlier vertex"
                                                                   : " vertices welded into an earlier vertex at the same position"));
+}
+
+void Intake::count_coincident_vertices_kept() {
+  const std::size_t vertex_count = soup_.vertex_count();
+  std::vector<std::uint8_t> in_cluster(vertex_count, 0);
+  bool any = false;
+  for (std::uint32_t v = 0; v < vertex_count; ++v) {
+    if (coincident_first_[v] == v) continue;
+    in_cluster[v] = in_cluster[coincident_first_[v]] = 1;
+    any = true;
+  }
+  if (!any) return;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> cluster_vertices;  // (cluster's first, final vertex)
+  for (std::uint32_t v = 0; v < vertex_count; ++v) {
+    if (in_cluster[v]) cluster_vertices.emplace_back(coincident_first_[v], weld_[v]);
+  }
+  std::sort(cluster_vertices.begin(), cluster_vertices.end());
+  cluster_vertices.erase(std::unique(cluster_vertices.begin(), cluster_vertices.end()), cluster_vertices.end());
+  std::uint64_t kept = 0;
+  for (std::size_t i = 1; i < cluster_vertices.size(); ++i) kept += cluster_vertices[i].first == cluster_vertices[i - 1].first;
+  report_.coincident_vertices_kept = kept;
 }
 
 void Intake::weld_where_it_repairs(const std::vector<std::uint32_t>& first) {
