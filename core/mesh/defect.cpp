@@ -11,6 +11,7 @@ const char* to_string(DefectKind kind) {
     case DefectKind::repeated_vertex: return "repeated-vertex";
     case DefectKind::zero_area_face: return "zero-area-face";
     case DefectKind::duplicate_face: return "duplicate-face";
+    case DefectKind::duplicate_patch: return "duplicate-patch";
     case DefectKind::duplicate_vertex_position: return "duplicate-vertex-position";
     case DefectKind::unreferenced_vertex: return "unreferenced-vertex";
     case DefectKind::non_manifold_edge: return "non-manifold-edge";
@@ -28,6 +29,7 @@ const char* to_string(RepairKind kind) {
     case RepairKind::dropped_degenerate: return "dropped_degenerate";
     case RepairKind::collapsed_zero_area: return "collapsed_zero_area";
     case RepairKind::dropped_duplicate_faces: return "dropped_duplicate_faces";
+    case RepairKind::dropped_duplicate_patches: return "dropped_duplicate_patches";
     case RepairKind::split_nonmanifold_edges: return "split_nonmanifold_edges";
     case RepairKind::split_nonmanifold_vertices: return "split_nonmanifold_vertices";
     case RepairKind::reoriented_faces: return "reoriented_faces";

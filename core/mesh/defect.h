@@ -17,6 +17,7 @@ enum class DefectKind {
   repeated_vertex,            // a face uses one vertex twice
   zero_area_face,             // corners collinear or coincident
   duplicate_face,             // same vertex set as an earlier face, either orientation
+  duplicate_patch,            // faces spanning the same polygon as earlier faces, triangulated another way
   duplicate_vertex_position,  // used vertices at bit-identical positions (unwelded seams)
   unreferenced_vertex,        // no face uses it
   non_manifold_edge,          // more than two faces on one edge
@@ -31,6 +32,7 @@ enum class RepairKind {
   dropped_degenerate,          // faces with a repeated vertex or zero area, dropped
   collapsed_zero_area,         // zero-area faces taken out by an edge collapse or a split, leaving no hole
   dropped_duplicate_faces,     // later copies of a face, dropped
+  dropped_duplicate_patches,   // later copies of a patch of faces (same rim, same vertices), dropped
   split_nonmanifold_edges,     // faces on an edge with 3+ faces no longer joined there
   split_nonmanifold_vertices,  // one vertex copy per fan of faces
   reoriented_faces,            // faces turned to agree with their piece's majority orientation

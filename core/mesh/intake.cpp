@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "core/mesh/component_summary.h"
 #include "core/mesh/intake_steps.h"
@@ -104,6 +105,7 @@ void Intake::run() {
   drop_degenerate_triangles();
   edges_ = build_edge_table(triangles_, soup_.vertex_count());
   drop_duplicate_triangles();
+  drop_duplicate_patches();
   find_non_manifold_edges();
   orient_and_label_components();
   split_fans_and_compact();
@@ -320,6 +322,100 @@ void Intake::drop_duplicate_triangles() {
   add_defect(std::move(duplicates));
   add_repair(RepairKind::dropped_duplicate_faces, std::move(dropped), count,
              std::to_string(count) + " duplicate faces dropped");
+  edges_ = build_edge_table(triangles_, soup_.vertex_count());
+}
+
+void Intake::drop_duplicate_patches() {
+  const auto triangle_count = static_cast<std::uint32_t>(triangles_.size());
+  const auto edge_count = static_cast<std::uint32_t>(edges_.ends.size());
+  UnionFind patches(triangle_count);
+  bool any_shared_edge = false;
+  for (std::uint32_t e = 0; e < edge_count; ++e) {
+    if (edges_.face_count(e) == 2) patches.unite(edges_.halfedges[edges_.offsets[e]] / 3, edges_.halfedges[edges_.offsets[e] + 1] / 3);
+    any_shared_edge = any_shared_edge || edges_.face_count(e) > 2;
+  }
+  if (!any_shared_edge) return;
+  // A patch can only repeat another if its rim lies on edges of three or more faces.
+  std::vector<bool> candidate(triangle_count, false);
+  for (std::uint32_t e = 0; e < edge_count; ++e) {
+    if (edges_.face_count(e) <= 2) continue;
+    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) candidate[patches.find(edges_.halfedges[i] / 3)] = true;
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> faces_by_patch;  // (patch, face), sorted
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    const std::uint32_t patch = patches.find(t);
+    if (candidate[patch]) faces_by_patch.emplace_back(patch, t);
+  }
+  std::sort(faces_by_patch.begin(), faces_by_patch.end());
+  struct Patch {
+    std::size_t begin, end;            // its faces in faces_by_patch
+    std::vector<std::uint32_t> rim;    // sorted edges with other than two faces
+    std::vector<std::uint32_t> corners;  // sorted vertices
+  };
+  std::vector<Patch> candidates;
+  for (std::size_t begin = 0; begin < faces_by_patch.size();) {
+    std::size_t end = begin;
+    Patch patch{begin, 0, {}, {}};
+    for (; end < faces_by_patch.size() && faces_by_patch[end].first == faces_by_patch[begin].first; ++end) {
+      const std::uint32_t t = faces_by_patch[end].second;
+      for (std::uint32_t k = 0; k < 3; ++k) {
+        const std::uint32_t e = edges_.halfedge_edge[3 * t + k];
+        if (edges_.face_count(e) != 2) patch.rim.push_back(e);
+        patch.corners.push_back(triangles_[t][k]);
+      }
+    }
+    patch.end = end;
+    for (auto* list : {&patch.rim, &patch.corners}) {
+      std::sort(list->begin(), list->end());
+      list->erase(std::unique(list->begin(), list->end()), list->end());
+    }
+    candidates.push_back(std::move(patch));
+    begin = end;
+  }
+  // Within a group of equal rims and vertices, the patch holding the earliest face is kept.
+  std::sort(candidates.begin(), candidates.end(), [&](const Patch& a, const Patch& b) {
+    return std::tie(a.rim, a.corners, faces_by_patch[a.begin].second) <
+           std::tie(b.rim, b.corners, faces_by_patch[b.begin].second);
+  });
+  std::vector<bool> duplicate(triangle_count, false);
+  Defect duplicates{DefectKind::duplicate_patch, 0, {}, {}};
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    const Patch& kept = candidates[i - 1];
+    const Patch& repeat = candidates[i];
+    if (repeat.rim.empty() || repeat.rim != kept.rim || repeat.corners != kept.corners) continue;
+    std::size_t first_kept = i - 1;
+    while (first_kept > 0 && candidates[first_kept - 1].rim == kept.rim && candidates[first_kept - 1].corners == kept.corners) --first_kept;
+    if (duplicates.count++ == 0) {
+      const auto faces = repeat.end - repeat.begin;
+      duplicates.detail = face_name(triangle_source_[faces_by_patch[repeat.begin].second]) +
+                          (faces > 1 ? " and " + std::to_string(faces - 1) + (faces == 2 ? " face" : " faces") + " joined to it" : std::string()) +
+                          (faces > 1 ? " span" : " spans") + " the same polygon as " +
+                          face_name(triangle_source_[faces_by_patch[candidates[first_kept].begin].second]) +
+                          ", triangulated another way";
+    }
+    for (std::size_t j = repeat.begin; j < repeat.end; ++j) duplicate[faces_by_patch[j].second] = true;
+  }
+  if (duplicates.count == 0) return;
+  Elements dropped;
+  std::size_t kept = 0;
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    if (duplicate[t]) {
+      if (dropped.faces.empty() || dropped.faces.back() != triangle_source_[t]) dropped.faces.push_back(triangle_source_[t]);
+      continue;
+    }
+    triangles_[kept] = triangles_[t];
+    triangle_source_[kept] = triangle_source_[t];
+    ++kept;
+  }
+  triangles_.resize(kept);
+  triangle_source_.resize(kept);
+  duplicates.elements = dropped;
+  const auto patch_count = duplicates.count;
+  const auto face_count = dropped.faces.size();
+  add_defect(std::move(duplicates));
+  add_repair(RepairKind::dropped_duplicate_patches, std::move(dropped), face_count,
+             std::to_string(face_count) + " faces dropped that repeat " + std::to_string(patch_count) +
+                 " polygons of the surface triangulated another way");
   edges_ = build_edge_table(triangles_, soup_.vertex_count());
 }
 

@@ -143,6 +143,11 @@ class Intake {
   // Two triangles on one edge with the same opposite vertex have the same vertex set.
   void drop_duplicate_triangles();
 
+  // A patch (faces joined across two-face edges) with the same rim edges and the same vertices as an
+  // earlier patch is the same polygon triangulated another way (a quad stored twice, once per
+  // diagonal): dropped, where it would otherwise be detached at every rim edge as a crumb.
+  void drop_duplicate_patches();
+
   // Pairs the faces of every edge of three or more faces into sheets (sheet_twin_); see intake_topology.cpp.
   void find_non_manifold_edges();
 

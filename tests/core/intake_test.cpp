@@ -128,6 +128,52 @@ TEST(Intake, DropsDuplicateFacesInEitherOrientation) {
   EXPECT_EQ(find_repair(repaired.report, RepairKind::dropped_duplicate_faces)->count, 2u);
 }
 
+// A 3×3 grid of unit squares, two triangles each (faces 0-17), the middle square (faces 8, 9) stored a
+// second time with the other diagonal (faces 18, 19, the last two lines).
+std::string grid_with_middle_square_twice() {
+  std::string obj;
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 4; ++i) obj += "v " + std::to_string(i) + " " + std::to_string(j) + " 0\n";
+  }
+  auto id = [](int i, int j) { return std::to_string(1 + i + 4 * j); };
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      obj += "f " + id(i, j) + " " + id(i + 1, j) + " " + id(i + 1, j + 1) + "\n";
+      obj += "f " + id(i, j) + " " + id(i + 1, j + 1) + " " + id(i, j + 1) + "\n";
+    }
+  }
+  return obj + "f 6 7 10\nf 7 11 10\n";
+}
+
+TEST(Intake, DropsAPatchThatRepeatsAPolygonTriangulatedTheOtherWay) {
+  const std::string obj = grid_with_middle_square_twice();
+  const Defect d = expect_refused(obj, DefectKind::duplicate_patch, IntakeMode::strict);
+  EXPECT_EQ(d.count, 1u);
+  EXPECT_EQ(d.elements.faces, (std::vector<std::uint32_t>{18, 19}));
+  EXPECT_EQ(d.detail, "face 18 (line 35) and 1 face joined to it span the same polygon as face 8 (line 25), "
+                      "triangulated another way");
+  const IntakeResult repaired = intake_obj(obj);
+  const Repair* dropped = find_repair(repaired.report, RepairKind::dropped_duplicate_patches);
+  ASSERT_NE(dropped, nullptr);
+  EXPECT_EQ(dropped->count, 2u);
+  // Without the copy the square's edges are ordinary again: one plate, no split edge, no crumb.
+  EXPECT_EQ(find_repair(repaired.report, RepairKind::split_nonmanifold_edges), nullptr);
+  ASSERT_EQ(repaired.mesh.components.size(), 1u);
+  EXPECT_EQ(repaired.mesh.components[0].faces, 18u);
+  EXPECT_EQ(repaired.mesh.components[0].boundary_loops, 1u);
+}
+
+// A tent over the middle square (four faces around a raised vertex) has the square's rim but a vertex
+// of its own: another surface, kept.
+TEST(Intake, KeepsAPatchWithTheSameRimAndOtherVertices) {
+  const std::string grid = grid_with_middle_square_twice();
+  const std::string obj =
+      grid.substr(0, grid.rfind("f 6 7 10")) + "v 1.5 1.5 0.5\nf 6 7 17\nf 7 11 17\nf 11 10 17\nf 10 6 17\n";
+  const IntakeResult result = intake_obj(obj);
+  EXPECT_EQ(find_defect(result.report, DefectKind::duplicate_patch), nullptr);
+  EXPECT_EQ(result.mesh.topology.n_faces(), 22u);
+}
+
 TEST(Intake, WeldsDuplicatePositions) {
   // The square's second triangle uses its own copies of two corners.
   const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 0\nv 1 1 0\nf 1 2 3\nf 5 6 4\n";

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <numeric>
+#include <set>
 
 #include "core/io/mesh_reader.h"
 #include "core/mesh/intake.h"
@@ -91,21 +94,61 @@ TEST(DefectiveMeshes, TeapotIsWeldedIntoFourPieces) {
   EXPECT_EQ(result.mesh.topology.n_faces(), 6320u);
 }
 
-TEST(DefectiveMeshes, LongsleevesNonManifoldEdgesAreSplit) {
-  const IntakeResult result = build_mesh(read_mesh_file(data_dir() / "longsleeve.obj"));
+// Per face of a triangle soup: its patch, the faces joined to it across edges of exactly two faces.
+std::vector<std::uint32_t> patches_of(const PolygonSoup& soup) {
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint32_t>> faces_at_edge;
+  for (std::uint32_t p = 0; p < soup.polygon_count(); ++p) {
+    const auto corners = soup.polygon(p);
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      const std::int64_t a = corners[k], b = corners[(k + 1) % corners.size()];
+      faces_at_edge[{std::min(a, b), std::max(a, b)}].push_back(p);
+    }
+  }
+  std::vector<std::uint32_t> patch(soup.polygon_count());
+  std::iota(patch.begin(), patch.end(), 0u);
+  auto find = [&](std::uint32_t f) {
+    while (patch[f] != f) f = patch[f] = patch[patch[f]];
+    return f;
+  };
+  for (const auto& [edge, faces] : faces_at_edge) {
+    if (faces.size() == 2) patch[find(faces[0])] = find(faces[1]);
+  }
+  for (std::uint32_t f = 0; f < patch.size(); ++f) patch[f] = find(f);
+  return patch;
+}
+
+TEST(DefectiveMeshes, LongsleevesNonManifoldEdgesAreSplitIntoSheets) {
+  const PolygonSoup soup = read_mesh_file(data_dir() / "longsleeve.obj");
+  const IntakeResult result = build_mesh(soup);
   const Repair* split = find_repair(result.report, RepairKind::split_nonmanifold_edges);
   ASSERT_NE(split, nullptr);
-  EXPECT_EQ(split->count, 102u);
-  EXPECT_EQ(result.mesh.topology.n_faces(), 10501u);
+  EXPECT_EQ(split->count, 94u);
+  // Three quads are stored twice, once per diagonal: the second copies go, every other face stays.
+  EXPECT_EQ(find_repair(result.report, RepairKind::dropped_duplicate_patches)->count, 6u);
+  EXPECT_EQ(result.mesh.topology.n_faces(), 10495u);
   for (auto v : result.mesh.topology.vertices()) ASSERT_TRUE(result.mesh.topology.is_manifold(v));
   // Issue 22: with every face detached at those edges it came out in 25 pieces, 24 of them crumbs;
-  // paired into sheets, 10, the garment holding 99 % of the faces (the rest: three pocket layers
-  // of about 23 faces, each the second layer where two meet the garment along one seam, and six flaps
-  // of 1 to 6 faces hanging off a fold).
-  EXPECT_EQ(result.mesh.components.size(), 10u);
+  // paired into sheets, 11: the garment with all but 105 of the faces, four layers of about 23 faces (where
+  // two layers meet the garment along one seam, only one can stay joined to it) and six tabs of 1 to 4
+  // faces glued onto the garment where it runs on. Each small piece is one of the file's own patches
+  // (faces joined across edges of two faces), not a fragment the split made.
+  EXPECT_EQ(result.mesh.components.size(), 11u);
   std::uint32_t largest = 0;
   for (const ComponentInfo& c : result.mesh.components) largest = std::max<std::uint32_t>(largest, c.faces);
-  EXPECT_GE(largest, 0.99 * 10501);
+  EXPECT_EQ(largest, 10495u - 105u);
+  const std::vector<std::uint32_t> patch = patches_of(soup);
+  std::map<std::uint32_t, std::set<std::uint32_t>> patches_of_piece;
+  std::map<std::uint32_t, std::uint32_t> faces_of_patch, faces_of_piece;
+  for (std::uint32_t f = 0; f < patch.size(); ++f) ++faces_of_patch[patch[f]];
+  for (std::uint32_t t = 0; t < result.mesh.source_face.size(); ++t) {
+    patches_of_piece[result.mesh.face_component[t]].insert(patch[result.mesh.source_face[t]]);
+    ++faces_of_piece[result.mesh.face_component[t]];
+  }
+  for (std::uint32_t piece = 0; piece < result.mesh.components.size(); ++piece) {
+    if (faces_of_piece[piece] >= 0.01 * 10501) continue;
+    ASSERT_EQ(patches_of_piece[piece].size(), 1u) << "piece " << piece;
+    EXPECT_EQ(faces_of_patch[*patches_of_piece[piece].begin()], faces_of_piece[piece]) << "piece " << piece;
+  }
   IntakeOptions strict;
   strict.mode = IntakeMode::strict;
   EXPECT_THROW(build_mesh(read_mesh_file(data_dir() / "longsleeve.obj"), strict), InvalidMeshError);
