@@ -375,8 +375,153 @@ void Intake::split_fans_and_compact() {
              std::to_string(count) + " vertices used by no remaining face removed");
 }
 
+namespace {
+
+// The halfedge connectivity OpenMesh's PolyConnectivity::add_face (9.0) builds, face by face, written
+// straight into the mesh's arrays: the same edge numbering, next links and vertex halfedges, so every
+// later stage sees the mesh it saw when the intake called add_face, bit for bit
+// (tests/core/intake_test.cpp compares the two). What add_face finds by circling a vertex
+// (find_halfedge), and its handle checks, cost a third of the intake; the intake knows the edge already:
+// it exists when its twin's face came earlier.
+class Connectivity {
+ public:
+  // `mesh` is empty; it gets its vertices, `edge_count` edges and `face_count` faces.
+  Connectivity(TriMesh& mesh, std::size_t vertex_count, std::size_t edge_count, std::size_t face_count)
+      : mesh_(mesh) {
+    mesh_.resize(vertex_count, edge_count, face_count);
+  }
+
+  // add_face(corners) as face number `face`, where existing[i] is corner i's outgoing halfedge to
+  // corner i+1 if that edge exists already (no_index if not); returns the face's halfedges and throws
+  // where add_face would fail.
+  std::array<std::uint32_t, 3> add_face(std::uint32_t face, const std::array<std::uint32_t, 3>& corners,
+                                        std::array<std::uint32_t, 3> halfedge) {
+    std::array<bool, 3> is_new{}, needs_adjust{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!is_boundary_vertex(corners[i])) fail("complex vertex");
+      is_new[i] = halfedge[i] == no_index;
+      if (!is_new[i] && (!is_boundary(halfedge[i]) || to_vertex(halfedge[i]) != corners[(i + 1) % 3])) {
+        fail("complex edge");
+      }
+    }
+    std::size_t cached = 0;
+    std::array<std::pair<std::uint32_t, std::uint32_t>, 18> next_cache;
+    for (std::size_t i = 0, ii = 1; i < 3; ++i, ii = (ii + 1) % 3) {
+      if (is_new[i] || is_new[ii]) continue;
+      const std::uint32_t inner_prev = halfedge[i], inner_next = halfedge[ii];
+      if (next(inner_prev) == inner_next) continue;
+      // Relink the patch between them into a free gap around the vertex.
+      std::uint32_t boundary_prev = opposite(inner_next);
+      do boundary_prev = opposite(next(boundary_prev));
+      while (!is_boundary(boundary_prev) || boundary_prev == inner_prev);
+      const std::uint32_t boundary_next = next(boundary_prev);
+      if (boundary_next == inner_next) fail("patch re-linking failed");
+      next_cache[cached++] = {boundary_prev, next(inner_prev)};
+      next_cache[cached++] = {prev(inner_next), boundary_next};
+      next_cache[cached++] = {inner_prev, inner_next};
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (is_new[i]) halfedge[i] = new_edge(corners[i], corners[(i + 1) % 3]);
+    }
+    const OpenMesh::FaceHandle face_handle(static_cast<int>(face));
+    mesh_.set_halfedge_handle(face_handle, handle(halfedge[2]));
+    for (std::size_t i = 0, ii = 1; i < 3; ++i, ii = (ii + 1) % 3) {
+      const std::uint32_t vertex = corners[ii];
+      const std::uint32_t inner_prev = halfedge[i], inner_next = halfedge[ii];
+      const int id = (is_new[i] ? 1 : 0) | (is_new[ii] ? 2 : 0);
+      if (id != 0) {
+        const std::uint32_t outer_prev = opposite(inner_next), outer_next = opposite(inner_prev);
+        switch (id) {
+          case 1:  // prev is new, next is old
+            next_cache[cached++] = {prev(inner_next), outer_next};
+            set_vertex_halfedge(vertex, outer_next);
+            break;
+          case 2:  // next is new, prev is old
+            next_cache[cached++] = {outer_prev, next(inner_prev)};
+            set_vertex_halfedge(vertex, next(inner_prev));
+            break;
+          default:  // both new
+            if (vertex_halfedge(vertex) == no_index) {
+              set_vertex_halfedge(vertex, outer_next);
+              next_cache[cached++] = {outer_prev, outer_next};
+            } else {
+              const std::uint32_t boundary_next = vertex_halfedge(vertex);
+              next_cache[cached++] = {prev(boundary_next), outer_next};
+              next_cache[cached++] = {outer_prev, boundary_next};
+            }
+        }
+        next_cache[cached++] = {inner_prev, inner_next};
+      } else {
+        needs_adjust[ii] = vertex_halfedge(vertex) == inner_next;
+      }
+      mesh_.set_face_handle(handle(halfedge[i]), face_handle);
+    }
+    for (std::size_t i = 0; i < cached; ++i) {
+      mesh_.set_next_halfedge_handle(handle(next_cache[i].first), handle(next_cache[i].second));
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (needs_adjust[i]) adjust_outgoing_halfedge(corners[i]);
+    }
+    return halfedge;
+  }
+
+  // The halfedge of face f from corner i to corner i+1, as add_face returned it.
+  std::uint32_t face_halfedge(std::uint32_t f, std::uint32_t i) const {
+    const std::uint32_t last = index(mesh_.halfedge_handle(OpenMesh::FaceHandle(static_cast<int>(f))));
+    return i == 2 ? last : i == 0 ? next(last) : prev(last);
+  }
+
+ private:
+  static std::uint32_t opposite(std::uint32_t h) { return h ^ 1u; }
+  static OpenMesh::HalfedgeHandle handle(std::uint32_t h) { return OpenMesh::HalfedgeHandle(static_cast<int>(h)); }
+  static OpenMesh::VertexHandle vertex_handle(std::uint32_t v) { return OpenMesh::VertexHandle(static_cast<int>(v)); }
+  static std::uint32_t index(OpenMesh::HalfedgeHandle h) { return h.is_valid() ? static_cast<std::uint32_t>(h.idx()) : no_index; }
+  [[noreturn]] static void fail(const char* what) {
+    // Every earlier step of the intake exists to make this impossible.
+    throw std::logic_error(std::string("internal error: the cleaned mesh is not manifold (") + what + ")");
+  }
+
+  std::uint32_t next(std::uint32_t h) const { return index(mesh_.next_halfedge_handle(handle(h))); }
+  std::uint32_t prev(std::uint32_t h) const { return index(mesh_.prev_halfedge_handle(handle(h))); }
+  std::uint32_t to_vertex(std::uint32_t h) const { return static_cast<std::uint32_t>(mesh_.to_vertex_handle(handle(h)).idx()); }
+  bool is_boundary(std::uint32_t h) const { return !mesh_.face_handle(handle(h)).is_valid(); }
+  std::uint32_t vertex_halfedge(std::uint32_t v) const { return index(mesh_.halfedge_handle(vertex_handle(v))); }
+  void set_vertex_halfedge(std::uint32_t v, std::uint32_t h) { mesh_.set_halfedge_handle(vertex_handle(v), handle(h)); }
+  bool is_boundary_vertex(std::uint32_t v) const {
+    const std::uint32_t h = vertex_halfedge(v);
+    return h == no_index || is_boundary(h);
+  }
+
+  // ArrayKernel::new_edge on the edges resize made: halfedge 2e runs from `from` to `to`.
+  std::uint32_t new_edge(std::uint32_t from, std::uint32_t to) {
+    if (2 * edges_made_ + 1 >= 2 * mesh_.n_edges()) fail("more edges than counted");
+    const std::uint32_t h = 2 * edges_made_++;
+    mesh_.set_vertex_handle(handle(h), vertex_handle(to));
+    mesh_.set_vertex_handle(handle(h + 1), vertex_handle(from));
+    return h;
+  }
+
+  // Clockwise around the vertex from its halfedge (OpenMesh's vertex-outgoing circulator), the first
+  // boundary halfedge becomes the vertex's.
+  void adjust_outgoing_halfedge(std::uint32_t v) {
+    const std::uint32_t start = vertex_halfedge(v);
+    std::uint32_t h = start;
+    do {
+      if (is_boundary(h)) {
+        set_vertex_halfedge(v, h);
+        return;
+      }
+      h = next(opposite(h));
+    } while (h != start);
+  }
+
+  TriMesh& mesh_;
+  std::uint32_t edges_made_ = 0;
+};
+
+}  // namespace
+
 void Intake::build_topology() {
-  TriMesh& topology = mesh_.topology;
   // Exact edge count: every sheet on a split edge gets an edge of its own there.
   std::size_t edge_count = 0;
   for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
@@ -389,22 +534,29 @@ void Intake::build_topology() {
       if (sheet_twin_[h] == no_index || sheet_twin_[h] > h) ++edge_count;
     }
   }
-  topology.reserve(mesh_.source_vertex.size(), edge_count, triangles_.size());
-  for (std::uint32_t source : mesh_.source_vertex) {
-    const Vec3& p = position(source);
-    topology.add_vertex(TriMesh::Point(p[0], p[1], p[2]));
+  TriMesh& topology = mesh_.topology;
+  Connectivity connectivity(topology, mesh_.source_vertex.size(), edge_count, triangles_.size());
+  for (std::uint32_t v = 0; v < mesh_.source_vertex.size(); ++v) {
+    const Vec3& p = position(mesh_.source_vertex[v]);
+    topology.set_point(OpenMesh::VertexHandle(static_cast<int>(v)), TriMesh::Point(p[0], p[1], p[2]));
+  }
+  // Corner i of a face as oriented, and the halfedge 3·t+k of triangles_ under its edge to corner i+1:
+  // a flipped face runs over corners 0, 2, 1 and the edges of halfedges 2, 1, 0.
+  auto position_in_face = [&](std::uint32_t h) { return flipped_[h / 3] ? 2 - h % 3 : h % 3; };
+  for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
+    std::array<std::uint32_t, 3> corners;
+    for (std::uint32_t k = 0; k < 3; ++k) corners[k] = corner_vertex_[3 * t + k];
+    if (flipped_[t]) std::swap(corners[1], corners[2]);
+    std::array<std::uint32_t, 3> existing;
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      const std::uint32_t other = twin(3 * t + (flipped_[t] ? 2 - i : i));
+      existing[i] = other != no_index && other / 3 < t ? connectivity.face_halfedge(other / 3, position_in_face(other)) ^ 1u
+                                                        : no_index;
+    }
+    connectivity.add_face(t, corners, existing);
   }
   mesh_.source_face = std::move(triangle_source_);
   mesh_.face_component = std::move(triangle_component_);
-  for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
-    std::array<OpenMesh::VertexHandle, 3> corners;
-    for (std::uint32_t k = 0; k < 3; ++k) corners[k] = OpenMesh::VertexHandle(static_cast<int>(corner_vertex_[3 * t + k]));
-    if (flipped_[t]) std::swap(corners[1], corners[2]);
-    if (!topology.add_face(corners[0], corners[1], corners[2]).is_valid()) {
-      // Every earlier step exists to make this impossible.
-      throw std::logic_error("internal error: OpenMesh refused cleaned face " + std::to_string(t));
-    }
-  }
 }
 
 }  // namespace flatcut::intake_steps

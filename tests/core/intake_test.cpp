@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <random>
 
+#include "analytic_meshes.h"
+#include "core/io/mesh_reader.h"
 #include "core/io/obj_reader.h"
 #include "core/io/stl_reader.h"
 #include "expect_error.h"
@@ -371,6 +375,54 @@ TEST(Intake, RefusesACleanedMeshOverTheFaceCap) {
   const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n";
   testing::expect_error([&] { build_mesh(read_obj(obj), options); }, "mesh-too-large",
                         "the triangulated mesh has 3 faces, over the limit of 2");
+}
+
+// The intake writes OpenMesh's connectivity itself (intake_topology.cpp); it must be exactly what
+// OpenMesh's add_face makes of the same faces in the same order: edge numbering, next and previous
+// links, the vertices' and faces' halfedges, so that circulators start where they always did.
+void expect_connectivity_of_add_face(const TriMesh& mesh, const std::string& name) {
+  TriMesh reference;
+  for (auto v : mesh.vertices()) reference.add_vertex(mesh.point(v));
+  for (auto f : mesh.faces()) {
+    const auto h = mesh.halfedge_handle(f);  // add_face gives a face the halfedge from its last corner
+    ASSERT_TRUE(reference.add_face(mesh.to_vertex_handle(h), mesh.to_vertex_handle(mesh.next_halfedge_handle(h)),
+                                   mesh.from_vertex_handle(h)).is_valid()) << name << ": face " << f.idx();
+  }
+  ASSERT_EQ(mesh.n_edges(), reference.n_edges()) << name;
+  std::size_t differences = 0;
+  for (auto v : mesh.vertices()) differences += mesh.halfedge_handle(v) != reference.halfedge_handle(v);
+  for (auto h : mesh.halfedges()) {
+    differences += mesh.to_vertex_handle(h) != reference.to_vertex_handle(h);
+    differences += mesh.next_halfedge_handle(h) != reference.next_halfedge_handle(h);
+    differences += mesh.prev_halfedge_handle(h) != reference.prev_halfedge_handle(h);
+    differences += mesh.face_handle(h) != reference.face_handle(h);
+  }
+  for (auto f : mesh.faces()) differences += mesh.halfedge_handle(f) != reference.halfedge_handle(f);
+  EXPECT_EQ(differences, 0u) << name;
+}
+
+TEST(Intake, BuildsTheConnectivityOpenMeshsAddFaceBuilds) {
+  const std::filesystem::path data = FLATCUT_TEST_DATA;
+  for (const char* file : {"cow.obj", "teapot.obj", "longsleeve.obj", "tshirt.obj", "beetle.off", "Vase.stl"}) {
+    expect_connectivity_of_add_face(build_mesh(read_mesh_file(data / file)).mesh.topology, file);
+  }
+  expect_connectivity_of_add_face(build_mesh(testing::quantised_sphere(60, 120, 1e-2).polygon_soup()).mesh.topology,
+                                  "quantised sphere");
+  // Faces in a random order make add_face join patches that met late (its relinking), which a mesh
+  // stored strip by strip never needs.
+  for (const char* file : {"cow.obj", "longsleeve.obj"}) {
+    PolygonSoup soup = read_mesh_file(data / file);
+    std::vector<std::uint32_t> order(soup.polygon_count());
+    std::iota(order.begin(), order.end(), 0u);
+    std::shuffle(order.begin(), order.end(), std::mt19937(7));
+    testing::Soup shuffled;
+    shuffled.vertices = soup.positions;
+    for (std::uint32_t p : order) {
+      const auto corners = soup.polygon(p);
+      shuffled.faces.emplace_back(corners.begin(), corners.end());
+    }
+    expect_connectivity_of_add_face(build_mesh(shuffled.polygon_soup()).mesh.topology, std::string(file) + " shuffled");
+  }
 }
 
 }  // namespace
