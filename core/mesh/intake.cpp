@@ -50,21 +50,25 @@ EdgeTable build_edge_table(const std::vector<Triangle>& triangles, std::size_t v
   table.halfedge_edge.resize(halfedge_count);
   table.offsets.reserve(halfedge_count / 2 + 2);
   table.ends.reserve(halfedge_count / 2 + 1);
+  std::vector<std::uint64_t> keys;  // a bucket's halfedges as (larger endpoint, halfedge)
   std::uint32_t bucket_begin = 0;
   for (std::size_t vertex = 0; vertex < vertex_count; ++vertex) {
-    auto first = table.halfedges.begin() + bucket_begin;
-    auto last = table.halfedges.begin() + bucket_start[vertex];
-    bucket_begin = bucket_start[vertex];
+    const std::uint32_t begin = bucket_begin, end = bucket_start[vertex];
+    bucket_begin = end;
+    keys.clear();
+    for (std::uint32_t i = begin; i < end; ++i) keys.push_back(std::uint64_t{high(table.halfedges[i])} << 32 | table.halfedges[i]);
     // Buckets hold a vertex's few edges; sorting keeps a hub vertex of a huge fan at k·log k.
-    std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) {
-      return high(a) != high(b) ? high(a) < high(b) : a < b;
-    });
-    for (auto it = first; it != last;) {
-      const std::uint32_t other = high(*it);
+    std::sort(keys.begin(), keys.end());
+    for (std::uint32_t i = 0; i < keys.size();) {
+      const auto other = static_cast<std::uint32_t>(keys[i] >> 32);
       const auto edge = static_cast<std::uint32_t>(table.ends.size());
       table.ends.push_back({static_cast<std::uint32_t>(vertex), other});
-      table.offsets.push_back(static_cast<std::uint32_t>(it - table.halfedges.begin()));
-      for (; it != last && high(*it) == other; ++it) table.halfedge_edge[*it] = edge;
+      table.offsets.push_back(begin + i);
+      for (; i < keys.size() && static_cast<std::uint32_t>(keys[i] >> 32) == other; ++i) {
+        const auto h = static_cast<std::uint32_t>(keys[i]);
+        table.halfedges[begin + i] = h;
+        table.halfedge_edge[h] = edge;
+      }
     }
   }
   table.offsets.push_back(halfedge_count);
@@ -291,6 +295,11 @@ void Intake::drop_duplicate_triangles() {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> by_opposite;  // (opposite vertex, triangle)
   for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
     if (edges_.face_count(e) < 2) continue;
+    if (edges_.face_count(e) == 2) {
+      const std::uint32_t first = edges_.halfedges[edges_.offsets[e]], second = edges_.halfedges[edges_.offsets[e] + 1];
+      if (opposite_corner(first) == opposite_corner(second)) duplicate[std::max(first, second) / 3] = true;
+      continue;
+    }
     by_opposite.clear();
     for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) {
       by_opposite.emplace_back(opposite_corner(edges_.halfedges[i]), edges_.halfedges[i] / 3);
@@ -328,13 +337,13 @@ void Intake::drop_duplicate_triangles() {
 void Intake::drop_duplicate_patches() {
   const auto triangle_count = static_cast<std::uint32_t>(triangles_.size());
   const auto edge_count = static_cast<std::uint32_t>(edges_.ends.size());
-  UnionFind patches(triangle_count);
   bool any_shared_edge = false;
+  for (std::uint32_t e = 0; e < edge_count && !any_shared_edge; ++e) any_shared_edge = edges_.face_count(e) > 2;
+  if (!any_shared_edge) return;
+  UnionFind patches(triangle_count);
   for (std::uint32_t e = 0; e < edge_count; ++e) {
     if (edges_.face_count(e) == 2) patches.unite(edges_.halfedges[edges_.offsets[e]] / 3, edges_.halfedges[edges_.offsets[e] + 1] / 3);
-    any_shared_edge = any_shared_edge || edges_.face_count(e) > 2;
   }
-  if (!any_shared_edge) return;
   // A patch can only repeat another if its rim lies on edges of three or more faces.
   std::vector<bool> candidate(triangle_count, false);
   for (std::uint32_t e = 0; e < edge_count; ++e) {
