@@ -265,9 +265,6 @@ inline Soup symmetric_cube() {
   return soup;
 }
 
-// The unit sphere as an icosahedron whose faces are split in 4 `levels` times, the new vertices pushed
-// out onto the sphere (20 * 4^levels triangles): closed and curved evenly, every vertex's kappa within
-// a fifth of the largest.
 // The unit sphere as rings x sectors latitude-longitude cells (a pole vertex at each end), its positions
 // rounded to multiples of `step` as a scanner's fixed-point output is: near the poles neighbouring
 // vertices fall onto one position and rows of faces get zero area (needles where two corners meet,
@@ -295,6 +292,9 @@ inline Soup quantised_sphere(int rings, int sectors, double step) {
   return soup;
 }
 
+// The unit sphere as an icosahedron whose faces are split in 4 `levels` times, the new vertices pushed
+// out onto the sphere (20 * 4^levels triangles): closed and curved evenly, every vertex's kappa within
+// a fifth of the largest.
 inline Soup icosphere(int levels) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   Soup soup;
