@@ -148,7 +148,8 @@ class Intake {
   // diagonal): dropped, where it would otherwise be detached at every rim edge as a crumb.
   void drop_duplicate_patches();
 
-  // Pairs the faces of every edge of three or more faces into sheets (sheet_twin_); see intake_topology.cpp.
+  // Fills twin_: the two faces of an ordinary edge, and the faces of every edge of three or more faces
+  // paired into sheets; see intake_topology.cpp.
   void find_non_manifold_edges();
 
   // Corners joined across twin() edges: per vertex, each set is one fan of faces.
@@ -158,15 +159,9 @@ class Intake {
   // with three faces after all (intake_topology.cpp).
   void drop_unsound_sheets(const std::vector<std::uint32_t>& split_edges);
 
-  // The other halfedge of a two-face edge, or of h's sheet on an edge of three or more faces
-  // (find_non_manifold_edges); no_index on a boundary edge or for a face detached there.
-  std::uint32_t twin(std::uint32_t h) const {
-    const std::uint32_t e = edges_.halfedge_edge[h];
-    if (edges_.face_count(e) > 2) return sheet_twin_[h];
-    if (edges_.face_count(e) != 2) return no_index;
-    const std::uint32_t first = edges_.halfedges[edges_.offsets[e]];
-    return first == h ? edges_.halfedges[edges_.offsets[e] + 1] : first;
-  }
+  // The other halfedge of a two-face edge, or of h's sheet on an edge of three or more faces; no_index
+  // on a boundary edge or for a face detached there. Set by find_non_manifold_edges.
+  std::uint32_t twin(std::uint32_t h) const { return twin_[h]; }
 
   // Breadth-first over faces joined by two-face edges: labels components and gives every face the
   // orientation of its component's majority. A face that would need both orientations makes its
@@ -194,7 +189,7 @@ class Intake {
   Elements dropped_degenerate_;
   Defect zero_area_collapsed_{DefectKind::zero_area_face, 0, {}, {}};  // collapse_zero_area_faces' finds
   EdgeTable edges_;
-  std::vector<std::uint32_t> sheet_twin_;  // per halfedge on an edge of 3+ faces: its sheet's other halfedge
+  std::vector<std::uint32_t> twin_;  // per halfedge: twin()
   std::vector<std::uint32_t> triangle_component_;
   std::vector<bool> flipped_;
   std::uint32_t component_count_ = 0;

@@ -48,7 +48,7 @@ void Intake::drop_unsound_sheets(const std::vector<std::uint32_t>& split_edges) 
   auto unpair_edge = [&](std::uint32_t e) {
     bool any = false;
     for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) {
-      std::uint32_t& partner = sheet_twin_[edges_.halfedges[i]];
+      std::uint32_t& partner = twin_[edges_.halfedges[i]];
       any = any || partner != no_index;
       partner = no_index;
     }
@@ -83,9 +83,9 @@ void Intake::drop_unsound_sheets(const std::vector<std::uint32_t>& split_edges) 
         if (j - i == 2) {
           const std::uint32_t a = sides[i].halfedge, b = sides[i + 1].halfedge;
           if (halfedge_from(triangles_, a) != halfedge_from(triangles_, b)) {
-            if (adopt && sheet_twin_[a] == no_index) {
-              sheet_twin_[a] = b;
-              sheet_twin_[b] = a;
+            if (adopt && twin_[a] == no_index) {
+              twin_[a] = b;
+              twin_[b] = a;
             }
             i = j;
             continue;
@@ -134,7 +134,13 @@ void Intake::drop_unsound_sheets(const std::vector<std::uint32_t>& split_edges) 
 // patches with the most votes, the flattest first, the rest of its faces detached.
 void Intake::find_non_manifold_edges() {
   Defect non_manifold{DefectKind::non_manifold_edge, 0, {}, {}};
-  sheet_twin_.assign(3 * triangles_.size(), no_index);
+  twin_.assign(3 * triangles_.size(), no_index);
+  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+    if (edges_.face_count(e) != 2) continue;
+    const std::uint32_t first = edges_.halfedges[edges_.offsets[e]], second = edges_.halfedges[edges_.offsets[e] + 1];
+    twin_[first] = second;
+    twin_[second] = first;
+  }
   struct Pairing {
     double flatness;  // 180 degrees less the opening, in radians
     std::uint32_t first, second;  // halfedges
@@ -192,9 +198,9 @@ void Intake::find_non_manifold_edges() {
     std::sort(pairings.begin() + split_start[edge], pairings.begin() + split_start[edge + 1], order);
     for (std::uint32_t i = split_start[edge]; i < split_start[edge + 1]; ++i) {
       const Pairing& pairing = pairings[i];
-      if (sheet_twin_[pairing.first] != no_index || sheet_twin_[pairing.second] != no_index) continue;
-      sheet_twin_[pairing.first] = pairing.second;
-      sheet_twin_[pairing.second] = pairing.first;
+      if (twin_[pairing.first] != no_index || twin_[pairing.second] != no_index) continue;
+      twin_[pairing.first] = pairing.second;
+      twin_[pairing.second] = pairing.first;
       take(pairing);
     }
   };
@@ -215,7 +221,9 @@ void Intake::find_non_manifold_edges() {
     auto it = std::lower_bound(tally.begin(), tally.end(), std::pair<std::uint64_t, std::uint32_t>{pairing.patches, 0});
     pairing.votes = it != tally.end() && it->first == pairing.patches ? it->second : 0;
   }
-  std::fill(sheet_twin_.begin(), sheet_twin_.end(), no_index);
+  for (std::uint32_t e : split_edges) {
+    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) twin_[edges_.halfedges[i]] = no_index;
+  }
   for (std::size_t edge = 0; edge < split_edges.size(); ++edge) {
     pair_greedily(
         edge,
@@ -225,7 +233,7 @@ void Intake::find_non_manifold_edges() {
   drop_unsound_sheets(split_edges);
   std::uint64_t detached_faces = 0;
   for (std::uint32_t e : split_edges) {
-    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) detached_faces += sheet_twin_[edges_.halfedges[i]] == no_index;
+    for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) detached_faces += twin_[edges_.halfedges[i]] == no_index;
   }
   const auto count = non_manifold.count;
   Elements split = non_manifold.elements;
@@ -404,8 +412,13 @@ class Connectivity {
         fail("complex edge");
       }
     }
+    // add_face's next-halfedge cache: (halfedge, its next), at most 3 per corner in each loop. Left
+    // uninitialised: zeroing it cost a sixth of the build.
+    struct Link {
+      std::uint32_t halfedge, next;
+    };
     std::size_t cached = 0;
-    std::array<std::pair<std::uint32_t, std::uint32_t>, 18> next_cache;
+    Link next_cache[18];
     for (std::size_t i = 0, ii = 1; i < 3; ++i, ii = (ii + 1) % 3) {
       if (is_new[i] || is_new[ii]) continue;
       const std::uint32_t inner_prev = halfedge[i], inner_next = halfedge[ii];
@@ -457,7 +470,7 @@ class Connectivity {
       mesh_.set_face_handle(handle(halfedge[i]), face_handle);
     }
     for (std::size_t i = 0; i < cached; ++i) {
-      mesh_.set_next_halfedge_handle(handle(next_cache[i].first), handle(next_cache[i].second));
+      mesh_.set_next_halfedge_handle(handle(next_cache[i].halfedge), handle(next_cache[i].next));
     }
     for (std::size_t i = 0; i < 3; ++i) {
       if (needs_adjust[i]) adjust_outgoing_halfedge(corners[i]);
@@ -531,7 +544,7 @@ void Intake::build_topology() {
     }
     for (std::uint32_t i = edges_.offsets[e]; i < edges_.offsets[e + 1]; ++i) {
       const std::uint32_t h = edges_.halfedges[i];
-      if (sheet_twin_[h] == no_index || sheet_twin_[h] > h) ++edge_count;
+      if (twin_[h] == no_index || twin_[h] > h) ++edge_count;
     }
   }
   TriMesh& topology = mesh_.topology;
