@@ -37,39 +37,41 @@ namespace intake_steps {
 
 EdgeTable build_edge_table(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
   const auto halfedge_count = static_cast<std::uint32_t>(3 * triangles.size());
-  auto low = [&](std::uint32_t h) { return std::min(halfedge_from(triangles, h), halfedge_to(triangles, h)); };
-  auto high = [&](std::uint32_t h) { return std::max(halfedge_from(triangles, h), halfedge_to(triangles, h)); };
-  // Counting sort of halfedges by their smaller endpoint, straight into the table's halfedge list.
+  // Counting sort of halfedges by their smaller endpoint, each as one key (larger endpoint, halfedge)
+  // so that sorting a bucket orders it by edge and the table needs no second look at the triangles.
   std::vector<std::uint32_t> bucket_start(vertex_count + 1, 0);
-  for (std::uint32_t h = 0; h < halfedge_count; ++h) ++bucket_start[low(h) + 1];
+  for (std::uint32_t h = 0; h < halfedge_count; ++h) {
+    ++bucket_start[std::min(halfedge_from(triangles, h), halfedge_to(triangles, h)) + 1];
+  }
   std::partial_sum(bucket_start.begin(), bucket_start.end(), bucket_start.begin());
+  std::vector<std::uint64_t> keys(halfedge_count);
+  for (std::uint32_t h = 0; h < halfedge_count; ++h) {
+    const std::uint32_t from = halfedge_from(triangles, h), to = halfedge_to(triangles, h);
+    keys[bucket_start[std::min(from, to)]++] = std::uint64_t{std::max(from, to)} << 32 | h;
+  }
+  // Each bucket_start[v] now holds the end of bucket v, that is the start of bucket v + 1.
   EdgeTable table;
   table.halfedges.resize(halfedge_count);
-  for (std::uint32_t h = 0; h < halfedge_count; ++h) table.halfedges[bucket_start[low(h)]++] = h;
-  // Each bucket_start[v] now holds the end of bucket v, that is the start of bucket v + 1.
   table.halfedge_edge.resize(halfedge_count);
   table.offsets.reserve(halfedge_count / 2 + 2);
   table.ends.reserve(halfedge_count / 2 + 1);
-  std::vector<std::uint64_t> keys;  // a bucket's halfedges as (larger endpoint, halfedge)
-  std::uint32_t bucket_begin = 0;
+  std::uint32_t begin = 0;
   for (std::size_t vertex = 0; vertex < vertex_count; ++vertex) {
-    const std::uint32_t begin = bucket_begin, end = bucket_start[vertex];
-    bucket_begin = end;
-    keys.clear();
-    for (std::uint32_t i = begin; i < end; ++i) keys.push_back(std::uint64_t{high(table.halfedges[i])} << 32 | table.halfedges[i]);
+    const std::uint32_t end = bucket_start[vertex];
     // Buckets hold a vertex's few edges; sorting keeps a hub vertex of a huge fan at k·log k.
-    std::sort(keys.begin(), keys.end());
-    for (std::uint32_t i = 0; i < keys.size();) {
+    std::sort(keys.begin() + begin, keys.begin() + end);
+    for (std::uint32_t i = begin; i < end;) {
       const auto other = static_cast<std::uint32_t>(keys[i] >> 32);
       const auto edge = static_cast<std::uint32_t>(table.ends.size());
       table.ends.push_back({static_cast<std::uint32_t>(vertex), other});
-      table.offsets.push_back(begin + i);
-      for (; i < keys.size() && static_cast<std::uint32_t>(keys[i] >> 32) == other; ++i) {
+      table.offsets.push_back(i);
+      for (; i < end && static_cast<std::uint32_t>(keys[i] >> 32) == other; ++i) {
         const auto h = static_cast<std::uint32_t>(keys[i]);
-        table.halfedges[begin + i] = h;
+        table.halfedges[i] = h;
         table.halfedge_edge[h] = edge;
       }
     }
+    begin = end;
   }
   table.offsets.push_back(halfedge_count);
   return table;
