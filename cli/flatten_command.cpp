@@ -56,13 +56,13 @@ int run_flatten(std::span<char*> args) {
 
   try {
     const TimedSoup input = read_mesh_timed(mesh);
-    FlattenJobResult result = run_flatten_job(input.soup, options);
+    FlattenJobResult result = run_flatten_job(input.soup, document::flatten_options(settings));
     result.cut.timings.load += input.read_ms;
     result.cut.timings.total += input.read_ms;
     const nlohmann::json document = flatten_result_json(result, settings);
     if (!write_output(output, document.dump())) return exit_bad_input;
     const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
-                           result.flattening.uv, result.metrics, settings.units};
+                           result.flattening.uv, result.metrics, settings.units, document::seam_allowance(settings)};
     for (const auto& [path, write] :
          {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, view, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},

@@ -13,6 +13,7 @@ add_library(flatcut_core
   cut/strain_cuts.cpp
   errors.cpp
   export/pattern_files.cpp
+  export/seam_allowance.cpp
   flatten/conformal_map.cpp
   flatten/flip_removal.cpp
   flatten/foldover_untangling.cpp
@@ -55,4 +56,6 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Sparse systems from 30,000 unknowns are factorised by CHOLMOD (supernodal where it pays), whose dense blocks run on the
 # system's BLAS (OpenBLAS from install-deps.sh).
 find_package(CHOLMOD REQUIRED)
-target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD flatcut_warnings)
+# The seam allowance's offsetting (export/seam_allowance.cpp).
+find_package(Polyclipping REQUIRED)
+target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD Polyclipping::Polyclipping flatcut_warnings)

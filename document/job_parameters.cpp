@@ -1,5 +1,7 @@
 #include "document/job_parameters.h"
 
+#include "core/export/seam_allowance.h"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -18,7 +20,7 @@ constexpr std::array<std::string_view, 4> weld_choices{"auto", "tolerance", "exa
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 17> table{{
+const std::array<Parameter, 18> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -174,6 +176,17 @@ const std::array<Parameter, 17> table{{
      .max_length = 16,
      .read = [](const JobSettings& s) -> json { return s.units; },
      .write = [](JobSettings& s, const json& v) { s.units = v.get<std::string>(); }},
+    {.name = "seam_allowance",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The seam allowance: the cut line drawn this far outside each piece's sew line in the SVG and "
+             "DXF, in the result's units; 0 for none. Unset: 10 mm in the units (10 mm, 1 cm, 0.01 m, "
+             "0.394 in), none in other units.",
+     .unit = "length",
+     .minimum = 0.0,
+     .maximum = 1e6,
+     .read = [](const JobSettings& s) -> json { return seam_allowance(s); },
+     .write = [](JobSettings& s, const json& v) { s.seam_allowance = v.get<double>(); }},
 }};
 
 std::string number_text(double value) {
@@ -216,6 +229,22 @@ const Parameter* find_parameter(std::string_view name) {
 }
 
 json default_value(const Parameter& parameter) { return parameter.read(JobSettings{}); }
+
+double seam_allowance(const JobSettings& settings) {
+  if (settings.seam_allowance) return *settings.seam_allowance;
+  constexpr std::pair<std::string_view, double> ten_millimetres[] = {{"mm", 10.0}, {"cm", 1.0}, {"m", 0.01}, {"in", 10.0 / 25.4}};
+  for (const auto& [unit, length] : ten_millimetres) {
+    if (settings.units == unit) return length;
+  }
+  return 0.0;
+}
+
+FlattenJobOptions flatten_options(const JobSettings& settings) {
+  FlattenJobOptions options = settings.options;
+  // Each cut line reaches at most a mitre's length out.
+  options.layout.min_gap = 2 * SeamAllowance{}.miter_limit * seam_allowance(settings);
+  return options;
+}
 
 std::string flag_of(const Parameter& parameter) {
   std::string flag = "--" + std::string(parameter.name);

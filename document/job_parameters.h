@@ -21,7 +21,15 @@ namespace flatcut::document {
 struct JobSettings {
   FlattenJobOptions options;
   std::string units = "mm";  // the unit of the mesh's coordinates, carried into the outputs
+  std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
 };
+
+// The cut line's distance outside the sew line, in the settings' units: as set, or else 10 mm in those
+// units (10 mm, 1 cm, 0.01 m, 0.394 in), or none in units it cannot convert.
+double seam_allowance(const JobSettings& settings);
+// The flatten job's options for these settings: their options, the layout leaving room between the
+// pieces for their cut lines.
+FlattenJobOptions flatten_options(const JobSettings& settings);
 
 enum class ParameterType { string, integer, number, boolean };
 

@@ -21,6 +21,7 @@ export interface Params {
   map?: "adaptive" | "basic" | "exact";
   weld?: "auto" | "tolerance" | "exact" | "off";
   weld_tolerance?: number;
+  seam_allowance?: number;
   strict?: boolean;
   max_iterations?: number;
   unfold_iterations?: number;

@@ -1,5 +1,7 @@
 #include "core/export/pattern_files.h"
 
+#include "core/export/seam_allowance.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <charconv>
@@ -42,6 +44,21 @@ Outline outline_of(const PatternView& pattern) {
     }
   }
   return outline;
+}
+
+// Per piece, its cut line: the sew loops offset by the seam allowance (none without one).
+std::vector<std::vector<std::vector<Vec2>>> cut_lines_of(const PatternView& pattern, const Outline& outline) {
+  std::vector<std::vector<std::vector<Vec2>>> cut_lines(pattern.opened.pieces.size());
+  if (!(pattern.seam_allowance > 0.0)) return cut_lines;
+  std::vector<std::vector<std::vector<Vec2>>> sew_loops(pattern.opened.pieces.size());
+  for (std::size_t l = 0; l < outline.loops.size(); ++l) {
+    std::vector<Vec2>& loop = sew_loops[outline.loop_piece[l]].emplace_back();
+    for (std::uint32_t v : outline.loops[l]) loop.push_back(pattern.uv[v]);
+  }
+  for (std::size_t piece = 0; piece < sew_loops.size(); ++piece) {
+    cut_lines[piece] = cut_line(sew_loops[piece], {.width = pattern.seam_allowance});
+  }
+  return cut_lines;
 }
 
 // As printf's %.9g writes it (the standard defines to_chars' general form so), without printf's cost.
@@ -88,10 +105,16 @@ std::string xml_escaped(std::string_view text) {
 }  // namespace
 
 void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strain_colours) {
+  const Outline outline = outline_of(pattern);
+  const auto cut_lines = cut_lines_of(pattern, outline);
   double min_x = DBL_MAX, min_y = DBL_MAX, max_x = -DBL_MAX, max_y = -DBL_MAX;
-  for (const Vec2& q : pattern.uv) {
+  auto take = [&](const Vec2& q) {
     min_x = std::min(min_x, q[0]), min_y = std::min(min_y, q[1]);
     max_x = std::max(max_x, q[0]), max_y = std::max(max_y, q[1]);
+  };
+  for (const Vec2& q : pattern.uv) take(q);
+  for (const auto& piece : cut_lines) {
+    for (const auto& loop : piece) std::for_each(loop.begin(), loop.end(), take);
   }
   const double margin = 0.02 * std::max(max_x - min_x, max_y - min_y);
   const double width = max_x - min_x + 2 * margin, height = max_y - min_y + 2 * margin;
@@ -117,8 +140,21 @@ void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strai
     }
     out << "</g>\n";
   }
-  const Outline outline = outline_of(pattern);
-  out << "<g id=\"outlines\" fill=\"none\" stroke=\"black\" stroke-width=\"" << number(stroke) << "\">\n";
+  if (pattern.seam_allowance > 0.0) {
+    out << "<g id=\"cut-lines\" fill=\"none\" stroke=\"black\" stroke-width=\"" << number(stroke) << "\">\n";
+    for (std::size_t piece = 0; piece < cut_lines.size(); ++piece) {
+      for (const auto& loop : cut_lines[piece]) {
+        out << "<path data-piece=\"" << piece << "\" d=\"";
+        for (std::size_t i = 0; i < loop.size(); ++i) out << (i == 0 ? "M" : " L") << x(loop[i]) << ' ' << y(loop[i]);
+        out << " Z\"/>\n";
+      }
+    }
+    out << "</g>\n";
+  }
+  // The sew line: dashed inside a cut line, as patterns draw it.
+  out << "<g id=\"outlines\" fill=\"none\" stroke=\"black\" stroke-width=\"" << number(stroke) << '"';
+  if (pattern.seam_allowance > 0.0) out << " stroke-dasharray=\"" << number(4 * stroke) << ' ' << number(2 * stroke) << '"';
+  out << ">\n";
   for (std::size_t l = 0; l < outline.loops.size(); ++l) {
     out << "<path data-piece=\"" << outline.loop_piece[l] << "\" d=\"";
     for (std::size_t i = 0; i < outline.loops[l].size(); ++i) {
@@ -147,8 +183,8 @@ void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
   pair(2, "TABLES");
   pair(0, "TABLE");
   pair(2, "LAYER");
-  pair(70, "2");
-  for (const auto& [name, colour] : {std::pair{"OUTLINE", "7"}, std::pair{"SEAM", "1"}}) {
+  pair(70, "3");
+  for (const auto& [name, colour] : {std::pair{"OUTLINE", "7"}, std::pair{"SEAM", "1"}, std::pair{"CUT", "5"}}) {
     pair(0, "LAYER");
     pair(2, name);
     pair(70, "0");
@@ -173,6 +209,22 @@ void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
     }
     pair(0, "SEQEND");
     pair(8, "OUTLINE");
+  }
+  for (const auto& piece : cut_lines_of(pattern, outline)) {
+    for (const auto& loop : piece) {
+      pair(0, "POLYLINE");
+      pair(8, "CUT");
+      pair(66, "1");
+      pair(70, "1");  // closed
+      for (const Vec2& q : loop) {
+        pair(0, "VERTEX");
+        pair(8, "CUT");
+        pair(10, number(q[0]));
+        pair(20, number(q[1]));
+      }
+      pair(0, "SEQEND");
+      pair(8, "CUT");
+    }
   }
   for (const OutlineEdge& e : outline.edges) {
     if (!e.seam) continue;

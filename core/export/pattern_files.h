@@ -1,7 +1,9 @@
 // The flattened pattern as files that garment and CAD tools open, at true scale:
 //  - OBJ: 3D positions with a `vt` per opened vertex, one group per piece;
-//  - SVG: each piece's outline, its seams in red on top, optionally faces shaded by edge strain;
-//  - DXF (R12): each outline as a closed POLYLINE on layer OUTLINE, seams as LINEs on layer SEAM.
+//  - SVG: each piece's outline (its sew line, dashed when there is a seam allowance) and cut line, its
+//    seams in red on top, optionally faces shaded by edge strain;
+//  - DXF (R12): each outline (sew line) as a closed POLYLINE on layer OUTLINE, each cut line on layer
+//    CUT, seams as LINEs on layer SEAM.
 #pragma once
 
 #include <ostream>
@@ -24,6 +26,7 @@ struct PatternView {
   std::span<const Vec2> uv;          // 2D per opened vertex
   const PatternMetrics& metrics;
   std::string units = "mm";          // of the coordinates: mm, cm, m, in, or anything (written as is)
+  double seam_allowance = 0.0;       // in those units: the cut line's distance outside the sew line
 };
 
 void write_pattern_obj(std::ostream& out, const PatternView& pattern);

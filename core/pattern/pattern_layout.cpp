@@ -45,7 +45,7 @@ void lay_out_pieces(const OpenedMesh& opened, std::vector<Vec2>& uv, const Layou
   double x = 0.0;
   for (std::size_t p = 0; p < piece_count; ++p) {
     for (std::uint32_t v : vertices_of[p]) uv[v] = {uv[v][0] - boxes[p][0] + x, uv[v][1] - boxes[p][1]};
-    x += boxes[p][2] - boxes[p][0] + options.gap_ratio * largest;
+    x += boxes[p][2] - boxes[p][0] + std::max(options.gap_ratio * largest, options.min_gap);
   }
 }
 

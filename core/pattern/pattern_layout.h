@@ -12,6 +12,7 @@ namespace flatcut {
 
 struct LayoutOptions {
   double gap_ratio = 0.05;  // gap between pieces, as a fraction of the largest piece's extent
+  double min_gap = 0.0;     // and at least this (in the pattern's units): a seam allowance's cut lines apart
 };
 
 // uv: per opened vertex; moved rigidly per piece (rotations and translations only).

@@ -126,7 +126,7 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
     throw Error(error.code(), error.what());  // cannot happen for an accepted job; fail it plainly if it does
   }
   job.settings.options.control = &control;
-  const FlattenJobResult result = run_flatten_job(job.soup, job.settings.options);
+  const FlattenJobResult result = run_flatten_job(job.soup, document::flatten_options(job.settings));
   jobs::RunOutcome outcome;
   const auto render_start = std::chrono::steady_clock::now();
   outcome.files = render_result_files(result, job.settings);

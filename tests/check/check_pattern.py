@@ -12,7 +12,9 @@ patterns, then recomputes from the input mesh and the written files alone, shari
     pieces laid out apart, every seam edge an edge of the input mesh and every path edge a seam edge;
   - the files: OBJ v and vt equal to the input positions and pattern.vertices, its faces and groups the
     pattern's; the SVG's and the DXF's outlines equal to each piece's boundary loops at true scale (the SVG
-    flipped in y inside its 2 % margin), their seam lines the outline edges that lie on seams.
+    flipped in y inside its 2 % margin), their seam lines the outline edges that lie on seams; their cut
+    lines around each piece's area between the seam allowance and twice it (GEOS's buffers, where flatcut
+    offsets with Clipper), no two pieces' cut lines overlapping.
 
 usage: check_pattern.py FLATCUT MESH [FLATTEN_OPTION...]
 Exits 1 listing every mismatch.
@@ -31,7 +33,8 @@ from pathlib import Path
 import ezdxf
 import numpy as np
 from shapely.errors import ShapelyDeprecationWarning
-from shapely.geometry import LineString, Polygon
+from shapely.geometry import LineString, MultiLineString, Polygon
+from shapely.ops import unary_union
 from shapely.strtree import STRtree
 
 # Metrics are doubles printed in full (17 digits): two computations of one sum agree to rounding.
@@ -288,6 +291,51 @@ def check_outline_file(name, loops_found, loops, uv, seam_lines, seam_outline, t
         check(worst <= tolerance, f"{name}: a seam line is {worst} off the pattern")
 
 
+def piece_areas(result, uv, faces, piece):
+    """Per piece, the area its triangles cover; none without a seam allowance."""
+    if result["params"]["seam_allowance"] <= 0:
+        return []
+    return [unary_union([Polygon(uv[f]) for f in faces[piece == p]]) for p in range(len(result["pattern"]["pieces"]))]
+
+
+def area_of_loops(loops):
+    """The area that closed loops enclose, counter-clockwise loops as outer rims and clockwise ones as holes."""
+    def signed(loop):
+        x, y = np.asarray(loop, dtype=float).T
+        return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    outer = [Polygon(loop) for loop in loops if len(loop) >= 3 and signed(loop) > 0]
+    holes = [Polygon(loop) for loop in loops if len(loop) >= 3 and signed(loop) < 0]
+    return unary_union(outer).difference(unary_union(holes))
+
+
+def check_cut_lines(name, loops_found, areas, allowance, tolerance):
+    """loops_found: (piece or None, [[u, v], ...]) per cut line loop read back from a file; areas: per
+    piece the area it covers. Whatever its corners, a cut line `allowance` outside the sew line keeps
+    every point within the allowance of the piece inside it (its round offset) and reaches no farther
+    than a mitre's limit, twice the allowance; no two pieces' cut lines overlap."""
+    if not areas:
+        check(not loops_found, f"{name}: {len(loops_found)} cut lines without a seam allowance")
+        return
+    pieces = sorted({p for p, _ in loops_found if p is not None})
+    if pieces:
+        check(pieces == list(range(len(areas))), f"{name}: cut lines for pieces {pieces}")
+        pairs = [(area_of_loops([l for p, l in loops_found if p == q]), areas[q]) for q in pieces]
+    else:
+        pairs = [(area_of_loops([l for _, l in loops_found]), unary_union(areas))]
+    for n, (inside, covered) in enumerate(pairs):
+        near = covered.buffer(allowance - tolerance, resolution=32)
+        far = covered.buffer(2 * allowance + tolerance, resolution=64)
+        short = near.difference(inside).area
+        beyond = inside.difference(far).area
+        check(short <= tolerance * near.length, f"{name}: cut line {n} comes nearer the sew line than the allowance (by area {short})")
+        check(beyond <= tolerance * far.length, f"{name}: cut line {n} runs beyond twice the allowance (by area {beyond})")
+    if pieces:
+        for a in range(len(pairs)):
+            for b in range(a + 1, len(pairs)):
+                check(pairs[a][0].intersection(pairs[b][0]).area <= tolerance * tolerance,
+                      f"{name}: the cut lines of pieces {a} and {b} overlap")
+
+
 def check_files(folder, result, positions, uv, faces, piece, outline, source):
     scale = max(1.0, np.abs(uv).max(), np.abs(positions).max())
     tolerance = FILE_DIGITS_TOLERANCE * scale
@@ -324,17 +372,36 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     seam_outline = [(a, b) for a, b in outline if frozenset((int(source[a]), int(source[b]))) in seam_edges - split]
     seam_outline_maybe = [(a, b) for a, b in outline if frozenset((int(source[a]), int(source[b]))) in seam_edges & split]
 
-    # SVG: true scale (width and height in the units), y flipped, a margin of 2 % of the larger extent.
+    # SVG: true scale (width and height in the units), y flipped, a margin of 2 % of the larger extent
+    # around the pattern and its cut lines.
     svg = ElementTree.parse(folder / "pattern.svg").getroot()
     ns = {"svg": "http://www.w3.org/2000/svg"}
+    # The cut lines are read from the DXF first: the SVG's box takes them in.
+    allowance = result["params"]["seam_allowance"]
+    areas = piece_areas(result, uv, faces, piece)
+    cut_tolerance = max(tolerance, 1e-6 * allowance)
+    space = ezdxf.readfile(folder / "pattern.dxf").modelspace()
+    dxf_cuts = []
+    for polyline in space.query("POLYLINE[layer=='CUT']"):
+        check(polyline.is_closed, "pattern.dxf: a cut line polyline is not closed")
+        dxf_cuts.append((None, [[v.dxf.location.x, v.dxf.location.y] for v in polyline.vertices]))
+    check_cut_lines("pattern.dxf", dxf_cuts, areas, allowance, cut_tolerance)
     low, high = uv.min(axis=0), uv.max(axis=0)
+    for _, loop in dxf_cuts:
+        low, high = np.minimum(low, np.min(loop, axis=0)), np.maximum(high, np.max(loop, axis=0))
     margin = 0.02 * (high - low).max()
     width, height = high - low + 2 * margin
     units = result["pattern"]["units"]
     unit = units if units in ("mm", "cm", "in") else ""
-    check(svg.get("width") == f"{width:.9g}{unit}" and svg.get("height") == f"{height:.9g}{unit}",
+    # The SVG's box takes in the cut lines, here known to the DXF's 9 digits.
+    cut_reach = max((np.abs(loop).max() for _, loop in dxf_cuts), default=0.0)
+    svg_tolerance = tolerance + 4 * FILE_DIGITS_TOLERANCE * cut_reach
+    size = [re.fullmatch(r"([-+0-9.eE]+)" + unit, svg.get(k)) for k in ("width", "height")]
+    check(all(size) and abs(float(size[0][1]) - width) <= svg_tolerance and abs(float(size[1][1]) - height) <= svg_tolerance,
           f"pattern.svg: size {svg.get('width')} x {svg.get('height')}, the pattern is {width:.9g} x {height:.9g} {units}")
-    check(svg.get("viewBox") == f"0 0 {width:.9g} {height:.9g}", f"pattern.svg: viewBox {svg.get('viewBox')}")
+    view_box = [float(w) for w in svg.get("viewBox").split()]
+    check(view_box[:2] == [0, 0] and np.allclose(view_box[2:], [width, height], rtol=0, atol=svg_tolerance),
+          f"pattern.svg: viewBox {svg.get('viewBox')}")
 
     def to_pattern(x, y):
         return [float(x) + low[0] - margin, high[1] + margin - float(y)]
@@ -348,12 +415,18 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
                  for line in svg.find("svg:g[@id='seams']", ns).findall("svg:line", ns)]
     # Seam lines compared as segments, whichever end a file writes first.
     check_outline_file("pattern.svg", svg_loops, loops, uv, sorted(canonical(s) for s in svg_seams),
-                       [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance,
+                       [canonical_edge(uv, a, b) for a, b in seam_outline], svg_tolerance,
                        [canonical_edge(uv, a, b) for a, b in seam_outline_maybe])
+    cut_group = svg.find("svg:g[@id='cut-lines']", ns)
+    svg_cuts = []
+    for path in cut_group.findall("svg:path", ns) if cut_group is not None else []:
+        numbers = re.findall(r"[-+0-9.eE]+", path.get("d"))
+        check(path.get("d").startswith("M") and path.get("d").endswith("Z"), "pattern.svg: a cut line is not one closed path")
+        svg_cuts.append((int(path.get("data-piece")), [to_pattern(x, y) for x, y in zip(numbers[0::2], numbers[1::2])]))
+    check_cut_lines("pattern.svg", svg_cuts, areas, allowance, cut_tolerance + svg_tolerance)
 
-    # DXF, read by ezdxf: closed polylines on OUTLINE at the pattern's own coordinates, LINEs on SEAM.
-    document = ezdxf.readfile(folder / "pattern.dxf")
-    space = document.modelspace()
+    # DXF, read by ezdxf: closed polylines on OUTLINE (sew lines) and CUT (cut lines) at the pattern's own
+    # coordinates, LINEs on SEAM.
     dxf_loops = []
     for polyline in space.query("POLYLINE[layer=='OUTLINE']"):
         check(polyline.is_closed, "pattern.dxf: an outline polyline is not closed")

@@ -120,8 +120,23 @@ class CheckerCatchesDamage(unittest.TestCase):
 
     def test_svg_outline_corner_moved(self):
         def damage(text):
-            return re.sub(r'd="M([-0-9.e]+)', lambda m: f'd="M{float(m.group(1)) + 1e-3:.9g}', text, count=1)
+            start = text.index('<g id="outlines"')
+            return text[:start] + re.sub(r'd="M([-0-9.e]+)', lambda m: f'd="M{float(m.group(1)) + 1e-3:.9g}', text[start:], count=1)
         self.assertIn("pattern.svg: outline", self.mismatches_after(file="pattern.svg", change_text=damage))
+
+    def test_svg_cut_line_on_the_sew_line(self):
+        # The first piece's cut line replaced by its sew line: no allowance left there.
+        def damage(text):
+            sew = re.search(r'<path data-piece="0" d="[^"]*"/>', text[text.index('<g id="outlines"'):]).group(0)
+            return re.sub(r'<path data-piece="0" d="[^"]*"/>', lambda m: sew, text, count=1)
+        self.assertIn("pattern.svg: cut line 0 comes nearer", self.mismatches_after(file="pattern.svg", change_text=damage))
+
+    def test_dxf_cut_line_dropped(self):
+        def damage(text):
+            start = text.index("0\nPOLYLINE\n8\nCUT\n")
+            end = text.index("0\nSEQEND\n8\nCUT\n", start) + len("0\nSEQEND\n8\nCUT\n")
+            return text[:start] + text[end:]
+        self.assertIn("pattern.dxf: cut line 0 comes nearer", self.mismatches_after(file="pattern.dxf", change_text=damage))
 
     def test_svg_at_the_wrong_scale(self):
         def damage(text):

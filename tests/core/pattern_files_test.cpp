@@ -106,6 +106,42 @@ TEST_F(PatternFiles, DxfOpensWithEzdxfAndHoldsTheOutlines) {
   EXPECT_EQ(seam_lines, 2 * seam_edges);
 }
 
+// With a seam allowance, each piece (a disk here) gets one closed cut line around its sew line, on the
+// DXF's CUT layer and the SVG's cut-lines group, the sew line dashed inside it.
+TEST_F(PatternFiles, CutLinesSurroundEachPieceWithASeamAllowance) {
+  PatternView allowed = *view;
+  allowed.seam_allowance = 0.05;
+  const auto dxf = directory / "cut.dxf", report = directory / "report.txt";
+  {
+    std::ofstream out(dxf);
+    write_pattern_dxf(out, allowed);
+  }
+  const std::string script =
+      "import ezdxf, sys\n"
+      "from shapely.geometry import Polygon\n"
+      "msp = ezdxf.readfile(sys.argv[1]).modelspace()\n"
+      "loops = lambda layer: [Polygon([(v.dxf.location.x, v.dxf.location.y) for v in p.vertices])\n"
+      "                       for p in msp.query('POLYLINE') if p.dxf.layer == layer and p.is_closed]\n"
+      "cuts, sews = loops('CUT'), loops('OUTLINE')\n"
+      "inside = sum(1 for s in sews if any(c.buffer(1e-9).contains(s) and c.exterior.distance(s) > 0.049 for c in cuts))\n"
+      "print(len(cuts), inside)\n";
+  const auto script_file = directory / "read.py";
+  std::ofstream(script_file) << script;
+  ASSERT_EQ(run("/usr/bin/python3 " + script_file.string() + " " + dxf.string() + " > " + report.string()), 0);
+  std::ifstream in(report);
+  std::size_t cut_lines = 0, sew_lines_inside = 0;
+  in >> cut_lines >> sew_lines_inside;
+  EXPECT_EQ(cut_lines, result.cut.opened.pieces.size());
+  EXPECT_EQ(sew_lines_inside, boundary_loops());
+  std::ostringstream svg;
+  write_pattern_svg(svg, allowed);
+  EXPECT_NE(svg.str().find("<g id=\"cut-lines\""), std::string::npos);
+  EXPECT_NE(svg.str().find("stroke-dasharray"), std::string::npos);
+  std::ostringstream plain;
+  write_pattern_svg(plain, *view);
+  EXPECT_EQ(plain.str().find("cut-lines"), std::string::npos);
+}
+
 TEST_F(PatternFiles, ObjReloadsThroughTheIntakeWithTheSameFaces) {
   std::ostringstream out;
   write_pattern_obj(out, *view);

@@ -69,6 +69,24 @@ TEST(JobParameters, NamesAreUniqueAndFlagsFollowThem) {
   EXPECT_EQ(find_parameter("colour"), nullptr);
 }
 
+// Unset, the seam allowance is 10 mm in the result's units; the layout then leaves room for two cut
+// lines of a mitre's reach (twice the allowance) between the pieces.
+TEST(JobParameters, TheSeamAllowanceIsTenMillimetresInTheUnitsUnlessSet) {
+  for (const auto& [units, allowance] : {std::pair{"mm", 10.0}, {"cm", 1.0}, {"m", 0.01}, {"in", 10.0 / 25.4}, {"furlong", 0.0}}) {
+    JobSettings settings;
+    apply_parameter(settings, *find_parameter("units"), units);
+    EXPECT_DOUBLE_EQ(seam_allowance(settings), allowance) << units;
+    EXPECT_DOUBLE_EQ(flatten_options(settings).layout.min_gap, 4 * allowance) << units;
+    EXPECT_EQ(find_parameter("seam_allowance")->read(settings), allowance) << units;
+  }
+  JobSettings none;
+  apply_parameter(none, *find_parameter("seam_allowance"), 0.0);
+  apply_parameter(none, *find_parameter("units"), "cm");
+  EXPECT_EQ(seam_allowance(none), 0.0);
+  EXPECT_EQ(flatten_options(none).layout.min_gap, 0.0);
+  EXPECT_EQ(default_value(*find_parameter("seam_allowance")), 10.0);
+}
+
 TEST(JobParameters, DefaultsAreTheCoreOptionsDefaults) {
   const FlattenJobOptions core;
   EXPECT_EQ(default_value(*find_parameter("max_flip_cuts")), core.max_flip_cuts);

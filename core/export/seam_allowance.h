@@ -1,0 +1,26 @@
+// The cut line of a pattern piece: its sew line (the flattened outline) offset outward by the seam
+// allowance, which is where a cutting room cuts. Corners are mitred; a point whose mitre would reach
+// more than `miter_limit` allowances out is squared off instead, one allowance from the point across
+// its bisector, as pattern makers square the points of an allowance. Holes in a piece shrink by the
+// allowance. The offsetting is Clipper's (Angus Johnson's Clipper 6, Debian's libpolyclipping).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "core/mesh/vector_math.h"
+
+namespace flatcut {
+
+struct SeamAllowance {
+  double width = 0.0;        // in the pattern's units; 0: the cut line is the sew line
+  double miter_limit = 2.0;  // a corner's mitre reaches at most this many widths from the sew line
+};
+
+// One piece's cut line from its sew loops (closed, the outer ones running one way and holes the other,
+// as a piece's boundary runs; either way round as a whole). The loops of the result are closed, outer
+// ones counter-clockwise and holes clockwise (y up). An outline that crosses itself is cut around the
+// area it covers.
+std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, const SeamAllowance& allowance);
+
+}  // namespace flatcut

@@ -1,0 +1,95 @@
+// The cut line: a piece's sew loops offset outward by the seam allowance (Clipper), on shapes whose
+// offset is known exactly.
+#include "core/export/seam_allowance.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace flatcut {
+namespace {
+
+using Loop = std::vector<Vec2>;
+
+double signed_area(const Loop& loop) {
+  double twice = 0.0;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const Vec2& a = loop[i];
+    const Vec2& b = loop[(i + 1) % loop.size()];
+    twice += a[0] * b[1] - a[1] * b[0];
+  }
+  return twice / 2;
+}
+
+double total_area(const std::vector<Loop>& loops) {
+  double area = 0.0;
+  for (const Loop& loop : loops) area += signed_area(loop);
+  return area;
+}
+
+Loop square(double low, double high) { return {{low, low}, {high, low}, {high, high}, {low, high}}; }
+
+Loop reversed(Loop loop) {
+  std::reverse(loop.begin(), loop.end());
+  return loop;
+}
+
+// A right angle's mitre reaches sqrt(2) allowances out, under the limit of 2: the cut line of a unit
+// square is the square grown by the allowance on every side.
+TEST(SeamAllowance, ASquaresCutLineIsTheSquareGrownByTheAllowance) {
+  const std::vector<Loop> sew{square(0, 1)};
+  const std::vector<Loop> cut = cut_line(sew, {.width = 0.1});
+  ASSERT_EQ(cut.size(), 1u);
+  EXPECT_NEAR(signed_area(cut[0]), 1.2 * 1.2, 1e-7);
+  for (const Vec2& p : cut[0]) {
+    EXPECT_NEAR(std::max(std::abs(p[0] - 0.5), std::abs(p[1] - 0.5)), 0.6, 1e-7);
+  }
+}
+
+// A hole runs against its piece; it shrinks by the allowance. The same whichever way the piece lies
+// (a mirrored layout runs every loop the other way).
+TEST(SeamAllowance, AHoleShrinksByTheAllowanceWhicheverWayThePieceRuns) {
+  for (bool mirrored : {false, true}) {
+    std::vector<Loop> sew{square(0, 1), reversed(square(0.4, 0.6))};
+    if (mirrored) sew = {reversed(sew[0]), reversed(sew[1])};
+    const std::vector<Loop> cut = cut_line(sew, {.width = 0.05});
+    ASSERT_EQ(cut.size(), 2u) << mirrored;
+    EXPECT_NEAR(total_area(cut), 1.1 * 1.1 - 0.1 * 0.1, 1e-7) << mirrored;
+    const auto hole = std::find_if(cut.begin(), cut.end(), [](const Loop& l) { return signed_area(l) < 0; });
+    ASSERT_NE(hole, cut.end());
+    EXPECT_NEAR(signed_area(*hole), -0.01, 1e-8);
+  }
+}
+
+// A point of 20 degrees would mitre out 5.8 allowances, over the limit of 2: the cut line squares it off
+// one allowance from the point, across its bisector.
+TEST(SeamAllowance, ASharpPointIsSquaredAtTwiceTheAllowance) {
+  const double half_angle = 10.0 * M_PI / 180;
+  const Loop sew{{0, 0}, {1, -std::tan(half_angle)}, {1, std::tan(half_angle)}};
+  const double width = 0.05;
+  const std::vector<Loop> cut = cut_line(std::vector<Loop>{sew}, {.width = width});
+  ASSERT_EQ(cut.size(), 1u);
+  const double leftmost = std::min_element(cut[0].begin(), cut[0].end(), [](const Vec2& a, const Vec2& b) { return a[0] < b[0]; })->at(0);
+  EXPECT_NEAR(leftmost, -width, 1e-7);
+  EXPECT_EQ(std::count_if(cut[0].begin(), cut[0].end(), [&](const Vec2& p) { return std::abs(p[0] - leftmost) < 1e-7; }), 2);
+  EXPECT_GT(cut[0].size(), 3u);
+}
+
+TEST(SeamAllowance, NoAllowanceGivesTheSewArea) {
+  const std::vector<Loop> cut = cut_line(std::vector<Loop>{reversed(square(0, 2))}, {.width = 0.0});
+  ASSERT_EQ(cut.size(), 1u);
+  EXPECT_NEAR(signed_area(cut[0]), 4.0, 1e-7);
+}
+
+// An outline that crosses itself is cut around the area it covers.
+TEST(SeamAllowance, AnOutlineOverItselfIsCutAroundWhatItCovers) {
+  // Two unit squares overlapping in a 0.5 x 1 strip, as one loop would run around a piece folded over.
+  const std::vector<Loop> sew{square(0, 1), {{0.5, 0}, {1.5, 0}, {1.5, 1}, {0.5, 1}}};
+  const std::vector<Loop> cut = cut_line(sew, {.width = 0.1});
+  ASSERT_EQ(cut.size(), 1u);
+  EXPECT_NEAR(signed_area(cut[0]), 1.7 * 1.2, 1e-7);
+}
+
+}  // namespace
+}  // namespace flatcut
