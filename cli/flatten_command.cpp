@@ -62,7 +62,8 @@ int run_flatten(std::span<char*> args) {
     const nlohmann::json document = flatten_result_json(result, settings);
     if (!write_output(output, document.dump())) return exit_bad_input;
     const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
-                           result.flattening.uv, result.metrics, settings.units, document::seam_allowance(settings)};
+                           result.flattening.uv, result.metrics, settings.units, document::seam_allowance(settings),
+                           document::notch_spacing(settings)};
     for (const auto& [path, write] :
          {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, view, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},

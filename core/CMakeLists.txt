@@ -47,6 +47,7 @@ add_library(flatcut_core
   pattern/pattern_layout.cpp
   pattern/pattern_metrics.cpp
   pattern/pattern_overlaps.cpp
+  pattern/seam_notches.cpp
   pipeline/cut_pipeline.cpp
   pipeline/flatten_pipeline.cpp
   platform/huge_pages.cpp

@@ -20,7 +20,7 @@ constexpr std::array<std::string_view, 4> weld_choices{"auto", "tolerance", "exa
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 18> table{{
+const std::array<Parameter, 19> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -187,6 +187,17 @@ const std::array<Parameter, 18> table{{
      .maximum = 1e6,
      .read = [](const JobSettings& s) -> json { return seam_allowance(s); },
      .write = [](JobSettings& s, const json& v) { s.seam_allowance = v.get<double>(); }},
+    {.name = "notch_spacing",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The distance between a seam's notches, measured from its start along each side, in the "
+             "result's units; 0 for notches at the seams' ends only. Unset: 100 mm in the units, the ends "
+             "only in other units.",
+     .unit = "length",
+     .minimum = 0.0,
+     .maximum = 1e9,
+     .read = [](const JobSettings& s) -> json { return notch_spacing(s); },
+     .write = [](JobSettings& s, const json& v) { s.notch_spacing = v.get<double>(); }},
 }};
 
 std::string number_text(double value) {
@@ -230,14 +241,22 @@ const Parameter* find_parameter(std::string_view name) {
 
 json default_value(const Parameter& parameter) { return parameter.read(JobSettings{}); }
 
-double seam_allowance(const JobSettings& settings) {
-  if (settings.seam_allowance) return *settings.seam_allowance;
-  constexpr std::pair<std::string_view, double> ten_millimetres[] = {{"mm", 10.0}, {"cm", 1.0}, {"m", 0.01}, {"in", 10.0 / 25.4}};
-  for (const auto& [unit, length] : ten_millimetres) {
-    if (settings.units == unit) return length;
+namespace {
+
+// `millimetres` in the settings' units, or 0 in units other than mm, cm, m and in.
+double in_units(const JobSettings& settings, double millimetres) {
+  constexpr std::pair<std::string_view, double> unit_lengths[] = {{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}, {"in", 25.4}};
+  for (const auto& [unit, length] : unit_lengths) {
+    if (settings.units == unit) return millimetres / length;
   }
   return 0.0;
 }
+
+}  // namespace
+
+double seam_allowance(const JobSettings& settings) { return settings.seam_allowance.value_or(in_units(settings, 10.0)); }
+
+double notch_spacing(const JobSettings& settings) { return settings.notch_spacing.value_or(in_units(settings, 100.0)); }
 
 FlattenJobOptions flatten_options(const JobSettings& settings) {
   FlattenJobOptions options = settings.options;

@@ -22,11 +22,15 @@ struct JobSettings {
   FlattenJobOptions options;
   std::string units = "mm";  // the unit of the mesh's coordinates, carried into the outputs
   std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
+  std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
 };
 
 // The cut line's distance outside the sew line, in the settings' units: as set, or else 10 mm in those
 // units (10 mm, 1 cm, 0.01 m, 0.394 in), or none in units it cannot convert.
 double seam_allowance(const JobSettings& settings);
+// The distance between a seam's notches, in the settings' units: as set, or else 100 mm in those
+// units, or 0 (notches at the seams' ends only) in units it cannot convert.
+double notch_spacing(const JobSettings& settings);
 // The flatten job's options for these settings: their options, the layout leaving room between the
 // pieces for their cut lines.
 FlattenJobOptions flatten_options(const JobSettings& settings);

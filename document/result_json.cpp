@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/pattern/seam_notches.h"
 #include "document/job_parameters.h"
 #include "document/report_json.h"
 
@@ -95,6 +96,13 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   nlohmann::json out = cut_document(result.cut, settings, true);
   out["pattern"]["vertices"] = result.flattening.uv;
   out["pattern"]["units"] = settings.units;
+  nlohmann::json notches = nlohmann::json::array();
+  for (const SeamNotches& seam : seam_notches(result.cut.graph, result.cut.cut, result.cut.opened, result.flattening.uv,
+                                              document::notch_spacing(settings))) {
+    auto side = [](const SideNotches& s) { return nlohmann::json{{"arc_lengths", s.arc_lengths}, {"points", s.points}}; };
+    notches.push_back({{"left", side(seam.left)}, {"right", side(seam.right)}});
+  }
+  out["pattern"]["notches"] = std::move(notches);
   const PatternMetrics& m = result.metrics;
   nlohmann::json seam_sides = nlohmann::json::array();
   for (const SeamSides& sides : m.seam_sides) {

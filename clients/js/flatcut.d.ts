@@ -22,6 +22,7 @@ export interface Params {
   weld?: "auto" | "tolerance" | "exact" | "off";
   weld_tolerance?: number;
   seam_allowance?: number;
+  notch_spacing?: number;
   strict?: boolean;
   max_iterations?: number;
   unfold_iterations?: number;
@@ -48,6 +49,11 @@ export interface JobPage {
   next: string | null;
 }
 
+export interface SideNotches {
+  arc_lengths: number[];
+  points: [number, number][];
+}
+
 /** The result document (format "flatcut.result/1"); README describes every field. */
 export interface ResultDocument {
   format: "flatcut.result/1";
@@ -68,6 +74,8 @@ export interface ResultDocument {
     pieces: Record<string, number>[];
     source_vertex: number[];
     source_face: number[];
+    /** Per seam, the marks to match on each side, from the seam's start. */
+    notches: { left: SideNotches; right: SideNotches }[];
   };
   metrics: {
     area_distortion: number;

@@ -1,8 +1,10 @@
 #include "core/export/pattern_files.h"
 
 #include "core/export/seam_allowance.h"
+#include "core/pattern/seam_notches.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <charconv>
 #include <vector>
@@ -59,6 +61,22 @@ std::vector<std::vector<std::vector<Vec2>>> cut_lines_of(const PatternView& patt
     cut_lines[piece] = cut_line(sew_loops[piece], {.width = pattern.seam_allowance});
   }
   return cut_lines;
+}
+
+// The notch marks, each from its point on the sew line out half a seam allowance; none without one.
+std::vector<std::array<Vec2, 2>> notch_marks(const PatternView& pattern) {
+  std::vector<std::array<Vec2, 2>> marks;
+  if (!(pattern.seam_allowance > 0.0)) return marks;
+  const double length = pattern.seam_allowance / 2;
+  for (const SeamNotches& seam : seam_notches(pattern.graph, pattern.cut, pattern.opened, pattern.uv, pattern.notch_spacing)) {
+    for (const SideNotches* side : {&seam.left, &seam.right}) {
+      for (std::size_t i = 0; i < side->points.size(); ++i) {
+        const Vec2& p = side->points[i];
+        marks.push_back({p, Vec2{p[0] + length * side->outward[i][0], p[1] + length * side->outward[i][1]}});
+      }
+    }
+  }
+  return marks;
 }
 
 // As printf's %.9g writes it (the standard defines to_chars' general form so), without printf's cost.
@@ -169,7 +187,15 @@ void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strai
     out << "<line x1=\"" << x(pattern.uv[e.from]) << "\" y1=\"" << y(pattern.uv[e.from]) << "\" x2=\"" << x(pattern.uv[e.to])
         << "\" y2=\"" << y(pattern.uv[e.to]) << "\"/>\n";
   }
-  out << "</g>\n</svg>\n";
+  out << "</g>\n";
+  if (pattern.seam_allowance > 0.0) {
+    out << "<g id=\"notches\" stroke=\"black\" stroke-width=\"" << number(stroke) << "\">\n";
+    for (const auto& [from, to] : notch_marks(pattern)) {
+      out << "<line x1=\"" << x(from) << "\" y1=\"" << y(from) << "\" x2=\"" << x(to) << "\" y2=\"" << y(to) << "\"/>\n";
+    }
+    out << "</g>\n";
+  }
+  out << "</svg>\n";
 }
 
 void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
@@ -183,8 +209,9 @@ void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
   pair(2, "TABLES");
   pair(0, "TABLE");
   pair(2, "LAYER");
-  pair(70, "3");
-  for (const auto& [name, colour] : {std::pair{"OUTLINE", "7"}, std::pair{"SEAM", "1"}, std::pair{"CUT", "5"}}) {
+  pair(70, "4");
+  for (const auto& [name, colour] :
+       {std::pair{"OUTLINE", "7"}, std::pair{"SEAM", "1"}, std::pair{"CUT", "5"}, std::pair{"NOTCH", "3"}}) {
     pair(0, "LAYER");
     pair(2, name);
     pair(70, "0");
@@ -234,6 +261,14 @@ void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
     pair(20, number(pattern.uv[e.from][1]));
     pair(11, number(pattern.uv[e.to][0]));
     pair(21, number(pattern.uv[e.to][1]));
+  }
+  for (const auto& [from, to] : notch_marks(pattern)) {
+    pair(0, "LINE");
+    pair(8, "NOTCH");
+    pair(10, number(from[0]));
+    pair(20, number(from[1]));
+    pair(11, number(to[0]));
+    pair(21, number(to[1]));
   }
   pair(0, "ENDSEC");
   pair(0, "EOF");

@@ -4,6 +4,8 @@
 //    seams in red on top, optionally faces shaded by edge strain;
 //  - DXF (R12): each outline (sew line) as a closed POLYLINE on layer OUTLINE, each cut line on layer
 //    CUT, seams as LINEs on layer SEAM.
+// With a seam allowance both draw the seams' notches as marks from the sew line out into the allowance,
+// half its width long (SVG group "notches", DXF layer NOTCH).
 #pragma once
 
 #include <ostream>
@@ -27,6 +29,7 @@ struct PatternView {
   const PatternMetrics& metrics;
   std::string units = "mm";          // of the coordinates: mm, cm, m, in, or anything (written as is)
   double seam_allowance = 0.0;       // in those units: the cut line's distance outside the sew line
+  double notch_spacing = 0.0;        // between a seam's notches (seam_notches.h); 0: at its ends only
 };
 
 void write_pattern_obj(std::ostream& out, const PatternView& pattern);

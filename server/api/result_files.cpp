@@ -14,7 +14,8 @@ jobs::ResultFiles render_result_files(const FlattenJobResult& result, const docu
   files["json"] = document.dump();
   files["pb"] = proto::encode_result(document);
   const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
-                            result.metrics, settings.units, document::seam_allowance(settings)};
+                            result.metrics, settings.units, document::seam_allowance(settings),
+                            document::notch_spacing(settings)};
   std::ostringstream svg, obj, dxf;
   write_pattern_svg(svg, pattern, true);
   write_pattern_obj(obj, pattern);

@@ -7,7 +7,7 @@ patterns, then recomputes from the input mesh and the written files alone, shari
     strain, flipped triangles, Sander's stretch (here from an SVD of each face's Jacobian, where flatcut
     uses the closed form), outline crossings and overlap share (exact polygon clipping by GEOS through
     shapely, where flatcut uses its own grid and clipping), per-face area ratio and strain, both sides of
-    every seam, the seams' 3D length;
+    every seam, the seams' 3D length, each seam's notches on both sides at their arc lengths;
   - the pattern's structure: every piece a disk (V - E + F = 1, one boundary loop) as the result says,
     pieces laid out apart, every seam edge an edge of the input mesh and every path edge a seam edge;
   - the files: OBJ v and vt equal to the input positions and pattern.vertices, its faces and groups the
@@ -176,10 +176,12 @@ def check_seams(result, input_positions, source, faces, uv):
 
     # Each directed pattern edge by its input ids: the face running a -> b is the seam's left side.
     sides_of = defaultdict(list)
+    segments_of = defaultdict(list)
     for f in faces:
         for k in range(3):
             a, b = int(f[k]), int(f[(k + 1) % 3])
             sides_of[(int(source[a]), int(source[b]))].append(float(np.linalg.norm(uv[a] - uv[b])))
+            segments_of[(int(source[a]), int(source[b]))].append((uv[a], uv[b]))
     sides = result["metrics"]["seam_sides"]
     check(len(sides) == len(seams["paths"]), f"{len(sides)} seam_sides for {len(seams['paths'])} seams")
     split = split_edges(result)
@@ -195,7 +197,43 @@ def check_seams(result, input_positions, source, faces, uv):
         close(reported["left"], left, f"seam_sides[{n}].left")
         close(reported["right"], right, f"seam_sides[{n}].right")
         close(reported["difference"], abs(left - right), f"seam_sides[{n}].difference")
+        check_notches(result, n, path["vertices"], segments_of, left, right)
     check(path_edges == seam_edges, "the seam paths' edges are not seams.edges")
+
+
+def check_notches(result, n, vertices, segments_of, left, right):
+    """The n-th seam's notches: on each side at 0, every notch_spacing up to the shorter side's length
+    (widened to hold at most 1000), and the side's own end, each at that arc length along the side."""
+    notches = result["pattern"]["notches"]
+    check(len(notches) == len(result["seams"]["paths"]), f"{len(notches)} notch lists for {len(result['seams']['paths'])} seams")
+    if n >= len(notches):
+        return
+    spacing = result["params"]["notch_spacing"]
+    lengths = [length for length in (left, right) if length > 0]
+    shorter = min(lengths) if lengths else 0.0
+    shared = [0.0]
+    if spacing > 0:
+        step = max(spacing, shorter / 1000)
+        shared += [k * step for k in range(1, int(math.ceil(shorter / step)) + 1) if k * step < shorter]
+    for name, length in (("left", left), ("right", right)):
+        side = notches[n][name]
+        # The right side's faces run b -> a: its segments turned to run the seam's way.
+        segments = [segment if name == "left" else segment[::-1] for a, b in zip(vertices, vertices[1:])
+                    for segment in segments_of[(a, b) if name == "left" else (b, a)]]
+        if not segments:
+            check(not side["arc_lengths"], f"pattern.notches[{n}].{name}: notches on a side without faces")
+            continue
+        expected = shared + [length]
+        check(len(side["arc_lengths"]) == len(expected) and np.allclose(side["arc_lengths"], expected, rtol=1e-9, atol=1e-12),
+              f"pattern.notches[{n}].{name}: arc lengths {side['arc_lengths'][:4]}..., expected {expected[:4]}...")
+        ends = np.cumsum([np.linalg.norm(b - a) for a, b in segments])
+        for at, point in zip(expected, side["points"]):
+            i = min(int(np.searchsorted(ends, at)), len(segments) - 1)
+            a, b = segments[i]
+            start = ends[i - 1] if i > 0 else 0.0
+            t = 0.0 if ends[i] == start else min(max((at - start) / (ends[i] - start), 0.0), 1.0)
+            gap = float(np.linalg.norm(a + t * (b - a) - np.asarray(point)))
+            check(gap <= 1e-9 * max(1.0, float(np.abs(a).max())), f"pattern.notches[{n}].{name}: the notch at {at} is {gap} off its side")
 
 
 def check_pieces(result, faces, piece, uv):
@@ -386,6 +424,17 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
         check(polyline.is_closed, "pattern.dxf: a cut line polyline is not closed")
         dxf_cuts.append((None, [[v.dxf.location.x, v.dxf.location.y] for v in polyline.vertices]))
     check_cut_lines("pattern.dxf", dxf_cuts, areas, allowance, cut_tolerance)
+    # Notch marks: from each notch of the result, half an allowance long.
+    points = [p for seam in result["pattern"]["notches"] for side in ("left", "right") for p in seam[side]["points"]]
+    marks = [(np.array([l.dxf.start.x, l.dxf.start.y]), np.array([l.dxf.end.x, l.dxf.end.y])) for l in space.query("LINE[layer=='NOTCH']")]
+    check(len(marks) == (len(points) if allowance > 0 else 0), f"pattern.dxf: {len(marks)} notch marks for {len(points)} notches")
+    if marks and len(marks) == len(points):
+        # Each mark against its nearest notch: where seams meet at a point, sorting would pair ties wrongly.
+        notch_points = np.array(points)
+        worst = max(float(np.abs(notch_points - a).max(axis=1).min()) for a, _ in marks)
+        check(worst <= tolerance, f"pattern.dxf: a notch mark starts {worst} from every notch of the result")
+        check(all(abs(np.linalg.norm(b - a) - allowance / 2) <= tolerance for a, b in marks),
+              "pattern.dxf: a notch mark is not half the seam allowance long")
     low, high = uv.min(axis=0), uv.max(axis=0)
     for _, loop in dxf_cuts:
         low, high = np.minimum(low, np.min(loop, axis=0)), np.maximum(high, np.max(loop, axis=0))

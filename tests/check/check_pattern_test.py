@@ -92,6 +92,12 @@ class CheckerCatchesDamage(unittest.TestCase):
             result["metrics"]["face_max_strain"][100] *= 1.01
         self.assertIn("face_max_strain[100]", self.mismatches_after(damage))
 
+    def test_a_notch_off_its_side(self):
+        def damage(result):
+            point = result["pattern"]["notches"][0]["left"]["points"][1]
+            point[0] += 1e-3
+        self.assertIn("pattern.notches[0].left", self.mismatches_after(damage))
+
     def test_seam_length_off(self):
         def damage(result):
             result["seams"]["length"] *= 1.0001

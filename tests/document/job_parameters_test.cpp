@@ -87,6 +87,18 @@ TEST(JobParameters, TheSeamAllowanceIsTenMillimetresInTheUnitsUnlessSet) {
   EXPECT_EQ(default_value(*find_parameter("seam_allowance")), 10.0);
 }
 
+// Unset, notches are 100 mm apart in the result's units; at the seams' ends only in units that do not convert.
+TEST(JobParameters, NotchesAreAHundredMillimetresApartInTheUnitsUnlessSet) {
+  for (const auto& [units, spacing] : {std::pair{"mm", 100.0}, {"cm", 10.0}, {"m", 0.1}, {"in", 100.0 / 25.4}, {"furlong", 0.0}}) {
+    JobSettings settings;
+    apply_parameter(settings, *find_parameter("units"), units);
+    EXPECT_DOUBLE_EQ(notch_spacing(settings), spacing) << units;
+  }
+  JobSettings set;
+  apply_parameter(set, *find_parameter("notch_spacing"), 25.0);
+  EXPECT_EQ(notch_spacing(set), 25.0);
+}
+
 TEST(JobParameters, DefaultsAreTheCoreOptionsDefaults) {
   const FlattenJobOptions core;
   EXPECT_EQ(default_value(*find_parameter("max_flip_cuts")), core.max_flip_cuts);
