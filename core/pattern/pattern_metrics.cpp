@@ -118,18 +118,9 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
   // left. Its opened copies of a and b give that side's 2D length.
   for (const Seam& seam : cut.seams) {
     SeamSides sides;
-    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
-      const std::uint32_t a = seam.vertices[i], b = seam.vertices[i + 1];
-      for (std::uint32_t f : graph.edge_faces[graph.edge_between(a, b)]) {
-        if (f == no_face) continue;
-        const auto& corners = graph.faces[f];
-        std::size_t at_a = 0;
-        while (corners[at_a] != a) ++at_a;
-        const std::size_t at_b = corners[(at_a + 1) % 3] == b ? (at_a + 1) % 3 : (at_a + 2) % 3;
-        const double side = distance(uv[opened.faces[f][at_a]], uv[opened.faces[f][at_b]]);
-        (at_b == (at_a + 1) % 3 ? sides.left : sides.right) += side;
-      }
-    }
+    for_each_seam_face(graph, seam, [&](std::uint32_t f, std::size_t at_a, std::size_t at_b, bool on_left) {
+      (on_left ? sides.left : sides.right) += distance(uv[opened.faces[f][at_a]], uv[opened.faces[f][at_b]]);
+    });
     sides.difference = std::abs(sides.left - sides.right);
     metrics.seam_sides.push_back(sides);
   }

@@ -32,6 +32,23 @@ struct SeamSides {
   double difference = 0.0;  // |left - right|
 };
 
+// For each edge a -> b of `seam`, in order, calls visit(face, corner_of_a, corner_of_b, on_left) for each
+// face on it: the face that runs a -> b is on the seam's left, the other on its right.
+template <typename Visit>
+void for_each_seam_face(const MeshGraph& graph, const Seam& seam, Visit visit) {
+  for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
+    const std::uint32_t a = seam.vertices[i], b = seam.vertices[i + 1];
+    for (std::uint32_t f : graph.edge_faces[graph.edge_between(a, b)]) {
+      if (f == no_face) continue;
+      const auto& corners = graph.faces[f];
+      std::size_t at_a = 0;
+      while (corners[at_a] != a) ++at_a;
+      const bool runs_a_to_b = corners[(at_a + 1) % 3] == b;
+      visit(f, at_a, runs_a_to_b ? (at_a + 1) % 3 : (at_a + 2) % 3, runs_a_to_b);
+    }
+  }
+}
+
 struct PatternMetrics {
   double area_distortion = 0.0;
   double edge_length_distortion = 0.0;

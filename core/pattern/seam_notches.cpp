@@ -1,5 +1,7 @@
 #include "core/pattern/seam_notches.h"
 
+#include "core/pattern/pattern_metrics.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -62,24 +64,13 @@ std::vector<SeamNotches> seam_notches(const MeshGraph& graph, const CutGraph& cu
   std::vector<SeamNotches> notches;
   notches.reserve(cut.seams.size());
   for (const Seam& seam : cut.seams) {
-    // Each side's segments in the seam's order, found as metrics' seam sides are: the face that runs
-    // a -> b is on the left.
+    // Each side's segments in the seam's order, as metrics' seam sides measure them.
     std::vector<SideSegment> left, right;
-    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
-      const std::uint32_t a = seam.vertices[i], b = seam.vertices[i + 1];
-      for (std::uint32_t f : graph.edge_faces[graph.edge_between(a, b)]) {
-        if (f == no_face) continue;
-        const auto& corners = graph.faces[f];
-        std::size_t at_a = 0;
-        while (corners[at_a] != a) ++at_a;
-        const bool runs_a_to_b = corners[(at_a + 1) % 3] == b;
-        const std::size_t at_b = runs_a_to_b ? (at_a + 1) % 3 : (at_a + 2) % 3;
-        const std::size_t at_other = 3 - at_a - at_b;
-        const Vec2& from = uv[opened.faces[f][at_a]];
-        const Vec2& to = uv[opened.faces[f][at_b]];
-        (runs_a_to_b ? left : right).push_back({from, to, outward_normal(from, to, uv[opened.faces[f][at_other]])});
-      }
-    }
+    for_each_seam_face(graph, seam, [&](std::uint32_t f, std::size_t at_a, std::size_t at_b, bool on_left) {
+      const Vec2& from = uv[opened.faces[f][at_a]];
+      const Vec2& to = uv[opened.faces[f][at_b]];
+      (on_left ? left : right).push_back({from, to, outward_normal(from, to, uv[opened.faces[f][3 - at_a - at_b]])});
+    });
     auto length_of = [](const std::vector<SideSegment>& side) {
       double length = 0.0;
       for (const SideSegment& s : side) length += std::hypot(s.to[0] - s.from[0], s.to[1] - s.from[1]);
