@@ -222,36 +222,27 @@ void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
   pair(0, "ENDSEC");
   pair(0, "SECTION");
   pair(2, "ENTITIES");
-  const Outline outline = outline_of(pattern);
-  for (const auto& loop : outline.loops) {
+  auto closed_polyline = [&](const char* layer, std::size_t corners, auto corner) {
     pair(0, "POLYLINE");
-    pair(8, "OUTLINE");
+    pair(8, layer);
     pair(66, "1");
     pair(70, "1");  // closed
-    for (std::uint32_t v : loop) {
+    for (std::size_t i = 0; i < corners; ++i) {
+      const Vec2& q = corner(i);
       pair(0, "VERTEX");
-      pair(8, "OUTLINE");
-      pair(10, number(pattern.uv[v][0]));
-      pair(20, number(pattern.uv[v][1]));
+      pair(8, layer);
+      pair(10, number(q[0]));
+      pair(20, number(q[1]));
     }
     pair(0, "SEQEND");
-    pair(8, "OUTLINE");
+    pair(8, layer);
+  };
+  const Outline outline = outline_of(pattern);
+  for (const auto& loop : outline.loops) {
+    closed_polyline("OUTLINE", loop.size(), [&](std::size_t i) -> const Vec2& { return pattern.uv[loop[i]]; });
   }
   for (const auto& piece : cut_lines_of(pattern, outline)) {
-    for (const auto& loop : piece) {
-      pair(0, "POLYLINE");
-      pair(8, "CUT");
-      pair(66, "1");
-      pair(70, "1");  // closed
-      for (const Vec2& q : loop) {
-        pair(0, "VERTEX");
-        pair(8, "CUT");
-        pair(10, number(q[0]));
-        pair(20, number(q[1]));
-      }
-      pair(0, "SEQEND");
-      pair(8, "CUT");
-    }
+    for (const auto& loop : piece) closed_polyline("CUT", loop.size(), [&](std::size_t i) -> const Vec2& { return loop[i]; });
   }
   for (const OutlineEdge& e : outline.edges) {
     if (!e.seam) continue;
