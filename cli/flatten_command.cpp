@@ -1,5 +1,6 @@
 #include "cli/flatten_command.h"
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -63,7 +64,7 @@ int run_flatten(std::span<char*> args) {
     if (!write_output(output, document.dump())) return exit_bad_input;
     const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
                            result.flattening.uv, result.metrics, settings.units, document::seam_allowance(settings),
-                           document::notch_spacing(settings)};
+                           document::notch_spacing(settings), std::filesystem::path(mesh.path).stem().string()};
     for (const auto& [path, write] :
          {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, view, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},

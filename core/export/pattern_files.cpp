@@ -79,6 +79,72 @@ std::vector<std::array<Vec2, 2>> notch_marks(const PatternView& pattern) {
   return marks;
 }
 
+// A piece's label: its lines centred on `at`, each `height` tall.
+struct PieceLabel {
+  Vec2 at;
+  double height;
+  std::vector<std::string> lines;
+};
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab{b[0] - a[0], b[1] - a[1]};
+  const double squared = ab[0] * ab[0] + ab[1] * ab[1];
+  const double t = squared > 0.0 ? std::clamp(((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / squared, 0.0, 1.0) : 0.0;
+  return std::hypot(p[0] - a[0] - t * ab[0], p[1] - a[1] - t * ab[1]);
+}
+
+// Each piece's label where the piece is widest: of the centroids of its largest triangles (a
+// sample, to stay linear in its outline), the one farthest from its outline; sized to fit there.
+std::vector<PieceLabel> piece_labels(const PatternView& pattern, const Outline& outline) {
+  constexpr std::size_t sampled_faces = 64;
+  const std::size_t piece_count = pattern.opened.pieces.size();
+  std::vector<std::vector<std::array<Vec2, 2>>> rims(piece_count);
+  for (std::size_t l = 0; l < outline.loops.size(); ++l) {
+    const auto& loop = outline.loops[l];
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      rims[outline.loop_piece[l]].push_back({pattern.uv[loop[i]], pattern.uv[loop[(i + 1) % loop.size()]]});
+    }
+  }
+  std::vector<std::vector<std::pair<double, Vec2>>> candidates(piece_count);  // (area, centroid)
+  for (std::size_t f = 0; f < pattern.opened.faces.size(); ++f) {
+    const auto& c = pattern.opened.faces[f];
+    const Vec2 &a = pattern.uv[c[0]], &b = pattern.uv[c[1]], &d = pattern.uv[c[2]];
+    const double area = std::abs((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0])) / 2;
+    candidates[pattern.opened.piece[f]].push_back({area, {(a[0] + b[0] + d[0]) / 3, (a[1] + b[1] + d[1]) / 3}});
+  }
+  std::vector<PieceLabel> labels;
+  for (std::size_t piece = 0; piece < piece_count; ++piece) {
+    auto& mine = candidates[piece];
+    const std::size_t kept = std::min(sampled_faces, mine.size());
+    std::partial_sort(mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(kept), mine.end(),
+                      [](const auto& x, const auto& y) { return x.first > y.first; });
+    std::string name = "P";
+    name += std::to_string(piece + 1);
+    PieceLabel label{{0.0, 0.0}, 0.0, {std::move(name), "cut 1"}};
+    if (!pattern.job.empty()) label.lines.push_back(pattern.job);
+    label.lines.push_back(pattern.units);
+    double widest = -1.0;
+    for (std::size_t i = 0; i < kept; ++i) {
+      double nearest = DBL_MAX;
+      for (const auto& [a, b] : rims[piece]) nearest = std::min(nearest, distance_to_segment(mine[i].second, a, b));
+      if (nearest > widest) widest = nearest, label.at = mine[i].second;
+    }
+    // The lines, 1.2 heights apart, within the circle of radius `widest` around the anchor.
+    label.height = std::max(widest, 0.0) * 2 / (1.2 * static_cast<double>(label.lines.size()) + 1);
+    labels.push_back(std::move(label));
+  }
+  return labels;
+}
+
+// Text for a DXF string: control characters (a newline would end the value) replaced.
+std::string dxf_text(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return out;
+}
+
 // As printf's %.9g writes it (the standard defines to_chars' general form so), without printf's cost.
 std::string number(double value) {
   char text[32];
@@ -195,7 +261,18 @@ void write_pattern_svg(std::ostream& out, const PatternView& pattern, bool strai
     }
     out << "</g>\n";
   }
-  out << "</svg>\n";
+  out << "<g id=\"labels\" font-family=\"sans-serif\" text-anchor=\"middle\" fill=\"black\">\n";
+  for (std::size_t piece = 0; const PieceLabel& label : piece_labels(pattern, outline)) {
+    const double first = -0.6 * label.height * static_cast<double>(label.lines.size() - 1) + 0.35 * label.height;
+    out << "<text data-piece=\"" << piece++ << "\" x=\"" << x(label.at) << "\" y=\"" << y(label.at) << "\" font-size=\""
+        << number(label.height) << "\">";
+    for (std::size_t i = 0; i < label.lines.size(); ++i) {
+      out << "<tspan x=\"" << x(label.at) << "\" dy=\"" << number(i == 0 ? first : 1.2 * label.height) << "\">"
+          << xml_escaped(label.lines[i]) << "</tspan>";
+    }
+    out << "</text>\n";
+  }
+  out << "</g>\n</svg>\n";
 }
 
 void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
@@ -209,9 +286,9 @@ void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
   pair(2, "TABLES");
   pair(0, "TABLE");
   pair(2, "LAYER");
-  pair(70, "4");
-  for (const auto& [name, colour] :
-       {std::pair{"OUTLINE", "7"}, std::pair{"SEAM", "1"}, std::pair{"CUT", "5"}, std::pair{"NOTCH", "3"}}) {
+  pair(70, "5");
+  for (const auto& [name, colour] : {std::pair{"OUTLINE", "7"}, std::pair{"SEAM", "1"}, std::pair{"CUT", "5"},
+                                     std::pair{"NOTCH", "3"}, std::pair{"ANNOTATION", "7"}}) {
     pair(0, "LAYER");
     pair(2, name);
     pair(70, "0");
@@ -260,6 +337,21 @@ void write_pattern_dxf(std::ostream& out, const PatternView& pattern) {
     pair(20, number(from[1]));
     pair(11, number(to[0]));
     pair(21, number(to[1]));
+  }
+  for (const PieceLabel& label : piece_labels(pattern, outline)) {
+    for (std::size_t i = 0; i < label.lines.size(); ++i) {
+      const double line_y = label.at[1] + 0.6 * label.height * static_cast<double>(label.lines.size() - 1) - 1.2 * label.height * static_cast<double>(i);
+      pair(0, "TEXT");
+      pair(8, "ANNOTATION");
+      pair(10, number(label.at[0]));
+      pair(20, number(line_y));
+      pair(40, number(label.height));
+      pair(1, dxf_text(label.lines[i]));
+      pair(72, "1");  // centred on the alignment point
+      pair(73, "2");  // on its middle
+      pair(11, number(label.at[0]));
+      pair(21, number(line_y));
+    }
   }
   pair(0, "ENDSEC");
   pair(0, "EOF");

@@ -5,7 +5,9 @@
 //  - DXF (R12): each outline (sew line) as a closed POLYLINE on layer OUTLINE, each cut line on layer
 //    CUT, seams as LINEs on layer SEAM.
 // With a seam allowance both draw the seams' notches as marks from the sew line out into the allowance,
-// half its width long (SVG group "notches", DXF layer NOTCH).
+// half its width long (SVG group "notches", DXF layer NOTCH). Both label each piece inside it, where it
+// is widest: its name P1, P2, ..., "cut 1", the job and the units (SVG group "labels", DXF layer
+// ANNOTATION).
 #pragma once
 
 #include <ostream>
@@ -30,6 +32,7 @@ struct PatternView {
   std::string units = "mm";          // of the coordinates: mm, cm, m, in, or anything (written as is)
   double seam_allowance = 0.0;       // in those units: the cut line's distance outside the sew line
   double notch_spacing = 0.0;        // between a seam's notches (seam_notches.h); 0: at its ends only
+  std::string job{};                 // named on every piece's label (the job's id, or the mesh's name)
 };
 
 void write_pattern_obj(std::ostream& out, const PatternView& pattern);

@@ -129,7 +129,7 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
   const FlattenJobResult result = run_flatten_job(job.soup, document::flatten_options(job.settings));
   jobs::RunOutcome outcome;
   const auto render_start = std::chrono::steady_clock::now();
-  outcome.files = render_result_files(result, job.settings);
+  outcome.files = render_result_files(result, job.settings, input.job_id.empty() ? "flatten" : input.job_id);
   const double render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - render_start).count();
   const StageTimings& t = result.cut.timings;
   outcome.stage_ms = {{"load", t.load}, {"curvature", t.curvature}, {"cut", t.cut}, {"flatten", result.flatten_ms}, {"render", render_ms}};

@@ -8,14 +8,15 @@
 
 namespace flatcut::api {
 
-jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings) {
+jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings,
+                                      const std::string& job) {
   jobs::ResultFiles files;
   const nlohmann::json document = flatten_result_json(result, settings);
   files["json"] = document.dump();
   files["pb"] = proto::encode_result(document);
   const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
                             result.metrics, settings.units, document::seam_allowance(settings),
-                            document::notch_spacing(settings)};
+                            document::notch_spacing(settings), job};
   std::ostringstream svg, obj, dxf;
   write_pattern_svg(svg, pattern, true);
   write_pattern_obj(obj, pattern);

@@ -10,7 +10,9 @@
 
 namespace flatcut::api {
 
-jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings);
+// job: the name the pieces' labels carry (the job's id).
+jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings,
+                                      const std::string& job);
 
 // Media type of each kind ("json" -> "application/json", ...), and the kind a media type or a
 // ?format= name asks for.

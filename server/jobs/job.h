@@ -26,6 +26,7 @@ struct JobInput {
   std::string content_type;                  // media type of the body, parameters stripped
   std::map<std::string, std::string> query;  // the request's query parameters
   std::string body;
+  std::string job_id{};                      // set by the service when it runs a queued job (not stored)
 };
 
 struct JobError {

@@ -275,7 +275,9 @@ void JobService::run(const std::string& id) {
   std::optional<JobError> error;
   std::optional<RunOutcome> outcome;
   try {
-    outcome = runner_(store_.input(id), control);
+    JobInput input = store_.input(id);
+    input.job_id = id;
+    outcome = runner_(input, control);
     const std::lock_guard lock(mutex_);
     for (const auto& [stage, ms] : outcome->stage_ms) {
       auto& [sum, count] = stage_seconds_[stage];

@@ -12,7 +12,8 @@ patterns, then recomputes from the input mesh and the written files alone, shari
     pieces laid out apart, every seam edge an edge of the input mesh and every path edge a seam edge;
   - the files: OBJ v and vt equal to the input positions and pattern.vertices, its faces and groups the
     pattern's; the SVG's and the DXF's outlines equal to each piece's boundary loops at true scale (the SVG
-    flipped in y inside its 2 % margin), their seam lines the outline edges that lie on seams; their cut
+    flipped in y inside its 2 % margin), their seam lines the outline edges that lie on seams, a label per
+    piece inside it; their cut
     lines around each piece's area between the seam allowance and twice it (GEOS's buffers, where flatcut
     offsets with Clipper), no two pieces' cut lines overlapping.
 
@@ -33,7 +34,7 @@ from pathlib import Path
 import ezdxf
 import numpy as np
 from shapely.errors import ShapelyDeprecationWarning
-from shapely.geometry import LineString, MultiLineString, Polygon
+from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import unary_union
 from shapely.strtree import STRtree
 
@@ -330,9 +331,7 @@ def check_outline_file(name, loops_found, loops, uv, seam_lines, seam_outline, t
 
 
 def piece_areas(result, uv, faces, piece):
-    """Per piece, the area its triangles cover; none without a seam allowance."""
-    if result["params"]["seam_allowance"] <= 0:
-        return []
+    """Per piece, the area its triangles cover."""
     return [unary_union([Polygon(uv[f]) for f in faces[piece == p]]) for p in range(len(result["pattern"]["pieces"]))]
 
 
@@ -351,7 +350,7 @@ def check_cut_lines(name, loops_found, areas, allowance, tolerance):
     piece the area it covers. Whatever its corners, a cut line `allowance` outside the sew line keeps
     every point within the allowance of the piece inside it (its round offset) and reaches no farther
     than a mitre's limit, twice the allowance; no two pieces' cut lines overlap."""
-    if not areas:
+    if allowance <= 0:
         check(not loops_found, f"{name}: {len(loops_found)} cut lines without a seam allowance")
         return
     pieces = sorted({p for p, _ in loops_found if p is not None})
@@ -372,6 +371,17 @@ def check_cut_lines(name, loops_found, areas, allowance, tolerance):
             for b in range(a + 1, len(pairs)):
                 check(pairs[a][0].intersection(pairs[b][0]).area <= tolerance * tolerance,
                       f"{name}: the cut lines of pieces {a} and {b} overlap")
+
+
+def check_labels(name, labels, areas, result):
+    """labels: (piece, lines, anchor) read back from a file; one per piece, named P1, P2, ... in piece
+    order, its anchor inside the piece; in the SVG its lines also say cut 1 and the units."""
+    check(sorted(p for p, _, _ in labels) == list(range(len(areas))), f"{name}: labels for pieces {sorted(p for p, _, _ in labels)[:8]}")
+    for p, lines, anchor in labels:
+        check(lines[0] == f"P{p + 1}", f"{name}: piece {p} is labelled {lines[0]!r}")
+        check(p < len(areas) and areas[p].contains(Point(anchor)), f"{name}: the label of piece {p} lies outside it")
+        if len(lines) > 1:
+            check(lines[1] == "cut 1" and lines[-1] == result["pattern"]["units"], f"{name}: piece {p}'s label reads {lines}")
 
 
 def check_files(folder, result, positions, uv, faces, piece, outline, source):
@@ -424,6 +434,12 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
         check(polyline.is_closed, "pattern.dxf: a cut line polyline is not closed")
         dxf_cuts.append((None, [[v.dxf.location.x, v.dxf.location.y] for v in polyline.vertices]))
     check_cut_lines("pattern.dxf", dxf_cuts, areas, allowance, cut_tolerance)
+    dxf_labels = []
+    for text in space.query("TEXT[layer=='ANNOTATION']"):
+        name = text.dxf.text
+        if re.fullmatch(r"P[0-9]+", name):
+            dxf_labels.append((int(name[1:]) - 1, [name], [text.dxf.align_point.x, text.dxf.align_point.y]))
+    check_labels("pattern.dxf", dxf_labels, areas, result)
     # Notch marks: from each notch of the result, half an allowance long.
     points = [p for seam in result["pattern"]["notches"] for side in ("left", "right") for p in seam[side]["points"]]
     marks = [(np.array([l.dxf.start.x, l.dxf.start.y]), np.array([l.dxf.end.x, l.dxf.end.y])) for l in space.query("LINE[layer=='NOTCH']")]
@@ -473,6 +489,10 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
         check(path.get("d").startswith("M") and path.get("d").endswith("Z"), "pattern.svg: a cut line is not one closed path")
         svg_cuts.append((int(path.get("data-piece")), [to_pattern(x, y) for x, y in zip(numbers[0::2], numbers[1::2])]))
     check_cut_lines("pattern.svg", svg_cuts, areas, allowance, cut_tolerance + svg_tolerance)
+    labels = svg.find("svg:g[@id='labels']", ns)
+    svg_labels = [(int(text.get("data-piece")), [t.text for t in text.findall("svg:tspan", ns)], to_pattern(text.get("x"), text.get("y")))
+                  for text in (labels.findall("svg:text", ns) if labels is not None else [])]
+    check_labels("pattern.svg", svg_labels, areas, result)
 
     # DXF, read by ezdxf: closed polylines on OUTLINE (sew lines) and CUT (cut lines) at the pattern's own
     # coordinates, LINEs on SEAM.

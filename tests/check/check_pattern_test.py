@@ -137,6 +137,19 @@ class CheckerCatchesDamage(unittest.TestCase):
             return re.sub(r'<path data-piece="0" d="[^"]*"/>', lambda m: sew, text, count=1)
         self.assertIn("pattern.svg: cut line 0 comes nearer", self.mismatches_after(file="pattern.svg", change_text=damage))
 
+    def test_svg_label_misnamed(self):
+        def damage(text):
+            return text.replace('">P1</tspan>', '">P9</tspan>', 1)
+        self.assertIn("pattern.svg: piece 0 is labelled 'P9'", self.mismatches_after(file="pattern.svg", change_text=damage))
+
+    def test_dxf_label_outside_its_piece(self):
+        def damage(text):
+            start = text.index("TEXT\n8\nANNOTATION\n")
+            at = text.index("\n11\n", start) + len("\n11\n")
+            end = text.index("\n", at)
+            return text[:at] + f"{float(text[at:end]) + 1e6:.9g}" + text[end:]
+        self.assertIn("pattern.dxf: the label of piece 0 lies outside it", self.mismatches_after(file="pattern.dxf", change_text=damage))
+
     def test_dxf_cut_line_dropped(self):
         def damage(text):
             start = text.index("0\nPOLYLINE\n8\nCUT\n")

@@ -197,6 +197,7 @@ TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
   const Reply svg = call(server, "GET", "/v1/jobs/" + id + "/result?format=svg");
   EXPECT_EQ(svg.headers.at("content-type"), "image/svg+xml");
   EXPECT_NE(svg.body.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.body.find(">" + id + "</tspan>"), std::string::npos);  // every piece's label names the job
   const Reply obj = call(server, "GET", "/v1/jobs/" + id + "/result?format=obj");
   EXPECT_EQ(read_mesh(obj.body, MeshFormat::obj).polygon_count(), 5804u);
   const Reply dxf = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "image/vnd.dxf"}});
