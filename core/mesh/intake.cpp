@@ -342,10 +342,7 @@ void Intake::drop_duplicate_patches() {
   bool any_shared_edge = false;
   for (std::uint32_t e = 0; e < edge_count && !any_shared_edge; ++e) any_shared_edge = edges_.face_count(e) > 2;
   if (!any_shared_edge) return;
-  UnionFind patches(triangle_count);
-  for (std::uint32_t e = 0; e < edge_count; ++e) {
-    if (edges_.face_count(e) == 2) patches.unite(edges_.halfedges[edges_.offsets[e]] / 3, edges_.halfedges[edges_.offsets[e] + 1] / 3);
-  }
+  UnionFind patches = face_patches();
   // A patch can only repeat another if its rim lies on edges of three or more faces.
   std::vector<bool> candidate(triangle_count, false);
   for (std::uint32_t e = 0; e < edge_count; ++e) {
@@ -390,12 +387,12 @@ void Intake::drop_duplicate_patches() {
   });
   std::vector<bool> duplicate(triangle_count, false);
   Defect duplicates{DefectKind::duplicate_patch, 0, {}, {}};
-  for (std::size_t i = 1; i < candidates.size(); ++i) {
-    const Patch& kept = candidates[i - 1];
+  for (std::size_t i = 1, first_kept = 0; i < candidates.size(); ++i) {
     const Patch& repeat = candidates[i];
-    if (repeat.rim.empty() || repeat.rim != kept.rim || repeat.corners != kept.corners) continue;
-    std::size_t first_kept = i - 1;
-    while (first_kept > 0 && candidates[first_kept - 1].rim == kept.rim && candidates[first_kept - 1].corners == kept.corners) --first_kept;
+    if (repeat.rim.empty() || repeat.rim != candidates[first_kept].rim || repeat.corners != candidates[first_kept].corners) {
+      first_kept = i;  // the first of the next group
+      continue;
+    }
     if (duplicates.count++ == 0) {
       const auto faces = repeat.end - repeat.begin;
       duplicates.detail = face_name(triangle_source_[faces_by_patch[repeat.begin].second]) +

@@ -152,6 +152,9 @@ class Intake {
   // paired into sheets; see intake_topology.cpp.
   void find_non_manifold_edges();
 
+  // Faces joined across edges of exactly two faces: each set is one patch.
+  UnionFind face_patches() const;
+
   // Corners joined across twin() edges: per vertex, each set is one fan of faces.
   UnionFind corner_fans() const;
 

@@ -16,6 +16,14 @@
 
 namespace flatcut::intake_steps {
 
+UnionFind Intake::face_patches() const {
+  UnionFind patches(static_cast<std::uint32_t>(triangles_.size()));
+  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
+    if (edges_.face_count(e) == 2) patches.unite(edges_.halfedges[edges_.offsets[e]] / 3, edges_.halfedges[edges_.offsets[e] + 1] / 3);
+  }
+  return patches;
+}
+
 UnionFind Intake::corner_fans() const {
   const auto corner_count = static_cast<std::uint32_t>(3 * triangles_.size());
   UnionFind fans(corner_count);
@@ -155,11 +163,7 @@ void Intake::find_non_manifold_edges() {
     Vec3 direction;  // from the edge towards the face's far corner, across the edge's axis
   };
   std::vector<Page> pages;
-  // Patches: faces joined across two-face edges.
-  UnionFind patches(static_cast<std::uint32_t>(triangles_.size()));
-  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
-    if (edges_.face_count(e) == 2) patches.unite(edges_.halfedges[edges_.offsets[e]] / 3, edges_.halfedges[edges_.offsets[e] + 1] / 3);
-  }
+  UnionFind patches = face_patches();
   std::vector<std::uint32_t> split_edges;
   for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
     const std::uint32_t faces = edges_.face_count(e);
