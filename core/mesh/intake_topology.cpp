@@ -557,18 +557,19 @@ void Intake::build_topology() {
     const Vec3& p = position(mesh_.source_vertex[v]);
     topology.set_point(OpenMesh::VertexHandle(static_cast<int>(v)), TriMesh::Point(p[0], p[1], p[2]));
   }
-  // Corner i of a face as oriented, and the halfedge 3·t+k of triangles_ under its edge to corner i+1:
+  // The oriented face's edge i (from its corner i to i+1) lies over halfedge k of triangles_, and back:
   // a flipped face runs over corners 0, 2, 1 and the edges of halfedges 2, 1, 0.
-  auto position_in_face = [&](std::uint32_t h) { return flipped_[h / 3] ? 2 - h % 3 : h % 3; };
+  auto swap_if_flipped = [&](std::uint32_t t, std::uint32_t k) { return flipped_[t] ? 2 - k : k; };
   for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
     std::array<std::uint32_t, 3> corners;
     for (std::uint32_t k = 0; k < 3; ++k) corners[k] = corner_vertex_[3 * t + k];
     if (flipped_[t]) std::swap(corners[1], corners[2]);
     std::array<std::uint32_t, 3> existing;
     for (std::uint32_t i = 0; i < 3; ++i) {
-      const std::uint32_t other = twin(3 * t + (flipped_[t] ? 2 - i : i));
-      existing[i] = other != no_index && other / 3 < t ? connectivity.face_halfedge(other / 3, position_in_face(other)) ^ 1u
-                                                        : no_index;
+      const std::uint32_t other = twin(3 * t + swap_if_flipped(t, i));
+      existing[i] = other != no_index && other / 3 < t
+                        ? connectivity.face_halfedge(other / 3, swap_if_flipped(other / 3, other % 3)) ^ 1u
+                        : no_index;
     }
     connectivity.add_face(t, corners, existing);
   }
