@@ -8,6 +8,21 @@
 
 namespace flatcut::api {
 
+namespace {
+
+// nlohmann_json's message without its "[json.exception.parse_error.101] " tag, which names the
+// library's exception class, not anything in the client's body.
+std::string library_message(const nlohmann::json::exception& error) {
+  std::string_view text = error.what();
+  if (text.starts_with("[json.exception.")) {
+    const auto end = text.find("] ");
+    if (end != std::string_view::npos) text.remove_prefix(end + 2);
+  }
+  return std::string(text);
+}
+
+}  // namespace
+
 nlohmann::json parse_strict_json(std::string_view text) {
   // One set of keys per open object; arrays push an empty set so that the stack follows the depth.
   std::vector<std::set<std::string>> keys;
@@ -27,11 +42,11 @@ nlohmann::json parse_strict_json(std::string_view text) {
   try {
     return nlohmann::json::parse(text.begin(), text.end(), check);
   } catch (const nlohmann::json::parse_error& error) {
-    throw ApiError(ErrorCode::malformed_json, "the body is not valid JSON: " + std::string(error.what()),
+    throw ApiError(ErrorCode::malformed_json, "the body is not valid JSON: " + library_message(error),
                    {{"byte_offset", error.byte}});
   } catch (const nlohmann::json::out_of_range& error) {
     // A number past double's range, such as 1e400: valid JSON text, but no value flatcut can hold.
-    throw ApiError(ErrorCode::malformed_json, "the body has a number out of range: " + std::string(error.what()));
+    throw ApiError(ErrorCode::malformed_json, "the body has a number out of range: " + library_message(error));
   }
 }
 

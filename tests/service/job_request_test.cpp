@@ -114,6 +114,24 @@ TEST(JobRequest, NumbersPastDoublesRangeAreMalformedJson) {
             std::make_pair(400, std::string("malformed-json")));
 }
 
+// The detail says what is wrong with the body in words, not which of the JSON library's exceptions
+// fired.
+TEST(JobRequest, MalformedJsonDetailsCarryNoLibraryTag) {
+  const auto detail = [](const std::string& body) {
+    try {
+      parse_job_request(json_input(body), ReadLimits{});
+    } catch (const ApiError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(detail(R"({"mesh": {"vertices": [[1e400,0,0]], "faces": []}})"),
+            "the body has a number out of range: number overflow parsing '1e400'");
+  const std::string syntax = detail(R"({"mesh": x})");
+  EXPECT_TRUE(syntax.starts_with("the body is not valid JSON: parse error at line 1, column 10")) << syntax;
+  EXPECT_EQ(syntax.find("json.exception"), std::string::npos) << syntax;
+}
+
 // A malformed body is 400; a well-formed one whose mesh cannot be used is 422, whatever the form.
 TEST(JobRequest, EnvelopeErrorsAreRefusedWithTheirCodes) {
   EXPECT_EQ(refusal(json_input("{\"mesh\": ")), std::make_pair(400, std::string("malformed-json")));
