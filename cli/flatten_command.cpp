@@ -29,7 +29,8 @@ std::string flatten_help() {
          "  --svg FILE            the pattern as SVG at true scale: outlines, seams in red\n"
          "  --svg-strain          shade the SVG's faces by their largest edge strain\n"
          "  --obj FILE            the pattern as OBJ: 3D positions, vt per opened vertex, a group per piece\n"
-         "  --dxf FILE            the pattern as DXF R12: outlines on layer OUTLINE, seams on layer SEAM\n" +
+         "  --dxf FILE            the pattern as DXF R12: sew lines on layer OUTLINE, cut lines on CUT, seams\n"
+         "                        on SEAM, notches on NOTCH, labels on ANNOTATION\n" +
          mesh_options_help() + parameter_flags_help(document::ParameterScope::flatten);
 }
 
@@ -65,10 +66,11 @@ int run_flatten(std::span<char*> args) {
     const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
                            result.flattening.uv, result.metrics, settings.units, document::seam_allowance(settings),
                            document::notch_spacing(settings), std::filesystem::path(mesh.path).stem().string()};
+    const PatternDrawing drawing(view);
     for (const auto& [path, write] :
-         {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, view, svg_strain); }},
+         {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, drawing, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},
-          {dxf, [&](std::ostream& o) { write_pattern_dxf(o, view); }}}) {
+          {dxf, [&](std::ostream& o) { write_pattern_dxf(o, drawing); }}}) {
       if (path.empty()) continue;
       std::ofstream file(path);
       write(file);

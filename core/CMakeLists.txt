@@ -12,6 +12,8 @@ add_library(flatcut_core
   cut/seam_path.cpp
   cut/strain_cuts.cpp
   errors.cpp
+  export/dxf_files.cpp
+  export/pattern_drawing.cpp
   export/pattern_files.cpp
   export/seam_allowance.cpp
   flatten/conformal_map.cpp
@@ -59,4 +61,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
 # The seam allowance's offsetting (export/seam_allowance.cpp).
 find_package(Polyclipping REQUIRED)
-target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD Polyclipping::Polyclipping flatcut_warnings)
+# Both DXF kinds (export/dxf_files.cpp).
+find_package(Dxflib REQUIRED)
+target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD Polyclipping::Polyclipping Dxflib::Dxflib
+                      flatcut_warnings)

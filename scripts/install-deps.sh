@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev             # sparse solvers for flattening
   libsuitesparse-dev libopenblas-dev  # CHOLMOD's supernodal Cholesky on BLAS, for the large pieces
   libpolyclipping-dev       # Clipper: the seam allowance's polygon offsetting
+  libdxflib-dev             # dxflib: the DXF files
   libboost-dev libssl-dev   # the HTTP service (Boost.Beast)
   libcpprest-dev            # the HTTP client of the service's C++ tests
   zlib1g-dev                # CRC-32 of the job store's entries

@@ -78,8 +78,8 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(sum(line.startswith("f ") for line in obj), COW_FACES)
         self.assertEqual(sum(line.startswith("vt ") for line in obj), len(result["pattern"]["vertices"]))
         dxf = self.client.result(job["id"], format="dxf").decode()
-        self.assertTrue(dxf.startswith("0\nSECTION"))
-        self.assertIn("POLYLINE", dxf)
+        self.assertIn("0\nSECTION\n2\nENTITIES\n0\nPOLYLINE\n", dxf)
+        self.assertTrue(dxf.endswith("0\nEOF\n"))
         self.assertGreater(len(self.client.result(job["id"], format="protobuf")), 1000)
 
     def test_arrays_with_parameters(self):

@@ -17,10 +17,11 @@ jobs::ResultFiles render_result_files(const FlattenJobResult& result, const docu
   const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
                             result.metrics, settings.units, document::seam_allowance(settings),
                             document::notch_spacing(settings), job};
+  const PatternDrawing drawing(pattern);
   std::ostringstream svg, obj, dxf;
-  write_pattern_svg(svg, pattern, true);
+  write_pattern_svg(svg, drawing, true);
   write_pattern_obj(obj, pattern);
-  write_pattern_dxf(dxf, pattern);
+  write_pattern_dxf(dxf, drawing);
   files["svg"] = svg.str();
   files["obj"] = obj.str();
   files["dxf"] = dxf.str();

@@ -49,9 +49,9 @@ void BM_Render(benchmark::State& state) {
     switch (static_cast<Format>(state.range(0))) {
       case json: file = flatten_result_json(result, settings).dump(); break;
       case protobuf: file = proto::encode_result(document); break;  // from the document, as the worker does
-      case svg: { std::ostringstream out; write_pattern_svg(out, pattern, true); file = out.str(); break; }
+      case svg: { std::ostringstream out; write_pattern_svg(out, PatternDrawing(pattern), true); file = out.str(); break; }
       case obj: { std::ostringstream out; write_pattern_obj(out, pattern); file = out.str(); break; }
-      case dxf: { std::ostringstream out; write_pattern_dxf(out, pattern); file = out.str(); break; }
+      case dxf: { std::ostringstream out; write_pattern_dxf(out, PatternDrawing(pattern)); file = out.str(); break; }
     }
     bytes = file.size();
     benchmark::DoNotOptimize(file.data());

@@ -153,7 +153,7 @@ class CheckerCatchesDamage(unittest.TestCase):
     def test_dxf_cut_line_dropped(self):
         def damage(text):
             start = text.index("0\nPOLYLINE\n8\nCUT\n")
-            end = text.index("0\nSEQEND\n8\nCUT\n", start) + len("0\nSEQEND\n8\nCUT\n")
+            end = text.index("0\nSEQEND\n", start) + len("0\nSEQEND\n")
             return text[:start] + text[end:]
         self.assertIn("pattern.dxf: cut line 0 comes nearer", self.mismatches_after(file="pattern.dxf", change_text=damage))
 
@@ -164,18 +164,16 @@ class CheckerCatchesDamage(unittest.TestCase):
 
     def test_dxf_seam_line_moved(self):
         def damage(text):
-            return re.sub(r"(LINE\n  ?8\nSEAM\n 10\n|LINE\n8\nSEAM\n10\n)([-0-9.e]+)",
+            return re.sub(r"(LINE\n8\nSEAM\n(?:6\nBYLAYER\n)?10\n)([-0-9.e]+)",
                           lambda m: m.group(1) + f"{float(m.group(2)) + 1e-3:.9g}", text, count=1)
         self.assertIn("pattern.dxf: a seam line", self.mismatches_after(file="pattern.dxf", change_text=damage))
 
     def test_dxf_outline_dropped(self):
         def damage(text):
-            start = text.index("POLYLINE")
-            end = text.index("SEQEND", start)
-            end = text.index("OUTLINE\n", end) + len("OUTLINE\n")
-            return text[:text.rindex("0\n", 0, start)] + text[end:]
+            start = text.index("0\nPOLYLINE\n8\nOUTLINE\n")
+            end = text.index("0\nSEQEND\n", start) + len("0\nSEQEND\n")
+            return text[:start] + text[end:]
         self.assertIn("pattern.dxf:", self.mismatches_after(file="pattern.dxf", change_text=damage))
-
 
 if __name__ == "__main__":
     unittest.main(argv=sys.argv[:1], verbosity=2)

@@ -56,7 +56,7 @@ TEST_F(PatternFiles, SvgRendersWithRsvgConvert) {
   const auto svg = directory / "pattern.svg", png = directory / "pattern.png";
   std::ofstream(svg) << [&] {
     std::ostringstream out;
-    write_pattern_svg(out, *view, true);
+    write_pattern_svg(out, PatternDrawing(*view), true);
     return out.str();
   }();
   ASSERT_EQ(run("rsvg-convert -w 400 " + svg.string() + " -o " + png.string()), 0);
@@ -73,7 +73,7 @@ TEST_F(PatternFiles, SvgEscapesTheUnits) {
   odd.units = "&<x>\"'";
   const auto svg = directory / "odd.svg", png = directory / "odd.png";
   std::ostringstream out;
-  write_pattern_svg(out, odd, false);
+  write_pattern_svg(out, PatternDrawing(odd), false);
   std::ofstream(svg) << out.str();
   EXPECT_NE(out.str().find("units &amp;&lt;x&gt;&quot;&apos;</title>"), std::string::npos);
   EXPECT_EQ(run("rsvg-convert -w 100 " + svg.string() + " -o " + png.string()), 0);
@@ -83,7 +83,7 @@ TEST_F(PatternFiles, DxfOpensWithEzdxfAndHoldsTheOutlines) {
   const auto dxf = directory / "pattern.dxf", report = directory / "report.txt";
   {
     std::ofstream out(dxf);
-    write_pattern_dxf(out, *view);
+    write_pattern_dxf(out, PatternDrawing(*view));
   }
   const std::string script =
       "import ezdxf, sys\n"
@@ -114,7 +114,7 @@ TEST_F(PatternFiles, CutLinesSurroundEachPieceWithASeamAllowance) {
   const auto dxf = directory / "cut.dxf", report = directory / "report.txt";
   {
     std::ofstream out(dxf);
-    write_pattern_dxf(out, allowed);
+    write_pattern_dxf(out, PatternDrawing(allowed));
   }
   const std::string script =
       "import ezdxf, sys\n"
@@ -134,11 +134,11 @@ TEST_F(PatternFiles, CutLinesSurroundEachPieceWithASeamAllowance) {
   EXPECT_EQ(cut_lines, result.cut.opened.pieces.size());
   EXPECT_EQ(sew_lines_inside, boundary_loops());
   std::ostringstream svg;
-  write_pattern_svg(svg, allowed);
+  write_pattern_svg(svg, PatternDrawing(allowed));
   EXPECT_NE(svg.str().find("<g id=\"cut-lines\""), std::string::npos);
   EXPECT_NE(svg.str().find("stroke-dasharray"), std::string::npos);
   std::ostringstream plain;
-  write_pattern_svg(plain, *view);
+  write_pattern_svg(plain, PatternDrawing(*view));
   EXPECT_EQ(plain.str().find("cut-lines"), std::string::npos);
 }
 

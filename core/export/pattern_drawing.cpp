@@ -1,0 +1,131 @@
+#include "core/export/pattern_drawing.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+#include "core/export/seam_allowance.h"
+#include "core/pattern/seam_notches.h"
+
+namespace flatcut {
+namespace {
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab{b[0] - a[0], b[1] - a[1]};
+  const double squared = ab[0] * ab[0] + ab[1] * ab[1];
+  const double t = squared > 0.0 ? std::clamp(((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / squared, 0.0, 1.0) : 0.0;
+  return std::hypot(p[0] - a[0] - t * ab[0], p[1] - a[1] - t * ab[1]);
+}
+
+// Per piece, the segments of its sew lines.
+std::vector<std::vector<std::array<Vec2, 2>>> rims_of(const PatternDrawing& drawing) {
+  std::vector<std::vector<std::array<Vec2, 2>>> rims(drawing.view.opened.pieces.size());
+  for (std::size_t l = 0; l < drawing.loops.size(); ++l) {
+    const auto& loop = drawing.loops[l];
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      rims[drawing.loop_piece[l]].push_back({drawing.view.uv[loop[i]], drawing.view.uv[loop[(i + 1) % loop.size()]]});
+    }
+  }
+  return rims;
+}
+
+// Each piece's label where the piece is widest: of the centroids of its largest triangles (a
+// sample, to stay linear in its outline), the one farthest from its outline; sized to fit there.
+std::vector<PieceLabel> piece_labels(const PatternDrawing& drawing, const std::vector<std::vector<std::array<Vec2, 2>>>& rims) {
+  constexpr std::size_t sampled_faces = 64;
+  const PatternView& pattern = drawing.view;
+  const std::size_t piece_count = pattern.opened.pieces.size();
+  std::vector<std::vector<std::pair<double, Vec2>>> candidates(piece_count);  // (area, centroid)
+  for (std::size_t f = 0; f < pattern.opened.faces.size(); ++f) {
+    const auto& c = pattern.opened.faces[f];
+    const Vec2 &a = pattern.uv[c[0]], &b = pattern.uv[c[1]], &d = pattern.uv[c[2]];
+    const double area = std::abs((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0])) / 2;
+    candidates[pattern.opened.piece[f]].push_back({area, {(a[0] + b[0] + d[0]) / 3, (a[1] + b[1] + d[1]) / 3}});
+  }
+  std::vector<PieceLabel> labels;
+  for (std::size_t piece = 0; piece < piece_count; ++piece) {
+    auto& mine = candidates[piece];
+    const std::size_t kept = std::min(sampled_faces, mine.size());
+    std::partial_sort(mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(kept), mine.end(),
+                      [](const auto& x, const auto& y) { return x.first > y.first; });
+    PieceLabel label{{0.0, 0.0}, 0.0, {drawing.piece_name(piece), "cut 1"}};
+    if (!pattern.job.empty()) label.lines.push_back(pattern.job);
+    label.lines.push_back(pattern.units);
+    double widest = -1.0;
+    for (std::size_t i = 0; i < kept; ++i) {
+      double nearest = DBL_MAX;
+      for (const auto& [a, b] : rims[piece]) nearest = std::min(nearest, distance_to_segment(mine[i].second, a, b));
+      if (nearest > widest) widest = nearest, label.at = mine[i].second;
+    }
+    // The lines, 1.2 heights apart, within the circle of radius `widest` around the anchor.
+    label.height = std::max(widest, 0.0) * 2 / (1.2 * static_cast<double>(label.lines.size()) + 1);
+    labels.push_back(std::move(label));
+  }
+  return labels;
+}
+
+}  // namespace
+
+std::vector<Vec2> PatternDrawing::sew_loop(std::size_t loop) const {
+  std::vector<Vec2> corners;
+  corners.reserve(loops[loop].size());
+  for (std::uint32_t v : loops[loop]) corners.push_back(view.uv[v]);
+  return corners;
+}
+
+PatternDrawing::PatternDrawing(const PatternView& pattern) : view(pattern) {
+  const TriMesh& mesh = pattern.opened.topology;
+  auto is_seam = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint32_t edge = pattern.graph.edge_between(pattern.opened.source_vertex[a], pattern.opened.source_vertex[b]);
+    return edge != no_edge && pattern.cut.seam_edge[edge];
+  };
+  std::vector<bool> seen(mesh.n_halfedges(), false);
+  for (auto h : mesh.halfedges()) {
+    if (!h.is_boundary() || seen[static_cast<std::size_t>(h.idx())]) continue;
+    loops.emplace_back();
+    loop_piece.push_back(pattern.opened.piece[static_cast<std::size_t>(h.opp().face().idx())]);
+    for (auto walk = h; !seen[static_cast<std::size_t>(walk.idx())]; walk = walk.next()) {
+      seen[static_cast<std::size_t>(walk.idx())] = true;
+      const auto a = static_cast<std::uint32_t>(walk.from().idx()), b = static_cast<std::uint32_t>(walk.to().idx());
+      loops.back().push_back(a);
+      edges.push_back({a, b, is_seam(a, b)});
+    }
+  }
+  const std::size_t piece_count = pattern.opened.pieces.size();
+  cut_lines.resize(piece_count);
+  if (pattern.seam_allowance > 0.0) {
+    std::vector<std::vector<std::vector<Vec2>>> sew_loops(piece_count);
+    for (std::size_t l = 0; l < loops.size(); ++l) sew_loops[loop_piece[l]].push_back(sew_loop(l));
+    for (std::size_t piece = 0; piece < piece_count; ++piece) {
+      cut_lines[piece] = cut_line(sew_loops[piece], {.width = pattern.seam_allowance});
+    }
+  }
+  for (const SeamNotches& seam : seam_notches(pattern.graph, pattern.cut, pattern.opened, pattern.uv, pattern.notch_spacing)) {
+    for (const SideNotches* side : {&seam.left, &seam.right}) {
+      for (std::size_t i = 0; i < side->points.size(); ++i) notches.push_back({side->points[i], side->outward[i]});
+    }
+  }
+  labels = piece_labels(*this, rims_of(*this));
+  low = {DBL_MAX, DBL_MAX}, high = {-DBL_MAX, -DBL_MAX};
+  auto take = [&](const Vec2& q) {
+    low = {std::min(low[0], q[0]), std::min(low[1], q[1])};
+    high = {std::max(high[0], q[0]), std::max(high[1], q[1])};
+  };
+  for (const Vec2& q : pattern.uv) take(q);
+  for (const auto& piece : cut_lines) {
+    for (const auto& loop : piece) std::for_each(loop.begin(), loop.end(), take);
+  }
+  if (low[0] > high[0]) low = high = {0.0, 0.0};
+}
+
+std::vector<std::array<Vec2, 2>> notch_marks(const PatternDrawing& drawing) {
+  std::vector<std::array<Vec2, 2>> marks;
+  if (!(drawing.view.seam_allowance > 0.0)) return marks;
+  const double length = drawing.view.seam_allowance / 2;
+  for (const Notch& notch : drawing.notches) {
+    marks.push_back({notch.at, Vec2{notch.at[0] + length * notch.outward[0], notch.at[1] + length * notch.outward[1]}});
+  }
+  return marks;
+}
+
+}  // namespace flatcut

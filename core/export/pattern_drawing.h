@@ -1,0 +1,75 @@
+// What the pattern files draw, worked out once per pattern for every writer (SVG, DXF, AAMA DXF, PDF):
+// each piece's sew line (its outline in the flattened pattern), its cut line (the sew line offset by
+// the seam allowance), the seams' notches and a label. All in the pattern's coordinates
+// and units.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/cut/cut_graph.h"
+#include "core/cut/open_along_seams.h"
+#include "core/flatten/spring_flattening.h"
+#include "core/mesh/mesh_graph.h"
+#include "core/pattern/pattern_metrics.h"
+
+namespace flatcut {
+
+struct PatternView {
+  const MeshGraph& graph;            // the mesh that was cut
+  const CutGraph& cut;               // its seams
+  const OpenedMesh& opened;          // the opened mesh
+  std::span<const Vec3> positions;   // 3D per opened vertex
+  std::span<const Vec2> uv;          // 2D per opened vertex
+  const PatternMetrics& metrics;
+  std::string units = "mm";          // of the coordinates: mm, cm, m, in, or anything (written as is)
+  double seam_allowance = 0.0;       // in those units: the cut line's distance outside the sew line
+  double notch_spacing = 0.0;        // between a seam's notches (seam_notches.h); 0: at its ends only
+  std::string job{};                 // named on every piece's label (the job's id, or the mesh's name)
+};
+
+// A boundary edge of the opened mesh, as opened vertex ids, and whether it is a seam (not the
+// surface's own boundary).
+struct OutlineEdge {
+  std::uint32_t from, to;
+  bool seam;
+};
+
+// A notch: its point on a piece's sew line and the unit direction out of the piece there.
+struct Notch {
+  Vec2 at;
+  Vec2 outward;
+};
+
+// A piece's label: its lines centred on `at`, each `height` tall: the piece's name P1, P2, ...,
+// "cut 1", the job (when named) and the units.
+struct PieceLabel {
+  Vec2 at;
+  double height;
+  std::vector<std::string> lines;
+};
+
+struct PatternDrawing {
+  explicit PatternDrawing(const PatternView& view);
+
+  const PatternView& view;
+  // The sew lines: closed loops of opened vertices (per piece a disk has one), with each loop's piece.
+  std::vector<std::vector<std::uint32_t>> loops;
+  std::vector<std::uint32_t> loop_piece;
+  std::vector<OutlineEdge> edges;  // every outline edge, loop by loop
+  // Per piece its cut line's loops (the first the outer one); empty without a seam allowance.
+  std::vector<std::vector<std::vector<Vec2>>> cut_lines;
+  std::vector<Notch> notches;
+  std::vector<PieceLabel> labels;  // per piece
+  Vec2 low{0.0, 0.0}, high{0.0, 0.0};  // the box of every sew and cut line
+
+  std::string piece_name(std::size_t piece) const { return "P" + std::to_string(piece + 1); }
+  std::vector<Vec2> sew_loop(std::size_t loop) const;  // loops[loop]'s corners
+};
+
+// The notch marks as the SVG and the plain DXF draw them: from each notch on the sew line out half a
+// seam allowance into it; none without an allowance.
+std::vector<std::array<Vec2, 2>> notch_marks(const PatternDrawing& drawing);
+
+}  // namespace flatcut
