@@ -30,20 +30,23 @@ std::string flatten_help() {
          "  --svg-strain          shade the SVG's faces by their largest edge strain\n"
          "  --obj FILE            the pattern as OBJ: 3D positions, vt per opened vertex, a group per piece\n"
          "  --dxf FILE            the pattern as DXF R12: sew lines on layer OUTLINE, cut lines on CUT, seams\n"
-         "                        on SEAM, notches on NOTCH, labels on ANNOTATION\n" +
+         "                        on SEAM, notches on NOTCH, labels on ANNOTATION\n"
+         "  --dxf-aama FILE       the pattern as DXF in the AAMA / ASTM D6673 layout: a block per piece with\n"
+         "                        its boundary (1), turn and curve points (2, 3), notches (4), grain line (7),\n"
+         "                        sew line (14) and annotation (15); in mm (units mm, cm, m) or inches\n" +
          mesh_options_help() + parameter_flags_help(document::ParameterScope::flatten);
 }
 
 int run_flatten(std::span<char*> args) {
   MeshArguments mesh;
   document::JobSettings settings;
-  std::string output, svg, obj, dxf;
+  std::string output, svg, obj, dxf, dxf_aama;
   bool svg_strain = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     if (parse_output_option(args, i, output)) {
-    } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf") {
-      (arg == "--svg" ? svg : arg == "--obj" ? obj : dxf) = option_value(args, i, "a file");
+    } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf" || arg == "--dxf-aama") {
+      (arg == "--svg" ? svg : arg == "--obj" ? obj : arg == "--dxf" ? dxf : dxf_aama) = option_value(args, i, "a file");
     } else if (arg == "--svg-strain") {
       svg_strain = true;
     } else if (!parse_mesh_option(args, i, mesh) &&
@@ -70,7 +73,8 @@ int run_flatten(std::span<char*> args) {
     for (const auto& [path, write] :
          {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, drawing, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},
-          {dxf, [&](std::ostream& o) { write_pattern_dxf(o, drawing); }}}) {
+          {dxf, [&](std::ostream& o) { write_pattern_dxf(o, drawing); }},
+          {dxf_aama, [&](std::ostream& o) { write_pattern_dxf_aama(o, drawing); }}}) {
       if (path.empty()) continue;
       std::ofstream file(path);
       write(file);

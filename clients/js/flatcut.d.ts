@@ -122,7 +122,7 @@ export declare class FlatcutClient {
   /** Rejects with JobFailed for failed or cancelled jobs, with the signal's reason when it aborts. */
   wait(id: string, options?: CallOptions & { onProgress?: (status: JobStatus) => void; pollMs?: number }): Promise<JobStatus>;
   result(id: string, format?: "json", options?: CallOptions): Promise<ResultDocument>;
-  result(id: string, format: "svg" | "obj" | "dxf", options?: CallOptions): Promise<string>;
+  result(id: string, format: "svg" | "obj" | "dxf" | "dxf-aama", options?: CallOptions): Promise<string>;
   result(id: string, format: "protobuf", options?: CallOptions): Promise<Uint8Array>;
   cancel(id: string, options?: CallOptions): Promise<JobStatus>;
   list(options?: CallOptions & { state?: JobState; limit?: number; after?: string }): Promise<JobPage>;

@@ -145,7 +145,8 @@ class Client:
             poll = min(poll * 1.5, 2.0)
 
     def result(self, job_id, format="json"):
-        """The finished job's result: a dict for "json", bytes for "protobuf", "svg", "obj", "dxf"."""
+        """The finished job's result: a dict for "json", bytes for "protobuf", "svg", "obj", "dxf",
+        "dxf-aama" (the AAMA / ASTM D6673 layout)."""
         _, _, body = self._request("GET", f"/v1/jobs/{_quote(job_id)}/result", query={"format": format})
         return json.loads(body) if format == "json" else body
 

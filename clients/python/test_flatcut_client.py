@@ -80,6 +80,8 @@ class ClientTest(unittest.TestCase):
         dxf = self.client.result(job["id"], format="dxf").decode()
         self.assertIn("0\nSECTION\n2\nENTITIES\n0\nPOLYLINE\n", dxf)
         self.assertTrue(dxf.endswith("0\nEOF\n"))
+        aama = self.client.result(job["id"], format="dxf-aama").decode()
+        self.assertEqual(aama.count("0\nBLOCK\n"), len(result["pattern"]["pieces"]))  # a block per piece
         self.assertGreater(len(self.client.result(job["id"], format="protobuf")), 1000)
 
     def test_arrays_with_parameters(self):

@@ -86,6 +86,12 @@ void centred_text(DL_Dxf& dxf, DL_WriterA& writer, const std::string& layer, con
                 on(layer));
 }
 
+// Text `height` tall starting at `at` (left, on its baseline).
+void left_text(DL_Dxf& dxf, DL_WriterA& writer, const std::string& layer, const Vec2& at, double height, std::string_view text) {
+  dxf.writeText(writer, DL_TextData(at[0], at[1], 0.0, at[0], at[1], 0.0, height, 1.0, 0, 0, 0, dxf_text(text), "STANDARD", 0.0),
+                on(layer));
+}
+
 // A label's lines, 1.2 heights apart, centred on its point, scaled.
 void label_lines(DL_Dxf& dxf, DL_WriterA& writer, const std::string& layer, const PieceLabel& label, double scale = 1.0) {
   const double height = scale * label.height;
@@ -110,6 +116,98 @@ void write_pattern_dxf(std::ostream& out, const PatternDrawing& drawing) {
     }
     for (const auto& [from, to] : notch_marks(drawing)) line(dxf, writer, "NOTCH", from, to);
     for (const PieceLabel& label : drawing.labels) label_lines(dxf, writer, "ANNOTATION", label);
+  });
+}
+
+namespace {
+
+// The AAMA / ASTM D6673 layers flatcut writes (the standard numbers 23; the others carry grading,
+// mirror, stripe and plaid lines, drill holes and notch shapes it has no data for).
+const std::string boundary_layer = "1", turn_point_layer = "2", curve_point_layer = "3", notch_layer = "4",
+                  grain_layer = "7", cutout_layer = "11", sew_layer = "14", annotation_layer = "15";
+
+// A polyline corner turning more than this is a turn point (layer 2), where a reader must keep the
+// corner; the others are curve points (layer 3), where it may smooth the outline through.
+const double turn_point_angle = 30.0 * M_PI / 180.0;
+
+void corner_points(DL_Dxf& dxf, DL_WriterA& writer, std::span<const Vec2> loop, double scale) {
+  const std::size_t n = loop.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 &before = loop[(i + n - 1) % n], &at = loop[i], &after = loop[(i + 1) % n];
+    const double turn = std::abs(std::remainder(std::atan2(after[1] - at[1], after[0] - at[0]) -
+                                                    std::atan2(at[1] - before[1], at[0] - before[0]),
+                                                2 * M_PI));
+    dxf.writePoint(writer, DL_PointData(scale * at[0], scale * at[1]), on(turn > turn_point_angle ? turn_point_layer : curve_point_layer));
+  }
+}
+
+}  // namespace
+
+void write_pattern_dxf_aama(std::ostream& out, const PatternDrawing& drawing) {
+  const PatternView& pattern = drawing.view;
+  // The standard's units: millimetres (METRIC) or inches (ENGLISH); any other unit is written as it is.
+  const double scale = pattern.units == "cm" ? 10.0 : pattern.units == "m" ? 1000.0 : 1.0;
+  const bool metric = pattern.units == "mm" || pattern.units == "cm" || pattern.units == "m";
+  const std::string units = metric ? "METRIC" : pattern.units == "in" ? "ENGLISH" : pattern.units;
+  const double allowance = pattern.seam_allowance;
+  // Without an allowance the boundary is the sew line, and a notch is a slit 3 mm (1/8 in) into it.
+  const double notch_depth = allowance > 0.0 ? allowance / 2 : (pattern.units == "in" ? 0.125 : 3.0 / scale);
+  const std::pair<std::string, int> layers[] = {{boundary_layer, 7}, {turn_point_layer, 2},  {curve_point_layer, 3},
+                                                {notch_layer, 1},    {grain_layer, 4},       {cutout_layer, 5},
+                                                {sew_layer, 6},      {annotation_layer, 7}};
+  const std::size_t piece_count = pattern.opened.pieces.size();
+  std::vector<std::vector<std::size_t>> loops_of(piece_count);
+  for (std::size_t l = 0; l < drawing.loops.size(); ++l) loops_of[drawing.loop_piece[l]].push_back(l);
+  write_dxf(out, layers, [&](DL_Dxf& dxf, DL_WriterA& writer) {
+    for (std::size_t piece = 0; piece < piece_count; ++piece) {
+      const std::string name = drawing.piece_name(piece);
+      dxf.writeBlock(writer, DL_BlockData(name, 0, 0.0, 0.0, 0.0));
+      // The boundary is what is cut: the cut line with an allowance, else the sew line.
+      std::vector<std::vector<Vec2>> boundary = drawing.cut_lines[piece];
+      if (allowance <= 0.0) {
+        for (std::size_t l : loops_of[piece]) boundary.push_back(drawing.sew_loop(l));
+      }
+      for (std::size_t k = 0; k < boundary.size(); ++k) {
+        closed_polyline(dxf, writer, k == 0 ? boundary_layer : cutout_layer, boundary[k], scale);
+        corner_points(dxf, writer, boundary[k], scale);
+      }
+      if (allowance > 0.0) {
+        for (std::size_t l : loops_of[piece]) {
+          const std::vector<Vec2> sew = drawing.sew_loop(l);
+          closed_polyline(dxf, writer, sew_layer, sew, scale);
+          corner_points(dxf, writer, sew, scale);
+        }
+      }
+      // A notch is a slit from the boundary into the piece, square to the seam there.
+      for (const Notch& notch : drawing.notches) {
+        if (notch.piece != piece) continue;
+        const double from = allowance > 0.0 ? allowance : 0.0, to = from - notch_depth;
+        line(dxf, writer, notch_layer, {notch.at[0] + from * notch.outward[0], notch.at[1] + from * notch.outward[1]},
+             {notch.at[0] + to * notch.outward[0], notch.at[1] + to * notch.outward[1]}, scale);
+      }
+      line(dxf, writer, grain_layer, drawing.grain_lines[piece][0], drawing.grain_lines[piece][1], scale);
+      // The piece system text, under the grain line, and the label as annotation.
+      const PieceLabel& label = drawing.labels[piece];
+      const double text_height = scale * label.height / 2;
+      const Vec2 text_at{scale * label.at[0], scale * label.at[1] - 0.6 * scale * label.height * static_cast<double>(label.lines.size()) - text_height};
+      left_text(dxf, writer, boundary_layer, text_at, text_height, "Piece Name: " + name);
+      left_text(dxf, writer, boundary_layer, {text_at[0], text_at[1] - 1.5 * text_height}, text_height, "Quantity: 1");
+      label_lines(dxf, writer, annotation_layer, label, scale);
+      dxf.writeEndBlock(writer, name);
+    }
+  }, [&](DL_Dxf& dxf, DL_WriterA& writer) {
+    for (std::size_t piece = 0; piece < piece_count; ++piece) {
+      dxf.writeInsert(writer, DL_InsertData(drawing.piece_name(piece), 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 1, 1, 0.0, 0.0),
+                      on(boundary_layer));
+    }
+    // The style system text, below the pattern.
+    const double height = std::max(scale * (drawing.high[1] - drawing.low[1]) / 100, 1e-9);
+    Vec2 at{scale * drawing.low[0], scale * drawing.low[1] - 2 * height};
+    for (const std::string& text : {"Style Name: " + (pattern.job.empty() ? std::string("flatcut") : pattern.job),
+                                    std::string("Author: flatcut"), "Units: " + units}) {
+      left_text(dxf, writer, boundary_layer, at, height, text);
+      at[1] -= 1.5 * height;
+    }
   });
 }
 

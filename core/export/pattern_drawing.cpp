@@ -64,6 +64,21 @@ std::vector<PieceLabel> piece_labels(const PatternDrawing& drawing, const std::v
   return labels;
 }
 
+// The run of the horizontal through `at` between the nearest outline crossings either side of it,
+// a tenth shorter at each end; `at` alone where the outline does not enclose it.
+std::array<Vec2, 2> grain_line(const Vec2& at, const std::vector<std::array<Vec2, 2>>& rim) {
+  double left = -DBL_MAX, right = DBL_MAX;
+  for (const auto& [a, b] : rim) {
+    if ((a[1] > at[1]) == (b[1] > at[1])) continue;  // half-open, so a corner on the line counts once
+    const double x = a[0] + (at[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+    if (x <= at[0]) left = std::max(left, x);
+    if (x >= at[0]) right = std::min(right, x);
+  }
+  if (left == -DBL_MAX || right == DBL_MAX) return {at, at};
+  const double trim = 0.1 * (right - left);
+  return {Vec2{left + trim, at[1]}, Vec2{right - trim, at[1]}};
+}
+
 }  // namespace
 
 std::vector<Vec2> PatternDrawing::sew_loop(std::size_t loop) const {
@@ -102,10 +117,12 @@ PatternDrawing::PatternDrawing(const PatternView& pattern) : view(pattern) {
   }
   for (const SeamNotches& seam : seam_notches(pattern.graph, pattern.cut, pattern.opened, pattern.uv, pattern.notch_spacing)) {
     for (const SideNotches* side : {&seam.left, &seam.right}) {
-      for (std::size_t i = 0; i < side->points.size(); ++i) notches.push_back({side->points[i], side->outward[i]});
+      for (std::size_t i = 0; i < side->points.size(); ++i) notches.push_back({side->points[i], side->outward[i], side->piece[i]});
     }
   }
-  labels = piece_labels(*this, rims_of(*this));
+  const auto rims = rims_of(*this);
+  labels = piece_labels(*this, rims);
+  for (std::size_t piece = 0; piece < piece_count; ++piece) grain_lines.push_back(grain_line(labels[piece].at, rims[piece]));
   low = {DBL_MAX, DBL_MAX}, high = {-DBL_MAX, -DBL_MAX};
   auto take = [&](const Vec2& q) {
     low = {std::min(low[0], q[0]), std::min(low[1], q[1])};

@@ -1,6 +1,6 @@
 // What the pattern files draw, worked out once per pattern for every writer (SVG, DXF, AAMA DXF, PDF):
 // each piece's sew line (its outline in the flattened pattern), its cut line (the sew line offset by
-// the seam allowance), the seams' notches and a label. All in the pattern's coordinates
+// the seam allowance), the seams' notches, a label and a grain line. All in the pattern's coordinates
 // and units.
 #pragma once
 
@@ -40,6 +40,7 @@ struct OutlineEdge {
 struct Notch {
   Vec2 at;
   Vec2 outward;
+  std::uint32_t piece;
 };
 
 // A piece's label: its lines centred on `at`, each `height` tall: the piece's name P1, P2, ...,
@@ -62,6 +63,9 @@ struct PatternDrawing {
   std::vector<std::vector<std::vector<Vec2>>> cut_lines;
   std::vector<Notch> notches;
   std::vector<PieceLabel> labels;  // per piece
+  // Per piece its grain line: the pattern's x axis, the longest run of the horizontal through the
+  // label that stays inside the piece, shortened by a tenth at each end.
+  std::vector<std::array<Vec2, 2>> grain_lines;
   Vec2 low{0.0, 0.0}, high{0.0, 0.0};  // the box of every sew and cut line
 
   std::string piece_name(std::size_t piece) const { return "P" + std::to_string(piece + 1); }

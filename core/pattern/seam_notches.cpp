@@ -11,6 +11,7 @@ namespace {
 struct SideSegment {
   Vec2 from, to;
   Vec2 outward;  // away from the face the segment bounds
+  std::uint32_t piece;  // of that face
 };
 
 Vec2 outward_normal(const Vec2& from, const Vec2& to, const Vec2& inside) {
@@ -51,6 +52,7 @@ SideNotches notches_along(const std::vector<SideSegment>& side, std::span<const 
     normal = normal_length > 0.0 ? Vec2{normal[0] / normal_length, normal[1] / normal_length} : s.outward;
     if (normal[0] * s.outward[0] + normal[1] * s.outward[1] < 0.0) normal = {-normal[0], -normal[1]};
     notches.outward.push_back(normal);
+    notches.piece.push_back(s.piece);
   };
   for (double at : shared) place(at);
   place(length);
@@ -69,7 +71,7 @@ std::vector<SeamNotches> seam_notches(const MeshGraph& graph, const CutGraph& cu
     for_each_seam_face(graph, seam, [&](std::uint32_t f, std::size_t at_a, std::size_t at_b, bool on_left) {
       const Vec2& from = uv[opened.faces[f][at_a]];
       const Vec2& to = uv[opened.faces[f][at_b]];
-      (on_left ? left : right).push_back({from, to, outward_normal(from, to, uv[opened.faces[f][3 - at_a - at_b]])});
+      (on_left ? left : right).push_back({from, to, outward_normal(from, to, uv[opened.faces[f][3 - at_a - at_b]]), opened.piece[f]});
     });
     auto length_of = [](const std::vector<SideSegment>& side) {
       double length = 0.0;

@@ -20,6 +20,7 @@ struct SideNotches {
   std::vector<Vec2> points;         // on the side, per arc length
   std::vector<Vec2> outward;        // unit normals out of the piece there (square to the side's course over
                                     // a few edges), to draw the mark into the allowance
+  std::vector<std::uint32_t> piece;  // the piece of `opened` whose outline the point is on
 };
 
 struct SeamNotches {

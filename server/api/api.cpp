@@ -85,7 +85,7 @@ std::string wanted_kind(const HttpRequest& request, bool allow_query) {
     const auto named = request.query.find("format");
     if (named != request.query.end()) {
       const auto kind = kind_of_name(named->second);
-      if (!kind) throw ApiError(ErrorCode::invalid_format, "format must be json, protobuf, svg, obj or dxf, not '" + named->second + "'");
+      if (!kind) throw ApiError(ErrorCode::invalid_format, "format must be " + result_format_names() + ", not '" + named->second + "'");
       return *kind;
     }
   }

@@ -18,29 +18,57 @@ jobs::ResultFiles render_result_files(const FlattenJobResult& result, const docu
                             result.metrics, settings.units, document::seam_allowance(settings),
                             document::notch_spacing(settings), job};
   const PatternDrawing drawing(pattern);
-  std::ostringstream svg, obj, dxf;
+  std::ostringstream svg, obj, dxf, dxf_aama;
   write_pattern_svg(svg, drawing, true);
   write_pattern_obj(obj, pattern);
   write_pattern_dxf(dxf, drawing);
+  write_pattern_dxf_aama(dxf_aama, drawing);
   files["svg"] = svg.str();
   files["obj"] = obj.str();
   files["dxf"] = dxf.str();
+  files["dxf-aama"] = dxf_aama.str();
   return files;
 }
 
+namespace {
+
+// Every result format: its ?format= name, the stored kind and the media type answered. Accept picks a
+// format by its media type: the first of the table that has it (the plain DXF for image/vnd.dxf).
+struct ResultFormat {
+  const char* name;
+  const char* kind;
+  const char* media_type;
+};
+constexpr ResultFormat result_formats[] = {
+    {"json", "json", "application/json"}, {"protobuf", "pb", "application/x-protobuf"},
+    {"svg", "svg", "image/svg+xml"},      {"obj", "obj", "model/obj"},
+    {"dxf", "dxf", "image/vnd.dxf"},      {"dxf-aama", "dxf-aama", "image/vnd.dxf"},
+};
+
+}  // namespace
+
 const char* media_type_of_kind(const std::string& kind) {
-  if (kind == "json") return "application/json";
-  if (kind == "pb") return "application/x-protobuf";
-  if (kind == "svg") return "image/svg+xml";
-  if (kind == "obj") return "model/obj";
-  if (kind == "dxf") return "image/vnd.dxf";
+  for (const ResultFormat& format : result_formats) {
+    if (kind == format.kind) return format.media_type;
+  }
   return "application/octet-stream";
 }
 
 std::optional<std::string> kind_of_name(const std::string& name) {
-  if (name == "json" || name == "svg" || name == "obj" || name == "dxf") return name;
-  if (name == "protobuf" || name == "pb") return "pb";
+  if (name == "pb") return "pb";
+  for (const ResultFormat& format : result_formats) {
+    if (name == format.name) return format.kind;
+  }
   return std::nullopt;
+}
+
+std::string result_format_names() {
+  std::string names;
+  for (std::size_t i = 0; i < std::size(result_formats); ++i) {
+    names += i == 0 ? "" : i + 1 == std::size(result_formats) ? " or " : ", ";
+    names += result_formats[i].name;
+  }
+  return names;
 }
 
 std::optional<std::string> kind_of_media_type(const std::string& type) {

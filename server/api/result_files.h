@@ -1,5 +1,5 @@
 // Every output of a finished job, made once when it finishes: the result document (JSON and
-// protobuf) and the pattern files (SVG with strain shading, OBJ, DXF).
+// protobuf) and the pattern files (SVG with strain shading, OBJ, DXF, AAMA DXF).
 #pragma once
 
 #include <string>
@@ -17,7 +17,8 @@ jobs::ResultFiles render_result_files(const FlattenJobResult& result, const docu
 // Media type of each kind ("json" -> "application/json", ...), and the kind a media type or a
 // ?format= name asks for.
 const char* media_type_of_kind(const std::string& kind);
-std::optional<std::string> kind_of_name(const std::string& name);  // json, protobuf, svg, obj, dxf
+std::optional<std::string> kind_of_name(const std::string& name);
+std::string result_format_names();  // "json, protobuf, svg, obj, dxf or dxf-aama"
 std::optional<std::string> kind_of_media_type(const std::string& type);
 
 }  // namespace flatcut::api

@@ -15,7 +15,8 @@ patterns, then recomputes from the input mesh and the written files alone, shari
     flipped in y inside its 2 % margin), their seam lines the outline edges that lie on seams, a label per
     piece inside it; their cut
     lines around each piece's area between the seam allowance and twice it (GEOS's buffers, where flatcut
-    offsets with Clipper), no two pieces' cut lines overlapping.
+    offsets with Clipper), no two pieces' cut lines overlapping; the AAMA DXF's blocks, layers, lines,
+    notches, grain lines and system text (check_aama).
 
 usage: check_pattern.py FLATCUT MESH [FLATTEN_OPTION...]
 Exits 1 listing every mismatch.
@@ -505,6 +506,81 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     check_outline_file("pattern.dxf", dxf_loops, loops, uv, sorted(dxf_seams),
                        [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance,
                        [canonical_edge(uv, a, b) for a, b in seam_outline_maybe])
+    check_aama(folder / "pattern-aama.dxf", result, loops, uv, areas, allowance, tolerance, cut_tolerance)
+
+
+AAMA_SCALE = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
+
+
+def check_aama(path, result, loops, uv, areas, allowance, tolerance, cut_tolerance):
+    """The AAMA / ASTM D6673 DXF: one block per piece, P1, P2, ..., each inserted once where the pattern
+    lays it; in each, the boundary on layer 1 (the cut line with an allowance, else the sew line) and the
+    sew line on layer 14 equal to the piece's own loops; a turn or curve point (layers 2, 3) on every
+    corner of both; the piece's notches as slits on layer 4 running in from the boundary, half an
+    allowance deep; a grain line on layer 7 inside the piece; the piece system text on layer 1; the style
+    system text naming the units. Coordinates in mm for mm, cm and m, as they are otherwise."""
+    doc = ezdxf.readfile(path)
+    units = result["pattern"]["units"]
+    scale = AAMA_SCALE.get(units, 1.0)
+    unit_text = "METRIC" if units in AAMA_SCALE else "ENGLISH" if units == "in" else units
+    name = path.name
+    pieces = len(result["pattern"]["pieces"])
+    blocks = sorted((b.name for b in doc.blocks if not b.name.startswith("*")), key=lambda n: int(n[1:]) if re.fullmatch(r"P[0-9]+", n) else -1)
+    check(blocks == [f"P{k + 1}" for k in range(pieces)], f"{name}: blocks {blocks[:8]} for {pieces} pieces")
+    space = doc.modelspace()
+    inserts = sorted(i.dxf.name for i in space.query("INSERT"))
+    check(inserts == sorted(blocks) and all(tuple(i.dxf.insert)[:2] == (0, 0) for i in space.query("INSERT")),
+          f"{name}: inserts {inserts[:8]}")
+    style = [t.dxf.text for t in space.query("TEXT[layer=='1']")]
+    check(f"Units: {unit_text}" in style and any(t.startswith("Style Name: ") for t in style), f"{name}: style system text {style}")
+    notch_points = np.array([x for seam in result["pattern"]["notches"] for side in ("left", "right")
+                             for x in seam[side]["points"]]).reshape(-1, 2)
+    depth = allowance / 2 if allowance > 0 else (0.125 if units == "in" else 3.0 / scale)
+    slits = 0
+    for k in range(pieces):
+        if f"P{k + 1}" not in blocks:
+            continue
+        block = doc.blocks.get(f"P{k + 1}")
+
+        def polylines(layer):
+            found = []
+            for polyline in block.query(f"POLYLINE[layer=='{layer}']"):
+                check(polyline.is_closed, f"{name}: a polyline of P{k + 1} on layer {layer} is not closed")
+                found.append((k, [[v.dxf.location.x / scale, v.dxf.location.y / scale] for v in polyline.vertices]))
+            return found
+        boundary, sew = polylines("1"), polylines("14")
+        mine = [(p, loop) for p, loop in loops if p == k]
+        if allowance > 0:
+            check(len(boundary) == 1, f"{name}: P{k + 1} has {len(boundary)} boundaries")
+            if len(boundary) == 1:
+                check_cut_lines(f"{name} P{k + 1}", [(None, loop) for _, loop in boundary + polylines("11")], [areas[k]],
+                                allowance, cut_tolerance)
+            check_outline_file(f"{name} P{k + 1} sew line", sew, mine, uv, [], [], tolerance)
+        else:
+            check(not sew, f"{name}: P{k + 1} has a sew line apart from its boundary without an allowance")
+            check_outline_file(f"{name} P{k + 1} boundary", boundary, mine, uv, [], [], tolerance)
+        corners = len(block.query("POINT[layer=='2']")) + len(block.query("POINT[layer=='3']"))
+        check(corners == sum(len(loop) for _, loop in boundary + sew + polylines("11")),
+              f"{name}: P{k + 1} has {corners} turn and curve points for its polylines' corners")
+        outside = allowance if allowance > 0 else 0.0
+        for line in block.query("LINE[layer=='4']"):
+            start = np.array([line.dxf.start.x, line.dxf.start.y]) / scale
+            end = np.array([line.dxf.end.x, line.dxf.end.y]) / scale
+            direction = (start - end) / max(np.linalg.norm(start - end), 1e-300)
+            at = start - outside * direction  # the notch on the sew line
+            gap = float(np.abs(notch_points - at).max(axis=1).min()) if len(notch_points) else np.inf
+            check(gap <= max(tolerance, 1e-6 * max(allowance, 1.0)) * 10, f"{name}: a notch of P{k + 1} is {gap} from every notch of the result")
+            check(abs(np.linalg.norm(start - end) - depth) <= tolerance * 10, f"{name}: a notch of P{k + 1} is not {depth} deep")
+            slits += 1
+        grain = block.query("LINE[layer=='7']")
+        check(len(grain) == 1, f"{name}: P{k + 1} has {len(grain)} grain lines")
+        for line in grain:
+            segment = LineString([(line.dxf.start.x / scale, line.dxf.start.y / scale), (line.dxf.end.x / scale, line.dxf.end.y / scale)])
+            check(abs(line.dxf.start.y - line.dxf.end.y) <= tolerance, f"{name}: the grain line of P{k + 1} is not along x")
+            check(areas[k].buffer(tolerance).contains(segment), f"{name}: the grain line of P{k + 1} leaves the piece")
+        texts = [t.dxf.text for t in block.query("TEXT[layer=='1']")]
+        check(f"Piece Name: P{k + 1}" in texts and "Quantity: 1" in texts, f"{name}: P{k + 1}'s piece system text {texts}")
+    check(slits == len(notch_points), f"{name}: {slits} notches for the result's {len(notch_points)}")
 
 
 def canonical(line):
@@ -540,7 +616,8 @@ def check_job(folder, mesh):
 def run_job(flatcut, mesh, options, folder):
     """Runs the flatten job with every pattern file, into `folder`."""
     subprocess.run([flatcut, "flatten", str(mesh), "-o", str(folder / "result.json"), "--obj", str(folder / "pattern.obj"),
-                    "--svg", str(folder / "pattern.svg"), "--dxf", str(folder / "pattern.dxf"), *options], check=True)
+                    "--svg", str(folder / "pattern.svg"), "--dxf", str(folder / "pattern.dxf"),
+                    "--dxf-aama", str(folder / "pattern-aama.dxf"), *options], check=True)
 
 
 def main():

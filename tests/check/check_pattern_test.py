@@ -175,5 +175,28 @@ class CheckerCatchesDamage(unittest.TestCase):
             return text[:start] + text[end:]
         self.assertIn("pattern.dxf:", self.mismatches_after(file="pattern.dxf", change_text=damage))
 
+    def test_aama_block_of_the_last_piece_dropped(self):
+        last = f"P{len(self.result['pattern']['pieces'])}"
+
+        def damage(text):
+            start = text.index(f"0\nBLOCK\n2\n{last}\n")
+            end = text.index("0\nENDBLK\n", start)
+            end = text.index("0\n", end + 1)
+            return text[:start] + text[end:]
+        self.assertIn("pattern-aama.dxf: blocks", self.mismatches_after(file="pattern-aama.dxf", change_text=damage))
+
+    def test_aama_notch_a_tenth_of_the_allowance_along(self):
+        def damage(text):
+            return re.sub(r"(LINE\n8\n4\n(?:6\nBYLAYER\n)?10\n)([-0-9.e]+)(\n20\n[-0-9.e]+\n(?:30\n[-0-9.e]+\n)?11\n)([-0-9.e]+)",
+                          lambda m: m.group(1) + f"{float(m.group(2)) + 1:.9g}" + m.group(3) + f"{float(m.group(4)) + 1:.9g}",
+                          text, count=1)
+        self.assertIn("from every notch of the result", self.mismatches_after(file="pattern-aama.dxf", change_text=damage))
+
+    def test_aama_sew_line_on_the_boundary_layer(self):
+        def damage(text):
+            return text.replace("0\nPOLYLINE\n8\n14\n", "0\nPOLYLINE\n8\n1\n", 1)
+        self.assertIn("boundaries", self.mismatches_after(file="pattern-aama.dxf", change_text=damage))
+
+
 if __name__ == "__main__":
     unittest.main(argv=sys.argv[:1], verbosity=2)

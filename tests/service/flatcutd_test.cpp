@@ -203,6 +203,11 @@ TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
   const Reply dxf = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "image/vnd.dxf"}});
   EXPECT_NE(dxf.body.find("POLYLINE"), std::string::npos);
   EXPECT_NE(dxf.body.find("SEAM"), std::string::npos);
+  EXPECT_EQ(dxf.body.find("BLOCK\n2\nP1\n"), std::string::npos);  // Accept gives the plain DXF
+  const Reply aama = call(server, "GET", "/v1/jobs/" + id + "/result?format=dxf-aama");
+  EXPECT_EQ(aama.headers.at("content-type"), "image/vnd.dxf");
+  EXPECT_NE(aama.body.find("BLOCK\n2\nP1\n"), std::string::npos);  // a block per piece
+  EXPECT_NE(aama.body.find("Style Name: " + id), std::string::npos);
 
   // The synchronous form answers the result itself.
   const Reply now = call(server, "POST", "/v1/flatten", patch_json(), "application/json", {{"Accept", "image/svg+xml"}});
