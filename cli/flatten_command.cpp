@@ -11,6 +11,7 @@
 #include "cli/mesh_arguments.h"
 #include "cli/result_output.h"
 #include "core/export/pattern_files.h"
+#include "core/export/pattern_print.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "document/result_json.h"
 
@@ -33,20 +34,24 @@ std::string flatten_help() {
          "                        on SEAM, notches on NOTCH, labels on ANNOTATION\n"
          "  --dxf-aama FILE       the pattern as DXF in the AAMA / ASTM D6673 layout: a block per piece with\n"
          "                        its boundary (1), turn and curve points (2, 3), notches (4), grain line (7),\n"
-         "                        sew line (14) and annotation (15); in mm (units mm, cm, m) or inches\n" +
+         "                        sew line (14) and annotation (15); in mm (units mm, cm, m) or inches\n"
+         "  --pdf FILE            the pattern to print at true size (--paper, --print-scale): tiles of A4,\n"
+         "                        Letter or A0 after a cover with a test square and the tiles' map, or one\n"
+         "                        plotter page\n" +
          mesh_options_help() + parameter_flags_help(document::ParameterScope::flatten);
 }
 
 int run_flatten(std::span<char*> args) {
   MeshArguments mesh;
   document::JobSettings settings;
-  std::string output, svg, obj, dxf, dxf_aama;
+  std::string output, svg, obj, dxf, dxf_aama, pdf;
   bool svg_strain = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     if (parse_output_option(args, i, output)) {
-    } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf" || arg == "--dxf-aama") {
-      (arg == "--svg" ? svg : arg == "--obj" ? obj : arg == "--dxf" ? dxf : dxf_aama) = option_value(args, i, "a file");
+    } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf" || arg == "--dxf-aama" || arg == "--pdf") {
+      (arg == "--svg" ? svg : arg == "--obj" ? obj : arg == "--dxf" ? dxf : arg == "--dxf-aama" ? dxf_aama : pdf) =
+          option_value(args, i, "a file");
     } else if (arg == "--svg-strain") {
       svg_strain = true;
     } else if (!parse_mesh_option(args, i, mesh) &&
@@ -74,9 +79,10 @@ int run_flatten(std::span<char*> args) {
          {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, drawing, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},
           {dxf, [&](std::ostream& o) { write_pattern_dxf(o, drawing); }},
-          {dxf_aama, [&](std::ostream& o) { write_pattern_dxf_aama(o, drawing); }}}) {
+          {dxf_aama, [&](std::ostream& o) { write_pattern_dxf_aama(o, drawing); }},
+          {pdf, [&](std::ostream& o) { write_pattern_pdf(o, drawing, settings.print); }}}) {
       if (path.empty()) continue;
-      std::ofstream file(path);
+      std::ofstream file(path, std::ios::binary);
       write(file);
       if (!file) {
         std::cerr << "flatcut: cannot write " << path << '\n';

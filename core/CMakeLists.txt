@@ -15,6 +15,7 @@ add_library(flatcut_core
   export/dxf_files.cpp
   export/pattern_drawing.cpp
   export/pattern_files.cpp
+  export/pattern_print.cpp
   export/seam_allowance.cpp
   flatten/conformal_map.cpp
   flatten/flip_removal.cpp
@@ -63,5 +64,7 @@ find_package(CHOLMOD REQUIRED)
 find_package(Polyclipping REQUIRED)
 # Both DXF kinds (export/dxf_files.cpp).
 find_package(Dxflib REQUIRED)
+# The tiled PDF (export/pattern_print.cpp).
+find_package(Cairo REQUIRED)
 target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD Polyclipping::Polyclipping Dxflib::Dxflib
-                      flatcut_warnings)
+                      Cairo::Cairo flatcut_warnings)

@@ -15,12 +15,13 @@ using json = nlohmann::json;
 constexpr std::array<std::string_view, 4> strategy_choices{"strain", "curvature", "flips", "auto"};
 constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
 constexpr std::array<std::string_view, 4> weld_choices{"auto", "tolerance", "exact", "off"};
+constexpr std::array<std::string_view, 4> paper_choices{"a4", "letter", "a0", "plotter"};
 
 // Iteration counts and cut budgets: past these a job would run for hours, never better.
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 19> table{{
+const std::array<Parameter, 21> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -198,6 +199,23 @@ const std::array<Parameter, 19> table{{
      .maximum = 1e9,
      .read = [](const JobSettings& s) -> json { return notch_spacing(s); },
      .write = [](JobSettings& s, const json& v) { s.notch_spacing = v.get<double>(); }},
+    {.name = "paper",
+     .type = ParameterType::string,
+     .scope = ParameterScope::flatten,
+     .help = "The PDF's paper: a4, letter or a0 sheets, the pattern tiled over them after a cover page with "
+             "a test square and a map of the tiles; or plotter, the whole pattern on one page.",
+     .choices = paper_choices,
+     .read = [](const JobSettings& s) -> json { return to_string(s.print.paper); },
+     .write = [](JobSettings& s, const json& v) { s.print.paper = *parse_paper(v.get<std::string>()); }},
+    {.name = "print_scale",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The PDF's printed length over the true length: 1 prints at true size, 0.5 at half.",
+     .minimum = 0.0,
+     .maximum = 100.0,
+     .exclusive_minimum = true,
+     .read = [](const JobSettings& s) -> json { return s.print.scale; },
+     .write = [](JobSettings& s, const json& v) { s.print.scale = v.get<double>(); }},
 }};
 
 std::string number_text(double value) {

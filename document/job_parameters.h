@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "core/errors.h"
+#include "core/export/pattern_print.h"
 #include "core/pipeline/flatten_pipeline.h"
 
 namespace flatcut::document {
@@ -23,6 +24,7 @@ struct JobSettings {
   std::string units = "mm";  // the unit of the mesh's coordinates, carried into the outputs
   std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
+  PrintOptions print;                    // the PDF's paper and scale
 };
 
 // The cut line's distance outside the sew line, in the settings' units: as set, or else 10 mm in those

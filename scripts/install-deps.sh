@@ -11,6 +11,7 @@ packages=(
   libsuitesparse-dev libopenblas-dev  # CHOLMOD's supernodal Cholesky on BLAS, for the large pieces
   libpolyclipping-dev       # Clipper: the seam allowance's polygon offsetting
   libdxflib-dev             # dxflib: the DXF files
+  libcairo2-dev fonts-dejavu-core  # cairo and its font: the tiled PDF
   libboost-dev libssl-dev   # the HTTP service (Boost.Beast)
   libcpprest-dev            # the HTTP client of the service's C++ tests
   zlib1g-dev                # CRC-32 of the job store's entries
@@ -20,6 +21,7 @@ packages=(
   clang-14 libclang-rt-14-dev # libFuzzer targets and the sanitizer build
   python3
   librsvg2-bin python3-ezdxf  # tests read the SVG and DXF patterns back with real readers
+  poppler-utils               # ... and the PDF (pdfinfo, pdftoppm)
   python3-numpy python3-shapely # the independent recomputation of every metric (tests/check)
   curl wrk                    # the service's curl session and its load benchmark
   nodejs                      # the JS client's tests (node --test)

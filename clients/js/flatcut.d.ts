@@ -23,6 +23,8 @@ export interface Params {
   weld_tolerance?: number;
   seam_allowance?: number;
   notch_spacing?: number;
+  paper?: "a4" | "letter" | "a0" | "plotter";
+  print_scale?: number;
   strict?: boolean;
   max_iterations?: number;
   unfold_iterations?: number;
@@ -123,7 +125,7 @@ export declare class FlatcutClient {
   wait(id: string, options?: CallOptions & { onProgress?: (status: JobStatus) => void; pollMs?: number }): Promise<JobStatus>;
   result(id: string, format?: "json", options?: CallOptions): Promise<ResultDocument>;
   result(id: string, format: "svg" | "obj" | "dxf" | "dxf-aama", options?: CallOptions): Promise<string>;
-  result(id: string, format: "protobuf", options?: CallOptions): Promise<Uint8Array>;
+  result(id: string, format: "protobuf" | "pdf", options?: CallOptions): Promise<Uint8Array>;
   cancel(id: string, options?: CallOptions): Promise<JobStatus>;
   list(options?: CallOptions & { state?: JobState; limit?: number; after?: string }): Promise<JobPage>;
   jobs(options?: CallOptions & { state?: JobState }): AsyncGenerator<JobStatus, void, undefined>;

@@ -99,7 +99,7 @@ export class FlatcutClient {
     }
   }
 
-  /** The result: the document for "json", a string for "svg", "obj", "dxf", "dxf-aama", bytes for "protobuf". */
+  /** The result: the document for "json", a string for "svg", "obj", "dxf", "dxf-aama", bytes for "protobuf" and "pdf". */
   async result(id, format = "json", { signal } = {}) {
     const response = await this.#request("GET", `/v1/jobs/${encodeURIComponent(id)}/result`, { query: { format }, signal });
     return readResult(response, format);

@@ -43,6 +43,8 @@ test("a mesh file goes through and its results read back", { skip }, async () =>
   assert.equal(obj.split("\n").filter((line) => line.startsWith("f ")).length, COW_FACES);
   const pb = await client.result(job.id, "protobuf");
   assert.ok(pb instanceof Uint8Array && pb.length > 1000);
+  const pdf = await client.result(job.id, "pdf");
+  assert.ok(pdf instanceof Uint8Array && new TextDecoder().decode(pdf.slice(0, 5)) === "%PDF-");
 });
 
 const UUID_V4 = /^[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}$/;

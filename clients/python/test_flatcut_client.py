@@ -82,6 +82,7 @@ class ClientTest(unittest.TestCase):
         self.assertTrue(dxf.endswith("0\nEOF\n"))
         aama = self.client.result(job["id"], format="dxf-aama").decode()
         self.assertEqual(aama.count("0\nBLOCK\n"), len(result["pattern"]["pieces"]))  # a block per piece
+        self.assertTrue(self.client.result(job["id"], format="pdf").startswith(b"%PDF-"))
         self.assertGreater(len(self.client.result(job["id"], format="protobuf")), 1000)
 
     def test_arrays_with_parameters(self):

@@ -97,7 +97,7 @@ std::string wanted_kind(const HttpRequest& request, bool allow_query) {
     if (const auto kind = kind_of_media_type(media_type(type))) return *kind;
   }
   throw ApiError(ErrorCode::not_acceptable, "Accept '" + *accept + "' names no type this result has: application/json, "
-                                        "application/x-protobuf, image/svg+xml, model/obj, image/vnd.dxf");
+                                        "application/x-protobuf, image/svg+xml, model/obj, image/vnd.dxf, application/pdf");
 }
 
 HttpResponse file_response(const std::string& kind, std::string bytes) {

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/export/pattern_files.h"
+#include "core/export/pattern_print.h"
 #include "document/result_json.h"
 #include "server/proto/result_proto.h"
 
@@ -18,15 +19,17 @@ jobs::ResultFiles render_result_files(const FlattenJobResult& result, const docu
                             result.metrics, settings.units, document::seam_allowance(settings),
                             document::notch_spacing(settings), job};
   const PatternDrawing drawing(pattern);
-  std::ostringstream svg, obj, dxf, dxf_aama;
+  std::ostringstream svg, obj, dxf, dxf_aama, pdf;
   write_pattern_svg(svg, drawing, true);
   write_pattern_obj(obj, pattern);
   write_pattern_dxf(dxf, drawing);
   write_pattern_dxf_aama(dxf_aama, drawing);
+  write_pattern_pdf(pdf, drawing, settings.print);
   files["svg"] = svg.str();
   files["obj"] = obj.str();
   files["dxf"] = dxf.str();
   files["dxf-aama"] = dxf_aama.str();
+  files["pdf"] = pdf.str();
   return files;
 }
 
@@ -43,6 +46,7 @@ constexpr ResultFormat result_formats[] = {
     {"json", "json", "application/json"}, {"protobuf", "pb", "application/x-protobuf"},
     {"svg", "svg", "image/svg+xml"},      {"obj", "obj", "model/obj"},
     {"dxf", "dxf", "image/vnd.dxf"},      {"dxf-aama", "dxf-aama", "image/vnd.dxf"},
+    {"pdf", "pdf", "application/pdf"},
 };
 
 }  // namespace
@@ -77,6 +81,7 @@ std::optional<std::string> kind_of_media_type(const std::string& type) {
   if (type == "image/svg+xml") return "svg";
   if (type == "model/obj") return "obj";
   if (type == "image/vnd.dxf" || type == "application/dxf") return "dxf";
+  if (type == "application/pdf") return "pdf";
   return std::nullopt;
 }
 

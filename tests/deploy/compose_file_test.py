@@ -4,7 +4,8 @@ with. The compose file (parsed with Debian's python3-yaml): the service, its por
 restart policy, and every FLATCUT_* variable one that `flatcutd --help` documents; the proxy in front
 with docker/nginx.conf. The Dockerfile: its build stage runs only the install script and README's build
 commands (which CI runs too), and its runtime stage installs every Debian package whose libraries
-flatcutd links (ldd + dpkg -S), runs as a non-root user, and checks /healthz.
+flatcutd links (ldd + dpkg -S), itself or as a dependency of one it names, runs as a non-root user,
+and checks /healthz.
 
 Usage: compose_file_test.py FLATCUTD
 """
@@ -133,6 +134,7 @@ class ComposeFileTest(unittest.TestCase):
                 owner = subprocess.run(["dpkg", "-S", path], capture_output=True, text=True)
             needed.add(owner.stdout.split(":")[0])
         needed -= {"libc6", "libgcc-s1", "libstdc++6"}  # in every Debian image
+        needed -= depends_of(packages)  # apt installs what the listed packages depend on
         needed = {p for p in needed if not re.match(r"lib(asan|ubsan|lsan|tsan)\d", p)}  # when this is the sanitizer build
         self.assertTrue(needed)
         self.assertEqual(needed - packages, set(), "libraries flatcutd links that the runtime stage does not install")
@@ -141,6 +143,21 @@ class ComposeFileTest(unittest.TestCase):
         self.assertEqual(len(user), 1)
         self.assertNotIn(user[0], ("root", "0"))
         self.assertEqual(dockerfile_env()["FLATCUT_ADDR"], "0.0.0.0")
+
+
+def depends_of(packages):
+    """Every package the installed `packages` depend on, recursively (dpkg's Depends and Pre-Depends)."""
+    found, todo = set(), list(packages)
+    while todo:
+        package = todo.pop()
+        fields = subprocess.run(["dpkg-query", "-W", "-f=${Depends}, ${Pre-Depends}", package],
+                                capture_output=True, text=True).stdout
+        for alternative in fields.split(","):
+            name = alternative.split("|")[0].strip().split(" ")[0].split(":")[0]
+            if name and name not in found:
+                found.add(name)
+                todo.append(name)
+    return found
 
 
 def dockerfile_env():

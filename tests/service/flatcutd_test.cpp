@@ -208,6 +208,9 @@ TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
   EXPECT_EQ(aama.headers.at("content-type"), "image/vnd.dxf");
   EXPECT_NE(aama.body.find("BLOCK\n2\nP1\n"), std::string::npos);  // a block per piece
   EXPECT_NE(aama.body.find("Style Name: " + id), std::string::npos);
+  const Reply pdf = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "application/pdf"}});
+  EXPECT_EQ(pdf.headers.at("content-type"), "application/pdf");
+  EXPECT_EQ(pdf.body.rfind("%PDF-", 0), 0u);
 
   // The synchronous form answers the result itself.
   const Reply now = call(server, "POST", "/v1/flatten", patch_json(), "application/json", {{"Accept", "image/svg+xml"}});
