@@ -4,6 +4,8 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <string_view>
 
 #include "cli/exit_codes.h"
@@ -37,21 +39,25 @@ std::string flatten_help() {
          "                        sew line (14) and annotation (15); in mm (units mm, cm, m) or inches\n"
          "  --pdf FILE            the pattern to print at true size (--paper, --print-scale): tiles of A4,\n"
          "                        Letter or A0 after a cover with a test square and the tiles' map, or one\n"
-         "                        plotter page\n" +
+         "                        plotter page\n"
+         "  --marker-svg FILE, --marker-dxf FILE\n"
+         "                        the marker: the pieces nested on a strip --nest-width wide (SVG; DXF R12)\n" +
          mesh_options_help() + parameter_flags_help(document::ParameterScope::flatten);
 }
 
 int run_flatten(std::span<char*> args) {
   MeshArguments mesh;
   document::JobSettings settings;
-  std::string output, svg, obj, dxf, dxf_aama, pdf;
+  std::string output, svg, obj, dxf, dxf_aama, pdf, marker_svg, marker_dxf;
   bool svg_strain = false;
+  const std::map<std::string_view, std::string*> pattern_files = {
+      {"--svg", &svg}, {"--obj", &obj}, {"--dxf", &dxf}, {"--dxf-aama", &dxf_aama}, {"--pdf", &pdf},
+      {"--marker-svg", &marker_svg}, {"--marker-dxf", &marker_dxf}};
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     if (parse_output_option(args, i, output)) {
-    } else if (arg == "--svg" || arg == "--obj" || arg == "--dxf" || arg == "--dxf-aama" || arg == "--pdf") {
-      (arg == "--svg" ? svg : arg == "--obj" ? obj : arg == "--dxf" ? dxf : arg == "--dxf-aama" ? dxf_aama : pdf) =
-          option_value(args, i, "a file");
+    } else if (const auto file = pattern_files.find(arg); file != pattern_files.end()) {
+      *file->second = option_value(args, i, "a file");
     } else if (arg == "--svg-strain") {
       svg_strain = true;
     } else if (!parse_mesh_option(args, i, mesh) &&
@@ -61,6 +67,9 @@ int run_flatten(std::span<char*> args) {
   }
   if (mesh.path.empty()) throw UsageError("flatten needs a MESH file");
   if (output.empty()) throw UsageError("flatten needs -o RESULT.json");
+  if ((!marker_svg.empty() || !marker_dxf.empty()) && !(settings.nest_width > 0.0)) {
+    throw UsageError("--marker-svg and --marker-dxf need --nest-width");
+  }
   FlattenJobOptions& options = settings.options;
   options.cut.intake.limits = mesh.limits;
 
@@ -69,18 +78,22 @@ int run_flatten(std::span<char*> args) {
     FlattenJobResult result = run_flatten_job(input.soup, document::flatten_options(settings));
     result.cut.timings.load += input.read_ms;
     result.cut.timings.total += input.read_ms;
-    const nlohmann::json document = flatten_result_json(result, settings);
-    if (!write_output(output, document.dump())) return exit_bad_input;
     const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
                            result.flattening.uv, result.metrics, settings.units, document::seam_allowance(settings),
                            document::notch_spacing(settings), std::filesystem::path(mesh.path).stem().string()};
     const PatternDrawing drawing(view);
+    const std::optional<Marker> marker =
+        settings.nest_width > 0.0 ? std::optional(nest_pattern(drawing, document::nest_options(settings))) : std::nullopt;
+    const nlohmann::json document = marker ? flatten_result_json(result, settings, *marker) : flatten_result_json(result, settings);
+    if (!write_output(output, document.dump())) return exit_bad_input;
     for (const auto& [path, write] :
          {std::pair<std::string, std::function<void(std::ostream&)>>{svg, [&](std::ostream& o) { write_pattern_svg(o, drawing, svg_strain); }},
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},
           {dxf, [&](std::ostream& o) { write_pattern_dxf(o, drawing); }},
           {dxf_aama, [&](std::ostream& o) { write_pattern_dxf_aama(o, drawing); }},
-          {pdf, [&](std::ostream& o) { write_pattern_pdf(o, drawing, settings.print); }}}) {
+          {pdf, [&](std::ostream& o) { write_pattern_pdf(o, drawing, settings.print); }},
+          {marker_svg, [&](std::ostream& o) { write_marker_svg(o, drawing, *marker); }},
+          {marker_dxf, [&](std::ostream& o) { write_marker_dxf(o, drawing, *marker); }}}) {
       if (path.empty()) continue;
       std::ofstream file(path, std::ios::binary);
       write(file);
@@ -100,6 +113,12 @@ int run_flatten(std::span<char*> args) {
               << ", edge-length distortion " << m.edge_length_distortion << ", " << m.flipped_triangles
               << " flipped triangles, " << m.outline_crossings << " outline crossings, overlap share " << m.overlap_share << "; "
               << result.cut.timings.total << " ms\n";
+    if (marker && marker->nested) {
+      std::cerr << mesh.path << ": marker " << marker->width << " wide, " << marker->length << " long, utilisation "
+                << marker->utilisation << '\n';
+    } else if (marker) {
+      std::cerr << mesh.path << ": no marker: " << marker->why << '\n';
+    }
     if (!result.verdict.good) {
       std::cerr << mesh.path << ": NOT A GOOD PATTERN:";
       for (std::size_t i = 0; i < result.verdict.problems.size(); ++i) std::cerr << (i ? "; " : " ") << result.verdict.problems[i];

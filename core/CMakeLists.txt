@@ -13,6 +13,7 @@ add_library(flatcut_core
   cut/strain_cuts.cpp
   errors.cpp
   export/dxf_files.cpp
+  export/marker_files.cpp
   export/pattern_drawing.cpp
   export/pattern_files.cpp
   export/pattern_print.cpp
@@ -66,5 +67,11 @@ find_package(Polyclipping REQUIRED)
 find_package(Dxflib REQUIRED)
 # The tiled PDF (export/pattern_print.cpp).
 find_package(Cairo REQUIRED)
+# The marker's nesting (export/marker_nesting.cpp), apart: libnest2d 5.0 does not compile as C++20.
+find_package(Nest2D REQUIRED)
+add_library(flatcut_nesting STATIC export/marker_nesting.cpp)
+set_target_properties(flatcut_nesting PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON POSITION_INDEPENDENT_CODE ON)
+target_include_directories(flatcut_nesting PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flatcut_nesting PRIVATE Nest2D::Nest2D flatcut_warnings)
 target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD Polyclipping::Polyclipping Dxflib::Dxflib
-                      Cairo::Cairo flatcut_warnings)
+                      Cairo::Cairo flatcut_nesting flatcut_warnings)

@@ -16,12 +16,13 @@ constexpr std::array<std::string_view, 4> strategy_choices{"strain", "curvature"
 constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
 constexpr std::array<std::string_view, 4> weld_choices{"auto", "tolerance", "exact", "off"};
 constexpr std::array<std::string_view, 4> paper_choices{"a4", "letter", "a0", "plotter"};
+constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,180,270"};
 
 // Iteration counts and cut budgets: past these a job would run for hours, never better.
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 21> table{{
+const std::array<Parameter, 24> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -216,6 +217,35 @@ const std::array<Parameter, 21> table{{
      .exclusive_minimum = true,
      .read = [](const JobSettings& s) -> json { return s.print.scale; },
      .write = [](JobSettings& s, const json& v) { s.print.scale = v.get<double>(); }},
+    {.name = "nest_width",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The fabric's width, in the result's units: the pieces, with their seam allowance, are nested "
+             "on a strip this wide (the marker: its length and material utilisation in the result, its SVG "
+             "and DXF as result formats marker-svg and marker-dxf). 0 for no marker.",
+     .unit = "length",
+     .minimum = 0.0,
+     .maximum = 1e9,
+     .read = [](const JobSettings& s) -> json { return s.nest_width; },
+     .write = [](JobSettings& s, const json& v) { s.nest_width = v.get<double>(); }},
+    {.name = "nest_gap",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The least distance between two pieces' cut lines in the marker, in the result's units. Unset: "
+             "5 mm in the units, none in other units.",
+     .unit = "length",
+     .minimum = 0.0,
+     .maximum = 1e9,
+     .read = [](const JobSettings& s) -> json { return nest_options(s).gap; },
+     .write = [](JobSettings& s, const json& v) { s.nest_gap = v.get<double>(); }},
+    {.name = "nest_rotations",
+     .type = ParameterType::string,
+     .scope = ParameterScope::flatten,
+     .help = "The turns, in degrees, the nesting may give a piece: 0 (none), 0,180 (half turns, which keep "
+             "the grain along the strip) or 0,90,180,270 (the grain across it too).",
+     .choices = rotation_choices,
+     .read = [](const JobSettings& s) -> json { return s.nest_rotations; },
+     .write = [](JobSettings& s, const json& v) { s.nest_rotations = v.get<std::string>(); }},
 }};
 
 std::string number_text(double value) {
@@ -275,6 +305,20 @@ double in_units(const JobSettings& settings, double millimetres) {
 double seam_allowance(const JobSettings& settings) { return settings.seam_allowance.value_or(in_units(settings, 10.0)); }
 
 double notch_spacing(const JobSettings& settings) { return settings.notch_spacing.value_or(in_units(settings, 100.0)); }
+
+NestOptions nest_options(const JobSettings& settings) {
+  NestOptions options;
+  options.width = settings.nest_width;
+  options.gap = settings.nest_gap.value_or(in_units(settings, 5.0));
+  options.rotations.clear();
+  const std::string_view turns = settings.nest_rotations;  // one of rotation_choices
+  for (std::size_t at = 0; at <= turns.size();) {
+    const std::size_t end = std::min(turns.find(',', at), turns.size());
+    options.rotations.push_back(std::stod(std::string(turns.substr(at, end - at))));
+    at = end + 1;
+  }
+  return options;
+}
 
 FlattenJobOptions flatten_options(const JobSettings& settings) {
   FlattenJobOptions options = settings.options;

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "core/errors.h"
+#include "core/export/marker_nesting.h"
 #include "core/export/pattern_print.h"
 #include "core/pipeline/flatten_pipeline.h"
 
@@ -25,6 +26,9 @@ struct JobSettings {
   std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
   PrintOptions print;                    // the PDF's paper and scale
+  double nest_width = 0.0;               // the marker's strip width in `units`; 0: no marker
+  std::optional<double> nest_gap;        // in `units`; unset: nest_options() below
+  std::string nest_rotations = "0,180";  // the turns the nesting may give a piece, in degrees
 };
 
 // The cut line's distance outside the sew line, in the settings' units: as set, or else 10 mm in those
@@ -33,6 +37,9 @@ double seam_allowance(const JobSettings& settings);
 // The distance between a seam's notches, in the settings' units: as set, or else 100 mm in those
 // units, or 0 (notches at the seams' ends only) in units it cannot convert.
 double notch_spacing(const JobSettings& settings);
+// The marker's nesting: the strip width, the gap (as set, or else 5 mm in the units, or none in
+// units it cannot convert) and the turns.
+NestOptions nest_options(const JobSettings& settings);
 // The flatten job's options for these settings: their options, the layout leaving room between the
 // pieces for their cut lines.
 FlattenJobOptions flatten_options(const JobSettings& settings);

@@ -151,4 +151,14 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   return out;
 }
 
+nlohmann::json flatten_result_json(const FlattenJobResult& result, const document::JobSettings& settings, const Marker& marker) {
+  nlohmann::json out = flatten_result_json(result, settings);
+  nlohmann::json pieces = nlohmann::json::array();
+  for (const NestedPiece& piece : marker.pieces) pieces.push_back({{"rotation", piece.rotation}, {"offset", piece.offset}});
+  out["pattern"]["marker"] = {{"nested", marker.nested}, {"why", marker.why},
+                              {"width", marker.width},   {"length", marker.length},
+                              {"utilisation", marker.utilisation}, {"pieces", pieces}};
+  return out;
+}
+
 }  // namespace flatcut

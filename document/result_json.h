@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/pipeline/cut_pipeline.h"
+#include "core/export/marker_nesting.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "document/job_parameters.h"
 
@@ -16,5 +17,7 @@ nlohmann::json cut_result_json(const CutJobResult& result, const document::JobSe
 // The cut document plus pattern.vertices ([u, v] per opened vertex, in settings.units), metrics and
 // the flattening's own report.
 nlohmann::json flatten_result_json(const FlattenJobResult& result, const document::JobSettings& settings);
+// With a marker (nest_width set): the flatten document with pattern.marker.
+nlohmann::json flatten_result_json(const FlattenJobResult& result, const document::JobSettings& settings, const Marker& marker);
 
 }  // namespace flatcut

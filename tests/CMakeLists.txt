@@ -25,7 +25,7 @@ foreach(name
     cut_graph_test open_along_seams_test cut_pipeline_test planar_solver_test anderson_acceleration_test
     nested_dissection_test spring_flattening_test symmetric_dirichlet_test foldover_untangling_test
     flatten_pipeline_test pattern_metrics_test grid_pairs_test huge_pages_test pattern_overlaps_test lbfgs_test
-    overlap_split_test pattern_files_test pattern_print_test face_strain_test conformal_map_test unfolding_test strain_cuts_test)
+    overlap_split_test pattern_files_test pattern_print_test marker_nesting_test face_strain_test conformal_map_test unfolding_test strain_cuts_test)
   flatcut_test(core ${name} LIBRARIES flatcut_core)
 endforeach()
 
@@ -53,7 +53,7 @@ add_test(NAME check_pattern_cow_curvature_cm COMMAND ${check_pattern} ${data}/co
 add_test(NAME check_pattern_cow_with_flips COMMAND ${check_pattern} ${data}/cow.obj --no-injective-fallback --round-iterations 3 --epsilon 2)
 add_test(NAME check_pattern_hemisphere COMMAND ${check_pattern} ${data}/hemisphere.off)
 add_test(NAME check_pattern_cube COMMAND ${check_pattern} ${data}/cube.obj)
-add_test(NAME check_pattern_tshirt COMMAND ${check_pattern} ${data}/tshirt.obj)
+add_test(NAME check_pattern_tshirt COMMAND ${check_pattern} ${data}/tshirt.obj --nest-width 300)
 add_test(NAME check_pattern_fertility COMMAND ${check_pattern} ${data}/fertility.off)
 add_test(NAME check_pattern_camelhead COMMAND ${check_pattern} ${data}/camelhead.off --units in)
 add_test(NAME check_pattern_longsleeve COMMAND ${check_pattern} ${data}/longsleeve.obj --strategy flips --no-injective-fallback)

@@ -25,6 +25,9 @@ export interface Params {
   notch_spacing?: number;
   paper?: "a4" | "letter" | "a0" | "plotter";
   print_scale?: number;
+  nest_width?: number;
+  nest_gap?: number;
+  nest_rotations?: "0" | "0,180" | "0,90,180,270";
   strict?: boolean;
   max_iterations?: number;
   unfold_iterations?: number;
@@ -78,6 +81,16 @@ export interface ResultDocument {
     source_face: number[];
     /** Per seam, the marks to match on each side, from the seam's start. */
     notches: { left: SideNotches; right: SideNotches }[];
+    /** With nest_width: the pieces nested on a strip of fabric that wide. */
+    marker?: {
+      nested: boolean;
+      why: string;
+      width: number;
+      length: number;
+      utilisation: number;
+      /** Per piece: turned by `rotation` degrees about the pattern's origin, then moved by `offset`. */
+      pieces: { rotation: number; offset: [number, number] }[];
+    };
   };
   metrics: {
     area_distortion: number;
@@ -124,7 +137,7 @@ export declare class FlatcutClient {
   /** Rejects with JobFailed for failed or cancelled jobs, with the signal's reason when it aborts. */
   wait(id: string, options?: CallOptions & { onProgress?: (status: JobStatus) => void; pollMs?: number }): Promise<JobStatus>;
   result(id: string, format?: "json", options?: CallOptions): Promise<ResultDocument>;
-  result(id: string, format: "svg" | "obj" | "dxf" | "dxf-aama", options?: CallOptions): Promise<string>;
+  result(id: string, format: "svg" | "obj" | "dxf" | "dxf-aama" | "marker-svg" | "marker-dxf", options?: CallOptions): Promise<string>;
   result(id: string, format: "protobuf" | "pdf", options?: CallOptions): Promise<Uint8Array>;
   cancel(id: string, options?: CallOptions): Promise<JobStatus>;
   list(options?: CallOptions & { state?: JobState; limit?: number; after?: string }): Promise<JobPage>;

@@ -17,7 +17,7 @@ export const FORMATS = Object.freeze({
 });
 export const MESH_TYPES = Object.freeze({ obj: "model/obj", off: "model/off", ply: "model/ply", stl: "model/stl" });
 const FINAL = new Set(["succeeded", "failed", "cancelled"]);
-const TEXT_FORMATS = new Set(["svg", "obj", "dxf", "dxf-aama"]);
+const TEXT_FORMATS = new Set(["svg", "obj", "dxf", "dxf-aama", "marker-svg", "marker-dxf"]);
 
 /** An error answered by the service (problem+json), or a failure to reach it (status 0). */
 export class FlatcutError extends Error {
@@ -99,7 +99,7 @@ export class FlatcutClient {
     }
   }
 
-  /** The result: the document for "json", a string for "svg", "obj", "dxf", "dxf-aama", bytes for "protobuf" and "pdf". */
+  /** The result: the document for "json", a string for "svg", "obj", "dxf", "dxf-aama", "marker-svg", "marker-dxf", bytes for "protobuf" and "pdf". */
   async result(id, format = "json", { signal } = {}) {
     const response = await this.#request("GET", `/v1/jobs/${encodeURIComponent(id)}/result`, { query: { format }, signal });
     return readResult(response, format);

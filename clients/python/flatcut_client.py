@@ -146,7 +146,8 @@ class Client:
 
     def result(self, job_id, format="json"):
         """The finished job's result: a dict for "json", bytes for "protobuf", "svg", "obj", "dxf",
-        "dxf-aama" (the AAMA / ASTM D6673 layout) and "pdf" (to print, on the job's paper)."""
+        "dxf-aama" (the AAMA / ASTM D6673 layout), "pdf" (to print, on the job's paper), "marker-svg" and
+        "marker-dxf" (the pieces nested on the job's nest_width)."""
         _, _, body = self._request("GET", f"/v1/jobs/{_quote(job_id)}/result", query={"format": format})
         return json.loads(body) if format == "json" else body
 

@@ -211,4 +211,24 @@ void write_pattern_dxf_aama(std::ostream& out, const PatternDrawing& drawing) {
   });
 }
 
+void write_marker_dxf(std::ostream& out, const PatternDrawing& drawing, const Marker& marker) {
+  const std::pair<std::string, int> layers[] = {{"STRIP", 5}, {"CUT", 7}, {"ANNOTATION", 7}};
+  // As the SVG: the strip's length along x, its width along y, the pieces given the same quarter turn.
+  const auto on_strip = [](const Vec2& q) { return Vec2{q[1], -q[0]}; };
+  write_dxf(out, layers, [](DL_Dxf&, DL_WriterA&) {}, [&](DL_Dxf& dxf, DL_WriterA& writer) {
+    const std::vector<Vec2> strip{on_strip({0.0, 0.0}), on_strip({0.0, marker.length}), on_strip({marker.width, marker.length}),
+                                  on_strip({marker.width, 0.0})};
+    closed_polyline(dxf, writer, "STRIP", strip);
+    const auto outlines = marker_outlines(drawing);
+    for (std::size_t piece = 0; piece < marker.pieces.size() && piece < outlines.size(); ++piece) {
+      const MarkerPlacement place{marker.pieces[piece]};
+      std::vector<Vec2> placed;
+      for (const Vec2& q : outlines[piece]) placed.push_back(on_strip(place(q)));
+      closed_polyline(dxf, writer, "CUT", placed);
+      const PieceLabel& label = drawing.labels[piece];
+      centred_text(dxf, writer, "ANNOTATION", on_strip(place(label.at)), label.height, label.lines[0]);
+    }
+  });
+}
+
 }  // namespace flatcut

@@ -33,9 +33,6 @@ void write_pattern_obj(std::ostream& out, const PatternView& pattern) {
   }
 }
 
-namespace {
-
-// `text` with XML's five special characters as entities, for element content and attribute values.
 std::string xml_escaped(std::string_view text) {
   std::string out;
   for (const char c : text) {
@@ -51,7 +48,6 @@ std::string xml_escaped(std::string_view text) {
   return out;
 }
 
-}  // namespace
 
 void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool strain_colours) {
   const PatternView& pattern = drawing.view;

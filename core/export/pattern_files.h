@@ -17,6 +17,7 @@
 #include <ostream>
 #include <string>
 
+#include "core/export/marker_nesting.h"
 #include "core/export/pattern_drawing.h"
 
 namespace flatcut {
@@ -27,7 +28,21 @@ void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool st
 void write_pattern_dxf(std::ostream& out, const PatternDrawing& drawing);
 void write_pattern_dxf_aama(std::ostream& out, const PatternDrawing& drawing);
 
+// The marker (marker_nesting.h): each piece's outer cut line (its sew line without an allowance)
+// nested on a strip; each point of a piece goes where MarkerPlacement takes it. The files draw the
+// strip with its length along x (SVG, true scale; DXF layers STRIP, CUT, ANNOTATION).
+std::vector<std::vector<Vec2>> marker_outlines(const PatternDrawing& drawing);
+Marker nest_pattern(const PatternDrawing& drawing, const NestOptions& options);
+struct MarkerPlacement {
+  NestedPiece piece;
+  Vec2 operator()(const Vec2& q) const;  // the pattern's point on the strip
+};
+void write_marker_svg(std::ostream& out, const PatternDrawing& drawing, const Marker& marker);
+void write_marker_dxf(std::ostream& out, const PatternDrawing& drawing, const Marker& marker);
+
 // A coordinate as the pattern files write it: as printf's %.9g would, whatever the locale.
 std::string pattern_number(double value);
+// `text` with XML's five special characters as entities, for element content and attribute values.
+std::string xml_escaped(std::string_view text);
 
 }  // namespace flatcut

@@ -78,6 +78,15 @@ bool equal_in_constant_time(const std::string& a, const std::string& b) {
   return difference == 0;
 }
 
+// A result format a finished job has none of: a marker without nest_width, or a format flatcut added
+// after the job finished.
+ApiError missing_format(const std::string& job, const std::string& kind) {
+  if (kind.rfind("marker-", 0) == 0) {
+    return ApiError(ErrorCode::not_found, "job " + job + " has no marker: give it nest_width, the fabric's width, to nest its pieces");
+  }
+  return ApiError(ErrorCode::not_found, "job " + job + " has no " + kind + " result: it finished before flatcut wrote that format");
+}
+
 // The result kind a request asks for: ?format= first, then Accept (the first type it names that we
 // have; q-values are not weighed). JSON when neither says.
 std::string wanted_kind(const HttpRequest& request, bool allow_query) {
@@ -334,7 +343,9 @@ HttpResponse Api::flatten_now(const HttpRequest& request) {
   control.stop_requested = [&deadline] { return std::chrono::steady_clock::now() > deadline; };
   try {
     jobs::RunOutcome outcome = options_.run_now ? options_.run_now(input, control) : run_job(input, options_.limits, control);
-    return file_response(kind, std::move(outcome.files.at(kind)));
+    const auto file = outcome.files.find(kind);
+    if (file == outcome.files.end()) throw missing_format("flatten", kind);
+    return file_response(kind, std::move(file->second));
   } catch (const JobStopped&) {
     throw ApiError(ErrorCode::deadline_exceeded, "the mesh took longer than the synchronous limit of " +
                                                  std::to_string(options_.sync_timeout.count()) + " s; submit it to /v1/jobs instead");
@@ -382,7 +393,8 @@ HttpResponse Api::job_result(const std::string& id, const HttpRequest& request, 
                             "job " + id + " is " + to_string(record.state) + (record.error ? ": " + record.error->detail : std::string()), extra);
   }
   auto bytes = service_.result(id, kind);
-  if (!bytes) unknown_job(id);  // expired between the two lookups
+  if (!bytes && !service_.find(id)) unknown_job(id);  // expired between the two lookups
+  if (!bytes) throw missing_format(id, kind);
   return file_response(kind, std::move(*bytes));
 }
 

@@ -12,13 +12,25 @@ namespace flatcut::api {
 jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings,
                                       const std::string& job) {
   jobs::ResultFiles files;
-  const nlohmann::json document = flatten_result_json(result, settings);
-  files["json"] = document.dump();
-  files["pb"] = proto::encode_result(document);
   const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
                             result.metrics, settings.units, document::seam_allowance(settings),
                             document::notch_spacing(settings), job};
   const PatternDrawing drawing(pattern);
+  if (settings.nest_width > 0.0) {
+    const Marker marker = nest_pattern(drawing, document::nest_options(settings));
+    std::ostringstream marker_svg, marker_dxf;
+    write_marker_svg(marker_svg, drawing, marker);
+    write_marker_dxf(marker_dxf, drawing, marker);
+    files["marker-svg"] = marker_svg.str();
+    files["marker-dxf"] = marker_dxf.str();
+    const nlohmann::json document = flatten_result_json(result, settings, marker);
+    files["json"] = document.dump();
+    files["pb"] = proto::encode_result(document);
+  } else {
+    const nlohmann::json document = flatten_result_json(result, settings);
+    files["json"] = document.dump();
+    files["pb"] = proto::encode_result(document);
+  }
   std::ostringstream svg, obj, dxf, dxf_aama, pdf;
   write_pattern_svg(svg, drawing, true);
   write_pattern_obj(obj, pattern);
@@ -46,7 +58,8 @@ constexpr ResultFormat result_formats[] = {
     {"json", "json", "application/json"}, {"protobuf", "pb", "application/x-protobuf"},
     {"svg", "svg", "image/svg+xml"},      {"obj", "obj", "model/obj"},
     {"dxf", "dxf", "image/vnd.dxf"},      {"dxf-aama", "dxf-aama", "image/vnd.dxf"},
-    {"pdf", "pdf", "application/pdf"},
+    {"pdf", "pdf", "application/pdf"},         {"marker-svg", "marker-svg", "image/svg+xml"},
+    {"marker-dxf", "marker-dxf", "image/vnd.dxf"},
 };
 
 }  // namespace

@@ -507,6 +507,54 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
                        [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance,
                        [canonical_edge(uv, a, b) for a, b in seam_outline_maybe])
     check_aama(folder / "pattern-aama.dxf", result, loops, uv, areas, allowance, tolerance, cut_tolerance)
+    if "marker" in result["pattern"]:
+        check_marker(folder, result, areas, allowance, tolerance)
+
+
+def check_marker(folder, result, areas, allowance, tolerance):
+    """The marker (with --nest-width): its DXF's pieces, one per piece, each of its piece's boundary area
+    (the AAMA DXF's layer 1: the cut line, moved rigidly); inside the strip, no two overlapping, at least
+    the gap apart; the utilisation the result gives equal to the pieces' area over the strip's; the SVG
+    as many pieces. An outline over itself (outline_crossings) is taken as the area it covers."""
+    marker = result["pattern"]["marker"]
+    name = "pattern-marker.dxf"
+    check(marker["nested"], f"{name}: not nested: {marker['why']}")
+    space = ezdxf.readfile(folder / name).modelspace()
+    strips = [Polygon([(v.dxf.location.x, v.dxf.location.y) for v in p.vertices]) for p in space.query("POLYLINE[layer=='STRIP']")]
+    pieces = [Polygon([(v.dxf.location.x, v.dxf.location.y) for v in p.vertices]) for p in space.query("POLYLINE[layer=='CUT']")]
+    pieces = [p if p.is_valid else p.buffer(0) for p in pieces]
+    aama = ezdxf.readfile(folder / "pattern-aama.dxf")
+    scale = AAMA_SCALE.get(result["pattern"]["units"], 1.0)
+    boundaries = []
+    for k in range(len(areas)):
+        block = aama.blocks.get(f"P{k + 1}")
+        loops = [Polygon([(v.dxf.location.x / scale, v.dxf.location.y / scale) for v in p.vertices])
+                 for p in (block.query("POLYLINE[layer=='1']") if block is not None else [])]
+        boundaries.append(max((abs(l.area) for l in loops), default=0.0))
+    check(len(strips) == 1 and len(pieces) == len(areas), f"{name}: {len(strips)} strips, {len(pieces)} pieces for {len(areas)}")
+    if len(strips) != 1 or not pieces:
+        return
+    strip = strips[0]
+    width, length = marker["width"], marker["length"]
+    reach = tolerance + 1e-8 * max(width, length)
+    low_x, low_y, high_x, high_y = strip.bounds
+    check(abs((high_x - low_x) - length) <= reach and abs((high_y - low_y) - width) <= reach,
+          f"{name}: the strip is {high_x - low_x:.9g} x {high_y - low_y:.9g}, the marker {length} x {width}")
+    gap = result["params"]["nest_gap"]
+    for k, piece in enumerate(pieces):
+        check(piece.difference(strip).area <= reach * piece.length, f"{name}: piece {k} leaves the strip")
+        if allowance > 0 and k < len(boundaries):
+            check(abs(piece.area - boundaries[k]) <= 1e-6 * boundaries[k] + reach * piece.length,
+                  f"{name}: piece {k} has area {piece.area}, its cut line {boundaries[k]}")
+    for a, piece in enumerate(pieces):
+        for b in range(a + 1, len(pieces)):
+            check(piece.intersection(pieces[b]).area <= reach * reach, f"{name}: pieces {a} and {b} overlap")
+            check(piece.distance(pieces[b]) >= gap - reach - 1e-6 * width, f"{name}: pieces {a} and {b} are {piece.distance(pieces[b])} apart, under the gap {gap}")
+    used = sum(p.area for p in pieces) / (width * length)
+    check(abs(used - marker["utilisation"]) <= 1e-3 * used, f"{name}: utilisation {marker['utilisation']}, the pieces cover {used}")
+    svg = ElementTree.parse(folder / "pattern-marker.svg").getroot()
+    paths = svg.findall(".//{http://www.w3.org/2000/svg}g[@id='pieces']/{http://www.w3.org/2000/svg}path")
+    check(len(paths) == len(pieces), f"pattern-marker.svg: {len(paths)} pieces for {len(pieces)}")
 
 
 AAMA_SCALE = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
@@ -617,7 +665,9 @@ def run_job(flatcut, mesh, options, folder):
     """Runs the flatten job with every pattern file, into `folder`."""
     subprocess.run([flatcut, "flatten", str(mesh), "-o", str(folder / "result.json"), "--obj", str(folder / "pattern.obj"),
                     "--svg", str(folder / "pattern.svg"), "--dxf", str(folder / "pattern.dxf"),
-                    "--dxf-aama", str(folder / "pattern-aama.dxf"), *options], check=True)
+                    "--dxf-aama", str(folder / "pattern-aama.dxf"), *options,
+                    *(["--marker-svg", str(folder / "pattern-marker.svg"), "--marker-dxf", str(folder / "pattern-marker.dxf")]
+                      if "--nest-width" in options else [])], check=True)
 
 
 def main():

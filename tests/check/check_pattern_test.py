@@ -24,7 +24,7 @@ class CheckerCatchesDamage(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.job = Path(tempfile.mkdtemp())
-        check_pattern.run_job(FLATCUT, MESH, [], cls.job)
+        check_pattern.run_job(FLATCUT, MESH, ["--nest-width", "60"], cls.job)
 
     @classmethod
     def tearDownClass(cls):
@@ -191,6 +191,20 @@ class CheckerCatchesDamage(unittest.TestCase):
                           lambda m: m.group(1) + f"{float(m.group(2)) + 1:.9g}" + m.group(3) + f"{float(m.group(4)) + 1:.9g}",
                           text, count=1)
         self.assertIn("from every notch of the result", self.mismatches_after(file="pattern-aama.dxf", change_text=damage))
+
+    def test_marker_piece_laid_over_another(self):
+        def damage(text):
+            start = text.index("0\nPOLYLINE\n8\nCUT\n")
+            first = text[start:text.index("0\nSEQEND\n", start) + len("0\nSEQEND\n")]
+            second_start = text.index("0\nPOLYLINE\n8\nCUT\n", start + len(first))
+            second_end = text.index("0\nSEQEND\n", second_start) + len("0\nSEQEND\n")
+            return text[:second_start] + first + text[second_end:]
+        self.assertIn("overlap", self.mismatches_after(file="pattern-marker.dxf", change_text=damage))
+
+    def test_marker_utilisation_overstated(self):
+        def damage(result):
+            result["pattern"]["marker"]["utilisation"] *= 1.01
+        self.assertIn("utilisation", self.mismatches_after(damage))
 
     def test_aama_sew_line_on_the_boundary_layer(self):
         def damage(text):

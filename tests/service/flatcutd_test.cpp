@@ -444,6 +444,35 @@ TEST(Flatcutd, TuningParametersReachTheJob) {
   EXPECT_EQ(json["params"]["injective_fallback"], false);
 }
 
+// The production files a job's parameters ask for: the marker with nest_width (its length and
+// utilisation in the result, its SVG and DXF), the PDF on the job's paper; no marker without one.
+TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {
+  const TemporaryFolder folder("marker");
+  ServerProcess server(folder, {"--workers", "2"});
+  const std::string plain = submit(server, patch_json());
+  const Reply nested = call(server, "POST", "/v1/jobs?nest_width=40&nest_gap=1&paper=plotter&seam_allowance=0.5", cow, "model/obj");
+  ASSERT_EQ(nested.status, 202) << nested.body;
+  const std::string id = nested.json()["id"];
+  for (const std::string& job : {plain, id}) EXPECT_EQ(wait_for(server, job)["state"], "succeeded") << job;
+  const nlohmann::json result = call(server, "GET", "/v1/jobs/" + id + "/result").json();
+  const nlohmann::json& marker = result["pattern"]["marker"];
+  EXPECT_TRUE(marker["nested"].get<bool>()) << marker.dump();
+  EXPECT_EQ(marker["width"], 40.0);
+  EXPECT_GT(marker["utilisation"].get<double>(), 0.1);
+  EXPECT_EQ(marker["pieces"].size(), result["pattern"]["pieces"].size());
+  const Reply svg = call(server, "GET", "/v1/jobs/" + id + "/result?format=marker-svg");
+  EXPECT_EQ(svg.status, 200);
+  EXPECT_NE(svg.body.find("<rect id=\"strip\""), std::string::npos);
+  EXPECT_NE(call(server, "GET", "/v1/jobs/" + id + "/result?format=marker-dxf").body.find("STRIP"), std::string::npos);
+  const Reply pdf = call(server, "GET", "/v1/jobs/" + id + "/result?format=pdf");
+  EXPECT_EQ(pdf.body.rfind("%PDF-", 0), 0u);
+  const Reply none = call(server, "GET", "/v1/jobs/" + plain + "/result?format=marker-svg");
+  EXPECT_EQ(none.status, 404);
+  EXPECT_EQ(none.json()["code"], "not-found");
+  EXPECT_NE(none.json()["detail"].get<std::string>().find("nest_width"), std::string::npos) << none.body;
+  EXPECT_FALSE(call(server, "GET", "/v1/jobs/" + plain + "/result").json()["pattern"].contains("marker"));
+}
+
 // The jobs below are the small patch, held running on purpose: their outcome does not depend on how
 // long a job takes.
 TEST(Flatcutd, IdempotentRetriesAndQueueLimits) {
