@@ -91,7 +91,7 @@ int run_flatten(std::span<char*> args) {
           {obj, [&](std::ostream& o) { write_pattern_obj(o, view); }},
           {dxf, [&](std::ostream& o) { write_pattern_dxf(o, drawing); }},
           {dxf_aama, [&](std::ostream& o) { write_pattern_dxf_aama(o, drawing); }},
-          {pdf, [&](std::ostream& o) { write_pattern_pdf(o, drawing, settings.print); }},
+          {pdf, [&](std::ostream& o) { write_pattern_pdf(o, drawing, document::print_options(settings)); }},
           {marker_svg, [&](std::ostream& o) { write_marker_svg(o, drawing, *marker); }},
           {marker_dxf, [&](std::ostream& o) { write_marker_dxf(o, drawing, *marker); }}}) {
       if (path.empty()) continue;

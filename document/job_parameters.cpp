@@ -204,10 +204,11 @@ const std::array<Parameter, 24> table{{
      .type = ParameterType::string,
      .scope = ParameterScope::flatten,
      .help = "The PDF's paper: a4, letter or a0 sheets, the pattern tiled over them after a cover page with "
-             "a test square and a map of the tiles; or plotter, the whole pattern on one page.",
+             "a test square and a map of the tiles; or plotter, the whole pattern on one page. Unset: the "
+             "service makes no PDF (it costs more than the job on small meshes), the CLI's --pdf prints on a4.",
      .choices = paper_choices,
-     .read = [](const JobSettings& s) -> json { return to_string(s.print.paper); },
-     .write = [](JobSettings& s, const json& v) { s.print.paper = *parse_paper(v.get<std::string>()); }},
+     .read = [](const JobSettings& s) -> json { return s.paper ? json(to_string(*s.paper)) : json(nullptr); },
+     .write = [](JobSettings& s, const json& v) { s.paper = *parse_paper(v.get<std::string>()); }},
     {.name = "print_scale",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,
@@ -215,8 +216,8 @@ const std::array<Parameter, 24> table{{
      .minimum = 0.0,
      .maximum = 100.0,
      .exclusive_minimum = true,
-     .read = [](const JobSettings& s) -> json { return s.print.scale; },
-     .write = [](JobSettings& s, const json& v) { s.print.scale = v.get<double>(); }},
+     .read = [](const JobSettings& s) -> json { return s.print_scale; },
+     .write = [](JobSettings& s, const json& v) { s.print_scale = v.get<double>(); }},
     {.name = "nest_width",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,
@@ -305,6 +306,8 @@ double in_units(const JobSettings& settings, double millimetres) {
 double seam_allowance(const JobSettings& settings) { return settings.seam_allowance.value_or(in_units(settings, 10.0)); }
 
 double notch_spacing(const JobSettings& settings) { return settings.notch_spacing.value_or(in_units(settings, 100.0)); }
+
+PrintOptions print_options(const JobSettings& settings) { return {settings.paper.value_or(Paper::a4), settings.print_scale}; }
 
 NestOptions nest_options(const JobSettings& settings) {
   NestOptions options;

@@ -25,7 +25,8 @@ struct JobSettings {
   std::string units = "mm";  // the unit of the mesh's coordinates, carried into the outputs
   std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
-  PrintOptions print;                    // the PDF's paper and scale
+  std::optional<Paper> paper;            // the PDF's; unset: the service makes no PDF
+  double print_scale = 1.0;
   double nest_width = 0.0;               // the marker's strip width in `units`; 0: no marker
   std::optional<double> nest_gap;        // in `units`; unset: nest_options() below
   std::string nest_rotations = "0,180";  // the turns the nesting may give a piece, in degrees
@@ -37,6 +38,8 @@ double seam_allowance(const JobSettings& settings);
 // The distance between a seam's notches, in the settings' units: as set, or else 100 mm in those
 // units, or 0 (notches at the seams' ends only) in units it cannot convert.
 double notch_spacing(const JobSettings& settings);
+// The PDF's paper (as set, or A4) and scale.
+PrintOptions print_options(const JobSettings& settings);
 // The marker's nesting: the strip width, the gap (as set, or else 5 mm in the units, or none in
 // units it cannot convert) and the turns.
 NestOptions nest_options(const JobSettings& settings);

@@ -26,7 +26,7 @@ function curvedPatch(n = 6) {
 
 test("a mesh file goes through and its results read back", { skip }, async () => {
   const client = new FlatcutClient(url);
-  const job = await client.submitFile(cow, "obj", { strategy: "auto", units: "mm" });
+  const job = await client.submitFile(cow, "obj", { strategy: "auto", units: "mm", paper: "a4" });
   assert.equal(job.state, "queued");
   const seen = [];
   const final = await client.wait(job.id, { signal: AbortSignal.timeout(120_000), onProgress: (s) => seen.push(s.state) });

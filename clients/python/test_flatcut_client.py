@@ -57,7 +57,7 @@ class ClientTest(unittest.TestCase):
 
     def test_a_mesh_file_goes_through_and_every_format_reads_back(self):
         stages = []
-        job = self.client.submit_file(COW, strategy="auto", units="mm")
+        job = self.client.submit_file(COW, strategy="auto", units="mm", paper="a4")
         self.assertEqual(job["state"], "queued")
         final = self.client.wait(job["id"], timeout=120, on_progress=lambda s: stages.append(s["state"]))
         self.assertEqual(final["state"], "succeeded")

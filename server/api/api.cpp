@@ -84,6 +84,9 @@ ApiError missing_format(const std::string& job, const std::string& kind) {
   if (kind.rfind("marker-", 0) == 0) {
     return ApiError(ErrorCode::not_found, "job " + job + " has no marker: give it nest_width, the fabric's width, to nest its pieces");
   }
+  if (kind == "pdf") {
+    return ApiError(ErrorCode::not_found, "job " + job + " has no pdf: give it paper (a4, letter, a0 or plotter) to print it");
+  }
   return ApiError(ErrorCode::not_found, "job " + job + " has no " + kind + " result: it finished before flatcut wrote that format");
 }
 

@@ -36,12 +36,12 @@ jobs::ResultFiles render_result_files(const FlattenJobResult& result, const docu
   write_pattern_obj(obj, pattern);
   write_pattern_dxf(dxf, drawing);
   write_pattern_dxf_aama(dxf_aama, drawing);
-  write_pattern_pdf(pdf, drawing, settings.print);
+  if (settings.paper) write_pattern_pdf(pdf, drawing, document::print_options(settings));
   files["svg"] = svg.str();
   files["obj"] = obj.str();
   files["dxf"] = dxf.str();
   files["dxf-aama"] = dxf_aama.str();
-  files["pdf"] = pdf.str();
+  if (settings.paper) files["pdf"] = pdf.str();
   return files;
 }
 

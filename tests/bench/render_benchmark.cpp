@@ -9,6 +9,7 @@
 
 #include "core/io/mesh_reader.h"
 #include "core/export/pattern_files.h"
+#include "core/export/pattern_print.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "document/result_json.h"
 #include "server/proto/result_proto.h"
@@ -35,7 +36,7 @@ PolygonSoup curved_patch(int n) {
   return soup;
 }
 
-enum Format { json, protobuf, svg, obj, dxf };
+enum Format { json, protobuf, svg, obj, dxf, dxf_aama, pdf, drawing };
 
 void BM_Render(benchmark::State& state) {
   const PolygonSoup soup = state.range(1) == 0 ? curved_patch(6) : read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "cow.obj");
@@ -52,6 +53,9 @@ void BM_Render(benchmark::State& state) {
       case svg: { std::ostringstream out; write_pattern_svg(out, PatternDrawing(pattern), true); file = out.str(); break; }
       case obj: { std::ostringstream out; write_pattern_obj(out, pattern); file = out.str(); break; }
       case dxf: { std::ostringstream out; write_pattern_dxf(out, PatternDrawing(pattern)); file = out.str(); break; }
+      case dxf_aama: { std::ostringstream out; write_pattern_dxf_aama(out, PatternDrawing(pattern)); file = out.str(); break; }
+      case pdf: { std::ostringstream out; write_pattern_pdf(out, PatternDrawing(pattern), {}); file = out.str(); break; }
+      case drawing: { const PatternDrawing drawn(pattern); file.assign(drawn.labels.size(), 'x'); break; }
     }
     bytes = file.size();
     benchmark::DoNotOptimize(file.data());
@@ -62,7 +66,8 @@ void BM_Render(benchmark::State& state) {
 
 }  // namespace
 
-// Arguments: format (0 JSON, 1 protobuf, 2 SVG with strain colours, 3 OBJ, 4 DXF), mesh (0 the patch, 1 the cow).
-BENCHMARK(BM_Render)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
+// Arguments: format (0 JSON, 1 protobuf, 2 SVG with strain colours, 3 OBJ, 4 DXF, 5 AAMA DXF, 6 PDF, 7 the
+// drawing alone, which the SVG, DXFs and PDF each include here), mesh (0 the patch, 1 the cow).
+BENCHMARK(BM_Render)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

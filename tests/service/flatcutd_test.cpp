@@ -208,9 +208,10 @@ TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
   EXPECT_EQ(aama.headers.at("content-type"), "image/vnd.dxf");
   EXPECT_NE(aama.body.find("BLOCK\n2\nP1\n"), std::string::npos);  // a block per piece
   EXPECT_NE(aama.body.find("Style Name: " + id), std::string::npos);
+  // No paper, no PDF: it would cost more than a small job does.
   const Reply pdf = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "application/pdf"}});
-  EXPECT_EQ(pdf.headers.at("content-type"), "application/pdf");
-  EXPECT_EQ(pdf.body.rfind("%PDF-", 0), 0u);
+  EXPECT_EQ(pdf.status, 404);
+  EXPECT_NE(pdf.body.find("paper"), std::string::npos) << pdf.body;
 
   // The synchronous form answers the result itself.
   const Reply now = call(server, "POST", "/v1/flatten", patch_json(), "application/json", {{"Accept", "image/svg+xml"}});
@@ -464,7 +465,8 @@ TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {
   EXPECT_EQ(svg.status, 200);
   EXPECT_NE(svg.body.find("<rect id=\"strip\""), std::string::npos);
   EXPECT_NE(call(server, "GET", "/v1/jobs/" + id + "/result?format=marker-dxf").body.find("STRIP"), std::string::npos);
-  const Reply pdf = call(server, "GET", "/v1/jobs/" + id + "/result?format=pdf");
+  const Reply pdf = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "application/pdf"}});
+  EXPECT_EQ(pdf.headers.at("content-type"), "application/pdf");
   EXPECT_EQ(pdf.body.rfind("%PDF-", 0), 0u);
   const Reply none = call(server, "GET", "/v1/jobs/" + plain + "/result?format=marker-svg");
   EXPECT_EQ(none.status, 404);
