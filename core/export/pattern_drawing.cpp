@@ -79,6 +79,73 @@ std::array<Vec2, 2> grain_line(const Vec2& at, const std::vector<std::array<Vec2
   return {Vec2{left + trim, at[1]}, Vec2{right - trim, at[1]}};
 }
 
+// A piece's outline in its own frame: centred on its area's centroid, its principal axes along x and
+// y (the major one along x), and the piece's area and outline length.
+struct PieceShape {
+  std::vector<Vec2> outline;
+  double area = 0.0, length = 0.0;
+};
+
+PieceShape shape_of(const std::vector<Vec2>& loop) {
+  PieceShape shape;
+  double cx = 0.0, cy = 0.0, twice = 0.0;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const Vec2 &a = loop[i], &b = loop[(i + 1) % loop.size()];
+    const double cross = a[0] * b[1] - b[0] * a[1];
+    twice += cross;
+    cx += (a[0] + b[0]) * cross, cy += (a[1] + b[1]) * cross;
+    shape.length += std::hypot(b[0] - a[0], b[1] - a[1]);
+  }
+  if (twice == 0.0) return shape;
+  cx /= 3 * twice, cy /= 3 * twice;
+  shape.area = std::abs(twice) / 2;
+  // The second moments of the outline's corners (enough to orient it; sampled evenly by the mesh).
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  for (const Vec2& q : loop) xx += (q[0] - cx) * (q[0] - cx), xy += (q[0] - cx) * (q[1] - cy), yy += (q[1] - cy) * (q[1] - cy);
+  const double angle = 0.5 * std::atan2(2 * xy, xx - yy), c = std::cos(angle), s = std::sin(angle);
+  for (const Vec2& q : loop) shape.outline.push_back({c * (q[0] - cx) + s * (q[1] - cy), -s * (q[0] - cx) + c * (q[1] - cy)});
+  return shape;
+}
+
+// The farthest any corner of `a` lies from `b`'s outline, each corner of `a` first taken through
+// (x, y) -> (sx x, sy y).
+double farthest_corner(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double sx, double sy) {
+  double farthest = 0.0;
+  for (const Vec2& q : a) {
+    const Vec2 p{sx * q[0], sy * q[1]};
+    double nearest = DBL_MAX;
+    for (std::size_t i = 0; i < b.size(); ++i) nearest = std::min(nearest, distance_to_segment(p, b[i], b[(i + 1) % b.size()]));
+    farthest = std::max(farthest, nearest);
+  }
+  return farthest;
+}
+
+// Pieces that are mirror images of each other, each paired with the first such one.
+std::vector<std::optional<std::size_t>> mirrored_pieces(const PatternDrawing& drawing) {
+  const std::size_t piece_count = drawing.view.opened.pieces.size();
+  std::vector<PieceShape> shapes(piece_count);
+  for (std::size_t l = 0; l < drawing.loops.size(); ++l) {
+    PieceShape shape = shape_of(drawing.sew_loop(l));
+    if (shape.area > shapes[drawing.loop_piece[l]].area) shapes[drawing.loop_piece[l]] = std::move(shape);
+  }
+  std::vector<std::optional<std::size_t>> mirror(piece_count);
+  const auto close = [](double a, double b) { return std::abs(a - b) <= 0.005 * std::max(a, b); };
+  for (std::size_t a = 0; a < piece_count; ++a) {
+    for (std::size_t b = a + 1; b < piece_count && !mirror[a]; ++b) {
+      if (mirror[b] || !(shapes[a].area > 0.0) || !close(shapes[a].area, shapes[b].area) || !close(shapes[a].length, shapes[b].length)) continue;
+      // Mirrored: one of the two frames that flip one axis lays b over a; neither of those that flip
+      // none or both may (a piece that is its own mirror image pairs as congruent, not as mirrored).
+      const double size = 0.01 * std::sqrt(shapes[a].area);
+      const auto fits = [&](double sx, double sy) {
+        return farthest_corner(shapes[a].outline, shapes[b].outline, sx, sy) <= size &&
+               farthest_corner(shapes[b].outline, shapes[a].outline, sx, sy) <= size;
+      };
+      if ((fits(1, -1) || fits(-1, 1)) && !fits(1, 1) && !fits(-1, -1)) mirror[a] = b, mirror[b] = a;
+    }
+  }
+  return mirror;
+}
+
 }  // namespace
 
 std::vector<Vec2> PatternDrawing::sew_loop(std::size_t loop) const {
@@ -122,6 +189,10 @@ PatternDrawing::PatternDrawing(const PatternView& pattern) : view(pattern) {
   }
   const auto rims = rims_of(*this);
   labels = piece_labels(*this, rims);
+  mirror_of = mirrored_pieces(*this);
+  for (std::size_t piece = 0; piece < piece_count; ++piece) {
+    if (mirror_of[piece]) labels[piece].lines[1] = "cut 1, pair with " + piece_name(*mirror_of[piece]) + " mirrored";
+  }
   for (std::size_t piece = 0; piece < piece_count; ++piece) grain_lines.push_back(grain_line(labels[piece].at, rims[piece]));
   low = {DBL_MAX, DBL_MAX}, high = {-DBL_MAX, -DBL_MAX};
   auto take = [&](const Vec2& q) {

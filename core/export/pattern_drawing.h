@@ -4,6 +4,7 @@
 // and units.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,7 +45,7 @@ struct Notch {
 };
 
 // A piece's label: its lines centred on `at`, each `height` tall: the piece's name P1, P2, ...,
-// "cut 1", the job (when named) and the units.
+// "cut 1" (or "cut 1, pair with P7 mirrored": mirror_of below), the job (when named) and the units.
 struct PieceLabel {
   Vec2 at;
   double height;
@@ -63,6 +64,10 @@ struct PatternDrawing {
   std::vector<std::vector<std::vector<Vec2>>> cut_lines;
   std::vector<Notch> notches;
   std::vector<PieceLabel> labels;  // per piece
+  // Per piece, the piece that is its mirror image (a left and a right sleeve), if one is: same area
+  // and outline length to half a per cent, and the outlines within 1 % of the piece's size of each
+  // other once one is mirrored and both are laid on their principal axes. Its label says so.
+  std::vector<std::optional<std::size_t>> mirror_of;
   // Per piece its grain line: the pattern's x axis, the longest run of the horizontal through the
   // label that stays inside the piece, shortened by a tenth at each end.
   std::vector<std::array<Vec2, 2>> grain_lines;

@@ -10,8 +10,8 @@
 //    lays the piece out, and the style system text. Coordinates in mm (units mm, cm, m) or inches (in).
 // With a seam allowance the SVG and plain DXF draw the seams' notches as marks from the sew line out
 // into the allowance, half its width long (SVG group "notches", DXF layer NOTCH). Both label each
-// piece inside it, where it is widest: its name P1, P2, ..., "cut 1", the job and the units (SVG group
-// "labels", DXF layer ANNOTATION).
+// piece inside it, where it is widest: its name P1, P2, ..., "cut 1" (or "cut 1, pair with P7
+// mirrored"), the job and the units (SVG group "labels", DXF layer ANNOTATION).
 #pragma once
 
 #include <ostream>

@@ -382,7 +382,8 @@ def check_labels(name, labels, areas, result):
         check(lines[0] == f"P{p + 1}", f"{name}: piece {p} is labelled {lines[0]!r}")
         check(p < len(areas) and areas[p].contains(Point(anchor)), f"{name}: the label of piece {p} lies outside it")
         if len(lines) > 1:
-            check(lines[1] == "cut 1" and lines[-1] == result["pattern"]["units"], f"{name}: piece {p}'s label reads {lines}")
+            check((lines[1] == "cut 1" or re.fullmatch(r"cut 1, pair with P[0-9]+ mirrored", lines[1]))
+                  and lines[-1] == result["pattern"]["units"], f"{name}: piece {p}'s label reads {lines}")
 
 
 def check_files(folder, result, positions, uv, faces, piece, outline, source):

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -140,6 +142,43 @@ TEST_F(PatternFiles, CutLinesSurroundEachPieceWithASeamAllowance) {
   std::ostringstream plain;
   write_pattern_svg(plain, PatternDrawing(*view));
   EXPECT_EQ(plain.str().find("cut-lines"), std::string::npos);
+}
+
+// A flat quadrilateral with no symmetry of its own, and beside it its mirror image (a left and a right
+// panel, both front up) or a turned copy of it: the mirror image pairs with it, the turned copy does
+// not (a mirrored copy turned face down would flatten to the same piece, and does not either).
+TEST(PatternPieces, AMirroredPairIsLabelledAsOne) {
+  // The mirror image keeps its front up (+z) as a right panel does: its faces wound the other way.
+  const auto panel = [](double flip, double turn, double shift, bool front_up = true) {
+    testing::Soup soup = testing::grid_surface(8, [=](int i, int j) {
+      const double u = i / 8.0, v = j / 8.0;
+      // Bilinear over the corners (0, 0), (3, 0), (2.5, 1.5), (0, 2).
+      const double x = 3 * u * (1 - v) + 2.5 * u * v, y = 1.5 * u * v + 2 * (1 - u) * v;
+      return Vec3{shift + flip * (std::cos(turn) * x - std::sin(turn) * y), std::sin(turn) * x + std::cos(turn) * y, 0.0};
+    }, true);
+    if (flip < 0 && front_up) {
+      for (auto& face : soup.faces) std::reverse(face.begin(), face.end());
+    }
+    return soup;
+  };
+  const auto labels_of = [](testing::Soup soup) {
+    const FlattenJobResult result = run_flatten_job(soup.polygon_soup());
+    const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
+                           result.metrics, "mm"};
+    const PatternDrawing drawing(view);
+    std::vector<std::string> lines;
+    for (const PieceLabel& label : drawing.labels) lines.push_back(label.lines[1]);
+    return lines;
+  };
+  testing::Soup mirrored = panel(1.0, 0.0, 0.0);
+  mirrored.append(panel(-1.0, 0.3, 10.0));
+  EXPECT_EQ(labels_of(mirrored), (std::vector<std::string>{"cut 1, pair with P2 mirrored", "cut 1, pair with P1 mirrored"}));
+  testing::Soup turned = panel(1.0, 0.0, 0.0);
+  turned.append(panel(1.0, 0.3, 10.0));
+  EXPECT_EQ(labels_of(turned), (std::vector<std::string>{"cut 1", "cut 1"}));
+  testing::Soup face_down = panel(1.0, 0.0, 0.0);
+  face_down.append(panel(-1.0, 0.3, 10.0, false));
+  EXPECT_EQ(labels_of(face_down), (std::vector<std::string>{"cut 1", "cut 1"}));
 }
 
 TEST_F(PatternFiles, ObjReloadsThroughTheIntakeWithTheSameFaces) {
