@@ -54,14 +54,35 @@ add_test(NAME check_pattern_cow_with_flips COMMAND ${check_pattern} ${data}/cow.
 add_test(NAME check_pattern_hemisphere COMMAND ${check_pattern} ${data}/hemisphere.off)
 add_test(NAME check_pattern_cube COMMAND ${check_pattern} ${data}/cube.obj)
 add_test(NAME check_pattern_tshirt COMMAND ${check_pattern} ${data}/tshirt.obj --nest-width 300)
+# A constructed rectangle, 500 x 300 mm in 10 x 6 squares, each split in two: flat, so its pattern is
+# itself, one piece, and its cut line a 520 x 320 mm rectangle; nested across a 1,500 mm fabric.
+set(rectangle_obj "# a 500 x 300 mm rectangle, written by tests/CMakeLists.txt\n")
+foreach(j RANGE 6)
+  foreach(i RANGE 10)
+    math(EXPR x "${i} * 50")
+    math(EXPR y "${j} * 50")
+    string(APPEND rectangle_obj "v ${x} ${y} 0\n")
+  endforeach()
+endforeach()
+foreach(j RANGE 5)
+  foreach(i RANGE 9)
+    math(EXPR a "${j} * 11 + ${i} + 1")
+    math(EXPR b "${a} + 1")
+    math(EXPR c "${a} + 12")
+    math(EXPR d "${a} + 11")
+    string(APPEND rectangle_obj "f ${a} ${b} ${c}\nf ${a} ${c} ${d}\n")
+  endforeach()
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/rectangle.obj "${rectangle_obj}")
+add_test(NAME check_pattern_rectangle COMMAND ${check_pattern} ${CMAKE_CURRENT_BINARY_DIR}/rectangle.obj --nest-width 1500)
 add_test(NAME check_pattern_fertility COMMAND ${check_pattern} ${data}/fertility.off)
 add_test(NAME check_pattern_camelhead COMMAND ${check_pattern} ${data}/camelhead.off --units in)
-add_test(NAME check_pattern_longsleeve COMMAND ${check_pattern} ${data}/longsleeve.obj --strategy flips --no-injective-fallback)
+add_test(NAME check_pattern_longsleeve COMMAND ${check_pattern} ${data}/longsleeve.obj --strategy flips --no-injective-fallback --nest-width 300)
 # The checker itself: it must name each figure or file damaged by a little.
 add_test(NAME check_pattern_catches_damage
          COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check/check_pattern_test.py $<TARGET_FILE:flatcut> ${data}/cow.obj)
 set_tests_properties(check_pattern_cow check_pattern_cow_curvature_cm check_pattern_cow_with_flips check_pattern_hemisphere check_pattern_cube
-                     check_pattern_tshirt check_pattern_fertility check_pattern_camelhead check_pattern_longsleeve
+                     check_pattern_tshirt check_pattern_rectangle check_pattern_fertility check_pattern_camelhead check_pattern_longsleeve
                      check_pattern_catches_damage PROPERTIES LABELS cli TIMEOUT ${FLATCUT_TEST_TIMEOUT})
 
 # docs/benchmarks.md's quality tables, of the default strategy and of `auto`, against what this build
