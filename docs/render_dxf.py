@@ -1,19 +1,23 @@
 #!/usr/bin/env python3
 """Draws a DXF as ezdxf reads it back, as an SVG picture: every LINE and POLYLINE of the modelspace and
-of the blocks its INSERTs place, coloured by layer, and its TEXT. Made docs/tshirt-aama.svg from the
-AAMA / ASTM D6673 DXF, so that the picture shows what a CAD reader finds in the file:
+of the blocks its INSERTs place, coloured by layer, and its TEXT. Made docs/tshirt-aama.svg and
+docs/tshirt-dxf.svg from the two DXFs, so that the pictures show what a CAD reader finds in them:
 
-    build/bin/flatcut flatten tests/data/tshirt.obj -o tshirt.json --dxf-aama tshirt-aama.dxf
+    build/bin/flatcut flatten tests/data/tshirt.obj -o tshirt.json --dxf tshirt.dxf --dxf-aama tshirt-aama.dxf
     python3 docs/render_dxf.py tshirt-aama.dxf docs/tshirt-aama.svg
+    python3 docs/render_dxf.py tshirt.dxf docs/tshirt-dxf.svg
 """
 import sys
 from xml.sax.saxutils import escape
 
 import ezdxf
 
-# The AAMA layers' colours here: boundary black, notches red, grain blue, sew line dashed grey,
-# annotation green; any other layer grey.
-COLOURS = {"1": "black", "4": "red", "7": "blue", "11": "black", "14": "grey", "15": "green"}
+# The layers' colours here. AAMA: boundary black, notches red, grain blue, sew line dashed grey,
+# annotation green. The plain DXF: cut lines black, sew lines dashed grey, seams red, notches black,
+# labels green. Any other layer grey.
+COLOURS = {"1": "black", "4": "red", "7": "blue", "11": "black", "14": "grey", "15": "green",
+           "CUT": "black", "OUTLINE": "grey", "SEAM": "red", "NOTCH": "black", "ANNOTATION": "green"}
+DASHED = {"14", "OUTLINE"}
 
 
 def entities(doc):
@@ -50,7 +54,7 @@ def main(source, target):
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {width:.4f} {height:.4f}" width="800">',
            f'<rect width="{width:.4f}" height="{height:.4f}" fill="white"/>']
     for points, layer in paths:
-        dash = f' stroke-dasharray="{4 * stroke:.4f} {2 * stroke:.4f}"' if layer == "14" else ""
+        dash = f' stroke-dasharray="{4 * stroke:.4f} {2 * stroke:.4f}"' if layer in DASHED else ""
         d = " ".join(("M" if i == 0 else "L") + f"{x(p)} {y(p)}" for i, p in enumerate(points))
         out.append(f'<path d="{d}" fill="none" stroke="{COLOURS.get(layer, "grey")}" stroke-width="{stroke:.4f}"{dash}/>')
     for at, size, text, layer in texts:
