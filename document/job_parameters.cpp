@@ -294,11 +294,8 @@ namespace {
 
 // `millimetres` in the settings' units, or 0 in units other than mm, cm, m and in.
 double in_units(const JobSettings& settings, double millimetres) {
-  constexpr std::pair<std::string_view, double> unit_lengths[] = {{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}, {"in", 25.4}};
-  for (const auto& [unit, length] : unit_lengths) {
-    if (settings.units == unit) return millimetres / length;
-  }
-  return 0.0;
+  const std::optional<double> length = millimetres_per_unit(settings.units);
+  return length ? millimetres / *length : 0.0;
 }
 
 }  // namespace

@@ -146,8 +146,8 @@ void corner_points(DL_Dxf& dxf, DL_WriterA& writer, std::span<const Vec2> loop, 
 void write_pattern_dxf_aama(std::ostream& out, const PatternDrawing& drawing) {
   const PatternView& pattern = drawing.view;
   // The standard's units: millimetres (METRIC) or inches (ENGLISH); any other unit is written as it is.
-  const double scale = pattern.units == "cm" ? 10.0 : pattern.units == "m" ? 1000.0 : 1.0;
-  const bool metric = pattern.units == "mm" || pattern.units == "cm" || pattern.units == "m";
+  const bool metric = millimetres_per_unit(pattern.units) && pattern.units != "in";
+  const double scale = metric ? *millimetres_per_unit(pattern.units) : 1.0;
   const std::string units = metric ? "METRIC" : pattern.units == "in" ? "ENGLISH" : pattern.units;
   const double allowance = pattern.seam_allowance;
   // Without an allowance the boundary is the sew line, and a notch is a slit 3 mm (1/8 in) into it.

@@ -206,6 +206,14 @@ PatternDrawing::PatternDrawing(const PatternView& pattern) : view(pattern) {
   if (low[0] > high[0]) low = high = {0.0, 0.0};
 }
 
+std::optional<double> millimetres_per_unit(std::string_view units) {
+  constexpr std::pair<std::string_view, double> unit_lengths[] = {{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}, {"in", 25.4}};
+  for (const auto& [unit, length] : unit_lengths) {
+    if (units == unit) return length;
+  }
+  return std::nullopt;
+}
+
 std::vector<std::array<Vec2, 2>> notch_marks(const PatternDrawing& drawing) {
   std::vector<std::array<Vec2, 2>> marks;
   if (!(drawing.view.seam_allowance > 0.0)) return marks;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/cut/cut_graph.h"
@@ -76,6 +77,10 @@ struct PatternDrawing {
   std::string piece_name(std::size_t piece) const { return "P" + std::to_string(piece + 1); }
   std::vector<Vec2> sew_loop(std::size_t loop) const;  // loops[loop]'s corners
 };
+
+// Millimetres in one of the length units the outputs know: mm 1, cm 10, m 1000, in 25.4; none for
+// any other unit (which the files write as it is).
+std::optional<double> millimetres_per_unit(std::string_view units);
 
 // The notch marks as the SVG and the plain DXF draw them: from each notch on the sew line out half a
 // seam allowance into it; none without an allowance.

@@ -31,13 +31,6 @@ std::optional<Paper> parse_paper(std::string_view name) {
 
 namespace {
 
-double millimetres_per(std::string_view units) {
-  if (units == "cm") return 10.0;
-  if (units == "m") return 1000.0;
-  if (units == "in") return 25.4;
-  return 1.0;  // mm, and units a printer cannot know
-}
-
 // Below the pattern on a plotter's page: the title lines and the test square.
 constexpr double plotter_footer = 140.0;
 
@@ -45,7 +38,7 @@ constexpr double plotter_footer = 140.0;
 
 PrintLayout print_layout(const PatternDrawing& drawing, const PrintOptions& options) {
   PrintLayout layout;
-  layout.millimetres_per_unit = millimetres_per(drawing.view.units);
+  layout.millimetres_per_unit = millimetres_per_unit(drawing.view.units).value_or(1.0);  // unknown units as mm
   layout.test_square = drawing.view.units == "in" || options.paper == Paper::letter ? 101.6 : 100.0;
   const double to_paper = layout.millimetres_per_unit * options.scale;
   layout.pattern_width = (drawing.high[0] - drawing.low[0]) * to_paper;
@@ -229,7 +222,7 @@ std::string title_of(const PatternDrawing& drawing) {
 
 std::string scale_line(const PatternDrawing& drawing, const PrintOptions& options) {
   const std::string& units = drawing.view.units;
-  const bool known = units == "mm" || units == "cm" || units == "m" || units == "in";
+  const bool known = millimetres_per_unit(units).has_value();
   return "scale " + pattern_number(options.scale) + " of true size, units " + units +
          (known ? std::string() : " (printed as mm)") + "; seam allowance " + pattern_number(drawing.view.seam_allowance) + " " + units;
 }
