@@ -1,5 +1,6 @@
 #include "server/api/result_files.h"
 
+#include <optional>
 #include <sstream>
 
 #include "core/export/pattern_files.h"
@@ -16,20 +17,17 @@ jobs::ResultFiles render_result_files(const FlattenJobResult& result, const docu
                             result.metrics, settings.units, document::seam_allowance(settings),
                             document::notch_spacing(settings), job};
   const PatternDrawing drawing(pattern);
-  if (settings.nest_width > 0.0) {
-    const Marker marker = nest_pattern(drawing, document::nest_options(settings));
+  const std::optional<Marker> marker =
+      settings.nest_width > 0.0 ? std::optional(nest_pattern(drawing, document::nest_options(settings))) : std::nullopt;
+  const nlohmann::json document = marker ? flatten_result_json(result, settings, *marker) : flatten_result_json(result, settings);
+  files["json"] = document.dump();
+  files["pb"] = proto::encode_result(document);
+  if (marker) {
     std::ostringstream marker_svg, marker_dxf;
-    write_marker_svg(marker_svg, drawing, marker);
-    write_marker_dxf(marker_dxf, drawing, marker);
+    write_marker_svg(marker_svg, drawing, *marker);
+    write_marker_dxf(marker_dxf, drawing, *marker);
     files["marker-svg"] = marker_svg.str();
     files["marker-dxf"] = marker_dxf.str();
-    const nlohmann::json document = flatten_result_json(result, settings, marker);
-    files["json"] = document.dump();
-    files["pb"] = proto::encode_result(document);
-  } else {
-    const nlohmann::json document = flatten_result_json(result, settings);
-    files["json"] = document.dump();
-    files["pb"] = proto::encode_result(document);
   }
   std::ostringstream svg, obj, dxf, dxf_aama, pdf;
   write_pattern_svg(svg, drawing, true);
