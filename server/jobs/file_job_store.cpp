@@ -474,6 +474,14 @@ void FileJobStore::finish(const JobRecord& record, const ResultFiles& files, boo
   if (durable) make_durable(sequence);
 }
 
+void FileJobStore::keep_result(const std::string& id, const std::string& kind, const std::string& bytes) {
+  const std::lock_guard lock(mutex_);
+  if (!jobs_held_.count(id)) return;  // removed while the file was made: indexing it would bring the job back
+  write_entries({{"result:" + kind, id, bytes}});
+  ++appended_;
+  reclaim();
+}
+
 void FileJobStore::sync() {
   std::uint64_t last = 0;
   {

@@ -42,6 +42,7 @@ class FileJobStore : public JobStore {
   void create(const JobRecord& record, const JobInput& input) override;
   void update(const JobRecord& record, bool durable = true) override;
   void finish(const JobRecord& record, const ResultFiles& files, bool durable = true) override;
+  void keep_result(const std::string& id, const std::string& kind, const std::string& bytes) override;
   void sync() override;
   std::optional<std::string> result(const std::string& id, const std::string& kind) const override;
   JobInput input(const std::string& id) const override;

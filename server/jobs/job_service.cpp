@@ -204,6 +204,12 @@ std::optional<std::string> JobService::result(const std::string& id, const std::
   return store_.result(id, kind);
 }
 
+void JobService::keep_result(const std::string& id, const std::string& kind, const std::string& bytes) {
+  store_.keep_result(id, kind, bytes);
+}
+
+JobInput JobService::input(const std::string& id) const { return store_.input(id); }
+
 void JobService::work() {
   // Workers are batch work; the threads answering HTTP requests are not. A lower priority lets a status
   // request preempt a running job instead of waiting out its time slice.

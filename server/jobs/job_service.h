@@ -84,6 +84,11 @@ class JobService {
   // Queued: cancelled at once. Running: asked to stop at its next stage. Final: returned as it is.
   std::optional<JobRecord> cancel(const std::string& id);
   std::optional<std::string> result(const std::string& id, const std::string& kind) const;
+  // A file made from a finished job after it finished, kept with its results (JobStore::keep_result).
+  // Throws StoreUnwritable when the store cannot write.
+  void keep_result(const std::string& id, const std::string& kind, const std::string& bytes);
+  // The job's input as it was submitted; throws std::runtime_error when the store lost it.
+  JobInput input(const std::string& id) const;
 
   // Stops taking jobs from the queue and refuses new ones, then waits up to `grace` for the running
   // ones. What is still queued stays queued in the store for the next start.

@@ -15,7 +15,8 @@
 
 namespace flatcut::jobs {
 
-// A finished job's outputs by kind: "json", "pb", "svg", "obj", "dxf".
+// A finished job's outputs by kind: "json" and "pb" when it finishes, the pattern files ("svg", "obj",
+// "dxf", ...) when first asked for.
 using ResultFiles = std::map<std::string, std::string>;
 
 // What the store found damaged when it opened, and skipped: one stretch of a segment (or its like).
@@ -50,6 +51,10 @@ class JobStore {
   virtual void finish(const JobRecord& record, const ResultFiles& files, bool durable = true) = 0;
   // Makes every change written so far durable, the ones written with durable = false included.
   virtual void sync() = 0;
+  // An output made after the job finished (a pattern file rendered when first asked for), kept beside
+  // the others. Not durable (a crash may lose it, and it is rendered again); a job no longer kept (it
+  // expired meanwhile) keeps nothing.
+  virtual void keep_result(const std::string& id, const std::string& kind, const std::string& bytes) = 0;
   virtual std::optional<std::string> result(const std::string& id, const std::string& kind) const = 0;
   virtual JobInput input(const std::string& id) const = 0;
   // Every job kept; drops what a crash left half-written. A job that lost its final record to damage

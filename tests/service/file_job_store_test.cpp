@@ -91,6 +91,52 @@ TEST(FileJobStore, KeepsRecordsInputsAndResultsAcrossARestart) {
   EXPECT_EQ(input.query, input_of("b").query);
 }
 
+// A file made after the job finished (a pattern file rendered when first asked for) comes back after
+// a restart; it is not one the job needs, so losing it runs nothing again; and a job removed while
+// its file was made keeps nothing and stays removed.
+TEST(FileJobStore, KeepsAFileMadeAfterTheJobFinished) {
+  const TemporaryFolder data("store-kept");
+  {
+    FileJobStore store(data);
+    for (const char* id : {"a", "b"}) {
+      store.create(queued(id), input_of(id));
+      store.finish(succeeded(queued(id)), {{"json", "{}"}});
+    }
+    store.keep_result("a", "svg", "<svg/>\n");
+    EXPECT_EQ(store.result("a", "svg"), "<svg/>\n");
+    store.remove("b");
+    store.keep_result("b", "svg", "<svg/>\n");
+    EXPECT_EQ(store.result("b", "svg"), std::nullopt);
+    store.sync();
+  }
+  const std::filesystem::path segment = only_segment(data);
+  {
+    FileJobStore store(data);
+    const auto records = by_id(store.load_all());
+    ASSERT_EQ(records.size(), 1u);
+    EXPECT_EQ(store.result("a", "svg"), "<svg/>\n");
+    EXPECT_EQ(records.at("a").attempts, 1);
+  }
+  {
+    // The kept SVG damaged: skipped, and the job stays as it was.
+    std::string bytes;
+    {
+      std::ifstream in(segment, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::size_t kept = bytes.find("result:svg a ");
+    ASSERT_NE(kept, std::string::npos);
+    bytes[bytes.find('\n', kept) + 2] ^= 0x01;
+    std::ofstream(segment, std::ios::binary | std::ios::trunc) << bytes;
+  }
+  FileJobStore store(data);
+  EXPECT_EQ(store.damage().size(), 1u);
+  const auto records = by_id(store.load_all());
+  EXPECT_EQ(records.at("a").state, JobState::succeeded);
+  EXPECT_EQ(store.result("a", "svg"), std::nullopt);
+  EXPECT_EQ(store.result("a", "json"), "{}");
+}
+
 TEST(FileJobStore, AnEntryCutShortByACrashIsDroppedAndWhatCameBeforeIsKept) {
   const TemporaryFolder data("store-torn");
   {
