@@ -2,7 +2,7 @@
 // allowance, which is where a cutting room cuts. Corners are mitred; a point whose mitre would reach
 // more than `miter_limit` allowances out is squared off instead, one allowance from the point across
 // its bisector, as pattern makers square the points of an allowance. Holes in a piece shrink by the
-// allowance. The offsetting is Clipper's (Angus Johnson's Clipper 6, Debian's libpolyclipping).
+// allowance. Edges may have widths of their own. The offsetting is Clipper's (Angus Johnson's Clipper 6, Debian's libpolyclipping).
 #pragma once
 
 #include <span>
@@ -22,5 +22,13 @@ struct SeamAllowance {
 // ones counter-clockwise and holes clockwise (y up). An outline that crosses itself is cut around the
 // area it covers.
 std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, const SeamAllowance& allowance);
+
+// The same with a width per edge: widths[l][i] for the edge from loop l's corner i to the next (a
+// hem wider than the seams, one seam with an allowance of its own). Each edge is offset by its own
+// width; where two meet at an outward corner, the cut line runs on to where their offset lines cross
+// if that is within miter_limit of the larger width of the corner, and is bevelled across otherwise
+// (a step where the width changes along a straight run). Equal widths give the cut line above.
+std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, std::span<const std::vector<double>> widths,
+                                        double miter_limit = SeamAllowance{}.miter_limit);
 
 }  // namespace flatcut

@@ -1,5 +1,5 @@
-// The cut line: a piece's sew loops offset outward by the seam allowance (Clipper), on shapes whose
-// offset is known exactly.
+// The cut line: a piece's sew loops offset outward by the seam allowance (Clipper), or each edge by a
+// width of its own, on shapes whose offset is known exactly.
 #include "core/export/seam_allowance.h"
 
 #include <gtest/gtest.h>
@@ -89,6 +89,43 @@ TEST(SeamAllowance, AnOutlineOverItselfIsCutAroundWhatItCovers) {
   const std::vector<Loop> cut = cut_line(sew, {.width = 0.1});
   ASSERT_EQ(cut.size(), 1u);
   EXPECT_NEAR(signed_area(cut[0]), 1.7 * 1.2, 1e-7);
+}
+
+// Each edge offset by its own width (a hem wider than the seams): a square whose right side has three
+// times the others' width is cut as the rectangle grown by 0.1 on three sides and 0.3 on that one,
+// its corners mitred to where the offset sides cross. Either way round.
+TEST(SeamAllowance, EachEdgeIsOffsetByItsOwnWidth) {
+  for (bool mirrored : {false, true}) {
+    std::vector<Loop> sew{square(0, 1)};                      // bottom, right, top, left
+    std::vector<std::vector<double>> widths{{0.1, 0.3, 0.1, 0.1}};
+    if (mirrored) sew = {{{0, 0}, {0, 1}, {1, 1}, {1, 0}}}, widths = {{0.1, 0.1, 0.3, 0.1}};  // left, top, right, bottom
+    const std::vector<Loop> cut = cut_line(sew, widths);
+    ASSERT_EQ(cut.size(), 1u) << mirrored;
+    EXPECT_NEAR(signed_area(cut[0]), 1.4 * 1.2, 1e-7) << mirrored;
+    for (const Vec2& p : cut[0]) {
+      const bool on_side = std::abs(p[0] + 0.1) < 1e-7 || std::abs(p[0] - 1.3) < 1e-7 || std::abs(p[1] + 0.1) < 1e-7 ||
+                           std::abs(p[1] - 1.1) < 1e-7;
+      EXPECT_TRUE(on_side) << p[0] << ", " << p[1];
+    }
+  }
+}
+
+// Where the width changes along a straight run, the cut line steps out; at the corner after it, it
+// runs on to where the wide edge's offset meets the next one's.
+TEST(SeamAllowance, TheCutLineStepsWhereTheWidthChangesAlongAStraightRun) {
+  const std::vector<Loop> sew{{{0, 0}, {0.5, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  const std::vector<Loop> cut = cut_line(sew, std::vector<std::vector<double>>{{0.1, 0.3, 0.1, 0.1, 0.1}});
+  ASSERT_EQ(cut.size(), 1u);
+  EXPECT_NEAR(signed_area(cut[0]), 1.2 * 1.2 + 0.6 * 0.2, 1e-7);
+  const double lowest = std::min_element(cut[0].begin(), cut[0].end(), [](const Vec2& a, const Vec2& b) { return a[1] < b[1]; })->at(1);
+  EXPECT_NEAR(lowest, -0.3, 1e-7);
+}
+
+// Equal widths give the cut line of the one allowance, and all zero the sew area.
+TEST(SeamAllowance, EqualWidthsGiveTheOneAllowancesCutLine) {
+  const std::vector<Loop> sew{square(0, 1)};
+  EXPECT_EQ(cut_line(sew, std::vector<std::vector<double>>{{0.1, 0.1, 0.1, 0.1}}), cut_line(sew, {.width = 0.1}));
+  EXPECT_NEAR(signed_area(cut_line(sew, std::vector<std::vector<double>>{{0.0, 0.0, 0.0, 0.0}})[0]), 1.0, 1e-7);
 }
 
 }  // namespace
