@@ -78,9 +78,7 @@ int run_flatten(std::span<char*> args) {
     FlattenJobResult result = run_flatten_job(input.soup, document::flatten_options(settings));
     result.cut.timings.load += input.read_ms;
     result.cut.timings.total += input.read_ms;
-    const PatternView view{result.cut.graph, result.cut.cut, result.cut.opened, result.positions,
-                           result.flattening.uv, result.metrics, settings.units, document::seam_allowance(settings),
-                           document::notch_spacing(settings), std::filesystem::path(mesh.path).stem().string()};
+    const PatternView view = document::pattern_view(settings, result, std::filesystem::path(mesh.path).stem().string());
     const PatternDrawing drawing(view);
     const std::optional<Marker> marker =
         settings.nest_width > 0.0 ? std::optional(nest_pattern(drawing, document::nest_options(settings))) : std::nullopt;

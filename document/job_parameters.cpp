@@ -204,10 +204,9 @@ const std::array<Parameter, 24> table{{
      .type = ParameterType::string,
      .scope = ParameterScope::flatten,
      .help = "The PDF's paper: a4, letter or a0 sheets, the pattern tiled over them after a cover page with "
-             "a test square and a map of the tiles; or plotter, the whole pattern on one page. Unset: the "
-             "service makes no PDF (it costs more than the job on small meshes), the CLI's --pdf prints on a4.",
+             "a test square and a map of the tiles; or plotter, the whole pattern on one page.",
      .choices = paper_choices,
-     .read = [](const JobSettings& s) -> json { return s.paper ? json(to_string(*s.paper)) : json(nullptr); },
+     .read = [](const JobSettings& s) -> json { return to_string(s.paper); },
      .write = [](JobSettings& s, const json& v) { s.paper = *parse_paper(v.get<std::string>()); }},
     {.name = "print_scale",
      .type = ParameterType::number,
@@ -302,9 +301,20 @@ double in_units(const JobSettings& settings, double millimetres) {
 
 double seam_allowance(const JobSettings& settings) { return settings.seam_allowance.value_or(in_units(settings, 10.0)); }
 
+PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
+                         std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,
+                         const std::string& job) {
+  return {graph, cut, opened, positions, uv, metrics, settings.units, seam_allowance(settings), notch_spacing(settings), job};
+}
+
+PatternView pattern_view(const JobSettings& settings, const FlattenJobResult& result, const std::string& job) {
+  return pattern_view(settings, result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
+                      result.metrics, job);
+}
+
 double notch_spacing(const JobSettings& settings) { return settings.notch_spacing.value_or(in_units(settings, 100.0)); }
 
-PrintOptions print_options(const JobSettings& settings) { return {settings.paper.value_or(Paper::a4), settings.print_scale}; }
+PrintOptions print_options(const JobSettings& settings) { return {settings.paper, settings.print_scale}; }
 
 NestOptions nest_options(const JobSettings& settings) {
   NestOptions options;

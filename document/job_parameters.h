@@ -25,7 +25,7 @@ struct JobSettings {
   std::string units = "mm";  // the unit of the mesh's coordinates, carried into the outputs
   std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
-  std::optional<Paper> paper;            // the PDF's; unset: the service makes no PDF
+  Paper paper = Paper::a4;               // the PDF's
   double print_scale = 1.0;
   double nest_width = 0.0;               // the marker's strip width in `units`; 0: no marker
   std::optional<double> nest_gap;        // in `units`; unset: nest_options() below
@@ -35,6 +35,11 @@ struct JobSettings {
 // The cut line's distance outside the sew line, in the settings' units: as set, or else 10 mm in those
 // units (10 mm, 1 cm, 0.01 m, 0.394 in), or none in units it cannot convert.
 double seam_allowance(const JobSettings& settings);
+// The pattern files' view of a job's pattern, with the settings' units, allowance and notch spacing.
+PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
+                         std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,
+                         const std::string& job);
+PatternView pattern_view(const JobSettings& settings, const FlattenJobResult& result, const std::string& job);
 // The distance between a seam's notches, in the settings' units: as set, or else 100 mm in those
 // units, or 0 (notches at the seams' ends only) in units it cannot convert.
 double notch_spacing(const JobSettings& settings);

@@ -30,7 +30,9 @@ foreach(name
 endforeach()
 
 # The parameter table and the result document.
-flatcut_test(document job_parameters_test LIBRARIES flatcut_document)
+foreach(name job_parameters_test stored_pattern_test)
+  flatcut_test(document ${name} LIBRARIES flatcut_document)
+endforeach()
 
 # The command-line tool, run as a user runs it.
 foreach(name cli_info_test cli_cut_test cli_flatten_test)

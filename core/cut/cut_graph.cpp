@@ -25,6 +25,14 @@ const char* to_string(SeamReason reason) {
   return "unknown";
 }
 
+std::optional<SeamReason> parse_seam_reason(std::string_view name) {
+  for (SeamReason reason : {SeamReason::curvature, SeamReason::closed_seed, SeamReason::loop_join, SeamReason::handle,
+                            SeamReason::flip, SeamReason::overlap, SeamReason::strain}) {
+    if (name == to_string(reason)) return reason;
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 // The edge a seam steps along; a step that is not an edge is a bug of the seam's maker.

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "core/cut/distance_map.h"
@@ -27,6 +28,7 @@ enum class SeamReason {
 };
 
 const char* to_string(SeamReason reason);
+std::optional<SeamReason> parse_seam_reason(std::string_view name);  // to_string's names
 
 struct Seam {
   std::vector<std::uint32_t> vertices;  // mesh vertices along the seam, consecutive ones joined by an edge

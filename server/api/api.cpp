@@ -3,6 +3,7 @@
 #include <openssl/evp.h>
 
 #include <ctime>
+#include <future>
 #include <sstream>
 
 #include "core/mesh/intake.h"
@@ -78,16 +79,12 @@ bool equal_in_constant_time(const std::string& a, const std::string& b) {
   return difference == 0;
 }
 
-// A result format a finished job has none of: a marker without nest_width, or a format flatcut added
-// after the job finished.
+// A result format a finished job has none of: a marker without nest_width.
 ApiError missing_format(const std::string& job, const std::string& kind) {
   if (kind.rfind("marker-", 0) == 0) {
     return ApiError(ErrorCode::not_found, "job " + job + " has no marker: give it nest_width, the fabric's width, to nest its pieces");
   }
-  if (kind == "pdf") {
-    return ApiError(ErrorCode::not_found, "job " + job + " has no pdf: give it paper (a4, letter, a0 or plotter) to print it");
-  }
-  return ApiError(ErrorCode::not_found, "job " + job + " has no " + kind + " result: it finished before flatcut wrote that format");
+  return ApiError(ErrorCode::not_found, "job " + job + " has no " + kind + " result");
 }
 
 // The result kind a request asks for: ?format= first, then Accept (the first type it names that we
@@ -141,7 +138,7 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
   const FlattenJobResult result = run_flatten_job(job.soup, document::flatten_options(job.settings));
   jobs::RunOutcome outcome;
   const auto render_start = std::chrono::steady_clock::now();
-  outcome.files = render_result_files(result, job.settings, input.job_id.empty() ? "flatten" : input.job_id);
+  outcome.files = render_result_document(result, job.settings, input.job_id.empty() ? "flatten" : input.job_id);
   const double render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - render_start).count();
   const StageTimings& t = result.cut.timings;
   outcome.stage_ms = {{"load", t.load}, {"curvature", t.curvature}, {"cut", t.cut}, {"flatten", result.flatten_ms}, {"render", render_ms}};
@@ -346,9 +343,10 @@ HttpResponse Api::flatten_now(const HttpRequest& request) {
   control.stop_requested = [&deadline] { return std::chrono::steady_clock::now() > deadline; };
   try {
     jobs::RunOutcome outcome = options_.run_now ? options_.run_now(input, control) : run_job(input, options_.limits, control);
-    const auto file = outcome.files.find(kind);
-    if (file == outcome.files.end()) throw missing_format("flatten", kind);
-    return file_response(kind, std::move(file->second));
+    if (is_document_kind(kind)) return file_response(kind, std::move(outcome.files.at(kind)));
+    auto file = render_pattern_file(kind, input, outcome.files.at("json"), options_.limits, "flatten");
+    if (!file) throw missing_format("flatten", kind);
+    return file_response(kind, std::move(*file));
   } catch (const JobStopped&) {
     throw ApiError(ErrorCode::deadline_exceeded, "the mesh took longer than the synchronous limit of " +
                                                  std::to_string(options_.sync_timeout.count()) + " s; submit it to /v1/jobs instead");
@@ -396,9 +394,64 @@ HttpResponse Api::job_result(const std::string& id, const HttpRequest& request, 
                             "job " + id + " is " + to_string(record.state) + (record.error ? ": " + record.error->detail : std::string()), extra);
   }
   auto bytes = service_.result(id, kind);
+  if (!bytes && !is_document_kind(kind)) bytes = rendered_file(id, kind);
   if (!bytes && !service_.find(id)) unknown_job(id);  // expired between the two lookups
   if (!bytes) throw missing_format(id, kind);
   return file_response(kind, std::move(*bytes));
+}
+
+std::optional<std::string> Api::render_and_keep(const std::string& id, const std::string& kind) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto document = service_.result(id, "json");
+  if (!document) return std::nullopt;  // expired meanwhile
+  jobs::JobInput input;
+  try {
+    input = service_.input(id);
+  } catch (const std::runtime_error&) {
+    throw ApiError(ErrorCode::internal_error, "job " + id + "'s input was damaged in the job store: its result document is whole "
+                                              "(format=json or protobuf), but no pattern file can be made without the mesh");
+  }
+  std::optional<std::string> file = render_pattern_file(kind, input, *document, options_.limits, id);
+  nlohmann::json line = {{"event", "render"}, {"job", id}, {"kind", kind},
+                         {"ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()}};
+  if (file) {
+    try {
+      service_.keep_result(id, kind, *file);
+    } catch (const jobs::StoreUnwritable& unwritable) {  // answered all the same, and rendered again next time
+      line["kept"] = false;
+      line["detail"] = unwritable.what();
+    }
+  }
+  log_.write(line);
+  return file;
+}
+
+std::optional<std::string> Api::rendered_file(const std::string& id, const std::string& kind) {
+  const std::string key = id + " " + kind;
+  std::promise<std::optional<std::string>> promise;
+  std::shared_future<std::optional<std::string>> rendering;
+  bool started_here = false;
+  {
+    const std::lock_guard lock(rendering_mutex_);
+    auto [running, added] = rendering_.try_emplace(key);
+    if (added) running->second = promise.get_future().share();
+    rendering = running->second;
+    started_here = added;
+  }
+  if (!started_here) return rendering.get();  // another request renders it
+  try {
+    // A rendering that finished since this request looked keeps its file before it lets go of the key.
+    std::optional<std::string> file = service_.result(id, kind);
+    if (!file) file = render_and_keep(id, kind);
+    promise.set_value(std::move(file));
+  } catch (...) {
+    promise.set_exception(std::current_exception());
+  }
+  {
+    const std::lock_guard lock(rendering_mutex_);
+    rendering_.erase(key);
+  }
+  return rendering.get();
 }
 
 HttpResponse Api::cancel(const std::string& id, const std::string& owner) {

@@ -5,7 +5,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <future>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -27,8 +29,8 @@ struct ApiOptions {
   jobs::JobRunner run_now;                 // what POST /v1/flatten runs; empty: run_job with `limits`
 };
 
-// What a job runs: the request parsed again, cut, flattened and rendered. Also what POST /v1/flatten
-// runs in place.
+// What a job runs: the request parsed again, cut, flattened, and its result document made (the pattern
+// files are made when first asked for). Also what POST /v1/flatten runs in place.
 jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control);
 
 class Api {
@@ -57,11 +59,19 @@ class Api {
   std::string authorise(const http::HttpRequest& request) const;
   void add_cors(const http::HttpRequest& request, http::HttpResponse& response) const;
   [[noreturn]] void unknown_job(const std::string& id) const;
+  // A pattern file of a finished job that its store does not hold yet, rendered from the job's input
+  // and document (render_pattern_file) and kept; requests for the same file at once share one
+  // rendering. nullopt: the job has none of that kind, or no document (it expired meanwhile).
+  std::optional<std::string> rendered_file(const std::string& id, const std::string& kind);
+  // The rendering itself, logged as a `render` event with its time.
+  std::optional<std::string> render_and_keep(const std::string& id, const std::string& kind);
 
   jobs::JobService& service_;
   ApiOptions options_;
   jobs::JsonLog& log_;
   std::atomic<int> sync_running_{0};
+  std::mutex rendering_mutex_;
+  std::map<std::string, std::shared_future<std::optional<std::string>>> rendering_;  // by "ID KIND"
   mutable std::mutex counts_mutex_;
   std::map<int, std::uint64_t> responses_by_status_;
 };

@@ -6,41 +6,51 @@
 #include "core/export/pattern_files.h"
 #include "core/export/pattern_print.h"
 #include "document/result_json.h"
+#include "document/stored_pattern.h"
+#include "server/api/job_request.h"
 #include "server/proto/result_proto.h"
 
 namespace flatcut::api {
 
-jobs::ResultFiles render_result_files(const FlattenJobResult& result, const document::JobSettings& settings,
-                                      const std::string& job) {
-  jobs::ResultFiles files;
-  const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv,
-                            result.metrics, settings.units, document::seam_allowance(settings),
-                            document::notch_spacing(settings), job};
-  const PatternDrawing drawing(pattern);
-  const std::optional<Marker> marker =
-      settings.nest_width > 0.0 ? std::optional(nest_pattern(drawing, document::nest_options(settings))) : std::nullopt;
-  const nlohmann::json document = marker ? flatten_result_json(result, settings, *marker) : flatten_result_json(result, settings);
-  files["json"] = document.dump();
-  files["pb"] = proto::encode_result(document);
-  if (marker) {
-    std::ostringstream marker_svg, marker_dxf;
-    write_marker_svg(marker_svg, drawing, *marker);
-    write_marker_dxf(marker_dxf, drawing, *marker);
-    files["marker-svg"] = marker_svg.str();
-    files["marker-dxf"] = marker_dxf.str();
+jobs::ResultFiles render_result_document(const FlattenJobResult& result, const document::JobSettings& settings,
+                                         const std::string& job) {
+  std::optional<Marker> marker;
+  if (settings.nest_width > 0.0) {
+    marker = nest_pattern(PatternDrawing(document::pattern_view(settings, result, job)), document::nest_options(settings));
   }
-  std::ostringstream svg, obj, dxf, dxf_aama, pdf;
-  write_pattern_svg(svg, drawing, true);
-  write_pattern_obj(obj, pattern);
-  write_pattern_dxf(dxf, drawing);
-  write_pattern_dxf_aama(dxf_aama, drawing);
-  if (settings.paper) write_pattern_pdf(pdf, drawing, document::print_options(settings));
-  files["svg"] = svg.str();
-  files["obj"] = obj.str();
-  files["dxf"] = dxf.str();
-  files["dxf-aama"] = dxf_aama.str();
-  if (settings.paper) files["pdf"] = pdf.str();
-  return files;
+  const nlohmann::json document = marker ? flatten_result_json(result, settings, *marker) : flatten_result_json(result, settings);
+  return {{"json", document.dump()}, {"pb", proto::encode_result(document)}};
+}
+
+bool is_document_kind(const std::string& kind) { return kind == "json" || kind == "pb"; }
+
+std::optional<std::string> render_pattern_file(const std::string& kind, const jobs::JobInput& input, const std::string& document,
+                                               const ReadLimits& limits, const std::string& job) {
+  const ParsedJob parsed = parse_job_request(input, limits);
+  const document::StoredPattern stored = document::stored_pattern(parsed.soup, parsed.settings, nlohmann::json::parse(document));
+  const PatternView pattern = stored.view(parsed.settings, job);
+  std::ostringstream out;
+  if (kind == "obj") {
+    write_pattern_obj(out, pattern);
+    return out.str();
+  }
+  const PatternDrawing drawing(pattern);
+  if (kind == "svg") {
+    write_pattern_svg(out, drawing, true);
+  } else if (kind == "dxf") {
+    write_pattern_dxf(out, drawing);
+  } else if (kind == "dxf-aama") {
+    write_pattern_dxf_aama(out, drawing);
+  } else if (kind == "pdf") {
+    write_pattern_pdf(out, drawing, document::print_options(parsed.settings));
+  } else if (kind == "marker-svg" || kind == "marker-dxf") {
+    if (!stored.marker) return std::nullopt;
+    if (kind == "marker-svg") write_marker_svg(out, drawing, *stored.marker);
+    if (kind == "marker-dxf") write_marker_dxf(out, drawing, *stored.marker);
+  } else {
+    return std::nullopt;
+  }
+  return out.str();
 }
 
 namespace {

@@ -1,6 +1,7 @@
-// Rendering a finished job's result files, one format at a time, as a worker does after every job
-// (server/api/result_files.cpp): on the load benchmark's 6 x 6 patch, where rendering is a large share of
-// the job, and on the cow.
+// Rendering a finished job's result files, one format at a time (server/api/result_files.cpp): the
+// document, as a worker does after every job, each pattern file, and the pattern made again from the
+// job's input and document, which a pattern file's first request adds to its drawing. On the load
+// benchmark's 6 x 6 patch, where rendering is a large share of the job, and on the cow.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "core/export/pattern_print.h"
 #include "core/pipeline/flatten_pipeline.h"
 #include "document/result_json.h"
+#include "document/stored_pattern.h"
 #include "server/proto/result_proto.h"
 
 namespace {
@@ -36,13 +38,14 @@ PolygonSoup curved_patch(int n) {
   return soup;
 }
 
-enum Format { json, protobuf, svg, obj, dxf, dxf_aama, pdf, drawing };
+enum Format { json, protobuf, svg, obj, dxf, dxf_aama, pdf, drawing, stored };
 
 void BM_Render(benchmark::State& state) {
   const PolygonSoup soup = state.range(1) == 0 ? curved_patch(6) : read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "cow.obj");
   const document::JobSettings settings;
   const FlattenJobResult result = run_flatten_job(soup, settings.options);
   const nlohmann::json document = flatten_result_json(result, settings);
+  const std::string document_text = document.dump();
   const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, result.metrics, settings.units};
   std::size_t bytes = 0;
   for (auto _ : state) {
@@ -56,6 +59,11 @@ void BM_Render(benchmark::State& state) {
       case dxf_aama: { std::ostringstream out; write_pattern_dxf_aama(out, PatternDrawing(pattern)); file = out.str(); break; }
       case pdf: { std::ostringstream out; write_pattern_pdf(out, PatternDrawing(pattern), {}); file = out.str(); break; }
       case drawing: { const PatternDrawing drawn(pattern); file.assign(drawn.labels.size(), 'x'); break; }
+      case stored: {
+        const document::StoredPattern again = document::stored_pattern(soup, settings, nlohmann::json::parse(document_text));
+        file.assign(again.uv.size(), 'x');
+        break;
+      }
     }
     bytes = file.size();
     benchmark::DoNotOptimize(file.data());
@@ -67,7 +75,8 @@ void BM_Render(benchmark::State& state) {
 }  // namespace
 
 // Arguments: format (0 JSON, 1 protobuf, 2 SVG with strain colours, 3 OBJ, 4 DXF, 5 AAMA DXF, 6 PDF, 7 the
-// drawing alone, which the SVG, DXFs and PDF each include here), mesh (0 the patch, 1 the cow).
-BENCHMARK(BM_Render)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {0, 1}})->Unit(benchmark::kMicrosecond);
+// drawing alone, which the SVG, DXFs and PDF each include here, 8 the pattern made again from the
+// document's text), mesh (0 the patch, 1 the cow).
+BENCHMARK(BM_Render)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7, 8}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

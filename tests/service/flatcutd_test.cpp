@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "binary_builder.h"
 #include "core/io/mesh_reader.h"
@@ -59,6 +60,12 @@ std::string read_file(const std::string& path) {
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();
+}
+
+std::size_t count_of(const std::string& text, const std::string& part) {
+  std::size_t count = 0;
+  for (auto at = text.find(part); at != std::string::npos; at = text.find(part, at + part.size())) ++count;
+  return count;
 }
 
 const std::string cow = read_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
@@ -208,10 +215,16 @@ TEST(Flatcutd, EveryInputFormAndEveryResultFormat) {
   EXPECT_EQ(aama.headers.at("content-type"), "image/vnd.dxf");
   EXPECT_NE(aama.body.find("BLOCK\n2\nP1\n"), std::string::npos);  // a block per piece
   EXPECT_NE(aama.body.find("Style Name: " + id), std::string::npos);
-  // No paper, no PDF: it would cost more than a small job does.
   const Reply pdf = call(server, "GET", "/v1/jobs/" + id + "/result", {}, {}, {{"Accept", "application/pdf"}});
-  EXPECT_EQ(pdf.status, 404);
-  EXPECT_NE(pdf.body.find("paper"), std::string::npos) << pdf.body;
+  EXPECT_EQ(pdf.headers.at("content-type"), "application/pdf");
+  EXPECT_EQ(pdf.body.rfind("%PDF-", 0), 0u);
+  // Each pattern file was rendered when first asked for, once, and then kept: asked again, it comes
+  // from the store as it was.
+  for (const char* kind : {"svg", "obj", "dxf", "dxf-aama", "pdf"}) {
+    EXPECT_EQ(count_of(server.log(), std::string("\"event\":\"render\",\"job\":\"") + id + "\",\"kind\":\"" + kind + "\""), 1u) << kind;
+  }
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result?format=svg").body, svg.body);
+  EXPECT_EQ(count_of(server.log(), "\"kind\":\"svg\""), 1u);
 
   // The synchronous form answers the result itself.
   const Reply now = call(server, "POST", "/v1/flatten", patch_json(), "application/json", {{"Accept", "image/svg+xml"}});
@@ -475,6 +488,28 @@ TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {
   EXPECT_FALSE(call(server, "GET", "/v1/jobs/" + plain + "/result").json()["pattern"].contains("marker"));
 }
 
+// Eight clients asking at once for a file not made yet get the same bytes from one rendering.
+TEST(Flatcutd, RequestsAtOnceForANewFileShareOneRendering) {
+  const TemporaryFolder folder("render-once");
+  ServerProcess server(folder, {"--workers", "1"});
+  const Reply accepted = call(server, "POST", "/v1/jobs", cow, "model/obj");
+  ASSERT_EQ(accepted.status, 202) << accepted.body;
+  const std::string id = accepted.json()["id"];
+  ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
+  std::vector<Reply> replies(8);
+  std::vector<std::thread> clients;
+  for (Reply& reply : replies) {
+    clients.emplace_back([&] { reply = call(server, "GET", "/v1/jobs/" + id + "/result?format=pdf"); });
+  }
+  for (std::thread& client : clients) client.join();
+  for (const Reply& reply : replies) {
+    EXPECT_EQ(reply.status, 200) << reply.body;
+    EXPECT_EQ(reply.body, replies[0].body);
+  }
+  EXPECT_EQ(replies[0].body.rfind("%PDF-", 0), 0u);
+  EXPECT_EQ(count_of(server.log(), "\"event\":\"render\""), 1u) << server.log();
+}
+
 // The jobs below are the small patch, held running on purpose: their outcome does not depend on how
 // long a job takes.
 TEST(Flatcutd, IdempotentRetriesAndQueueLimits) {
@@ -585,7 +620,15 @@ TEST(Flatcutd, FlippedBytesInTheJobStoreLoseNoFinishedJob) {
   std::vector<std::string> ids;
   {
     ServerProcess server(folder, {"--workers", "2"});
-    for (int i = 0; i < 20; ++i) ids.push_back(submit(server, patch_json(0.1 + 0.01 * i)));
+    for (int i = 0; i < 20; ++i) {
+      ids.push_back(submit(server, patch_json(0.1 + 0.01 * i)));
+      // The fourth job's SVG rendered and kept amid the other jobs (a damaged last entry would read as
+      // a crash's torn tail).
+      if (i == 3) {
+        ASSERT_EQ(wait_for(server, ids[3])["state"], "succeeded");
+        ASSERT_EQ(call(server, "GET", "/v1/jobs/" + ids[3] + "/result?format=svg").status, 200);
+      }
+    }
     for (const std::string& id : ids) ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
     ASSERT_EQ(server.stop(SIGTERM), 0);
   }
@@ -594,20 +637,30 @@ TEST(Flatcutd, FlippedBytesInTheJobStoreLoseNoFinishedJob) {
     if (file.file_size() > 0) segment = file.path();
   }
   std::string bytes = read_file(segment.string());
-  // One byte in a result of the fifth job, one in the middle of the file, one a tenth from its end.
-  const std::size_t result = bytes.find("result:svg " + ids[4]);
-  ASSERT_NE(result, std::string::npos);
-  for (const std::size_t at : {bytes.find('\n', result) + 40, bytes.size() / 2, bytes.size() - bytes.size() / 10}) bytes[at] ^= 0x04;
+  // One byte in the result document of the fifth job, one in the SVG kept for the fourth, one in the
+  // input of the eighth.
+  for (const std::string& entry : {"result:json " + ids[4], "result:svg " + ids[3], "input " + ids[7]}) {
+    const std::size_t at = bytes.find(entry);
+    ASSERT_NE(at, std::string::npos) << entry;
+    bytes[bytes.find('\n', at) + 40] ^= 0x04;
+  }
   std::ofstream(segment, std::ios::binary | std::ios::trunc) << bytes;
 
   ServerProcess restarted(folder, {"--workers", "2"});
   for (const std::string& id : ids) {
     EXPECT_EQ(wait_for(restarted, id)["state"], "succeeded") << id;
+    EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + id + "/result").status, 200) << id;
+    if (id == ids[7]) continue;
     const Reply svg = call(restarted, "GET", "/v1/jobs/" + id + "/result?format=svg");
     EXPECT_EQ(svg.status, 200) << id;
     EXPECT_NE(svg.body.find("</svg>"), std::string::npos) << id;
   }
-  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + ids[4]).json()["attempts"], 2);  // its svg was lost: run again
+  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + ids[4]).json()["attempts"], 2);  // its document was lost: run again
+  EXPECT_EQ(call(restarted, "GET", "/v1/jobs/" + ids[3]).json()["attempts"], 1);  // its svg was lost: rendered again
+  // A finished job that lost its input keeps its document, but no pattern file can be made from it.
+  const Reply unrenderable = call(restarted, "GET", "/v1/jobs/" + ids[7] + "/result?format=svg");
+  EXPECT_EQ(unrenderable.status, 500);
+  EXPECT_NE(unrenderable.json()["detail"].get<std::string>().find("input was damaged"), std::string::npos) << unrenderable.body;
   const std::string metrics = call(restarted, "GET", "/metrics").body;
   EXPECT_NE(metrics.find("flatcut_store_damage 3"), std::string::npos) << metrics;
   EXPECT_NE(restarted.log().find("\"event\":\"store-damage\""), std::string::npos);
