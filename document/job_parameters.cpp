@@ -22,7 +22,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 24> table{{
+const std::array<Parameter, 26> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -189,6 +189,27 @@ const std::array<Parameter, 24> table{{
      .maximum = 1e6,
      .read = [](const JobSettings& s) -> json { return seam_allowance(s); },
      .write = [](JobSettings& s, const json& v) { s.seam_allowance = v.get<double>(); }},
+    {.name = "hem_allowance",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The allowance of the surface's own boundary (hems, necklines, cuffs: the outline that is "
+             "no seam), in the result's units. Unset: seam_allowance.",
+     .unit = "length",
+     .minimum = 0.0,
+     .maximum = 1e6,
+     .read = [](const JobSettings& s) -> json { return s.hem_allowance ? json(*s.hem_allowance) : json(nullptr); },
+     .write = [](JobSettings& s, const json& v) { s.hem_allowance = v.get<double>(); }},
+    {.name = "seam_allowances",
+     .type = ParameterType::string,
+     .scope = ParameterScope::flatten,
+     .help = "Seams with an allowance of their own, as SEAM:WIDTH pairs (3:15,7:0), SEAM the seam's index "
+             "in the result's seams.paths (the same mesh and parameters give the same seams, so a "
+             "pattern can be submitted again with these), WIDTH in the result's units. Unset: none.",
+     .max_length = 4096,
+     .form = "SEAM:WIDTH pairs separated by commas (3:15,7:0), each seam from 0 to 1000000 once, each width from 0 to 1000000",
+     .has_form = [](std::string_view text) { return parse_seam_allowances(text).has_value(); },
+     .read = [](const JobSettings& s) -> json { return s.seam_allowances ? json(*s.seam_allowances) : json(nullptr); },
+     .write = [](JobSettings& s, const json& v) { s.seam_allowances = v.get<std::string>(); }},
     {.name = "notch_spacing",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,
@@ -301,10 +322,37 @@ double in_units(const JobSettings& settings, double millimetres) {
 
 double seam_allowance(const JobSettings& settings) { return settings.seam_allowance.value_or(in_units(settings, 10.0)); }
 
+std::map<std::size_t, double> seam_allowance_overrides(const JobSettings& settings) {
+  if (!settings.seam_allowances) return {};
+  return parse_seam_allowances(*settings.seam_allowances).value();  // checked when it was set
+}
+
+std::optional<std::map<std::size_t, double>> parse_seam_allowances(std::string_view text) {
+  std::map<std::size_t, double> widths;
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = std::min(text.find(',', at), text.size());
+    const std::string_view pair = text.substr(at, end - at);
+    const std::size_t colon = pair.find(':');
+    if (colon == std::string_view::npos) return std::nullopt;
+    std::size_t seam = 0;
+    double width = 0.0;
+    const auto [seam_end, seam_error] = std::from_chars(pair.data(), pair.data() + colon, seam);
+    const auto [width_end, width_error] = std::from_chars(pair.data() + colon + 1, pair.data() + pair.size(), width);
+    if (seam_error != std::errc() || seam_end != pair.data() + colon || width_error != std::errc() ||
+        width_end != pair.data() + pair.size() || seam > 1'000'000 || !(width >= 0.0 && width <= 1e6) ||
+        !widths.emplace(seam, width).second) {
+      return std::nullopt;
+    }
+    at = end + 1;
+  }
+  return widths;
+}
+
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                          std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,
                          const std::string& job) {
-  return {graph, cut, opened, positions, uv, metrics, settings.units, seam_allowance(settings), notch_spacing(settings), job};
+  return {graph,       cut, opened, positions, uv, metrics, settings.units, seam_allowance(settings), notch_spacing(settings),
+          job,         settings.hem_allowance, seam_allowance_overrides(settings)};
 }
 
 PatternView pattern_view(const JobSettings& settings, const FlattenJobResult& result, const std::string& job) {
@@ -332,8 +380,10 @@ NestOptions nest_options(const JobSettings& settings) {
 
 FlattenJobOptions flatten_options(const JobSettings& settings) {
   FlattenJobOptions options = settings.options;
-  // Each cut line reaches at most a mitre's length out.
-  options.layout.min_gap = 2 * SeamAllowance{}.miter_limit * seam_allowance(settings);
+  // Each cut line reaches at most a mitre's length of the widest allowance out.
+  double widest = std::max(seam_allowance(settings), settings.hem_allowance.value_or(0.0));
+  for (const auto& [seam, width] : seam_allowance_overrides(settings)) widest = std::max(widest, width);
+  options.layout.min_gap = 2 * SeamAllowance{}.miter_limit * widest;
   return options;
 }
 
@@ -349,6 +399,7 @@ std::string allowed_values(const Parameter& p) {
       return "true or false";
     case ParameterType::string:
       if (!p.choices.empty()) return choice_list(p.choices);
+      if (!p.form.empty()) return std::string(p.form);
       return "1 to " + std::to_string(p.max_length) + " printable ASCII characters without spaces";
     case ParameterType::integer:
     case ParameterType::number: {
@@ -374,7 +425,7 @@ void apply_parameter(JobSettings& settings, const Parameter& p, const json& valu
       if (!value.is_string()) wrong_type(p);
       if (!p.choices.empty()) {
         if (std::find(p.choices.begin(), p.choices.end(), value.get<std::string>()) == p.choices.end()) out_of_range(p);
-      } else if (!printable_word(value.get<std::string>(), p.max_length)) {
+      } else if (!printable_word(value.get<std::string>(), p.max_length) || (p.has_form && !p.has_form(value.get<std::string>()))) {
         out_of_range(p);
       }
       break;

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -24,6 +25,8 @@ struct JobSettings {
   FlattenJobOptions options;
   std::string units = "mm";  // the unit of the mesh's coordinates, carried into the outputs
   std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
+  std::optional<double> hem_allowance;   // of the surface's own boundary, in `units`; unset: seam_allowance()
+  std::optional<std::string> seam_allowances;  // "SEAM:WIDTH,...": seams with an allowance of their own
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
   Paper paper = Paper::a4;               // the PDF's
   double print_scale = 1.0;
@@ -35,7 +38,12 @@ struct JobSettings {
 // The cut line's distance outside the sew line, in the settings' units: as set, or else 10 mm in those
 // units (10 mm, 1 cm, 0.01 m, 0.394 in), or none in units it cannot convert.
 double seam_allowance(const JobSettings& settings);
-// The pattern files' view of a job's pattern, with the settings' units, allowance and notch spacing.
+// The seams with an allowance of their own, by their index in the result's seams.paths.
+std::map<std::size_t, double> seam_allowance_overrides(const JobSettings& settings);
+// "3:15,7:0" as {3: 15, 7: 0}: seam indices from 0 to 1e6, widths from 0 to 1e6, each seam once;
+// nullopt for text not of that form.
+std::optional<std::map<std::size_t, double>> parse_seam_allowances(std::string_view text);
+// The pattern files' view of a job's pattern, with the settings' units, allowances and notch spacing.
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                          std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,
                          const std::string& job);
@@ -66,9 +74,12 @@ struct Parameter {
   // Numbers and integers: the range, both ends included unless exclusive_minimum.
   std::optional<double> minimum{}, maximum{};
   bool exclusive_minimum = false;
-  // Strings: the choices (empty: any 1 to max_length printable ASCII characters but the space).
+  // Strings: the choices (empty: any 1 to max_length printable ASCII characters but the space, of
+  // `form` when it is set).
   std::span<const std::string_view> choices{};
   std::size_t max_length = 0;
+  std::string_view form{};                       // the form in words, for the docs and errors
+  bool (*has_form)(std::string_view text) = nullptr;
   // The value in `settings` (null where unset); the default is this of JobSettings{}.
   nlohmann::json (*read)(const JobSettings& settings);
   // Stores a value already checked against the type and range.

@@ -96,6 +96,11 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   nlohmann::json out = cut_document(result.cut, settings, true);
   out["pattern"]["vertices"] = result.flattening.uv;
   out["pattern"]["units"] = settings.units;
+  const std::map<std::size_t, double> own_allowances = document::seam_allowance_overrides(settings);
+  for (std::size_t k = 0; k < out["seams"]["paths"].size(); ++k) {
+    const auto own = own_allowances.find(k);
+    out["seams"]["paths"][k]["allowance"] = own != own_allowances.end() ? own->second : document::seam_allowance(settings);
+  }
   nlohmann::json notches = nlohmann::json::array();
   for (const SeamNotches& seam : seam_notches(result.cut.graph, result.cut.cut, result.cut.opened, result.flattening.uv,
                                               document::notch_spacing(settings))) {

@@ -22,6 +22,8 @@ export interface Params {
   weld?: "auto" | "tolerance" | "exact" | "off";
   weld_tolerance?: number;
   seam_allowance?: number;
+  hem_allowance?: number;
+  seam_allowances?: string;
   notch_spacing?: number;
   paper?: "a4" | "letter" | "a0" | "plotter";
   print_scale?: number;

@@ -149,9 +149,8 @@ void write_pattern_dxf_aama(std::ostream& out, const PatternDrawing& drawing) {
   const bool metric = millimetres_per_unit(pattern.units) && pattern.units != "in";
   const double scale = metric ? *millimetres_per_unit(pattern.units) : 1.0;
   const std::string units = metric ? "METRIC" : pattern.units == "in" ? "ENGLISH" : pattern.units;
-  const double allowance = pattern.seam_allowance;
   // Without an allowance the boundary is the sew line, and a notch is a slit 3 mm (1/8 in) into it.
-  const double notch_depth = allowance > 0.0 ? allowance / 2 : (pattern.units == "in" ? 0.125 : 3.0 / scale);
+  const double bare_notch_depth = pattern.units == "in" ? 0.125 : 3.0 / scale;
   const std::pair<std::string, int> layers[] = {{boundary_layer, 7}, {turn_point_layer, 2},  {curve_point_layer, 3},
                                                 {notch_layer, 1},    {grain_layer, 4},       {cutout_layer, 5},
                                                 {sew_layer, 6},      {annotation_layer, 7}};
@@ -164,14 +163,14 @@ void write_pattern_dxf_aama(std::ostream& out, const PatternDrawing& drawing) {
       dxf.writeBlock(writer, DL_BlockData(name, 0, 0.0, 0.0, 0.0));
       // The boundary is what is cut: the cut line with an allowance, else the sew line.
       std::vector<std::vector<Vec2>> boundary = drawing.cut_lines[piece];
-      if (allowance <= 0.0) {
+      if (!drawing.has_allowance) {
         for (std::size_t l : loops_of[piece]) boundary.push_back(drawing.sew_loop(l));
       }
       for (std::size_t k = 0; k < boundary.size(); ++k) {
         closed_polyline(dxf, writer, k == 0 ? boundary_layer : cutout_layer, boundary[k], scale);
         corner_points(dxf, writer, boundary[k], scale);
       }
-      if (allowance > 0.0) {
+      if (drawing.has_allowance) {
         for (std::size_t l : loops_of[piece]) {
           const std::vector<Vec2> sew = drawing.sew_loop(l);
           closed_polyline(dxf, writer, sew_layer, sew, scale);
@@ -181,7 +180,7 @@ void write_pattern_dxf_aama(std::ostream& out, const PatternDrawing& drawing) {
       // A notch is a slit from the boundary into the piece, square to the seam there.
       for (const Notch& notch : drawing.notches) {
         if (notch.piece != piece) continue;
-        const double from = allowance > 0.0 ? allowance : 0.0, to = from - notch_depth;
+        const double from = notch.allowance, to = from - (notch.allowance > 0.0 ? notch.allowance / 2 : bare_notch_depth);
         line(dxf, writer, notch_layer, {notch.at[0] + from * notch.outward[0], notch.at[1] + from * notch.outward[1]},
              {notch.at[0] + to * notch.outward[0], notch.at[1] + to * notch.outward[1]}, scale);
       }

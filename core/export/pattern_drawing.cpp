@@ -157,9 +157,24 @@ std::vector<Vec2> PatternDrawing::sew_loop(std::size_t loop) const {
 
 PatternDrawing::PatternDrawing(const PatternView& pattern) : view(pattern) {
   const TriMesh& mesh = pattern.opened.topology;
-  auto is_seam = [&](std::uint32_t a, std::uint32_t b) {
-    const std::uint32_t edge = pattern.graph.edge_between(pattern.opened.source_vertex[a], pattern.opened.source_vertex[b]);
-    return edge != no_edge && pattern.cut.seam_edge[edge];
+  // Per seam its allowance (its own, or seam_allowance), and per mesh edge on a seam, which seam.
+  std::vector<double> seam_allowance(pattern.cut.seams.size(), pattern.seam_allowance);
+  for (const auto& [k, width] : pattern.seam_allowances) {
+    if (k < seam_allowance.size()) seam_allowance[k] = width;
+  }
+  std::vector<std::uint32_t> seam_of_edge(pattern.graph.edge_count(), UINT32_MAX);
+  for (std::uint32_t k = 0; k < pattern.cut.seams.size(); ++k) {
+    const auto& path = pattern.cut.seams[k].vertices;
+    for (std::size_t i = 1; i < path.size(); ++i) seam_of_edge[pattern.graph.edge_between(path[i - 1], path[i])] = k;
+  }
+  const double hem_allowance = pattern.hem_allowance.value_or(pattern.seam_allowance);
+  auto edge_of = [&](std::uint32_t a, std::uint32_t b) {
+    return pattern.graph.edge_between(pattern.opened.source_vertex[a], pattern.opened.source_vertex[b]);
+  };
+  auto is_seam = [&](std::uint32_t edge) { return edge != no_edge && pattern.cut.seam_edge[edge]; };
+  auto allowance_of = [&](std::uint32_t edge) {
+    if (!is_seam(edge)) return hem_allowance;
+    return seam_of_edge[edge] != UINT32_MAX ? seam_allowance[seam_of_edge[edge]] : pattern.seam_allowance;
   };
   std::vector<bool> seen(mesh.n_halfedges(), false);
   for (auto h : mesh.halfedges()) {
@@ -170,21 +185,30 @@ PatternDrawing::PatternDrawing(const PatternView& pattern) : view(pattern) {
       seen[static_cast<std::size_t>(walk.idx())] = true;
       const auto a = static_cast<std::uint32_t>(walk.from().idx()), b = static_cast<std::uint32_t>(walk.to().idx());
       loops.back().push_back(a);
-      edges.push_back({a, b, is_seam(a, b)});
+      const std::uint32_t edge = edge_of(a, b);
+      edges.push_back({a, b, is_seam(edge)});
+      edge_allowance.push_back(allowance_of(edge));
+      has_allowance = has_allowance || edge_allowance.back() > 0.0;
     }
   }
   const std::size_t piece_count = pattern.opened.pieces.size();
   cut_lines.resize(piece_count);
-  if (pattern.seam_allowance > 0.0) {
+  if (has_allowance) {
     std::vector<std::vector<std::vector<Vec2>>> sew_loops(piece_count);
-    for (std::size_t l = 0; l < loops.size(); ++l) sew_loops[loop_piece[l]].push_back(sew_loop(l));
-    for (std::size_t piece = 0; piece < piece_count; ++piece) {
-      cut_lines[piece] = cut_line(sew_loops[piece], {.width = pattern.seam_allowance});
+    std::vector<std::vector<std::vector<double>>> widths(piece_count);
+    for (std::size_t l = 0, e = 0; l < loops.size(); e += loops[l].size(), ++l) {
+      sew_loops[loop_piece[l]].push_back(sew_loop(l));
+      widths[loop_piece[l]].emplace_back(edge_allowance.begin() + static_cast<std::ptrdiff_t>(e),
+                                         edge_allowance.begin() + static_cast<std::ptrdiff_t>(e + loops[l].size()));
     }
+    for (std::size_t piece = 0; piece < piece_count; ++piece) cut_lines[piece] = cut_line(sew_loops[piece], widths[piece]);
   }
-  for (const SeamNotches& seam : seam_notches(pattern.graph, pattern.cut, pattern.opened, pattern.uv, pattern.notch_spacing)) {
-    for (const SideNotches* side : {&seam.left, &seam.right}) {
-      for (std::size_t i = 0; i < side->points.size(); ++i) notches.push_back({side->points[i], side->outward[i], side->piece[i]});
+  const std::vector<SeamNotches> seams = seam_notches(pattern.graph, pattern.cut, pattern.opened, pattern.uv, pattern.notch_spacing);
+  for (std::size_t k = 0; k < seams.size(); ++k) {
+    for (const SideNotches* side : {&seams[k].left, &seams[k].right}) {
+      for (std::size_t i = 0; i < side->points.size(); ++i) {
+        notches.push_back({side->points[i], side->outward[i], side->piece[i], seam_allowance[k]});
+      }
     }
   }
   const auto rims = rims_of(*this);
@@ -216,9 +240,9 @@ std::optional<double> millimetres_per_unit(std::string_view units) {
 
 std::vector<std::array<Vec2, 2>> notch_marks(const PatternDrawing& drawing) {
   std::vector<std::array<Vec2, 2>> marks;
-  if (!(drawing.view.seam_allowance > 0.0)) return marks;
-  const double length = drawing.view.seam_allowance / 2;
   for (const Notch& notch : drawing.notches) {
+    if (!(notch.allowance > 0.0)) continue;
+    const double length = notch.allowance / 2;
     marks.push_back({notch.at, Vec2{notch.at[0] + length * notch.outward[0], notch.at[1] + length * notch.outward[1]}});
   }
   return marks;

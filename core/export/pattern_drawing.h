@@ -4,6 +4,7 @@
 // and units.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -29,6 +30,10 @@ struct PatternView {
   double seam_allowance = 0.0;       // in those units: the cut line's distance outside the sew line
   double notch_spacing = 0.0;        // between a seam's notches (seam_notches.h); 0: at its ends only
   std::string job{};                 // named on every piece's label (the job's id, or the mesh's name)
+  // Allowances other than seam_allowance: of the surface's own boundary (hems, necklines, cuffs), and
+  // of single seams, by their index in cut.seams.
+  std::optional<double> hem_allowance{};
+  std::map<std::size_t, double> seam_allowances{};
 };
 
 // A boundary edge of the opened mesh, as opened vertex ids, and whether it is a seam (not the
@@ -38,11 +43,13 @@ struct OutlineEdge {
   bool seam;
 };
 
-// A notch: its point on a piece's sew line and the unit direction out of the piece there.
+// A notch: its point on a piece's sew line, the unit direction out of the piece there, and its
+// seam's allowance.
 struct Notch {
   Vec2 at;
   Vec2 outward;
   std::uint32_t piece;
+  double allowance;
 };
 
 // A piece's label: its lines centred on `at`, each `height` tall: the piece's name P1, P2, ...,
@@ -61,6 +68,8 @@ struct PatternDrawing {
   std::vector<std::vector<std::uint32_t>> loops;
   std::vector<std::uint32_t> loop_piece;
   std::vector<OutlineEdge> edges;  // every outline edge, loop by loop
+  std::vector<double> edge_allowance;  // per edge: its seam's allowance, or the hem's
+  bool has_allowance = false;          // some edge has one, so the pieces have cut lines
   // Per piece its cut line's loops (the first the outer one); empty without a seam allowance.
   std::vector<std::vector<std::vector<Vec2>>> cut_lines;
   std::vector<Notch> notches;
@@ -82,8 +91,8 @@ struct PatternDrawing {
 // any other unit (which the files write as it is).
 std::optional<double> millimetres_per_unit(std::string_view units);
 
-// The notch marks as the SVG and the plain DXF draw them: from each notch on the sew line out half a
-// seam allowance into it; none without an allowance.
+// The notch marks as the SVG and the plain DXF draw them: from each notch on the sew line out half its
+// seam's allowance into it; none where the seam has no allowance.
 std::vector<std::array<Vec2, 2>> notch_marks(const PatternDrawing& drawing);
 
 }  // namespace flatcut

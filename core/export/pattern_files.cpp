@@ -76,7 +76,7 @@ void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool st
     }
     out << "</g>\n";
   }
-  if (pattern.seam_allowance > 0.0) {
+  if (drawing.has_allowance) {
     out << "<g id=\"cut-lines\" fill=\"none\" stroke=\"black\" stroke-width=\"" << number(stroke) << "\">\n";
     for (std::size_t piece = 0; piece < drawing.cut_lines.size(); ++piece) {
       for (const auto& loop : drawing.cut_lines[piece]) {
@@ -89,7 +89,7 @@ void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool st
   }
   // The sew line: dashed inside a cut line, as patterns draw it.
   out << "<g id=\"outlines\" fill=\"none\" stroke=\"black\" stroke-width=\"" << number(stroke) << '"';
-  if (pattern.seam_allowance > 0.0) out << " stroke-dasharray=\"" << number(4 * stroke) << ' ' << number(2 * stroke) << '"';
+  if (drawing.has_allowance) out << " stroke-dasharray=\"" << number(4 * stroke) << ' ' << number(2 * stroke) << '"';
   out << ">\n";
   for (std::size_t l = 0; l < drawing.loops.size(); ++l) {
     out << "<path data-piece=\"" << drawing.loop_piece[l] << "\" d=\"";
@@ -106,7 +106,7 @@ void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool st
         << "\" y2=\"" << y(pattern.uv[e.to]) << "\"/>\n";
   }
   out << "</g>\n";
-  if (pattern.seam_allowance > 0.0) {
+  if (drawing.has_allowance) {
     out << "<g id=\"notches\" stroke=\"black\" stroke-width=\"" << number(stroke) << "\">\n";
     for (const auto& [from, to] : notch_marks(drawing)) {
       out << "<line x1=\"" << x(from) << "\" y1=\"" << y(from) << "\" x2=\"" << x(to) << "\" y2=\"" << y(to) << "\"/>\n";

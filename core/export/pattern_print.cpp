@@ -154,7 +154,7 @@ void draw_pattern(cairo_t* cr, const PatternDrawing& drawing, double to_paper) {
     cairo_move_to(cr, x0, y0);
     cairo_line_to(cr, x1, y1);
   };
-  const bool allowance = pattern.seam_allowance > 0.0;
+  const bool allowance = drawing.has_allowance;
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 0.4);
@@ -224,7 +224,9 @@ std::string scale_line(const PatternDrawing& drawing, const PrintOptions& option
   const std::string& units = drawing.view.units;
   const bool known = millimetres_per_unit(units).has_value();
   return "scale " + pattern_number(options.scale) + " of true size, units " + units +
-         (known ? std::string() : " (printed as mm)") + "; seam allowance " + pattern_number(drawing.view.seam_allowance) + " " + units;
+         (known ? std::string() : " (printed as mm)") + "; seam allowance " + pattern_number(drawing.view.seam_allowance) + " " + units +
+         (drawing.view.hem_allowance ? ", hems " + pattern_number(*drawing.view.hem_allowance) + " " + units : std::string()) +
+         (drawing.view.seam_allowances.empty() ? std::string() : ", some seams their own");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <unistd.h>
@@ -142,6 +143,53 @@ TEST_F(PatternFiles, CutLinesSurroundEachPieceWithASeamAllowance) {
   std::ostringstream plain;
   write_pattern_svg(plain, PatternDrawing(*view));
   EXPECT_EQ(plain.str().find("cut-lines"), std::string::npos);
+}
+
+double distance_to_loops(const Vec2& p, const std::vector<std::vector<Vec2>>& loops) {
+  double nearest = INFINITY;
+  for (const auto& loop : loops) {
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Vec2 &a = loop[i], &b = loop[(i + 1) % loop.size()];
+      const double dx = b[0] - a[0], dy = b[1] - a[1], length2 = dx * dx + dy * dy;
+      const double t = length2 > 0 ? std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length2, 0.0, 1.0) : 0.0;
+      nearest = std::min(nearest, std::hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1]));
+    }
+  }
+  return nearest;
+}
+
+// The hems (the cone's rim, the cylinder's ends) and one seam with allowances of their own: the cut
+// line lies at each edge's allowance from it (the median over each kind of edge, to 1 %), and that
+// seam's notches reach half its allowance out.
+TEST_F(PatternFiles, HemsAndASeamHaveAllowancesOfTheirOwn) {
+  PatternView allowed = *view;
+  allowed.seam_allowance = 0.04;
+  allowed.hem_allowance = 0.12;
+  allowed.seam_allowances = {{0, 0.08}};
+  const PatternDrawing drawing(allowed);
+  ASSERT_TRUE(drawing.has_allowance);
+  std::vector<bool> on_seam_0(result.cut.graph.edge_count(), false);
+  const auto& path = result.cut.cut.seams.at(0).vertices;
+  for (std::size_t i = 1; i < path.size(); ++i) on_seam_0[result.cut.graph.edge_between(path[i - 1], path[i])] = true;
+  std::map<double, std::vector<double>> distances;  // by the allowance the edge should have
+  for (std::size_t l = 0, e = 0; l < drawing.loops.size(); ++l) {
+    for (std::size_t i = 0; i < drawing.loops[l].size(); ++i, ++e) {
+      const OutlineEdge& edge = drawing.edges[e];
+      const std::uint32_t mesh_edge = result.cut.graph.edge_between(result.cut.opened.source_vertex[edge.from], result.cut.opened.source_vertex[edge.to]);
+      const double expected = !edge.seam ? 0.12 : on_seam_0[mesh_edge] ? 0.08 : 0.04;
+      EXPECT_EQ(drawing.edge_allowance[e], expected);
+      const Vec2 &a = allowed.uv[edge.from], &b = allowed.uv[edge.to];
+      distances[expected].push_back(distance_to_loops({(a[0] + b[0]) / 2, (a[1] + b[1]) / 2}, drawing.cut_lines[drawing.loop_piece[l]]));
+    }
+  }
+  ASSERT_EQ(distances.size(), 3u);
+  for (auto& [allowance, found] : distances) {
+    std::nth_element(found.begin(), found.begin() + found.size() / 2, found.end());
+    EXPECT_NEAR(found[found.size() / 2], allowance, 0.01 * allowance) << allowance << " over " << found.size() << " edges";
+  }
+  std::size_t seam_0_notches = 0;
+  for (const Notch& notch : drawing.notches) seam_0_notches += notch.allowance == 0.08 ? 1 : 0;
+  EXPECT_GT(seam_0_notches, 0u);
 }
 
 // A flat quadrilateral with no symmetry of its own, and beside it its mirror image (a left and a right

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -56,6 +57,29 @@ json openapi_schema(const Parameter& p) {
   if (!p.unit.empty()) description += " Unit: " + std::string(p.unit) + ".";
   schema["description"] = description;
   return schema;
+}
+
+// Seams with allowances of their own: SEAM:WIDTH pairs, each seam once; anything else is refused
+// naming the parameter and the form.
+TEST(JobParameters, SeamAllowancesAreSeamWidthPairs) {
+  EXPECT_EQ(parse_seam_allowances("3:15,7:0"), (std::map<std::size_t, double>{{3, 15.0}, {7, 0.0}}));
+  EXPECT_EQ(parse_seam_allowances("0:2.5"), (std::map<std::size_t, double>{{0, 2.5}}));
+  for (const char* bad : {"", "3", "3:", ":1", "a:1", "3:x", "3:-1", "3:1e7", "3:15,", ",3:15", "3:15,3:1", "3:15;7:0", "-1:2",
+                          "1000001:1", "3:nan", "3: 1"}) {
+    EXPECT_EQ(parse_seam_allowances(bad), std::nullopt) << bad;
+  }
+  JobSettings settings;
+  apply_parameter(settings, *find_parameter("seam_allowances"), "2:30");
+  EXPECT_EQ(seam_allowance_overrides(settings), (std::map<std::size_t, double>{{2, 30.0}}));
+  EXPECT_EQ(flatten_options(settings).layout.min_gap, 4 * 30.0);  // room for the widest cut line
+  try {
+    apply_parameter(settings, *find_parameter("seam_allowances"), "2=30");
+    FAIL() << "2=30 was taken";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(error.parameter(), "seam_allowances");
+    EXPECT_EQ(error.code(), ErrorCode::invalid_parameter);
+    EXPECT_NE(std::string(error.what()).find("SEAM:WIDTH pairs"), std::string::npos) << error.what();
+  }
 }
 
 TEST(JobParameters, NamesAreUniqueAndFlagsFollowThem) {

@@ -464,7 +464,8 @@ TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {
   const TemporaryFolder folder("marker");
   ServerProcess server(folder, {"--workers", "2"});
   const std::string plain = submit(server, patch_json());
-  const Reply nested = call(server, "POST", "/v1/jobs?nest_width=40&nest_gap=1&paper=plotter&seam_allowance=0.5", cow, "model/obj");
+  const Reply nested =
+      call(server, "POST", "/v1/jobs?nest_width=40&nest_gap=1&paper=plotter&seam_allowance=0.5&seam_allowances=0:0.8", cow, "model/obj");
   ASSERT_EQ(nested.status, 202) << nested.body;
   const std::string id = nested.json()["id"];
   for (const std::string& job : {plain, id}) EXPECT_EQ(wait_for(server, job)["state"], "succeeded") << job;
@@ -474,6 +475,11 @@ TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {
   EXPECT_EQ(marker["width"], 40.0);
   EXPECT_GT(marker["utilisation"].get<double>(), 0.1);
   EXPECT_EQ(marker["pieces"].size(), result["pattern"]["pieces"].size());
+  EXPECT_EQ(result["seams"]["paths"][0]["allowance"], 0.8);
+  EXPECT_EQ(result["seams"]["paths"][1]["allowance"], 0.5);
+  const Reply unreadable = call(server, "POST", "/v1/jobs?seam_allowances=0-0.8", cow, "model/obj");
+  EXPECT_EQ(unreadable.status, 422);
+  EXPECT_EQ(unreadable.json()["parameter"], "seam_allowances") << unreadable.body;
   const Reply svg = call(server, "GET", "/v1/jobs/" + id + "/result?format=marker-svg");
   EXPECT_EQ(svg.status, 200);
   EXPECT_NE(svg.body.find("<rect id=\"strip\""), std::string::npos);
