@@ -22,7 +22,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 26> table{{
+const std::array<Parameter, 27> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -123,6 +123,15 @@ const std::array<Parameter, 26> table{{
      .maximum = max_cut_budget,
      .read = [](const JobSettings& s) -> json { return s.options.max_cuts; },
      .write = [](JobSettings& s, const json& v) { s.options.max_cuts = v.get<int>(); }},
+    {.name = "max_rounds",
+     .type = ParameterType::integer,
+     .scope = ParameterScope::flatten,
+     .help = "Rounds of flattening and strain cuts at most (strategy strain). More rounds meet the bound on "
+             "more pieces with more and longer seams (with max_cuts raised too); each costs a flattening.",
+     .minimum = 1.0,
+     .maximum = 100.0,
+     .read = [](const JobSettings& s) -> json { return s.options.max_strain_rounds; },
+     .write = [](JobSettings& s, const json& v) { s.options.max_strain_rounds = v.get<int>(); }},
     {.name = "max_flip_cuts",
      .type = ParameterType::integer,
      .scope = ParameterScope::flatten,

@@ -15,6 +15,7 @@ export interface Params {
   max_strain?: number;
   strain_quantile?: number;
   max_cuts?: number;
+  max_rounds?: number;
   max_flip_cuts?: number;
   epsilon_ratio?: number;
   epsilon?: number;
