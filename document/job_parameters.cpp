@@ -22,7 +22,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 27> table{{
+const std::array<Parameter, 28> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -148,6 +148,17 @@ const std::array<Parameter, 27> table{{
      .maximum = max_steps,
      .read = [](const JobSettings& s) -> json { return s.options.flattening.unfold_iterations; },
      .write = [](JobSettings& s, const json& v) { s.options.flattening.unfold_iterations = v.get<int>(); }},
+    {.name = "seam_stiffness",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "The weight of the springs along the pieces' outlines (seams and hems) against the others in "
+             "the spring relaxation: 1 weighs them alike; larger keeps each outline edge nearer its 3D length, "
+             "so that each seam's two sides come out nearly equal (100: within 0.6 % on the t-shirt), at the "
+             "price of more area distortion.",
+     .minimum = 1.0,
+     .maximum = 1e4,
+     .read = [](const JobSettings& s) -> json { return s.options.flattening.outline_weight; },
+     .write = [](JobSettings& s, const json& v) { s.options.flattening.outline_weight = v.get<double>(); }},
     {.name = "max_iterations",
      .type = ParameterType::integer,
      .scope = ParameterScope::flatten,

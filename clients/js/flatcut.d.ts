@@ -16,6 +16,7 @@ export interface Params {
   strain_quantile?: number;
   max_cuts?: number;
   max_rounds?: number;
+  seam_stiffness?: number;
   max_flip_cuts?: number;
   epsilon_ratio?: number;
   epsilon?: number;

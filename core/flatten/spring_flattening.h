@@ -29,6 +29,10 @@ struct FlatteningOptions {
   std::size_t max_partial_vertices = 30000;
   double relative_tolerance = 1e-6;   // stop once a step lowers the energy by less than this fraction
   double spring_constant = 1.0;       // C of eq. 3; scales the energy, not the result
+  // The springs along the pieces' outlines (seams and the surface's own boundary) weigh this many
+  // times C: stiffer, they keep each outline edge nearer its 3D length, so that a seam's two sides
+  // come out nearly equal, at the price of more distortion inside (docs/benchmarks.md).
+  double outline_weight = 1.0;
   // As-rigid-as-possible steps between the placement and the spring relaxation: they undo folds that
   // the spring energy, which does not see orientation, would keep (0: the energy model alone).
   int unfold_iterations = 30;

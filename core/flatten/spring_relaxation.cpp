@@ -32,7 +32,9 @@ Springs SpringRelaxation::springs_of(const std::vector<std::uint32_t>& faces) co
       // A shared edge once (from its smaller-index halfedge), an edge on the set's rim from its face.
       if (shared && h.idx() > opposite.idx()) continue;
       const Vec3 &p_from3 = layout_.position(from), &p_to3 = layout_.position(to);
-      springs.push_back({layout_.local(from), layout_.local(to), distance(p_from3, p_to3)});
+      // An edge with no face across it is on the piece's outline, not only on the placed set's rim.
+      const double weight = other.is_valid() ? 1.0 : options_.outline_weight;
+      springs.push_back({layout_.local(from), layout_.local(to), distance(p_from3, p_to3), weight});
       if (!shared || !options_.hinge_springs) continue;
       const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx());
       const auto d = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(opposite)).idx());
@@ -57,7 +59,7 @@ double SpringRelaxation::energy(const std::vector<Vec2>& uv) const {
   double total = 0.0;
   for (const Spring& s : springs_) {
     const double stretch = distance(uv[s.a], uv[s.b]) - s.rest;
-    total += 0.5 * options_.spring_constant * stretch * stretch;
+    total += 0.5 * options_.spring_constant * s.weight * stretch * stretch;
   }
   return total;
 }
@@ -71,9 +73,9 @@ double SpringRelaxation::energy_and_gradient(const std::vector<Vec2>& uv, std::v
     const Vec2& q = uv[s.b];
     const double length = distance(p, q);
     const double stretch = length - s.rest;
-    total += 0.5 * options_.spring_constant * stretch * stretch;
+    total += 0.5 * options_.spring_constant * s.weight * stretch * stretch;
     if (!(length > 0)) continue;  // a collapsed spring's gradient has no direction: none
-    const double f = options_.spring_constant * stretch / length;
+    const double f = options_.spring_constant * s.weight * stretch / length;
     const double gx = f * (p[0] - q[0]), gy = f * (p[1] - q[1]);
     gradient[s.a][0] += gx, gradient[s.a][1] += gy;
     gradient[s.b][0] -= gx, gradient[s.b][1] -= gy;
@@ -88,7 +90,7 @@ void SpringRelaxation::factorise_springs() {
   Entries entries;
   entries.reserve(4 * springs_.size());
   const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
-  for (const Spring& s : springs_) add_edge(entries, unknown(s.a), unknown(s.b), 1.0);
+  for (const Spring& s : springs_) add_edge(entries, unknown(s.a), unknown(s.b), s.weight);
   spring_system_.emplace(system_size_ - 1, entries);
 }
 
@@ -151,12 +153,12 @@ void SpringRelaxation::relax_local_global(PieceFlattening& report, int max_itera
       const double length = distance(p, q);
       // A collapsed spring has no direction: any unit vector will do.
       const double tx = length > 0 ? (p[0] - q[0]) / length : 1.0, ty = length > 0 ? (p[1] - q[1]) / length : 0.0;
-      const double fx = s.rest * tx, fy = s.rest * ty;
+      const double fx = s.weight * s.rest * tx, fy = s.weight * s.rest * ty;
       if (s.a > 0) rhs[s.a - 1][0] += fx, rhs[s.a - 1][1] += fy;
       if (s.b > 0) rhs[s.b - 1][0] -= fx, rhs[s.b - 1][1] -= fy;
       // The pinned vertex's side of the Laplacian moves to the right-hand side.
-      if (s.a == 0 && s.b > 0) rhs[s.b - 1][0] += pinned[0], rhs[s.b - 1][1] += pinned[1];
-      if (s.b == 0 && s.a > 0) rhs[s.a - 1][0] += pinned[0], rhs[s.a - 1][1] += pinned[1];
+      if (s.a == 0 && s.b > 0) rhs[s.b - 1][0] += s.weight * pinned[0], rhs[s.b - 1][1] += s.weight * pinned[1];
+      if (s.b == 0 && s.a > 0) rhs[s.a - 1][0] += s.weight * pinned[0], rhs[s.a - 1][1] += s.weight * pinned[1];
     }
     solver.solve_in_place(std::span<Vec2>(rhs, n - 1));
   };

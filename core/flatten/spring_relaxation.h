@@ -1,8 +1,9 @@
 // The spring-mass energy of eq. 4 on a piece's layout and its minimisation: local-global steps with
 // Anderson acceleration, or, for a large piece whose unfolding kept its factor, L-BFGS preconditioned
 // with that factor.
-//   E = sum over springs of 1/2 C (|P_a P_b| - d_ab)^2
-// with a spring along every edge (rest length its 3D length) and, optionally, one across the two
+//   E = sum over springs of 1/2 C w_ab (|P_a P_b| - d_ab)^2
+// with a spring along every edge (rest length its 3D length; w_ab FlatteningOptions::outline_weight on
+// the outline, else 1) and, optionally, one across the two
 // triangles of every interior edge (rest length the distance between their far corners once the pair
 // is unfolded flat).
 #pragma once
@@ -18,6 +19,7 @@ namespace flatcut::flattening {
 struct Spring {
   std::uint32_t a, b;  // local vertex ids
   double rest;
+  double weight = 1.0;  // times the spring constant
 };
 using Springs = HugePageVector<Spring>;
 

@@ -136,6 +136,35 @@ TEST(FlattenPipeline, SplitsTheCowWhereItsPatternOverlapsItself) {
   EXPECT_LE(split.metrics.area_distortion, one_piece.metrics.area_distortion * 1.05);
 }
 
+// The relative difference of each seam's two sides (seams on the surface's boundary left out), sorted.
+std::vector<double> seam_side_differences(const FlattenJobResult& result) {
+  std::vector<double> differences;
+  for (const SeamSides& sides : result.metrics.seam_sides) {
+    if (sides.left > 0 && sides.right > 0) differences.push_back(sides.difference / std::max(sides.left, sides.right));
+  }
+  std::sort(differences.begin(), differences.end());
+  return differences;
+}
+
+// Stiff outline springs keep every outline edge near its 3D length, so each seam's two sides come out
+// nearly equal: on the t-shirt within 1 % (median 0.05 %), where springs of equal weight leave sides
+// up to 15 % apart.
+TEST(FlattenPipeline, StiffOutlineSpringsMakeEachSeamsSidesEqual) {
+  const PolygonSoup tshirt = read_mesh_file(test_mesh("tshirt.obj"));
+  FlattenJobOptions options;
+  const std::vector<double> alike = seam_side_differences(run_flatten_job(tshirt, options));
+  options.flattening.outline_weight = 100;
+  const FlattenJobResult stiff = run_flatten_job(tshirt, options);
+  const std::vector<double> equal = seam_side_differences(stiff);
+  ASSERT_FALSE(alike.empty());
+  ASSERT_FALSE(equal.empty());
+  EXPECT_GT(alike.back(), 0.05);
+  EXPECT_LT(equal.back(), 0.01);
+  EXPECT_LT(equal[equal.size() / 2], 0.002);
+  EXPECT_EQ(stiff.metrics.flipped_triangles, 0u);
+  EXPECT_LT(stiff.metrics.area_distortion, 0.01);
+}
+
 TEST(FlattenPipeline, CurvatureStrategyMakesNoFlipCuts) {
   const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
   FlattenJobOptions options;
