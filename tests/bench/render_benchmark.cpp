@@ -14,6 +14,7 @@
 #include "core/pipeline/flatten_pipeline.h"
 #include "document/result_json.h"
 #include "document/stored_pattern.h"
+#include "server/api/result_files.h"
 #include "server/proto/result_proto.h"
 
 namespace {
@@ -38,7 +39,7 @@ PolygonSoup curved_patch(int n) {
   return soup;
 }
 
-enum Format { json, protobuf, svg, obj, dxf, dxf_aama, pdf, drawing, stored };
+enum Format { json, protobuf, svg, obj, dxf, dxf_aama, pdf, drawing, stored, first_svg };
 
 void BM_Render(benchmark::State& state) {
   const PolygonSoup soup = state.range(1) == 0 ? curved_patch(6) : read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "cow.obj");
@@ -46,6 +47,16 @@ void BM_Render(benchmark::State& state) {
   const FlattenJobResult result = run_flatten_job(soup, settings.options);
   const nlohmann::json document = flatten_result_json(result, settings);
   const std::string document_text = document.dump();
+  // The job's input as the service stores it: the mesh as an OBJ upload.
+  std::ostringstream obj_text;
+  obj_text.precision(17);
+  for (const Vec3& p : soup.positions) obj_text << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+  for (std::size_t f = 0; f + 1 < soup.polygon_offsets.size(); ++f) {
+    obj_text << 'f';
+    for (std::size_t i = soup.polygon_offsets[f]; i < soup.polygon_offsets[f + 1]; ++i) obj_text << ' ' << soup.polygon_vertices[i] + 1;
+    obj_text << '\n';
+  }
+  const jobs::JobInput input{"model/obj", {}, obj_text.str()};
   const PatternView pattern{result.cut.graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, result.metrics, settings.units};
   std::size_t bytes = 0;
   for (auto _ : state) {
@@ -64,6 +75,7 @@ void BM_Render(benchmark::State& state) {
         file.assign(again.uv.size(), 'x');
         break;
       }
+      case first_svg: file = *api::render_pattern_file("svg", input, document_text, {}, "job"); break;
     }
     bytes = file.size();
     benchmark::DoNotOptimize(file.data());
@@ -76,7 +88,8 @@ void BM_Render(benchmark::State& state) {
 
 // Arguments: format (0 JSON, 1 protobuf, 2 SVG with strain colours, 3 OBJ, 4 DXF, 5 AAMA DXF, 6 PDF, 7 the
 // drawing alone, which the SVG, DXFs and PDF each include here, 8 the pattern made again from the
-// document's text), mesh (0 the patch, 1 the cow).
-BENCHMARK(BM_Render)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7, 8}, {0, 1}})->Unit(benchmark::kMicrosecond);
+// document's text, 9 the SVG as its first request makes it: the input read, the pattern made again,
+// drawn and written), mesh (0 the patch, 1 the cow).
+BENCHMARK(BM_Render)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
