@@ -403,14 +403,18 @@ struct BeastListener::Server {
         Clock::rep oldest = 0;
         for (const auto& entry : state->open) {
           auto open = entry.lock();
-          if (!open || open->evicted()) continue;
+          if (!open) continue;
+          // Kept past the lock even when evicted already: closing on another thread meanwhile, this
+          // copy may be its last owner, whose destructor takes the lock (here, a deadlock that stopped
+          // the accepting for good).
+          candidates.push_back(open);
+          if (open->evicted()) continue;
           ++holding_a_slot;
           const Clock::rep since = open->waiting_since();
           if (since != 0 && (oldest == 0 || since < oldest)) {
             oldest = since;
             evicted = open;
           }
-          candidates.push_back(std::move(open));
         }
         over_cap = holding_a_slot >= state->limits.max_connections;
         if (!over_cap || (evicted && !evicted->claim_for_eviction(oldest))) evicted = nullptr;
