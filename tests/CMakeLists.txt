@@ -56,6 +56,8 @@ add_test(NAME check_pattern_cow_with_flips COMMAND ${check_pattern} ${data}/cow.
 add_test(NAME check_pattern_hemisphere COMMAND ${check_pattern} ${data}/hemisphere.off)
 add_test(NAME check_pattern_cube COMMAND ${check_pattern} ${data}/cube.obj)
 add_test(NAME check_pattern_tshirt COMMAND ${check_pattern} ${data}/tshirt.obj --nest-width 300)
+# Hems and three seams with allowances of their own (one of them none).
+add_test(NAME check_pattern_tshirt_allowances COMMAND ${check_pattern} ${data}/tshirt.obj --hem-allowance 20 --seam-allowances 0:25,1:0,5:4)
 # A constructed rectangle, 500 x 300 mm in 10 x 6 squares, each split in two: flat, so its pattern is
 # itself, one piece, and its cut line a 520 x 320 mm rectangle; nested across a 1,500 mm fabric.
 set(rectangle_obj "# a 500 x 300 mm rectangle, written by tests/CMakeLists.txt\n")

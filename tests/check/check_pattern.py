@@ -15,8 +15,9 @@ patterns, then recomputes from the input mesh and the written files alone, shari
     flipped in y inside its 2 % margin), their seam lines the outline edges that lie on seams, a label per
     piece inside it; their cut
     lines around each piece's area between the seam allowance and twice it (GEOS's buffers, where flatcut
-    offsets with Clipper), no two pieces' cut lines overlapping; the AAMA DXF's blocks, layers, lines,
-    notches, grain lines and system text (check_aama).
+    offsets with Clipper; with hems and seams of allowances of their own, between the narrowest and
+    twice the widest), no two pieces' cut lines overlapping, notch marks half their seam's allowance;
+    the AAMA DXF's blocks, layers, lines, notches, grain lines and system text (check_aama).
 
 usage: check_pattern.py FLATCUT MESH [FLATTEN_OPTION...]
 Exits 1 listing every mismatch.
@@ -346,12 +347,28 @@ def area_of_loops(loops):
     return unary_union(outer).difference(unary_union(holes))
 
 
-def check_cut_lines(name, loops_found, areas, allowance, tolerance):
+class Allowances:
+    """The job's seam allowances: every seam path's own (`allowance`), the hems' (`hem_allowance`, or
+    `seam_allowance`), and per notch of the result its seam's, in the order notches are listed."""
+
+    def __init__(self, result):
+        params = result["params"]
+        self.seams = [path.get("allowance", params["seam_allowance"]) for path in result["seams"]["paths"]]
+        hem = params.get("hem_allowance")
+        self.hem = params["seam_allowance"] if hem is None else hem
+        widths = self.seams + [self.hem, params["seam_allowance"]]
+        self.narrowest, self.widest = min(widths), max(widths)
+        self.notches = [self.seams[k] for k, seam in enumerate(result["pattern"]["notches"])
+                        for side in ("left", "right") for _ in seam[side]["points"]]
+
+
+def check_cut_lines(name, loops_found, areas, allowances, tolerance):
     """loops_found: (piece or None, [[u, v], ...]) per cut line loop read back from a file; areas: per
     piece the area it covers. Whatever its corners, a cut line `allowance` outside the sew line keeps
     every point within the allowance of the piece inside it (its round offset) and reaches no farther
-    than a mitre's limit, twice the allowance; no two pieces' cut lines overlap."""
-    if allowance <= 0:
+    than a mitre's limit, twice the allowance; no two pieces' cut lines overlap. With edges of
+    different allowances, the narrowest and the widest bound it."""
+    if allowances.widest <= 0:
         check(not loops_found, f"{name}: {len(loops_found)} cut lines without a seam allowance")
         return
     pieces = sorted({p for p, _ in loops_found if p is not None})
@@ -361,8 +378,8 @@ def check_cut_lines(name, loops_found, areas, allowance, tolerance):
     else:
         pairs = [(area_of_loops([l for _, l in loops_found]), unary_union(areas))]
     for n, (inside, covered) in enumerate(pairs):
-        near = covered.buffer(allowance - tolerance, resolution=32)
-        far = covered.buffer(2 * allowance + tolerance, resolution=64)
+        near = covered.buffer(allowances.narrowest - tolerance, resolution=32)
+        far = covered.buffer(2 * allowances.widest + tolerance, resolution=64)
         short = near.difference(inside).area
         beyond = inside.difference(far).area
         check(short <= tolerance * near.length, f"{name}: cut line {n} comes nearer the sew line than the allowance (by area {short})")
@@ -427,32 +444,36 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     svg = ElementTree.parse(folder / "pattern.svg").getroot()
     ns = {"svg": "http://www.w3.org/2000/svg"}
     # The cut lines are read from the DXF first: the SVG's box takes them in.
-    allowance = result["params"]["seam_allowance"]
+    allowances = Allowances(result)
     areas = piece_areas(result, uv, faces, piece)
-    cut_tolerance = max(tolerance, 1e-6 * allowance)
+    cut_tolerance = max(tolerance, 1e-6 * allowances.widest)
     space = ezdxf.readfile(folder / "pattern.dxf").modelspace()
     dxf_cuts = []
     for polyline in space.query("POLYLINE[layer=='CUT']"):
         check(polyline.is_closed, "pattern.dxf: a cut line polyline is not closed")
         dxf_cuts.append((None, [[v.dxf.location.x, v.dxf.location.y] for v in polyline.vertices]))
-    check_cut_lines("pattern.dxf", dxf_cuts, areas, allowance, cut_tolerance)
+    check_cut_lines("pattern.dxf", dxf_cuts, areas, allowances, cut_tolerance)
     dxf_labels = []
     for text in space.query("TEXT[layer=='ANNOTATION']"):
         name = text.dxf.text
         if re.fullmatch(r"P[0-9]+", name):
             dxf_labels.append((int(name[1:]) - 1, [name], [text.dxf.align_point.x, text.dxf.align_point.y]))
     check_labels("pattern.dxf", dxf_labels, areas, result)
-    # Notch marks: from each notch of the result, half an allowance long.
+    # Notch marks: from each notch of the result whose seam has an allowance, half of it long.
     points = [p for seam in result["pattern"]["notches"] for side in ("left", "right") for p in seam[side]["points"]]
+    marked = [p for p, width in zip(points, allowances.notches) if width > 0]
     marks = [(np.array([l.dxf.start.x, l.dxf.start.y]), np.array([l.dxf.end.x, l.dxf.end.y])) for l in space.query("LINE[layer=='NOTCH']")]
-    check(len(marks) == (len(points) if allowance > 0 else 0), f"pattern.dxf: {len(marks)} notch marks for {len(points)} notches")
-    if marks and len(marks) == len(points):
-        # Each mark against its nearest notch: where seams meet at a point, sorting would pair ties wrongly.
-        notch_points = np.array(points)
-        worst = max(float(np.abs(notch_points - a).max(axis=1).min()) for a, _ in marks)
-        check(worst <= tolerance, f"pattern.dxf: a notch mark starts {worst} from every notch of the result")
-        check(all(abs(np.linalg.norm(b - a) - allowance / 2) <= tolerance for a, b in marks),
-              "pattern.dxf: a notch mark is not half the seam allowance long")
+    check(len(marks) == len(marked), f"pattern.dxf: {len(marks)} notch marks for {len(marked)} notches on seams with an allowance")
+    if marks and len(marks) == len(marked):
+        # Each mark against its nearest notch: where seams meet at a point, sorting would pair ties wrongly;
+        # there, any of the notches at its start may give its length.
+        notch_points, widths = np.array(points), np.array(allowances.notches)
+        for a, b in marks:
+            gaps = np.abs(notch_points - a).max(axis=1)
+            check(gaps.min() <= tolerance, f"pattern.dxf: a notch mark starts {gaps.min()} from every notch of the result")
+            here = widths[gaps <= gaps.min() + tolerance]
+            check(any(abs(np.linalg.norm(b - a) - w / 2) <= tolerance for w in here),
+                  f"pattern.dxf: a notch mark {np.linalg.norm(b - a)} long is not half its seam's allowance ({sorted(set(here))})")
     low, high = uv.min(axis=0), uv.max(axis=0)
     for _, loop in dxf_cuts:
         low, high = np.minimum(low, np.min(loop, axis=0)), np.maximum(high, np.max(loop, axis=0))
@@ -490,7 +511,7 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
         numbers = re.findall(r"[-+0-9.eE]+", path.get("d"))
         check(path.get("d").startswith("M") and path.get("d").endswith("Z"), "pattern.svg: a cut line is not one closed path")
         svg_cuts.append((int(path.get("data-piece")), [to_pattern(x, y) for x, y in zip(numbers[0::2], numbers[1::2])]))
-    check_cut_lines("pattern.svg", svg_cuts, areas, allowance, cut_tolerance + svg_tolerance)
+    check_cut_lines("pattern.svg", svg_cuts, areas, allowances, cut_tolerance + svg_tolerance)
     labels = svg.find("svg:g[@id='labels']", ns)
     svg_labels = [(int(text.get("data-piece")), [t.text for t in text.findall("svg:tspan", ns)], to_pattern(text.get("x"), text.get("y")))
                   for text in (labels.findall("svg:text", ns) if labels is not None else [])]
@@ -507,9 +528,9 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     check_outline_file("pattern.dxf", dxf_loops, loops, uv, sorted(dxf_seams),
                        [canonical_edge(uv, a, b) for a, b in seam_outline], tolerance,
                        [canonical_edge(uv, a, b) for a, b in seam_outline_maybe])
-    check_aama(folder / "pattern-aama.dxf", result, loops, uv, areas, allowance, tolerance, cut_tolerance)
+    check_aama(folder / "pattern-aama.dxf", result, loops, uv, areas, allowances, tolerance, cut_tolerance)
     if "marker" in result["pattern"]:
-        check_marker(folder, result, areas, allowance, tolerance)
+        check_marker(folder, result, areas, allowances.widest, tolerance)
 
 
 def check_marker(folder, result, areas, allowance, tolerance):
@@ -561,12 +582,12 @@ def check_marker(folder, result, areas, allowance, tolerance):
 AAMA_SCALE = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 
 
-def check_aama(path, result, loops, uv, areas, allowance, tolerance, cut_tolerance):
+def check_aama(path, result, loops, uv, areas, allowances, tolerance, cut_tolerance):
     """The AAMA / ASTM D6673 DXF: one block per piece, P1, P2, ..., each inserted once where the pattern
     lays it; in each, the boundary on layer 1 (the cut line with an allowance, else the sew line) and the
     sew line on layer 14 equal to the piece's own loops; a turn or curve point (layers 2, 3) on every
-    corner of both; the piece's notches as slits on layer 4 running in from the boundary, half an
-    allowance deep; a grain line on layer 7 inside the piece; the piece system text on layer 1; the style
+    corner of both; the piece's notches as slits on layer 4 running in from the boundary, half their
+    seam's allowance deep; a grain line on layer 7 inside the piece; the piece system text on layer 1; the style
     system text naming the units. Coordinates in mm for mm, cm and m, as they are otherwise."""
     doc = ezdxf.readfile(path)
     units = result["pattern"]["units"]
@@ -584,7 +605,9 @@ def check_aama(path, result, loops, uv, areas, allowance, tolerance, cut_toleran
     check(f"Units: {unit_text}" in style and any(t.startswith("Style Name: ") for t in style), f"{name}: style system text {style}")
     notch_points = np.array([x for seam in result["pattern"]["notches"] for side in ("left", "right")
                              for x in seam[side]["points"]]).reshape(-1, 2)
-    depth = allowance / 2 if allowance > 0 else (0.125 if units == "in" else 3.0 / scale)
+    allowance = allowances.widest  # over 0: the pieces have cut lines
+    bare_depth = 0.125 if units == "in" else 3.0 / scale
+    notch_widths = np.array(allowances.notches)
     slits = 0
     for k in range(pieces):
         if f"P{k + 1}" not in blocks:
@@ -603,7 +626,7 @@ def check_aama(path, result, loops, uv, areas, allowance, tolerance, cut_toleran
             check(len(boundary) == 1, f"{name}: P{k + 1} has {len(boundary)} boundaries")
             if len(boundary) == 1:
                 check_cut_lines(f"{name} P{k + 1}", [(None, loop) for _, loop in boundary + polylines("11")], [areas[k]],
-                                allowance, cut_tolerance)
+                                allowances, cut_tolerance)
             check_outline_file(f"{name} P{k + 1} sew line", sew, mine, uv, [], [], tolerance)
         else:
             check(not sew, f"{name}: P{k + 1} has a sew line apart from its boundary without an allowance")
@@ -611,14 +634,21 @@ def check_aama(path, result, loops, uv, areas, allowance, tolerance, cut_toleran
         corners = len(block.query("POINT[layer=='2']")) + len(block.query("POINT[layer=='3']"))
         check(corners == sum(len(loop) for _, loop in boundary + sew + polylines("11")),
               f"{name}: P{k + 1} has {corners} turn and curve points for its polylines' corners")
-        outside = allowance if allowance > 0 else 0.0
         for line in block.query("LINE[layer=='4']"):
             start = np.array([line.dxf.start.x, line.dxf.start.y]) / scale
             end = np.array([line.dxf.end.x, line.dxf.end.y]) / scale
             direction = (start - end) / max(np.linalg.norm(start - end), 1e-300)
-            at = start - outside * direction  # the notch on the sew line
-            gap = float(np.abs(notch_points - at).max(axis=1).min()) if len(notch_points) else np.inf
+            # The slit starts its seam's allowance out from the notch on the sew line: the notch of the
+            # result that some allowance puts there.
+            gap, width = np.inf, 0.0
+            for w in sorted(set(allowances.notches)) if len(notch_points) else []:
+                at = start - w * direction
+                with_width = notch_points[notch_widths == w]
+                g = float(np.abs(with_width - at).max(axis=1).min())
+                if g < gap:
+                    gap, width = g, w
             check(gap <= max(tolerance, 1e-6 * max(allowance, 1.0)) * 10, f"{name}: a notch of P{k + 1} is {gap} from every notch of the result")
+            depth = width / 2 if width > 0 else bare_depth
             check(abs(np.linalg.norm(start - end) - depth) <= tolerance * 10, f"{name}: a notch of P{k + 1} is not {depth} deep")
             slits += 1
         grain = block.query("LINE[layer=='7']")
