@@ -33,6 +33,7 @@ constexpr std::size_t request_line_slack = 64;
 // closing with unread bytes makes the kernel send a reset, which can destroy the answer in flight.
 constexpr std::chrono::seconds linger_time{2};
 constexpr std::size_t linger_bytes = 4u << 20;
+constexpr std::chrono::milliseconds recancel_interval{50};
 // An accept that failed (out of file descriptors) is tried again after this.
 constexpr std::chrono::milliseconds accept_retry_delay{50};
 
@@ -122,12 +123,21 @@ class Connection : public std::enable_shared_from_this<Connection> {
   void arm_deadline(Clock::time_point when) {
     timed_out_ = false;
     deadline_.expires_at(when);
+    wait_for_deadline();
+  }
+  // A composed read or write (the headers, a response) that is between two of its steps when the timer
+  // fires has nothing pending to cancel and goes on with its next step, which could wait for ever: so
+  // the socket is cancelled again every `recancel_interval` until the connection arms a new deadline or
+  // closes (both cancel this wait).
+  void wait_for_deadline() {
     deadline_.async_wait([weak = weak_from_this()](beast::error_code error) {
       const auto self = weak.lock();
       if (error || !self || self->deadline_.expiry() > Clock::now()) return;  // cancelled, gone or moved on
       self->timed_out_ = true;
       beast::error_code ignored;
       self->stream_.socket().cancel(ignored);
+      self->deadline_.expires_after(recancel_interval);
+      self->wait_for_deadline();
     });
   }
   bool timed_out(beast::error_code error) const { return timed_out_ && error == asio::error::operation_aborted; }

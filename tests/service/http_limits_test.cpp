@@ -245,6 +245,39 @@ TEST(HttpLimits, SlowClientsAreCutAtTheirDeadline) {
   }
 }
 
+// Headers that come a byte every millisecond: the deadline often falls while the header read is between
+// two of its steps, with nothing pending to cancel (a CI run saw one connection wait for ever). Every
+// connection still gets its 408 at the header deadline (before the fix, one run in three had one of 64
+// connections wait).
+TEST(HttpLimits, HeadersTricklingFastAreCutAtTheirDeadlineToo) {
+  const TemporaryFolder folder("trickle");
+  ServerProcess server(folder, short_deadlines());
+  constexpr int connections = 64;
+  std::vector<int> statuses(connections);
+  std::vector<Clock::duration> took(connections);
+  std::vector<std::thread> clients;
+  for (int c = 0; c < connections; ++c) {
+    clients.emplace_back([&, c] {
+      Client client(server.port(), 4000ms);
+      const auto start = Clock::now();
+      std::string request = "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Slow: ";
+      char peek;
+      for (std::size_t at = 0; Clock::now() - start < 4s && ::recv(client.fd(), &peek, 1, MSG_PEEK | MSG_DONTWAIT) != 1; ++at) {
+        if (at == request.size()) request += 'a';
+        if (!client.send(request.substr(at, 1))) break;
+        std::this_thread::sleep_for(1ms);
+      }
+      statuses[c] = status_of(client.receive_all());
+      took[c] = Clock::now() - start;
+    });
+  }
+  for (auto& client : clients) client.join();
+  for (int c = 0; c < connections; ++c) {
+    EXPECT_EQ(statuses[c], 408) << "connection " << c;
+    EXPECT_LT(took[c], 3500ms) << "connection " << c;
+  }
+}
+
 // Issue 21: ~1,015 idle sockets (the open-file limit) made /healthz time out.
 TEST(HttpLimits, ElevenHundredIdleConnectionsDoNotStopHealthz) {
   rlimit files{};
