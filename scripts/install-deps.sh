@@ -27,6 +27,7 @@ packages=(
   curl wrk                    # the service's curl session and its load benchmark
   nodejs                      # the JS client's tests (node --test)
   nginx python3-yaml          # the deployment's proxy, run for real, and the compose file's test
+  chromium chromium-driver python3-selenium python3-pil  # the web viewer's test in a real browser
 )
 # The OpenAPI validator comes from the npm registry. Debian's npm, unless a Node.js that bundles its own
 # npm (and conflicts with Debian's) is installed already.

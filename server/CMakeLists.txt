@@ -20,6 +20,31 @@ file(READ api/openapi.json FLATCUT_OPENAPI)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS api/openapi.json)
 configure_file(api/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
 
+# The web viewer's files, compiled in (server/web/web_files.h); the JS client is served from its own
+# folder, so that the page runs the very client that clients/js ships.
+set(web_sources
+  /app/index.html=${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
+  /app/app.css=${CMAKE_CURRENT_SOURCE_DIR}/web/app.css
+  /app/app.js=${CMAKE_CURRENT_SOURCE_DIR}/web/app.js
+  /app/model_view.js=${CMAKE_CURRENT_SOURCE_DIR}/web/model_view.js
+  /app/pattern_view.js=${CMAKE_CURRENT_SOURCE_DIR}/web/pattern_view.js
+  /app/result_model.js=${CMAKE_CURRENT_SOURCE_DIR}/web/result_model.js
+  /app/flatcut.js=${PROJECT_SOURCE_DIR}/clients/js/flatcut.js
+  /app/vendor/three.module.min.js=${CMAKE_CURRENT_SOURCE_DIR}/web/vendor/three.module.min.js
+  /app/vendor/three.LICENSE=${CMAKE_CURRENT_SOURCE_DIR}/web/vendor/three.LICENSE)
+set(web_files "")
+foreach(pair IN LISTS web_sources)
+  string(REGEX REPLACE "^[^=]*=" "" file "${pair}")
+  list(APPEND web_files "${file}")
+endforeach()
+string(REPLACE ";" "\\;" web_sources_argument "${web_sources}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_web_files.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_web_files.cpp -DHEADER=server/web/web_files.h
+          -DNAMESPACE=flatcut::web "-DFILES=${web_sources_argument}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${web_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding the web viewer's files")
+
 # Everything of the service but main(): the integration tests and flatcutd share it.
 add_library(flatcut_service
   api/api.cpp
@@ -35,7 +60,9 @@ add_library(flatcut_service
   jobs/file_job_store.cpp
   jobs/job.cpp
   jobs/job_service.cpp
-  jobs/json_log.cpp)
+  jobs/json_log.cpp
+  web/web_files.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_web_files.cpp)
 target_link_libraries(flatcut_service
   PUBLIC flatcut_core flatcut_document flatcut_protobuf_codec nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE Boost::headers OpenSSL::Crypto ZLIB::ZLIB flatcut_warnings)

@@ -153,6 +153,15 @@ set_tests_properties(openapi_document PROPERTIES FIXTURES_REQUIRED openapi_valid
 set_tests_properties(python_client js_client js_client_without_global_crypto curl_scripts
                      openapi_validator_install openapi_document PROPERTIES LABELS clients TIMEOUT 300)
 
+# The web viewer in a real headless Chromium (Debian's chromium and chromium-driver, driven by
+# python3-selenium) against real flatcutd daemons; its model code alone under Node.
+find_program(FLATCUT_CHROMIUM NAMES chromium PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+find_program(FLATCUT_CHROMEDRIVER NAMES chromedriver PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME web_viewer COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/web/viewer_test.py $<TARGET_FILE:flatcutd>
+         ${FLATCUT_CHROMIUM} ${FLATCUT_CHROMEDRIVER} ${data})
+add_test(NAME web_result_model COMMAND ${FLATCUT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/)
+set_tests_properties(web_viewer web_result_model PROPERTIES LABELS web TIMEOUT 300)
+
 add_test(NAME compose_file COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compose_file_test.py $<TARGET_FILE:flatcutd>)
 add_test(NAME nginx_proxy COMMAND ${FLATCUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/nginx_proxy_test.py $<TARGET_FILE:flatcutd> ${FLATCUT_NGINX})
 set_tests_properties(compose_file nginx_proxy PROPERTIES LABELS deploy TIMEOUT 300)

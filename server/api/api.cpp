@@ -12,6 +12,7 @@
 #include "server/api/problem.h"
 #include "server/api/result_files.h"
 #include "server/jobs/hex.h"
+#include "server/web/web_files.h"
 
 namespace flatcut::api {
 
@@ -125,6 +126,26 @@ void validate(const ParsedJob& job) {
   }
 }
 
+// The viewer's files need no API key (the page asks for one and sends it with its API calls). They are
+// revalidated on every load (no-cache with an ETag), so that a new flatcutd serves its own page.
+HttpResponse web_file_response(const HttpRequest& request) {
+  const web::WebFile* file = web::find_web_file(request.path);
+  if (!file) throw ApiError(ErrorCode::not_found, "no file at " + request.path);
+  HttpResponse response;
+  response.headers["etag"] = file->etag;
+  response.headers["cache-control"] = "no-cache";
+  if (const auto tag = request.header("if-none-match"); tag && *tag == file->etag) {
+    response.status = 304;
+    return response;
+  }
+  response.headers["content-type"] = std::string(file->content_type);
+  response.headers["x-content-type-options"] = "nosniff";
+  // Everything from flatcutd itself, but the API calls: the page may be pointed at another service.
+  response.headers["content-security-policy"] = "default-src 'self'; connect-src *; img-src 'self' data: blob:; frame-ancestors 'none'";
+  response.body = std::string(file->bytes);
+  return response;
+}
+
 }  // namespace
 
 jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control) {
@@ -209,6 +230,10 @@ HttpResponse Api::route(const HttpRequest& request) {
     response.headers["content-type"] = "text/plain; version=0.0.4";
     response.body = metrics_text();
     return response;
+  }
+  if (path == "/" || path.rfind("/app/", 0) == 0) {
+    only({"GET", "HEAD"});
+    return web_file_response(request);
   }
   if (path.rfind("/v1/", 0) != 0) throw ApiError(ErrorCode::not_found, "no resource at " + path);
   const std::string owner = authorise(request);

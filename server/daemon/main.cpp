@@ -66,7 +66,8 @@ void print_help() {
   std::cout << "usage: flatcutd [options]\n"
                "The flatcut HTTP/JSON service: POST /v1/jobs, GET /v1/jobs/{id}, GET /v1/jobs/{id}/result,\n"
                "DELETE /v1/jobs/{id}, GET /v1/jobs, POST /v1/flatten, /healthz, /readyz, /metrics,\n"
-               "/v1/openapi.json. Each option can also be set by its environment variable; the flag wins.\n"
+               "/v1/openapi.json, and the web viewer at /. Each option can also be set by its environment\n"
+               "variable; the flag wins.\n"
                "options:\n";
   for (const Setting& s : settings) {
     std::cout << "  " << s.flag << " VALUE";

@@ -334,6 +334,38 @@ TEST(Flatcutd, ApiKeysAndCors) {
   EXPECT_EQ(refused.headers.at("access-control-allow-origin"), "https://cad.example");
 }
 
+// Issue 26: a newcomer who opened / saw a 404. The viewer's files are served from the binary, without a
+// key (the page sends the key with its API calls), revalidated by ETag.
+TEST(Flatcutd, ServesTheViewerWithoutAKey) {
+  const TemporaryFolder folder("viewer");
+  ServerProcess server(folder, {"--api-keys", "alpha"});
+  const Reply page = call(server, "GET", "/");
+  ASSERT_EQ(page.status, 200);
+  EXPECT_EQ(page.headers.at("content-type"), "text/html; charset=utf-8");
+  EXPECT_EQ(page.body, read_file(std::string(FLATCUT_TEST_DATA) + "/../../server/web/index.html"));
+  EXPECT_NE(page.headers.at("content-security-policy").find("default-src 'self'"), std::string::npos);
+  EXPECT_EQ(call(server, "GET", "/app/index.html").body, page.body);
+  // The page runs the JS client that clients/js ships, byte for byte.
+  const Reply client = call(server, "GET", "/app/flatcut.js");
+  EXPECT_EQ(client.headers.at("content-type"), "text/javascript; charset=utf-8");
+  EXPECT_EQ(client.body, read_file(std::string(FLATCUT_TEST_DATA) + "/../../clients/js/flatcut.js"));
+  const Reply three = call(server, "GET", "/app/vendor/three.module.min.js");
+  EXPECT_EQ(three.status, 200);
+  EXPECT_GT(three.body.size(), 500'000u);
+  // Revalidation: the same ETag is a 304 without a body; another is the file again.
+  const std::string etag = client.headers.at("etag");
+  const Reply unchanged = call(server, "GET", "/app/flatcut.js", {}, {}, {{"If-None-Match", etag}});
+  EXPECT_EQ(unchanged.status, 304);
+  EXPECT_TRUE(unchanged.body.empty());
+  EXPECT_EQ(call(server, "GET", "/app/flatcut.js", {}, {}, {{"If-None-Match", "\"other\""}}).status, 200);
+  EXPECT_EQ(call(server, "HEAD", "/").status, 200);
+  const Reply missing = call(server, "GET", "/app/nothing.js");
+  EXPECT_EQ(missing.status, 404);
+  EXPECT_EQ(missing.headers.at("content-type"), "application/problem+json");
+  EXPECT_EQ(call(server, "POST", "/", "x", "text/plain").status, 405);
+  EXPECT_EQ(call(server, "GET", "/v1/jobs").status, 401);  // the API still needs its key
+}
+
 // Issue 21: any key could read, cancel and list every key's jobs. A job belongs to the key that made it.
 TEST(Flatcutd, EachApiKeySeesOnlyItsOwnJobs) {
   const TemporaryFolder folder("owners");
