@@ -16,7 +16,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 import urllib.request
 import xml.etree.ElementTree as ElementTree
@@ -25,6 +24,7 @@ import ezdxf
 from PIL import Image
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common import utils
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import WebDriverWait
@@ -41,6 +41,18 @@ REASON_COLOURS = {"strain": (0xD6, 0x27, 0x28), "curvature": (0xFF, 0x7F, 0x0E),
                   "overlap": (0xBC, 0xBD, 0x22), "user": (0x1F, 0x77, 0xB4)}
 
 
+class LoopbackService(Service):
+    """chromedriver reached at 127.0.0.1: Selenium's own service asks for "localhost", which a machine
+    without /etc/hosts (a bare chroot) cannot resolve."""
+
+    @property
+    def service_url(self):
+        return f"http://127.0.0.1:{self.port}"
+
+    def is_connectable(self):
+        return utils.is_connectable(self.port, "127.0.0.1")
+
+
 def start_browser(profile, downloads):
     options = webdriver.ChromeOptions()
     options.binary_location = CHROMIUM
@@ -51,7 +63,7 @@ def start_browser(profile, downloads):
                  "--disable-sync", "--window-size=1400,1000", f"--user-data-dir={profile}"):
         options.add_argument(flag)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(options=options, service=Service(CHROMEDRIVER))
+    driver = webdriver.Chrome(options=options, service=LoopbackService(CHROMEDRIVER))
     driver.execute_cdp_cmd("Browser.setDownloadBehavior", {"behavior": "allow", "downloadPath": downloads})
     return driver
 
