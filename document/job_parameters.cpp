@@ -22,7 +22,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 28> table{{
+const std::array<Parameter, 30> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -53,6 +53,24 @@ const std::array<Parameter, 28> table{{
      .maximum = 0.01,
      .read = [](const JobSettings& s) -> json { return s.options.cut.intake.weld_tolerance; },
      .write = [](JobSettings& s, const json& v) { s.options.cut.intake.weld_tolerance = v.get<double>(); }},
+    {.name = "seams",
+     .type = ParameterType::string,
+     .scope = ParameterScope::cut,
+     .help = "Seams of your own, cut before any flatcut chooses (reason user in the result): paths "
+             "separated by ;, each two or more points separated by commas, a point an input vertex id "
+             "(from 0, as the result numbers them) or a 3D point x:y:z, which stands for the vertex nearest "
+             "to it; consecutive points that are not neighbours are joined by the shortest edge path "
+             "(the path's joined_gaps in the result says how many were); a closed path ends with its first point. 0,5,9;12,13,14,12 "
+             "is an open and a closed path. Unset: none.",
+     .max_length = 1u << 20,
+     .form = "paths separated by ;, each two or more points separated by commas, a point a vertex id or x:y:z",
+     .has_form = [](std::string_view text) { return parse_given_seams(text).has_value(); },
+     .read = [](const JobSettings& s) -> json { return s.seams ? json(*s.seams) : json(nullptr); },
+     .write =
+         [](JobSettings& s, const json& v) {
+           s.seams = v.get<std::string>();
+           s.options.cut.given_seams = *parse_given_seams(*s.seams);
+         }},
     {.name = "epsilon_ratio",
      .type = ParameterType::number,
      .scope = ParameterScope::cut,
@@ -148,6 +166,14 @@ const std::array<Parameter, 28> table{{
      .maximum = max_steps,
      .read = [](const JobSettings& s) -> json { return s.options.flattening.unfold_iterations; },
      .write = [](JobSettings& s, const json& v) { s.options.flattening.unfold_iterations = v.get<int>(); }},
+    {.name = "auto_cuts",
+     .type = ParameterType::boolean,
+     .scope = ParameterScope::flatten,
+     .help = "false: no cut of flatcut's own choosing (strain, curvature, flip or overlap) beyond the ones "
+             "that make every piece a disk, so that the pieces are the ones your seams make; each piece is "
+             "still reported against the strain bound.",
+     .read = [](const JobSettings& s) -> json { return s.options.automatic_cuts; },
+     .write = [](JobSettings& s, const json& v) { s.options.automatic_cuts = v.get<bool>(); }},
     {.name = "seam_stiffness",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,
@@ -366,6 +392,43 @@ std::optional<std::map<std::size_t, double>> parse_seam_allowances(std::string_v
     at = end + 1;
   }
   return widths;
+}
+
+std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text) {
+  std::vector<GivenSeam> seams;
+  const auto number = [](std::string_view part, auto& value) {
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    return error == std::errc() && end == part.data() + part.size() && !part.empty();
+  };
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    const std::string_view path = text.substr(at, end - at);
+    GivenSeam seam;
+    for (std::size_t p = 0; p <= path.size();) {
+      const std::size_t point_end = std::min(path.find(',', p), path.size());
+      const std::string_view point = path.substr(p, point_end - p);
+      GivenSeamPoint given;
+      if (point.find(':') == std::string_view::npos) {
+        std::uint64_t vertex = 0;
+        if (!number(point, vertex)) return std::nullopt;
+        given.vertex = vertex;
+      } else {
+        const std::size_t first = point.find(':'), second = point.find(':', first + 1);
+        if (second == std::string_view::npos || point.find(':', second + 1) != std::string_view::npos ||
+            !number(point.substr(0, first), given.point[0]) || !number(point.substr(first + 1, second - first - 1), given.point[1]) ||
+            !number(point.substr(second + 1), given.point[2]) || !std::isfinite(given.point[0]) ||
+            !std::isfinite(given.point[1]) || !std::isfinite(given.point[2])) {
+          return std::nullopt;
+        }
+      }
+      seam.push_back(given);
+      p = point_end + 1;
+    }
+    if (seam.size() < 2) return std::nullopt;
+    seams.push_back(std::move(seam));
+    at = end + 1;
+  }
+  return seams;
 }
 
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,

@@ -27,6 +27,7 @@ struct JobSettings {
   std::optional<double> seam_allowance;  // in `units`; unset: seam_allowance() below
   std::optional<double> hem_allowance;   // of the surface's own boundary, in `units`; unset: seam_allowance()
   std::optional<std::string> seam_allowances;  // "SEAM:WIDTH,...": seams with an allowance of their own
+  std::optional<std::string> seams;  // the given seams as written; parsed into options.cut.given_seams
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
   Paper paper = Paper::a4;               // the PDF's
   double print_scale = 1.0;
@@ -43,6 +44,9 @@ std::map<std::size_t, double> seam_allowance_overrides(const JobSettings& settin
 // "3:15,7:0" as {3: 15, 7: 0}: seam indices from 0 to 1e6, widths from 0 to 1e6, each seam once;
 // nullopt for text not of that form.
 std::optional<std::map<std::size_t, double>> parse_seam_allowances(std::string_view text);
+// "0,5,9;1:2:3,4:5:6" as its paths: ;-separated, each two or more ,-separated points, a point a vertex
+// id or x:y:z (finite numbers); nullopt for text not of that form.
+std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text);
 // The pattern files' view of a job's pattern, with the settings' units, allowances and notch spacing.
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                          std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,

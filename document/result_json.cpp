@@ -56,6 +56,7 @@ nlohmann::json cut_document(const CutJobResult& result, const document::JobSetti
     edges.insert({std::min(a, b), std::max(a, b)});
   }
   nlohmann::json paths = nlohmann::json::array();
+  std::size_t given = 0;  // the user's seams come first, in their order
   for (const Seam& seam : result.cut.seams) {
     nlohmann::json vertices = nlohmann::json::array();
     for (std::uint32_t v : seam.vertices) vertices.push_back(source[v]);
@@ -64,6 +65,7 @@ nlohmann::json cut_document(const CutJobResult& result, const document::JobSetti
       path["vertex"] = source[seam.vertex];
       path["kappa"] = seam.kappa;
     }
+    if (seam.reason == SeamReason::user && given < result.given.size()) path["joined_gaps"] = result.given[given++].joined_gaps;
     paths.push_back(path);
   }
   nlohmann::json seams = {{"edges", edges}, {"paths", paths}, {"length", length},

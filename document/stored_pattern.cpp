@@ -55,6 +55,10 @@ CutGraph seams_of(const nlohmann::json& seams, const MeshGraph& graph, const std
     const auto reason = parse_seam_reason(path.at("reason").get<std::string>());
     if (!reason) mismatch("a seam's reason is " + path.at("reason").dump());
     seam.reason = *reason;
+    // A user seam may run along the boundary, whose edges are no seam edges.
+    const auto along_seam = [&](std::uint32_t e) {
+      return e != no_edge && (seam_edge[e] || (seam.reason == SeamReason::user && graph.boundary_edge[e]));
+    };
     const nlohmann::json& ids = path.at("vertices");
     // Forward: the candidates of each step that a seam edge reaches from one of the step before.
     std::vector<std::vector<std::uint32_t>> reachable = {candidates(ids.at(0))};
@@ -63,7 +67,7 @@ CutGraph seams_of(const nlohmann::json& seams, const MeshGraph& graph, const std
       for (std::uint32_t b : candidates(ids[k])) {
         for (std::uint32_t a : reachable.back()) {
           const std::uint32_t e = graph.edge_between(a, b);
-          if (e != no_edge && seam_edge[e]) {
+          if (along_seam(e)) {
             next.push_back(b);
             break;
           }
@@ -79,8 +83,7 @@ CutGraph seams_of(const nlohmann::json& seams, const MeshGraph& graph, const std
     seam.vertices.assign(ids.size(), reachable.back()[0]);
     for (std::size_t k = ids.size() - 1; k-- > 0;) {
       for (std::uint32_t a : reachable[k]) {
-        const std::uint32_t e = graph.edge_between(a, seam.vertices[k + 1]);
-        if (e != no_edge && seam_edge[e]) {
+        if (along_seam(graph.edge_between(a, seam.vertices[k + 1]))) {
           seam.vertices[k] = a;
           break;
         }

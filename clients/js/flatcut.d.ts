@@ -16,8 +16,10 @@ export interface Params {
   strain_quantile?: number;
   max_cuts?: number;
   max_rounds?: number;
+  auto_cuts?: boolean;
   seam_stiffness?: number;
   max_flip_cuts?: number;
+  seams?: string;
   epsilon_ratio?: number;
   epsilon?: number;
   map?: "adaptive" | "basic" | "exact";

@@ -21,13 +21,14 @@ const char* to_string(SeamReason reason) {
     case SeamReason::flip: return "flip";
     case SeamReason::overlap: return "overlap";
     case SeamReason::strain: return "strain";
+    case SeamReason::user: return "user";
   }
   return "unknown";
 }
 
 std::optional<SeamReason> parse_seam_reason(std::string_view name) {
   for (SeamReason reason : {SeamReason::curvature, SeamReason::closed_seed, SeamReason::loop_join, SeamReason::handle,
-                            SeamReason::flip, SeamReason::overlap, SeamReason::strain}) {
+                            SeamReason::flip, SeamReason::overlap, SeamReason::strain, SeamReason::user}) {
     if (name == to_string(reason)) return reason;
   }
   return std::nullopt;
@@ -48,8 +49,8 @@ constexpr std::size_t spread_candidates_floor = 32;
 
 class CutBuilder {
  public:
-  CutBuilder(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options)
-      : graph_(graph), kappa_(kappa), options_(options) {
+  CutBuilder(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options, std::span<const PlacedSeam> given)
+      : graph_(graph), kappa_(kappa), options_(options), given_(given) {
     result_.seam_edge.assign(graph.edge_count(), false);
     on_cut_.assign(graph.vertex_count(), false);
     for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
@@ -58,6 +59,7 @@ class CutBuilder {
   }
 
   CutGraph run() {
+    add_given_seams();
     seed_closed_components();
     join_boundary_loops();
     if (options_.curvature_cuts) {
@@ -84,15 +86,26 @@ class CutBuilder {
     result_.seams.push_back(std::move(seam));
   }
 
+  void add_given_seams() {
+    for (const PlacedSeam& placed : given_) {
+      for (std::size_t i = 0; i + 1 < placed.vertices.size(); ++i) {
+        const std::uint32_t edge = seam_edge_between(graph_, placed.vertices[i], placed.vertices[i + 1]);
+        if (!graph_.boundary_edge[edge]) result_.seam_edge[edge] = true;
+      }
+      for (std::uint32_t v : placed.vertices) add_to_cut(v);
+      result_.seams.push_back({placed.vertices, SeamReason::user, placed.vertices[0], 0.0});
+    }
+  }
+
   // Section 4.4, closed surfaces: the initial cut edge e_init is the shortest edge at the vertex of
-  // largest kappa (after Gu et al.'s geometry images).
+  // largest kappa (after Gu et al.'s geometry images). A closed piece with a given seam is cut already.
   void seed_closed_components() {
     const std::size_t components = graph_.component_count();
     std::vector<bool> has_boundary(components, false);
     std::vector<std::uint32_t> apex(components, UINT32_MAX);
     for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
       const std::uint32_t c = graph_.vertex_component[v];
-      if (graph_.boundary_vertex[v]) has_boundary[c] = true;
+      if (on_cut_[v]) has_boundary[c] = true;
       if (apex[c] == UINT32_MAX || kappa_[v] > kappa_[apex[c]]) apex[c] = v;
     }
     for (std::size_t c = 0; c < components; ++c) {
@@ -135,6 +148,7 @@ class CutBuilder {
         at = next;
       }
     }
+    group_with_given_seams(loops, loop_of, loop_component);
     for (std::size_t c = 0; c < graph_.component_count(); ++c) {
       std::vector<std::size_t> in_component;
       for (std::size_t l = 0; l < loops.size(); ++l) {
@@ -162,6 +176,52 @@ class CutBuilder {
         add_seam({std::move(path.vertices), SeamReason::loop_join, closest, 0.0});
       }
     }
+  }
+
+  // A given seam is one more part of the cut to join, as a loop is; a seam that touches a loop (or
+  // another seam) is one part with it. Rewrites `loops` as those parts, the loops first in their order,
+  // and `loop_of` and `loop_component` to match; without given seams they stay as they are.
+  void group_with_given_seams(std::vector<std::vector<std::uint32_t>>& loops, std::vector<std::int64_t>& loop_of,
+                              std::vector<std::uint32_t>& loop_component) const {
+    if (given_.empty()) return;
+    const std::size_t loop_count = loops.size();
+    UnionFind parts(static_cast<std::uint32_t>(loop_count + given_.size()));
+    std::vector<std::int64_t> part_at(graph_.vertex_count(), -1);  // a loop's or seam's item per vertex
+    for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) part_at[v] = loop_of[v];
+    for (std::size_t s = 0; s < given_.size(); ++s) {
+      const auto item = static_cast<std::uint32_t>(loop_count + s);
+      for (std::uint32_t v : given_[s].vertices) {
+        if (part_at[v] >= 0) {
+          parts.unite(item, static_cast<std::uint32_t>(part_at[v]));
+        } else {
+          part_at[v] = item;
+        }
+      }
+    }
+    std::vector<std::int64_t> group_of_root(loop_count + given_.size(), -1);
+    std::vector<std::vector<std::uint32_t>> groups;
+    std::vector<std::uint32_t> group_component;
+    const auto group_of = [&](std::uint32_t item) {
+      const std::uint32_t root = parts.find(item);
+      if (group_of_root[root] < 0) {
+        group_of_root[root] = static_cast<std::int64_t>(groups.size());
+        groups.emplace_back();
+        group_component.push_back(item < loop_count ? loop_component[item] : graph_.vertex_component[given_[item - loop_count].vertices[0]]);
+      }
+      return static_cast<std::size_t>(group_of_root[root]);
+    };
+    for (std::size_t item = 0; item < loop_count + given_.size(); ++item) {
+      const std::size_t group = group_of(static_cast<std::uint32_t>(item));
+      const auto& vertices = item < loop_count ? loops[item] : given_[item - loop_count].vertices;
+      for (std::uint32_t v : vertices) {
+        if (loop_of[v] < 0 || item < loop_count) groups[group].push_back(v);
+      }
+    }
+    for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
+      loop_of[v] = part_at[v] < 0 ? -1 : static_cast<std::int64_t>(group_of(static_cast<std::uint32_t>(part_at[v])));
+    }
+    loops = std::move(groups);
+    loop_component = std::move(group_component);
   }
 
   // Section 4.2, DetermineCuttingPathReducingStretch: candidates in a min-heap by their weight; each path
@@ -217,8 +277,14 @@ class CutBuilder {
   void extend_lone_seed_edges() {
     std::vector<std::size_t> cuts_in_component(graph_.component_count(), 0);
     for (const Seam& seam : result_.seams) ++cuts_in_component[graph_.vertex_component[seam.vertices[0]]];
+    std::vector<bool> has_boundary(graph_.component_count(), false);
+    for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
+      if (graph_.boundary_vertex[v]) has_boundary[graph_.vertex_component[v]] = true;
+    }
     for (Seam& seam : result_.seams) {
-      if (seam.reason != SeamReason::closed_seed || cuts_in_component[graph_.vertex_component[seam.vertex]] != 1) continue;
+      const std::uint32_t component = graph_.vertex_component[seam.vertices[0]];
+      const bool lone_edge = seam.reason == SeamReason::closed_seed || (seam.reason == SeamReason::user && seam.vertices.size() == 2);
+      if (!lone_edge || has_boundary[component] || cuts_in_component[component] != 1) continue;
       const std::uint32_t far_end = seam.vertices[1];
       const auto neighbours = graph_.neighbours(far_end);
       const auto edges = graph_.neighbour_edges(far_end);
@@ -286,6 +352,7 @@ class CutBuilder {
   const MeshGraph& graph_;
   std::span<const double> kappa_;
   const CutOptions& options_;
+  std::span<const PlacedSeam> given_;
   CutGraph result_;
   std::vector<bool> on_cut_;                 // boundary and seam vertices
   std::vector<std::uint32_t> cut_vertices_;  // the same, as a list
@@ -330,8 +397,9 @@ bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<cons
   return true;
 }
 
-CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options) {
-  return CutBuilder(graph, kappa, options).run();
+CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options,
+                        std::span<const PlacedSeam> given) {
+  return CutBuilder(graph, kappa, options, given).run();
 }
 
 }  // namespace flatcut

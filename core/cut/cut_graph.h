@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/cut/distance_map.h"
+#include "core/cut/given_seams.h"
 #include "core/cut/seam_path.h"
 #include "core/mesh/mesh_graph.h"
 
@@ -25,6 +26,7 @@ enum class SeamReason {
   flip,         // from a region of flipped triangles after a flattening, through it to the cut (section 4.4)
   overlap,      // across a piece whose pattern overlaps itself, rim to rim, splitting it (overlap_split.h)
   strain,       // from where a flattening stretched the surface past the strain bound, to the cut (strain_cuts.h)
+  user,         // given by the user (given_seams.h), cut before any other
 };
 
 const char* to_string(SeamReason reason);
@@ -69,7 +71,12 @@ struct CutGraph {
 };
 
 // kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.
-CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options = {});
+// `given`: the user's seams (place_given_seams()), cut first, reason `user`; the cuts that make disks
+// then treat them as part of the cut (a closed piece with a given seam gets no seed cut, and a given
+// seam apart from the boundary is joined to it as a boundary loop is). Their edges on the boundary are
+// outline already and not marked.
+CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options = {},
+                        std::span<const PlacedSeam> given = {});
 
 // The vertices on the cut: on the mesh's boundary or on a seam of `cut`, by id. The seeds of the
 // distance map that later cuts descend to.

@@ -14,6 +14,7 @@ struct CutJobOptions {
   IntakeOptions intake;
   CurvatureOptions curvature;
   CutOptions cut;
+  std::vector<GivenSeam> given_seams;  // the user's seams (given_seams.h), cut first; none by default
 };
 
 struct StageTimings {  // milliseconds of wall time
@@ -28,6 +29,7 @@ struct CutJobResult {
   IntakeResult intake;
   MeshGraph graph;
   std::vector<double> kappa;  // per mesh vertex
+  std::vector<PlacedSeam> given;  // the given seams as placed on the mesh, in their order
   CutGraph cut;
   OpenedMesh opened;
   StageTimings timings;

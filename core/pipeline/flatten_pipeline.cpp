@@ -181,6 +181,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
       if (to_cut[p]) over += pieces[p].share_over_bound * pieces[p].area;
     }
     if (std::none_of(to_cut.begin(), to_cut.end(), [](bool b) { return b; })) return {};
+    if (!options.automatic_cuts) return {false, "auto_cuts is false: only the given seams and the cuts that make disks"};
     if (result.strain_cuts >= static_cast<std::size_t>(options.max_cuts)) {
       return {false, "max_cuts (" + std::to_string(options.max_cuts) + ") strain cuts were made"};
     }
@@ -287,7 +288,10 @@ void report_pieces(const FlattenJobOptions& options, const std::vector<int>& fac
     if (result.flattening.pieces[p].status == RelaxationStatus::solver_failed) {
       report.status = PieceStatus::solver_failed;
     } else if (pieces[p].at_quantile > options.max_strain) {
-      if (options.strategy != CutStrategy::strain) {
+      if (!options.automatic_cuts) {
+        report.status = PieceStatus::bound_not_met;
+        report.why = "auto_cuts is false: only the given seams and the cuts that make disks";
+      } else if (options.strategy != CutStrategy::strain) {
         report.status = PieceStatus::bound_not_met;
         report.why = std::string("strategy ") + to_string(options.strategy) + " does not cut for strain";
       } else if (stop.why.empty()) {
@@ -326,7 +330,8 @@ void report_pieces(const FlattenJobOptions& options, const std::vector<int>& fac
 
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options) {
   CutJobOptions cut_options = options.cut;
-  cut_options.cut.curvature_cuts = options.strategy == CutStrategy::curvature || options.strategy == CutStrategy::automatic;
+  cut_options.cut.curvature_cuts =
+      options.automatic_cuts && (options.strategy == CutStrategy::curvature || options.strategy == CutStrategy::automatic);
   if (options.strategy == CutStrategy::automatic && !cut_options.cut.max_candidate_share) {
     cut_options.cut.max_candidate_share = 0.1;  // see CutOptions: the real meshes stay at 0.1 % or less
   }
@@ -337,7 +342,8 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   result.cut = run_cut_job(soup, cut_options);
   const auto start = std::chrono::steady_clock::now();
   const MeshGraph& graph = result.cut.graph;
-  const bool flip_cuts_wanted = options.strategy == CutStrategy::flips || options.strategy == CutStrategy::automatic;
+  const bool flip_cuts_wanted =
+      options.automatic_cuts && (options.strategy == CutStrategy::flips || options.strategy == CutStrategy::automatic);
   // Each round's relaxation only has to show where triangles flip.
   FlatteningOptions round_options = options.flattening;
   if (flip_cuts_wanted) round_options.max_iterations = std::min(options.round_iterations, round_options.max_iterations);
@@ -409,7 +415,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     result.injective_pass = true;
   }
   result.flatten_timings.final_pass = lap(since);
-  if (result.metrics.flipped_triangles == 0) {
+  if (result.metrics.flipped_triangles == 0 && options.automatic_cuts) {
     control.checkpoint("split-overlaps", 0.94);
     split_overlapping_pieces(graph, options, result);
   }

@@ -54,6 +54,10 @@ struct FlattenJobOptions {
   bool injective_fallback = true;  // remove_flips() on the final pattern if flips remain
   // Pieces split where their pattern overlaps itself (overlap_split.h), at most; 0 keeps the overlaps.
   int max_overlap_cuts = 32;
+  // false: no cut of flatcut's own choosing beyond the ones that make disks (no curvature, strain, flip
+  // or overlap cut), so that the pieces are the ones the given seams (cut.given_seams) make; each piece
+  // is still reported against the strain bound.
+  bool automatic_cuts = true;
   const JobControl* control = nullptr;  // progress and stopping; none by default
 };
 

@@ -6,6 +6,7 @@
 #include <future>
 #include <sstream>
 
+#include "core/cut/given_seams.h"
 #include "core/mesh/intake.h"
 #include "server/api/job_request.h"
 #include "server/api/openapi_document.h"
@@ -118,9 +119,13 @@ HttpResponse file_response(const std::string& kind, std::string bytes) {
 }
 
 // Checks the mesh as the job will (repairs and defects), so that a bad mesh is answered now, not later.
+// The mesh and the given seams as the job will take them, so that a mesh or a seam it would refuse is
+// a 422 now rather than a failed job.
 void validate(const ParsedJob& job) {
   try {
-    (void)build_mesh(job.soup, job.settings.options.cut.intake);
+    const IntakeResult intake = build_mesh(job.soup, job.settings.options.cut.intake);
+    const std::vector<GivenSeam>& seams = job.settings.options.cut.given_seams;
+    if (!seams.empty()) (void)place_given_seams(intake.mesh, build_mesh_graph(intake.mesh), seams, job.soup.vertex_count());
   } catch (const Error& error) {
     throw api_error(error);
   }

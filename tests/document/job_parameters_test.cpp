@@ -59,6 +59,33 @@ json openapi_schema(const Parameter& p) {
   return schema;
 }
 
+// Given seams: ;-separated paths of ,-separated points, each a vertex id or x:y:z; two points or more.
+TEST(JobParameters, GivenSeamsArePathsOfIdsOrPoints) {
+  const auto seams = parse_given_seams("0,5,9;1.5:-2:3e1,7");
+  ASSERT_TRUE(seams);
+  ASSERT_EQ(seams->size(), 2u);
+  EXPECT_EQ((*seams)[0].size(), 3u);
+  EXPECT_EQ((*seams)[0][2].vertex, 9u);
+  EXPECT_FALSE((*seams)[1][0].vertex);
+  EXPECT_EQ((*seams)[1][0].point, (Vec3{1.5, -2.0, 30.0}));
+  EXPECT_EQ((*seams)[1][1].vertex, 7u);
+  for (const char* bad : {"", "0", "0,", ",0", "0,1;", ";0,1", "0,1;2", "0,-1", "0,x", "0,1:2", "0,1:2:3:4", "0,1:2:nan",
+                          "0,1:2:inf", "0,1:2:", "0;1", "0 1", "0,,1"}) {
+    EXPECT_EQ(parse_given_seams(bad), std::nullopt) << bad;
+  }
+  JobSettings settings;
+  apply_parameter(settings, *find_parameter("seams"), "4,5,6");
+  EXPECT_EQ(flatten_options(settings).cut.given_seams.size(), 1u);
+  EXPECT_EQ(find_parameter("seams")->read(settings), "4,5,6");
+  try {
+    apply_parameter(settings, *find_parameter("seams"), "4");
+    FAIL() << "a path of one point was taken";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(error.parameter(), "seams");
+    EXPECT_EQ(error.code(), ErrorCode::invalid_parameter);
+  }
+}
+
 // Seams with allowances of their own: SEAM:WIDTH pairs, each seam once; anything else is refused
 // naming the parameter and the form.
 TEST(JobParameters, SeamAllowancesAreSeamWidthPairs) {

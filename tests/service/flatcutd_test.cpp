@@ -490,6 +490,65 @@ TEST(Flatcutd, TuningParametersReachTheJob) {
   EXPECT_EQ(json["params"]["injective_fallback"], false);
 }
 
+// Issue 24: the designer's seams. Given by query or JSON, they are the result's user seams, and every
+// file drawn from the stored job has them; a seam the mesh cannot take is a 422 at submission that names
+// its path and point.
+TEST(Flatcutd, GivenSeamsAreCutAndAWrongOneIsRefusedAtSubmission) {
+  const TemporaryFolder folder("seams");
+  ServerProcess server(folder, {"--workers", "1"});
+  // The patch's 7 x 7 grid (as OBJ, for the query form): row 0 is ids 0..6; its middle column 3, 10,
+  // ..., 45 crosses the patch.
+  std::string patch_obj;
+  const nlohmann::json patch = nlohmann::json::parse(patch_json())["mesh"];
+  for (const auto& v : patch["vertices"]) patch_obj += "v " + v[0].dump() + " " + v[1].dump() + " " + v[2].dump() + "\n";
+  for (const auto& f : patch["faces"]) {
+    patch_obj += "f " + std::to_string(f[0].get<int>() + 1) + " " + std::to_string(f[1].get<int>() + 1) + " " + std::to_string(f[2].get<int>() + 1) + "\n";
+  }
+  const Reply queried = call(server, "POST", "/v1/jobs?seams=3,10,17,24,31,38,45&auto_cuts=false", patch_obj, "model/obj");
+  ASSERT_EQ(queried.status, 202) << queried.body;
+  nlohmann::json body = nlohmann::json::parse(patch_json());
+  body["params"] = {{"seams", "3,45"}, {"auto_cuts", false}};  // two points, joined by the shortest path
+  const std::string enveloped = submit(server, body.dump());
+  const std::string id = queried.json()["id"];
+  ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
+  ASSERT_EQ(wait_for(server, enveloped)["state"], "succeeded");
+  const nlohmann::json result = call(server, "GET", "/v1/jobs/" + id + "/result").json();
+  ASSERT_EQ(result["seams"]["paths"].size(), 1u);
+  EXPECT_EQ(result["seams"]["paths"][0]["reason"], "user");
+  EXPECT_EQ(result["seams"]["paths"][0]["vertices"], nlohmann::json({3, 10, 17, 24, 31, 38, 45}));
+  EXPECT_EQ(result["seams"]["paths"][0]["joined_gaps"], 0);
+  EXPECT_EQ(result["params"]["seams"], "3,10,17,24,31,38,45");
+  EXPECT_EQ(result["params"]["auto_cuts"], false);
+  EXPECT_EQ(result["pattern"]["pieces"].size(), 2u);  // the seam runs rim to rim: two halves
+  const nlohmann::json joined = call(server, "GET", "/v1/jobs/" + enveloped + "/result").json();
+  EXPECT_EQ(joined["seams"]["paths"][0]["joined_gaps"], 1);
+  EXPECT_EQ(joined["seams"]["paths"][0]["vertices"].front(), 3);
+  EXPECT_EQ(joined["seams"]["paths"][0]["vertices"].back(), 45);
+  // The files made from the stored job draw the given seam (the SVG marks seams by their reason).
+  const Reply svg = call(server, "GET", "/v1/jobs/" + id + "/result?format=svg");
+  EXPECT_EQ(svg.status, 200) << svg.body;
+  const Reply pb = call(server, "GET", "/v1/jobs/" + id + "/result?format=protobuf");
+  EXPECT_EQ(pb.status, 200);
+  // A given seam partly along the rim (0-1-2-3, outline already) is rebuilt from the stored job too.
+  const Reply along = call(server, "POST", "/v1/jobs?seams=0,1,2,3,10,17,24,31,38,45&auto_cuts=false", patch_obj, "model/obj");
+  ASSERT_EQ(along.status, 202) << along.body;
+  const std::string along_id = along.json()["id"];
+  ASSERT_EQ(wait_for(server, along_id)["state"], "succeeded");
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + along_id + "/result?format=dxf-aama").status, 200);
+
+  const Reply missing = call(server, "POST", "/v1/jobs?seams=0,1;3,4900", patch_obj, "model/obj");
+  EXPECT_EQ(missing.status, 422) << missing.body;
+  EXPECT_EQ(missing.json()["code"], "invalid-parameter");
+  EXPECT_NE(missing.json()["detail"].get<std::string>().find("seams: path 1, point 1: vertex 4900 does not exist"), std::string::npos)
+      << missing.body;
+  const Reply off = call(server, "POST", "/v1/jobs?seams=0,50:50:50", patch_obj, "model/obj");
+  EXPECT_EQ(off.status, 422);
+  EXPECT_NE(off.json()["detail"].get<std::string>().find("point 1: the point is not on the mesh"), std::string::npos) << off.body;
+  const Reply malformed = call(server, "POST", "/v1/jobs?seams=0;1", patch_obj, "model/obj");
+  EXPECT_EQ(malformed.status, 422);
+  EXPECT_EQ(malformed.json()["parameter"], "seams") << malformed.body;
+}
+
 // The production files a job's parameters ask for: the marker with nest_width (its length and
 // utilisation in the result, its SVG and DXF), the PDF on the job's paper; no marker without one.
 TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {

@@ -1,0 +1,152 @@
+#include "core/cut/given_seams.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <string>
+
+#include "core/errors.h"
+
+namespace flatcut {
+namespace {
+
+std::string where(std::size_t path, std::size_t point) {
+  return "seams: path " + std::to_string(path) + ", point " + std::to_string(point) + ": ";
+}
+
+double squared_distance(const Vec3& a, const Vec3& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// The shortest edge path from `from` to the nearest of `targets` (Dijkstra by 3D edge length), from
+// `from` to the target reached; empty if none is reachable.
+std::vector<std::uint32_t> shortest_path(const MeshGraph& graph, std::uint32_t from, std::span<const std::uint32_t> targets,
+                                         std::vector<double>& distance, std::vector<std::uint32_t>& previous) {
+  std::vector<std::uint32_t> touched{from};
+  distance[from] = 0.0;
+  using Entry = std::pair<double, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  heap.emplace(0.0, from);
+  std::uint32_t reached = UINT32_MAX;
+  while (!heap.empty()) {
+    const auto [d, v] = heap.top();
+    heap.pop();
+    if (d > distance[v]) continue;
+    if (std::find(targets.begin(), targets.end(), v) != targets.end()) {
+      reached = v;
+      break;
+    }
+    const auto neighbours = graph.neighbours(v);
+    const auto edges = graph.neighbour_edges(v);
+    for (std::size_t i = 0; i < neighbours.size(); ++i) {
+      const std::uint32_t w = neighbours[i];
+      const double through = d + graph.edge_length[edges[i]];
+      if (through < distance[w]) {
+        if (distance[w] == std::numeric_limits<double>::infinity()) touched.push_back(w);
+        distance[w] = through;
+        previous[w] = v;
+        heap.emplace(through, w);
+      }
+    }
+  }
+  std::vector<std::uint32_t> path;
+  for (std::uint32_t v = reached; v != UINT32_MAX; v = v == from ? UINT32_MAX : previous[v]) path.push_back(v);
+  std::reverse(path.begin(), path.end());
+  for (std::uint32_t v : touched) {  // left as found, for the next search
+    distance[v] = std::numeric_limits<double>::infinity();
+    previous[v] = UINT32_MAX;
+  }
+  return path;
+}
+
+}  // namespace
+
+std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGraph& graph, std::span<const GivenSeam> seams,
+                                          std::size_t input_vertices) {
+  if (seams.empty()) return {};
+  // The mesh's copies of each input vertex: one, several where the intake split it, none where it
+  // dropped it or welded it into another (which the id of that other names).
+  std::vector<std::uint32_t> copy_offset(input_vertices + 1, 0);
+  for (std::uint32_t source : mesh.source_vertex) ++copy_offset[source + 1];
+  for (std::size_t u = 0; u < input_vertices; ++u) copy_offset[u + 1] += copy_offset[u];
+  std::vector<std::uint32_t> copies(mesh.source_vertex.size());
+  {
+    std::vector<std::uint32_t> next(copy_offset.begin(), copy_offset.end() - 1);
+    for (std::uint32_t v = 0; v < mesh.source_vertex.size(); ++v) copies[next[mesh.source_vertex[v]]++] = v;
+  }
+  const double longest_edge = graph.edge_length.empty() ? 0.0 : *std::max_element(graph.edge_length.begin(), graph.edge_length.end());
+
+  const auto candidates_of = [&](std::size_t path, std::size_t point, const GivenSeamPoint& given) -> std::vector<std::uint32_t> {
+    if (given.vertex) {
+      const std::uint64_t u = *given.vertex;
+      if (u >= input_vertices) {
+        throw Error(ErrorCode::invalid_parameter, where(path, point) + "vertex " + std::to_string(u) + " does not exist (the mesh has " +
+                                                      std::to_string(input_vertices) + " vertices, 0 to " +
+                                                      std::to_string(input_vertices - 1) + ")");
+      }
+      if (copy_offset[u] == copy_offset[u + 1]) {
+        throw Error(ErrorCode::invalid_parameter, where(path, point) + "vertex " + std::to_string(u) +
+                                                      " is on no face the intake kept (unused, or welded into another vertex)");
+      }
+      return {copies.begin() + copy_offset[u], copies.begin() + copy_offset[u + 1]};
+    }
+    for (double c : given.point) {
+      if (!std::isfinite(c)) throw Error(ErrorCode::invalid_parameter, where(path, point) + "a coordinate is not finite");
+    }
+    std::uint32_t nearest = 0;
+    for (std::uint32_t v = 1; v < graph.vertex_count(); ++v) {
+      if (squared_distance(graph.positions[v], given.point) < squared_distance(graph.positions[nearest], given.point)) nearest = v;
+    }
+    const double distance = std::sqrt(squared_distance(graph.positions[nearest], given.point));
+    if (distance > longest_edge) {
+      throw Error(ErrorCode::invalid_parameter, where(path, point) + "the point is not on the mesh: its nearest vertex is " +
+                                                    std::to_string(distance) + " away, farther than the longest edge (" +
+                                                    std::to_string(longest_edge) + ")");
+    }
+    return {nearest};
+  };
+
+  std::vector<double> distance(graph.vertex_count(), std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> previous(graph.vertex_count(), UINT32_MAX);
+  std::vector<PlacedSeam> placed;
+  for (std::size_t k = 0; k < seams.size(); ++k) {
+    const GivenSeam& seam = seams[k];
+    if (seam.size() < 2) throw Error(ErrorCode::invalid_parameter, where(k, 0) + "a seam needs two points at least");
+    PlacedSeam path;
+    // The first point's copy: the one with a neighbour among the second point's copies, else the first.
+    const std::vector<std::uint32_t> first = candidates_of(k, 0, seam[0]);
+    std::vector<std::uint32_t> next = candidates_of(k, 1, seam[1]);
+    std::uint32_t at = first[0];
+    for (std::uint32_t a : first) {
+      if (std::any_of(next.begin(), next.end(), [&](std::uint32_t b) { return graph.edge_between(a, b) != no_edge; })) {
+        at = a;
+        break;
+      }
+    }
+    path.vertices.push_back(at);
+    for (std::size_t i = 1; i < seam.size(); ++i) {
+      if (i > 1) next = candidates_of(k, i, seam[i]);
+      if (std::find(next.begin(), next.end(), at) != next.end()) continue;  // the same vertex again (two points snapped together)
+      const auto step = std::find_if(next.begin(), next.end(), [&](std::uint32_t b) { return graph.edge_between(at, b) != no_edge; });
+      if (step != next.end()) {
+        at = *step;
+        path.vertices.push_back(at);
+        continue;
+      }
+      const std::vector<std::uint32_t> joined = shortest_path(graph, at, next, distance, previous);
+      if (joined.empty()) {
+        throw Error(ErrorCode::invalid_parameter, where(k, i) + "the point is on another piece of the mesh than the point before it");
+      }
+      path.vertices.insert(path.vertices.end(), joined.begin() + 1, joined.end());
+      at = joined.back();
+      ++path.joined_gaps;
+    }
+    if (path.vertices.size() < 2) throw Error(ErrorCode::invalid_parameter, where(k, 0) + "every point of the seam is the same vertex");
+    placed.push_back(std::move(path));
+  }
+  return placed;
+}
+
+}  // namespace flatcut
