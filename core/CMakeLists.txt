@@ -5,6 +5,7 @@
 # (the cut and flatten jobs end to end).
 add_library(flatcut_core
   cut/cut_graph.cpp
+  cut/file_seams.cpp
   cut/given_seams.cpp
   cut/distance_map.cpp
   cut/gaussian_curvature.cpp

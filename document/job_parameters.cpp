@@ -15,6 +15,7 @@ using json = nlohmann::json;
 constexpr std::array<std::string_view, 4> strategy_choices{"strain", "curvature", "flips", "auto"};
 constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
 constexpr std::array<std::string_view, 4> weld_choices{"auto", "tolerance", "exact", "off"};
+constexpr std::array<std::string_view, 3> seams_from_choices{"none", "uv", "groups"};
 constexpr std::array<std::string_view, 4> paper_choices{"a4", "letter", "a0", "plotter"};
 constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,180,270"};
 
@@ -22,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 30> table{{
+const std::array<Parameter, 31> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -71,6 +72,15 @@ const std::array<Parameter, 30> table{{
            s.seams = v.get<std::string>();
            s.options.cut.given_seams = *parse_given_seams(*s.seams);
          }},
+    {.name = "seams_from",
+     .type = ParameterType::string,
+     .scope = ParameterScope::cut,
+     .help = "Seams the file carries, cut as your own are (reason file): uv, the boundaries of an OBJ's "
+             "texture charts (an edge whose faces give an end different vt); groups, the boundaries between "
+             "its o, g or usemtl names; none. With auto_cuts false the pieces are the file's panels.",
+     .choices = seams_from_choices,
+     .read = [](const JobSettings& s) -> json { return to_string(s.options.cut.seams_from); },
+     .write = [](JobSettings& s, const json& v) { s.options.cut.seams_from = *parse_seams_from(v.get<std::string>()); }},
     {.name = "epsilon_ratio",
      .type = ParameterType::number,
      .scope = ParameterScope::cut,

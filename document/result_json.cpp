@@ -65,7 +65,10 @@ nlohmann::json cut_document(const CutJobResult& result, const document::JobSetti
       path["vertex"] = source[seam.vertex];
       path["kappa"] = seam.kappa;
     }
-    if (seam.reason == SeamReason::user && given < result.given.size()) path["joined_gaps"] = result.given[given++].joined_gaps;
+    if ((seam.reason == SeamReason::user || seam.reason == SeamReason::file) && given < result.given.size()) {
+      const PlacedSeam& placed = result.given[given++];
+      if (!placed.from_file) path["joined_gaps"] = placed.joined_gaps;
+    }
     paths.push_back(path);
   }
   nlohmann::json seams = {{"edges", edges}, {"paths", paths}, {"length", length},

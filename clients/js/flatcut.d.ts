@@ -20,6 +20,7 @@ export interface Params {
   seam_stiffness?: number;
   max_flip_cuts?: number;
   seams?: string;
+  seams_from?: "none" | "uv" | "groups";
   epsilon_ratio?: number;
   epsilon?: number;
   map?: "adaptive" | "basic" | "exact";

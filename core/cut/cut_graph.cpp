@@ -22,13 +22,14 @@ const char* to_string(SeamReason reason) {
     case SeamReason::overlap: return "overlap";
     case SeamReason::strain: return "strain";
     case SeamReason::user: return "user";
+    case SeamReason::file: return "file";
   }
   return "unknown";
 }
 
 std::optional<SeamReason> parse_seam_reason(std::string_view name) {
   for (SeamReason reason : {SeamReason::curvature, SeamReason::closed_seed, SeamReason::loop_join, SeamReason::handle,
-                            SeamReason::flip, SeamReason::overlap, SeamReason::strain, SeamReason::user}) {
+                            SeamReason::flip, SeamReason::overlap, SeamReason::strain, SeamReason::user, SeamReason::file}) {
     if (name == to_string(reason)) return reason;
   }
   return std::nullopt;
@@ -93,7 +94,7 @@ class CutBuilder {
         if (!graph_.boundary_edge[edge]) result_.seam_edge[edge] = true;
       }
       for (std::uint32_t v : placed.vertices) add_to_cut(v);
-      result_.seams.push_back({placed.vertices, SeamReason::user, placed.vertices[0], 0.0});
+      result_.seams.push_back({placed.vertices, placed.from_file ? SeamReason::file : SeamReason::user, placed.vertices[0], 0.0});
     }
   }
 
@@ -283,7 +284,8 @@ class CutBuilder {
     }
     for (Seam& seam : result_.seams) {
       const std::uint32_t component = graph_.vertex_component[seam.vertices[0]];
-      const bool lone_edge = seam.reason == SeamReason::closed_seed || (seam.reason == SeamReason::user && seam.vertices.size() == 2);
+      const bool given = seam.reason == SeamReason::user || seam.reason == SeamReason::file;
+      const bool lone_edge = seam.reason == SeamReason::closed_seed || (given && seam.vertices.size() == 2);
       if (!lone_edge || has_boundary[component] || cuts_in_component[component] != 1) continue;
       const std::uint32_t far_end = seam.vertices[1];
       const auto neighbours = graph_.neighbours(far_end);

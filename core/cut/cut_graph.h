@@ -27,6 +27,7 @@ enum class SeamReason {
   overlap,      // across a piece whose pattern overlaps itself, rim to rim, splitting it (overlap_split.h)
   strain,       // from where a flattening stretched the surface past the strain bound, to the cut (strain_cuts.h)
   user,         // given by the user (given_seams.h), cut before any other
+  file,         // a panel boundary of the input file (file_seams.h), cut with the user's
 };
 
 const char* to_string(SeamReason reason);
@@ -71,7 +72,8 @@ struct CutGraph {
 };
 
 // kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.
-// `given`: the user's seams (place_given_seams()), cut first, reason `user`; the cuts that make disks
+// `given`: the user's seams (place_given_seams()) and the file's (file_seams()), cut first, reason
+// `user` or `file`; the cuts that make disks
 // then treat them as part of the cut (a closed piece with a given seam gets no seed cut, and a given
 // seam apart from the boundary is joined to it as a boundary loop is). Their edges on the boundary are
 // outline already and not marked.

@@ -28,6 +28,7 @@ struct PlacedSeam {
   std::vector<std::uint32_t> vertices;
   // Consecutive points that were not neighbours on the mesh, joined by the shortest edge path.
   std::size_t joined_gaps = 0;
+  bool from_file = false;  // a panel boundary of the file (file_seams.h), not the user's own seam
 };
 
 // Places every seam on `mesh` (whose graph is `graph`). A point is snapped to its nearest mesh vertex;

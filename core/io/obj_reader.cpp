@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <map>
+#include <string>
 
 #include "core/io/text_scanner.h"
 
@@ -58,6 +60,32 @@ std::int64_t corner_vertex(const TextScanner& scanner, std::string_view corner,
   return resolved;
 }
 
+// The texture part of a face corner "v/t" or "v/t/n", resolved to a 0-based index; -1 for "v" and
+// "v//n". Not checked against the `vt` count: a reader takes a file whose corners name texture
+// vertices it lacks; file_seams() refuses it when it needs them.
+std::int64_t corner_texture(const TextScanner& scanner, std::string_view corner, std::size_t textures_so_far) {
+  const std::size_t slash = corner.find('/');
+  if (slash == std::string_view::npos) return -1;
+  const std::string_view texture = corner.substr(slash + 1, corner.find('/', slash + 1) - slash - 1);
+  if (texture.empty()) return -1;
+  const std::int64_t index = scanner.parse_int(texture, "a texture index");
+  if (index == 0) scanner.fail("texture index 0 in face: OBJ indices start at 1");
+  if (index > 0) return index - 1;
+  const std::int64_t resolved = static_cast<std::int64_t>(textures_so_far) + index;
+  if (resolved < 0) {
+    scanner.fail("relative texture index " + std::to_string(index) + " reaches before the first vt (" +
+                 std::to_string(textures_so_far) + " defined so far)");
+  }
+  return resolved;
+}
+
+// The names of an `o`, `g` or `usemtl` statement, as written (a group statement may name several).
+std::string statement_names(TextScanner& scanner) {
+  std::string names;
+  while (!scanner.at_line_end()) names += (names.empty() ? "" : " ") + std::string(scanner.next_token());
+  return names;
+}
+
 }  // namespace
 
 PolygonSoup read_obj(std::string_view text, const ReadLimits& limits) {
@@ -65,8 +93,28 @@ PolygonSoup read_obj(std::string_view text, const ReadLimits& limits) {
   PolygonSoup soup;
   soup.format = MeshFormat::obj;
   TextScanner scanner(text, {.hash_comments = true, .line_continuations = true});
+  std::size_t textures = 0;                     // vt statements so far
+  std::string object, group, material;          // the names in force
+  bool grouped = false;                         // any o, g or usemtl statement
+  bool textured = false;                        // any corner that names a vt
+  std::map<std::string, std::uint32_t> group_ids;
+  std::uint32_t current_group = 0;
+  const auto group_changed = [&] {
+    grouped = true;
+    const std::string name = object + "/" + group + "/" + material;
+    const auto [at, added] = group_ids.emplace(name, static_cast<std::uint32_t>(soup.group_names.size()));
+    if (added) soup.group_names.push_back(name);
+    current_group = at->second;
+  };
+  soup.group_names.push_back("//");  // before any statement
+  group_ids.emplace("//", 0);
   while (scanner.next_line()) {
     std::string_view keyword = scanner.next_token();
+    if (keyword == "vt") ++textures;
+    if (keyword == "o" || keyword == "g" || keyword == "usemtl") {
+      (keyword == "o" ? object : keyword == "g" ? group : material) = statement_names(scanner);
+      group_changed();
+    }
     if (keyword == "v") {
       check_vertex_limit(soup.positions.size() + 1, limits, "the OBJ file");
       Vec3 position{};
@@ -83,16 +131,29 @@ PolygonSoup read_obj(std::string_view text, const ReadLimits& limits) {
       std::size_t corners = 0;
       while (!scanner.at_line_end()) {
         check_face_size_limit(++corners, limits, "a face");
-        soup.add_polygon_corner(corner_vertex(scanner, scanner.next_token(), soup.positions.size()));
+        const std::string_view corner = scanner.next_token();
+        soup.add_polygon_corner(corner_vertex(scanner, corner, soup.positions.size()));
+        const std::int64_t texture = corner_texture(scanner, corner, textures);
+        if (texture >= 0 && !textured) {  // the corners before this one name none
+          textured = true;
+          soup.corner_textures.assign(soup.polygon_vertices.size() - 1, -1);
+        }
+        if (textured) soup.corner_textures.push_back(texture);
       }
       if (corners < 3) {
         scanner.fail("face with " + std::to_string(corners) + " vertices: a face needs at least 3");
       }
       soup.close_polygon();
       soup.polygon_lines.push_back(static_cast<std::uint32_t>(scanner.line_number()));
+      soup.polygon_groups.push_back(current_group);
     } else {
       count_skipped(soup.skipped_statements, keyword, static_cast<std::uint32_t>(scanner.line_number()));
     }
+  }
+  soup.texture_count = textures;
+  if (!grouped) {
+    soup.polygon_groups.clear();
+    soup.group_names.clear();
   }
   const bool only_unknown = std::none_of(soup.skipped_statements.begin(), soup.skipped_statements.end(),
                                          [](const SkippedStatement& s) { return is_specified(s.keyword); });

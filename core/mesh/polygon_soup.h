@@ -36,6 +36,14 @@ struct PolygonSoup {
   std::vector<std::uint32_t> vertex_lines;
   std::vector<std::uint32_t> polygon_lines;
   std::vector<SkippedStatement> skipped_statements;
+  // OBJ only: each corner's texture vertex (its `vt`, 0-based), -1 where a corner names none; empty
+  // when no corner names one. Laid out as polygon_vertices. Tells the file's texture charts apart.
+  std::vector<std::int64_t> corner_textures;
+  std::size_t texture_count = 0;  // the file's `vt` statements
+  // OBJ only: each polygon's group, an index into group_names (the `o`, `g` and `usemtl` names in
+  // force where it was written, joined by '/'); both empty when the file has no such statement.
+  std::vector<std::uint32_t> polygon_groups;
+  std::vector<std::string> group_names;
 
   std::size_t vertex_count() const { return positions.size(); }
   std::size_t polygon_count() const { return polygon_offsets.size() - 1; }

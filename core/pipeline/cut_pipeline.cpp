@@ -11,11 +11,19 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+std::vector<PlacedSeam> place_seams(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph,
+                                    const CutJobOptions& options) {
+  std::vector<PlacedSeam> placed = place_given_seams(mesh, graph, options.given_seams, soup.vertex_count());
+  std::vector<PlacedSeam> from_file = file_seams(soup, mesh, graph, options.seams_from);
+  placed.insert(placed.end(), std::make_move_iterator(from_file.begin()), std::make_move_iterator(from_file.end()));
+  return placed;
+}
+
 CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CutJobResult result{build_mesh(soup, options.intake), {}, {}, {}, {}, {}, {}};
   result.graph = build_mesh_graph(result.intake.mesh);
-  result.given = place_given_seams(result.intake.mesh, result.graph, options.given_seams, soup.vertex_count());
+  result.given = place_seams(soup, result.intake.mesh, result.graph, options);
   result.timings.load = milliseconds_since(start);
 
   auto stage = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/cut/cut_graph.h"
+#include "core/cut/file_seams.h"
 #include "core/cut/gaussian_curvature.h"
 #include "core/cut/open_along_seams.h"
 #include "core/mesh/intake.h"
@@ -15,6 +16,7 @@ struct CutJobOptions {
   CurvatureOptions curvature;
   CutOptions cut;
   std::vector<GivenSeam> given_seams;  // the user's seams (given_seams.h), cut first; none by default
+  SeamsFrom seams_from = SeamsFrom::none;  // the file's panel boundaries cut too (file_seams.h)
 };
 
 struct StageTimings {  // milliseconds of wall time
@@ -29,7 +31,7 @@ struct CutJobResult {
   IntakeResult intake;
   MeshGraph graph;
   std::vector<double> kappa;  // per mesh vertex
-  std::vector<PlacedSeam> given;  // the given seams as placed on the mesh, in their order
+  std::vector<PlacedSeam> given;  // the given seams as placed on the mesh, in their order, then the file's
   CutGraph cut;
   OpenedMesh opened;
   StageTimings timings;
@@ -37,5 +39,10 @@ struct CutJobResult {
 
 // Throws what build_mesh() throws for a refused mesh.
 CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options = {});
+
+// The user's seams and the file's, placed on the intake's mesh (`graph` its graph), in that order.
+// Throws Error(invalid_parameter) as place_given_seams() and file_seams() do.
+std::vector<PlacedSeam> place_seams(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph,
+                                    const CutJobOptions& options);
 
 }  // namespace flatcut

@@ -6,8 +6,8 @@
 #include <future>
 #include <sstream>
 
-#include "core/cut/given_seams.h"
 #include "core/mesh/intake.h"
+#include "core/pipeline/cut_pipeline.h"
 #include "server/api/job_request.h"
 #include "server/api/openapi_document.h"
 #include "server/api/problem.h"
@@ -124,8 +124,10 @@ HttpResponse file_response(const std::string& kind, std::string bytes) {
 void validate(const ParsedJob& job) {
   try {
     const IntakeResult intake = build_mesh(job.soup, job.settings.options.cut.intake);
-    const std::vector<GivenSeam>& seams = job.settings.options.cut.given_seams;
-    if (!seams.empty()) (void)place_given_seams(intake.mesh, build_mesh_graph(intake.mesh), seams, job.soup.vertex_count());
+    const CutJobOptions& cut = job.settings.options.cut;
+    if (!cut.given_seams.empty() || cut.seams_from != SeamsFrom::none) {
+      (void)place_seams(job.soup, intake.mesh, build_mesh_graph(intake.mesh), cut);
+    }
   } catch (const Error& error) {
     throw api_error(error);
   }

@@ -12,6 +12,7 @@ export const REASON_COLOURS = Object.freeze({
   flip: "#e377c2",
   overlap: "#bcbd22",
   user: "#1f77b4",
+  file: "#2ca02c",
   unknown: "#7f7f7f",
 });
 

@@ -20,6 +20,26 @@ TEST(ObjReader, ReadsVerticesFacesAndSourceLines) {
   EXPECT_EQ(soup.positions[1], (Vec3{1, 0, 0}));
 }
 
+// Issue 24: the texture vertex of each corner tells a garment's panels apart (seams_from uv); the o, g
+// and usemtl names in force, its groups.
+TEST(ObjReader, KeepsEachCornersTextureVertexAndEachFacesGroup) {
+  const PolygonSoup soup = read_obj(
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+      "f 1 2 3\ng left\nf 1/1 2/2/1 3//1\nusemtl cloth\nf 2/-2 4/-1 3/3\ng left\nf 1 2 4\n");
+  EXPECT_EQ(soup.texture_count, 3u);
+  EXPECT_EQ(soup.corner_textures, (std::vector<std::int64_t>{-1, -1, -1, 0, 1, -1, 1, 2, 2, -1, -1, -1}));
+  EXPECT_EQ(soup.polygon_groups, (std::vector<std::uint32_t>{0, 1, 2, 2}));
+  EXPECT_EQ(soup.group_names, (std::vector<std::string>{"//", "/left/", "/left/cloth"}));
+  // Without any: both empty; a corner naming a vt the file lacks is read (file_seams refuses it).
+  const PolygonSoup plain = read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(plain.corner_textures.empty());
+  EXPECT_TRUE(plain.polygon_groups.empty());
+  EXPECT_EQ(read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/7 2/7 3/7\n").corner_textures, (std::vector<std::int64_t>{6, 6, 6}));
+  expect_error([] { read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/0 2/1 3/1\n"); }, "parse-error", "line 5: texture index 0");
+  expect_error([] { read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-2 2/1 3/1\n"); }, "parse-error",
+               "line 5: relative texture index -2 reaches before the first vt");
+}
+
 TEST(ObjReader, ResolvesNegativeIndicesAgainstTheVerticesAboveTheFace) {
   const PolygonSoup soup = read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 1 1 0\nf -3 -2 -1\n");
   EXPECT_EQ(std::vector<std::int64_t>(soup.polygon(0).begin(), soup.polygon(0).end()),

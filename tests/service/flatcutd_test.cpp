@@ -544,6 +544,10 @@ TEST(Flatcutd, GivenSeamsAreCutAndAWrongOneIsRefusedAtSubmission) {
   const Reply off = call(server, "POST", "/v1/jobs?seams=0,50:50:50", patch_obj, "model/obj");
   EXPECT_EQ(off.status, 422);
   EXPECT_NE(off.json()["detail"].get<std::string>().find("point 1: the point is not on the mesh"), std::string::npos) << off.body;
+  const Reply textureless = call(server, "POST", "/v1/jobs?seams_from=uv", patch_obj, "model/obj");
+  EXPECT_EQ(textureless.status, 422);
+  EXPECT_NE(textureless.json()["detail"].get<std::string>().find("seams_from uv: the obj file gives no texture coordinates"),
+            std::string::npos) << textureless.body;
   const Reply malformed = call(server, "POST", "/v1/jobs?seams=0;1", patch_obj, "model/obj");
   EXPECT_EQ(malformed.status, 422);
   EXPECT_EQ(malformed.json()["parameter"], "seams") << malformed.body;
