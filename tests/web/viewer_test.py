@@ -15,6 +15,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 import tempfile
 import unittest
 import urllib.request
@@ -54,18 +55,29 @@ class LoopbackService(Service):
 
 
 def start_browser(profile, downloads):
-    options = webdriver.ChromeOptions()
-    options.binary_location = CHROMIUM
+    """Chromium started here, with its DevTools on a loopback port, and chromedriver attached to it by
+    address (chromedriver starting Chromium itself reaches it at "localhost" too). Returns (driver,
+    Chromium's process)."""
+    port = utils.free_port()
     # As this machine's network is closed: no background connections, no first-run, no sync. WebGL on
     # SwiftShader, the software renderer, since there is no GPU.
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                 "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                 "--disable-sync", "--window-size=1400,1000", f"--user-data-dir={profile}"):
-        options.add_argument(flag)
+    chromium = subprocess.Popen(
+        [CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+         "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--window-size=1400,1000", f"--user-data-dir={profile}", f"--remote-debugging-port={port}", "about:blank"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 30
+    while not utils.is_connectable(port, "127.0.0.1"):
+        if time.monotonic() > deadline or chromium.poll() is not None:
+            chromium.kill()
+            raise SystemExit(f"Chromium did not open its DevTools port within 30 s (exit status {chromium.poll()})")
+        time.sleep(0.1)
+    options = webdriver.ChromeOptions()
+    options.debugger_address = f"127.0.0.1:{port}"
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     driver = webdriver.Chrome(options=options, service=LoopbackService(CHROMEDRIVER))
     driver.execute_cdp_cmd("Browser.setDownloadBehavior", {"behavior": "allow", "downloadPath": downloads})
-    return driver
+    return driver, chromium
 
 
 def fetch(url, headers=None, data=None, method=None):
@@ -106,11 +118,13 @@ class ViewerTest(unittest.TestCase):
         cls.process, cls.url = cls.start_daemon("main", ["--workers", "1"])
         cls.downloads = os.path.join(cls.folder, "downloads")
         os.makedirs(cls.downloads)
-        cls.browser = start_browser(os.path.join(cls.folder, "profile"), cls.downloads)
+        cls.browser, cls.chromium = start_browser(os.path.join(cls.folder, "profile"), cls.downloads)
 
     @classmethod
     def tearDownClass(cls):
         cls.browser.quit()
+        cls.chromium.terminate()
+        cls.chromium.wait(timeout=30)
         for process in cls.daemons:
             process.terminate()
             process.wait(timeout=30)
