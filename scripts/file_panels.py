@@ -5,7 +5,9 @@ distortion of the file's pattern (sum |A2D - A3D| / sum A3D after one uniform sc
 that makes the total areas equal), the result's pieces and whether each is one chart, its area
 distortion, outline crossings, and the relative difference of its seams' two sides.
 
-Usage: file_panels.py MESH.obj RESULT.json
+Usage: file_panels.py MESH.obj RESULT.json [--svg FILE]
+--svg draws the file's own pattern (its charts' outlines in vt, at the uniform scale above), to set
+beside the result's (flatcut flatten --svg).
 """
 import collections
 import json
@@ -61,6 +63,26 @@ def triangle_area(points):
     return math.sqrt((u[1] * v[2] - u[2] * v[1]) ** 2 + (u[2] * v[0] - u[0] * v[2]) ** 2 + (u[0] * v[1] - u[1] * v[0]) ** 2) / 2
 
 
+def write_outline_svg(path, textures, faces, scale):
+    """The texture charts' outlines (the vt edges one triangle uses) at `scale` (an area ratio)."""
+    uses = collections.Counter()
+    for _, ts in faces:
+        for k in range(3):
+            uses[tuple(sorted((ts[k], ts[(k + 1) % 3])))] += 1
+    length = math.sqrt(scale)
+    points = [(u * length, v * length) for u, v in textures]
+    used = {t for _, ts in faces for t in ts}
+    xs, ys = [points[t][0] for t in used], [points[t][1] for t in used]
+    left, bottom, width, height = min(xs), min(ys), max(xs) - min(xs), max(ys) - min(ys)
+    margin = 0.02 * max(width, height)
+    lines = "".join(f"M{points[a][0]:.3f} {-points[a][1]:.3f}L{points[b][0]:.3f} {-points[b][1]:.3f}"
+                    for (a, b), count in uses.items() if count == 1)
+    with open(path, "w") as out:
+        out.write(f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{left - margin:.3f} {-(bottom + height) - margin:.3f} '
+                  f'{width + 2 * margin:.3f} {height + 2 * margin:.3f}" width="{width + 2 * margin:.1f}mm" height="{height + 2 * margin:.1f}mm">'
+                  f'<path d="{lines}" fill="none" stroke="black" stroke-width="{0.002 * max(width, height):.4f}"/></svg>\n')
+
+
 def main():
     mesh, result_path = sys.argv[1:3]
     positions, textures, faces = read_obj(mesh)
@@ -70,6 +92,8 @@ def main():
     scale = sum(area_3d) / sum(area_2d)
     file_distortion = sum(abs(a2 * scale - a3) for a2, a3 in zip(area_2d, area_3d)) / sum(area_3d)
     print(f"file: {len(faces)} triangles in {len(set(chart))} charts, area distortion of its own pattern {file_distortion:.4f}")
+    if "--svg" in sys.argv:
+        write_outline_svg(sys.argv[sys.argv.index("--svg") + 1], textures, faces, scale)
 
     result = json.load(open(result_path))
     pattern, metrics = result["pattern"], result["metrics"]
