@@ -58,6 +58,9 @@ function parameters() {
   const params = { strategy: $("strategy").value, max_strain: $("max-strain").value, units: $("units").value };
   if ($("seam-allowance").value !== "") params.seam_allowance = $("seam-allowance").value;
   if (Number($("nest-width").value) > 0) params.nest_width = $("nest-width").value;
+  if ($("seams-from").value !== "none") params.seams_from = $("seams-from").value;
+  if ($("seams").value.trim()) params.seams = $("seams").value.trim();
+  if (!$("auto-cuts").checked) params.auto_cuts = false;
   return params;
 }
 

@@ -28,7 +28,7 @@ from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common import utils
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
-from selenium.webdriver.support.ui import WebDriverWait
+from selenium.webdriver.support.ui import Select, WebDriverWait
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "clients"))
 from with_server import start_daemon  # noqa: E402
@@ -272,6 +272,23 @@ class ViewerTest(unittest.TestCase):
         self.assertEqual(json.loads(body)["state"], "cancelled")
         self.assertFalse(self.element("result").is_displayed())
         self.assertFalse(self.element("error").is_displayed())
+
+    def test_the_files_own_panels(self):
+        # The t-shirt's texture charts as its seams, nothing cut besides: its 4 panels, drawn as file seams.
+        self.browser.get(self.url + "/")
+        self.element("mesh-file").send_keys(os.path.join(DATA, "tshirt.obj"))
+        Select(self.element("seams-from")).select_by_value("uv")
+        self.element("auto-cuts").click()
+        self.element("units").send_keys("cm")
+        self.element("submit").click()
+        job = self.wait_for_result()
+        _, _, body = fetch(f"{self.url}/v1/jobs/{job}/result")
+        result = json.loads(body)
+        self.assertEqual(result["params"]["seams_from"], "uv")
+        self.assertFalse(result["params"]["auto_cuts"])
+        self.assertEqual({path["reason"] for path in result["seams"]["paths"]}, {"file"})
+        self.assertEqual(len(self.browser.find_elements(By.CSS_SELECTOR, "#pattern-view path.piece")), 4)
+        self.assertIn("file", self.element("legend").text)
 
     def test_another_origin_with_an_api_key(self):
         # A second service with keys, allowing the first one's origin: the first one's page calls it.
