@@ -285,8 +285,9 @@ class CutBuilder {
     for (Seam& seam : result_.seams) {
       const std::uint32_t component = graph_.vertex_component[seam.vertices[0]];
       const bool given = seam.reason == SeamReason::user || seam.reason == SeamReason::file;
-      const bool lone_edge = seam.reason == SeamReason::closed_seed || (given && seam.vertices.size() == 2);
+      const bool lone_edge = seam.reason == SeamReason::closed_seed || (given && along_one_edge(seam.vertices));
       if (!lone_edge || has_boundary[component] || cuts_in_component[component] != 1) continue;
+      seam.vertices.resize(2);  // a given a-b-a is the edge a-b
       const std::uint32_t far_end = seam.vertices[1];
       const auto neighbours = graph_.neighbours(far_end);
       const auto edges = graph_.neighbour_edges(far_end);
@@ -299,6 +300,15 @@ class CutBuilder {
       result_.seam_edge[edges[shortest]] = true;
       add_to_cut(neighbours[shortest]);
     }
+  }
+
+  // A path that steps along one edge only (a-b, or a-b-a as a closed given path may), which opens nothing.
+  static bool along_one_edge(const std::vector<std::uint32_t>& path) {
+    const auto edge = [&](std::size_t i) { return std::pair(std::min(path[i], path[i + 1]), std::max(path[i], path[i + 1])); };
+    for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+      if (edge(i) != edge(0)) return false;
+    }
+    return true;
   }
 
   // Handles, which the paper does not treat: a greedy tree-cotree decomposition (Erickson and

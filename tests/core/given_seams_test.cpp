@@ -39,9 +39,15 @@ GivenSeam generator(int s) {
   return seam;
 }
 
-// Every opened piece a topological disk (without expect_disks_through_candidates's check that the
-// curvature candidates are cut, which cuts that leave curvature out do not do).
+// Seams along edges and every opened piece a topological disk (without expect_disks_through_candidates's
+// check that the curvature candidates are cut, which cuts that leave curvature out do not do).
 void expect_disks(const CutJobResult& result) {
+  for (const Seam& seam : result.cut.seams) {
+    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) {
+      EXPECT_NE(result.graph.edge_between(seam.vertices[i], seam.vertices[i + 1]), no_edge)
+          << "seam step " << seam.vertices[i] << "-" << seam.vertices[i + 1] << " is not an edge";
+    }
+  }
   for (std::size_t p = 0; p < result.opened.pieces.size(); ++p) {
     EXPECT_EQ(result.opened.pieces[p].euler_characteristic, 1) << "piece " << p << " is not a disk";
     EXPECT_EQ(result.opened.pieces[p].boundary_loops, 1u) << "piece " << p;
@@ -150,6 +156,13 @@ TEST(GivenSeams, ASeamOfOneEdgeOnAClosedSurfaceIsGrownToOpenIt) {
   ASSERT_EQ(result.cut.seams.size(), 1u);
   EXPECT_EQ(result.cut.seams[0].vertices.size(), 3u);
   expect_disks(result);
+  // Closed along the same edge (0, 1, 0): one edge still, grown the same way.
+  options.given_seams = {by_ids({0, 1, 0})};
+  const CutJobResult closed = run_cut_job(sphere, options);
+  EXPECT_EQ(cut_edges(closed).size(), 2u);
+  ASSERT_EQ(closed.cut.seams[0].vertices.size(), 3u);  // 0, 1 and the edge it grew by
+  EXPECT_NE(closed.graph.edge_between(closed.cut.seams[0].vertices[1], closed.cut.seams[0].vertices[2]), no_edge);
+  expect_disks(closed);
 }
 
 TEST(GivenSeams, EveryWrongSeamIsNamedByItsPathAndPoint) {
