@@ -1,15 +1,19 @@
 #include "core/cut/given_seams.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <queue>
 #include <string>
+#include <unordered_map>
 
 #include "core/errors.h"
 
 namespace flatcut {
 namespace {
+
+constexpr std::size_t gap_search_budget_per_vertex = 64;
 
 std::string where(std::size_t path, std::size_t point) {
   return "seams: path " + std::to_string(path) + ", point " + std::to_string(point) + ": ";
@@ -21,19 +25,27 @@ double squared_distance(const Vec3& a, const Vec3& b) {
 }
 
 // The shortest edge path from `from` to the nearest of `targets` (Dijkstra by 3D edge length), from
-// `from` to the target reached; empty if none is reachable.
-std::vector<std::uint32_t> shortest_path(const MeshGraph& graph, std::uint32_t from, std::span<const std::uint32_t> targets,
-                                         std::vector<double>& distance, std::vector<std::uint32_t>& previous) {
+// `from` to the target reached; empty if none is reachable. Each vertex taken off the heap spends one
+// of `budget`; none left: nullopt.
+std::optional<std::vector<std::uint32_t>> shortest_path(const MeshGraph& graph, std::uint32_t from, std::span<const std::uint32_t> targets,
+                                                        std::vector<double>& distance, std::vector<std::uint32_t>& previous,
+                                                        std::size_t& budget) {
   std::vector<std::uint32_t> touched{from};
   distance[from] = 0.0;
   using Entry = std::pair<double, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
   heap.emplace(0.0, from);
   std::uint32_t reached = UINT32_MAX;
+  bool spent = false;
   while (!heap.empty()) {
     const auto [d, v] = heap.top();
     heap.pop();
     if (d > distance[v]) continue;
+    if (budget == 0) {
+      spent = true;
+      break;
+    }
+    --budget;
     if (std::find(targets.begin(), targets.end(), v) != targets.end()) {
       reached = v;
       break;
@@ -58,8 +70,56 @@ std::vector<std::uint32_t> shortest_path(const MeshGraph& graph, std::uint32_t f
     distance[v] = std::numeric_limits<double>::infinity();
     previous[v] = UINT32_MAX;
   }
+  if (spent) return std::nullopt;
   return path;
 }
+
+// The mesh's vertices in cubes as wide as its longest edge: a point's nearest vertex, if it is no
+// farther than that, is in the point's cube or one of the 26 around it.
+class VertexGrid {
+ public:
+  VertexGrid(const MeshGraph& graph, double cell) : graph_(graph), cell_(cell > 0.0 ? cell : 1.0) {
+    for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) cells_[key(cube_of(graph.positions[v]))].push_back(v);
+  }
+
+  // The nearest vertex within one cell width of `point`, if any.
+  std::optional<std::uint32_t> nearest(const Vec3& point) const {
+    const auto [x, y, z] = cube_of(point);
+    std::optional<std::uint32_t> best;
+    double best_distance = cell_ * cell_;
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto found = cells_.find(key({x + dx, y + dy, z + dz}));
+          if (found == cells_.end()) continue;
+          for (std::uint32_t v : found->second) {
+            const double d = squared_distance(graph_.positions[v], point);
+            if (d <= best_distance && (!best || d < best_distance || v < *best)) {
+              best = v;
+              best_distance = d;
+            }
+          }
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  std::array<std::int64_t, 3> cube_of(const Vec3& p) const {
+    return {static_cast<std::int64_t>(std::floor(p[0] / cell_)), static_cast<std::int64_t>(std::floor(p[1] / cell_)),
+            static_cast<std::int64_t>(std::floor(p[2] / cell_))};
+  }
+  static std::uint64_t key(const std::array<std::int64_t, 3>& c) {
+    // 21 bits a coordinate: cubes far apart may share a key, which only costs a longer list.
+    const auto bits = [](std::int64_t x) { return static_cast<std::uint64_t>(x) & 0x1fffff; };
+    return bits(c[0]) << 42 | bits(c[1]) << 21 | bits(c[2]);
+  }
+
+  const MeshGraph& graph_;
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
 
 }  // namespace
 
@@ -77,6 +137,10 @@ std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGra
     for (std::uint32_t v = 0; v < mesh.source_vertex.size(); ++v) copies[next[mesh.source_vertex[v]]++] = v;
   }
   const double longest_edge = graph.edge_length.empty() ? 0.0 : *std::max_element(graph.edge_length.begin(), graph.edge_length.end());
+  std::optional<VertexGrid> grid;  // made for the first 3D point
+  // The gaps' searches together may take vertices off their heaps this many times: a seam of many far
+  // apart points on a large mesh is refused rather than searched for minutes.
+  std::size_t search_budget = gap_search_budget_per_vertex * graph.vertex_count();
 
   const auto candidates_of = [&](std::size_t path, std::size_t point, const GivenSeamPoint& given) -> std::vector<std::uint32_t> {
     if (given.vertex) {
@@ -95,17 +159,13 @@ std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGra
     for (double c : given.point) {
       if (!std::isfinite(c)) throw Error(ErrorCode::invalid_parameter, where(path, point) + "a coordinate is not finite");
     }
-    std::uint32_t nearest = 0;
-    for (std::uint32_t v = 1; v < graph.vertex_count(); ++v) {
-      if (squared_distance(graph.positions[v], given.point) < squared_distance(graph.positions[nearest], given.point)) nearest = v;
+    if (!grid) grid.emplace(graph, longest_edge);
+    const std::optional<std::uint32_t> nearest = grid->nearest(given.point);
+    if (!nearest) {
+      throw Error(ErrorCode::invalid_parameter, where(path, point) + "the point is not on the mesh: no vertex is within the longest edge (" +
+                                                    std::to_string(longest_edge) + ") of it");
     }
-    const double distance = std::sqrt(squared_distance(graph.positions[nearest], given.point));
-    if (distance > longest_edge) {
-      throw Error(ErrorCode::invalid_parameter, where(path, point) + "the point is not on the mesh: its nearest vertex is " +
-                                                    std::to_string(distance) + " away, farther than the longest edge (" +
-                                                    std::to_string(longest_edge) + ")");
-    }
-    return {nearest};
+    return {*nearest};
   };
 
   std::vector<double> distance(graph.vertex_count(), std::numeric_limits<double>::infinity());
@@ -135,7 +195,13 @@ std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGra
         path.vertices.push_back(at);
         continue;
       }
-      const std::vector<std::uint32_t> joined = shortest_path(graph, at, next, distance, previous);
+      const std::optional<std::vector<std::uint32_t>> found = shortest_path(graph, at, next, distance, previous, search_budget);
+      if (!found) {
+        throw Error(ErrorCode::invalid_parameter, where(k, i) + "joining the seams' points that are not neighbours took more "
+                                                  "searching than " + std::to_string(gap_search_budget_per_vertex) +
+                                                  " times the mesh's vertices: give the seams by more, closer points");
+      }
+      const std::vector<std::uint32_t>& joined = *found;
       if (joined.empty()) {
         throw Error(ErrorCode::invalid_parameter, where(k, i) + "the point is on another piece of the mesh than the point before it");
       }

@@ -36,7 +36,8 @@ struct PlacedSeam {
 // that are not neighbours are joined by the shortest edge path between them.
 // Throws Error(invalid_parameter) naming the path and the point, both from 0, for: an id that is not a
 // vertex of the input, or of no face the mesh kept; a point farther from every vertex than the mesh's
-// longest edge (off the surface); two points on different pieces of the mesh; a path of one point.
+// longest edge (off the surface); two points on different pieces of the mesh; a path of one point;
+// gaps whose joining searches, together, take more than 64 times the mesh's vertices off their heaps.
 std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGraph& graph, std::span<const GivenSeam> seams,
                                           std::size_t input_vertices);
 

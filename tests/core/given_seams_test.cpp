@@ -187,6 +187,15 @@ TEST(GivenSeams, EveryWrongSeamIsNamedByItsPathAndPoint) {
   across.given_seams = {by_ids({0, static_cast<std::uint64_t>(other.vertices.size())})};
   testing::expect_error([&] { (void)run_cut_job(strips, across); }, "invalid-parameter",
                         "seams: path 0, point 1: the point is on another piece of the mesh than the point before it");
+  // Points far apart, over and over: the joining searches are bounded, the seam refused.
+  const int n = 120;
+  const PolygonSoup plate = testing::grid_surface(n, [](int i, int j) { return Vec3{double(i), double(j), 0.0}; }, true).polygon_soup();
+  GivenSeam zigzag;
+  for (int i = 0; i < 100; ++i) zigzag.push_back({i % 2 == 0 ? 0u : static_cast<std::uint64_t>((n + 1) * (n + 1) - 1), {}});
+  CutJobOptions far_apart;
+  far_apart.given_seams = {zigzag};
+  testing::expect_error([&] { (void)run_cut_job(plate, far_apart); }, "invalid-parameter",
+                        "took more searching than 64 times the mesh's vertices");
   // A vertex on no face the intake kept: an unused one.
   testing::Soup unused = testing::open_cylinder(rings, sides, 1.0, 2.0);
   unused.add({9, 9, 9});
