@@ -206,6 +206,14 @@ class ViewerTest(unittest.TestCase):
         self.assertIn(f"{area:.2f}", self.element("piece-info").text)
         self.assertIn("Seam", self.element("piece-info").text)
         self.screenshot("viewer-cow.png")
+        # ... and in 3D: the middle of the view is on the cow, whose piece is named and lit up in 2D too.
+        ActionChains(self.browser).move_to_element(self.element("pattern-view")).move_by_offset(0, -300).perform()
+        ActionChains(self.browser).move_to_element(canvas).perform()
+        WebDriverWait(self.browser, 5).until(lambda b: "Piece" in self.element("piece-info").text)
+        named = self.element("piece-info").text.split("Piece")[1].split()[0]
+        lit = [path for path in pieces if "highlighted" in path.get_attribute("class")]
+        self.assertEqual(len(lit), 1)
+        self.assertEqual(f"P{int(lit[0].get_attribute('data-piece')) + 1}", named)
 
         # The 2D view zooms with the keyboard.
         before = self.element("pattern-view").get_dom_attribute("viewBox")
