@@ -4,14 +4,10 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/mesh/vector_math.h"
 
 namespace flatcut {
 namespace {
-
-double squared_distance(const Vec3& a, const Vec3& b) {
-  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-  return dx * dx + dy * dy + dz * dz;
-}
 
 // The texture vertex of mesh face f's corner at mesh vertex v: that of its polygon's corner at the same
 // user vertex, or else (a vertex the intake welded) at the nearest position.

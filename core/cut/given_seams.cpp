@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/mesh/vector_math.h"
 
 namespace flatcut {
 namespace {
@@ -17,11 +18,6 @@ constexpr std::size_t gap_search_budget_per_vertex = 64;
 
 std::string where(std::size_t path, std::size_t point) {
   return "seams: path " + std::to_string(path) + ", point " + std::to_string(point) + ": ";
-}
-
-double squared_distance(const Vec3& a, const Vec3& b) {
-  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-  return dx * dx + dy * dy + dz * dz;
 }
 
 // The shortest edge path from `from` to the nearest of `targets` (Dijkstra by 3D edge length), from

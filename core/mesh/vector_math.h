@@ -19,6 +19,10 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 // refuses coordinates beyond float range, so the squares cannot overflow a double.
 inline double norm(const Vec3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 inline double distance(const Vec3& a, const Vec3& b) { return norm(minus(a, b)); }
+inline double squared_distance(const Vec3& a, const Vec3& b) {
+  const Vec3 d = minus(a, b);
+  return dot(d, d);
+}
 inline double distance(const Vec2& a, const Vec2& b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1];
   return std::sqrt(dx * dx + dy * dy);
