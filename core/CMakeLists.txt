@@ -6,6 +6,7 @@
 add_library(flatcut_core
   cut/cut_graph.cpp
   cut/file_seams.cpp
+  cut/forbidden_region.cpp
   cut/given_seams.cpp
   cut/distance_map.cpp
   cut/gaussian_curvature.cpp

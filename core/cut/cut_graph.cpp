@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <queue>
@@ -50,9 +51,11 @@ constexpr std::size_t spread_candidates_floor = 32;
 
 class CutBuilder {
  public:
-  CutBuilder(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options, std::span<const PlacedSeam> given)
+  CutBuilder(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options, std::span<const PlacedSeam> given,
+             std::vector<bool> forbidden)
       : graph_(graph), kappa_(kappa), options_(options), given_(given) {
     result_.seam_edge.assign(graph.edge_count(), false);
+    result_.forbidden = std::move(forbidden);
     on_cut_.assign(graph.vertex_count(), false);
     for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
       if (graph.boundary_vertex[v]) add_to_cut(v);
@@ -70,10 +73,27 @@ class CutBuilder {
     }
     extend_lone_seed_edges();
     cut_handles();
+    count_forbidden_crossings();
     return std::move(result_);
   }
 
  private:
+  bool forbidden(std::uint32_t v) const { return !result_.forbidden.empty() && result_.forbidden[v]; }
+
+  DistanceMap outside_forbidden(DistanceMapMethod method) const { return DistanceMap(graph_, method, result_.forbidden); }
+
+  // The cuts that make disks and pass through the forbidden region: where it parts what they must join
+  // (a boundary loop inside it, a handle it wraps), or covers a closed piece.
+  void count_forbidden_crossings() {
+    if (result_.forbidden.empty()) return;
+    for (const Seam& seam : result_.seams) {
+      if (seam.reason == SeamReason::user || seam.reason == SeamReason::file) continue;
+      if (std::any_of(seam.vertices.begin(), seam.vertices.end(), [&](std::uint32_t v) { return forbidden(v); })) {
+        ++result_.forbidden_crossings;
+      }
+    }
+  }
+
   void add_to_cut(std::uint32_t v) {
     if (!on_cut_[v]) cut_vertices_.push_back(v);
     on_cut_[v] = true;
@@ -100,26 +120,40 @@ class CutBuilder {
 
   // Section 4.4, closed surfaces: the initial cut edge e_init is the shortest edge at the vertex of
   // largest kappa (after Gu et al.'s geometry images). A closed piece with a given seam is cut already.
+  // Outside the forbidden region: its vertex of largest kappa there, the shortest edge to a neighbour
+  // there (the whole piece forbidden: as if nothing were).
   void seed_closed_components() {
     const std::size_t components = graph_.component_count();
     std::vector<bool> has_boundary(components, false);
     std::vector<std::uint32_t> apex(components, UINT32_MAX);
+    std::vector<bool> apex_allowed(components, false);
     for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
       const std::uint32_t c = graph_.vertex_component[v];
       if (on_cut_[v]) has_boundary[c] = true;
-      if (apex[c] == UINT32_MAX || kappa_[v] > kappa_[apex[c]]) apex[c] = v;
+      const bool allowed = !forbidden(v) && closest_neighbour(v, true) != UINT32_MAX;
+      if (apex[c] == UINT32_MAX || (allowed && !apex_allowed[c]) || (allowed == apex_allowed[c] && kappa_[v] > kappa_[apex[c]])) {
+        apex[c] = v;
+        apex_allowed[c] = allowed;
+      }
     }
     for (std::size_t c = 0; c < components; ++c) {
       if (has_boundary[c] || apex[c] == UINT32_MAX) continue;
       const std::uint32_t v = apex[c];
-      const auto neighbours = graph_.neighbours(v);
-      const auto edges = graph_.neighbour_edges(v);
-      std::size_t shortest = 0;
-      for (std::size_t i = 1; i < neighbours.size(); ++i) {
-        if (graph_.edge_length[edges[i]] < graph_.edge_length[edges[shortest]]) shortest = i;
-      }
-      add_seam({{v, neighbours[shortest]}, SeamReason::closed_seed, v, kappa_[v]});
+      add_seam({{v, closest_neighbour(v, apex_allowed[c])}, SeamReason::closed_seed, v, kappa_[v]});
     }
+  }
+
+  // The neighbour of `v` across its shortest edge, but not `other`; with `outside_forbidden`, the
+  // closest one not forbidden. UINT32_MAX if there is none.
+  std::uint32_t closest_neighbour(std::uint32_t v, bool outside_forbidden, std::uint32_t other = UINT32_MAX) const {
+    const auto neighbours = graph_.neighbours(v);
+    const auto edges = graph_.neighbour_edges(v);
+    std::size_t shortest = neighbours.size();
+    for (std::size_t i = 0; i < neighbours.size(); ++i) {
+      if (neighbours[i] == other || (outside_forbidden && forbidden(neighbours[i]))) continue;
+      if (shortest == neighbours.size() || graph_.edge_length[edges[i]] < graph_.edge_length[edges[shortest]]) shortest = i;
+    }
+    return shortest == neighbours.size() ? UINT32_MAX : neighbours[shortest];
   }
 
   // Section 4.4, several boundary loops: the map B' has only the loops joined so far as seeds; the
@@ -158,22 +192,37 @@ class CutBuilder {
       if (in_component.size() < 2) continue;
       std::vector<bool> joined(loops.size(), false);
       joined[in_component[0]] = true;
-      DistanceMap map(graph_, options_.map);
+      DistanceMap map = outside_forbidden(options_.map);
       map.reset(loops[in_component[0]]);
+      std::vector<std::uint32_t> joined_vertices = loops[in_component[0]];  // the seeds, for a map through the region
       for (std::size_t round = 1; round < in_component.size(); ++round) {
-        std::uint32_t closest = UINT32_MAX;
-        for (std::size_t l : in_component) {
-          if (joined[l]) continue;
-          for (std::uint32_t v : loops[l]) {
-            if (closest == UINT32_MAX || map[v] < map[closest]) closest = v;
+        const auto closest_on_unjoined = [&](const DistanceMap& by) {
+          std::uint32_t closest = UINT32_MAX;
+          for (std::size_t l : in_component) {
+            if (joined[l]) continue;
+            for (std::uint32_t v : loops[l]) {
+              if (closest == UINT32_MAX || by[v] < by[closest]) closest = v;
+            }
           }
+          return closest;
+        };
+        std::uint32_t closest = closest_on_unjoined(map);
+        SeamPath path;
+        if (std::isfinite(map[closest])) {
+          path = descend_to_seeds(graph_, map, closest);
+        } else {  // the forbidden region parts the loops left from those joined: the join crosses it
+          DistanceMap through(graph_, options_.map);
+          through.reset(joined_vertices);
+          closest = closest_on_unjoined(through);
+          path = descend_to_seeds(graph_, through, closest);
         }
-        SeamPath path = descend_to_seeds(graph_, map, closest);
         result_.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
         const auto loop = static_cast<std::size_t>(loop_of[closest]);
         joined[loop] = true;
         map.add_seeds(path.vertices);
         map.add_seeds(loops[loop]);
+        joined_vertices.insert(joined_vertices.end(), path.vertices.begin(), path.vertices.end());
+        joined_vertices.insert(joined_vertices.end(), loops[loop].begin(), loops[loop].end());
         add_seam({std::move(path.vertices), SeamReason::loop_join, closest, 0.0});
       }
     }
@@ -235,7 +284,7 @@ class CutBuilder {
     // Only positive curvature is cut: where kappa_max is negative (a saddle) the ratio would otherwise
     // select the least negative vertices.
     for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
-      if (!graph_.boundary_vertex[v] && kappa_[v] > result_.epsilon && kappa_[v] > 0.0) {
+      if (!graph_.boundary_vertex[v] && kappa_[v] > result_.epsilon && kappa_[v] > 0.0 && !forbidden(v)) {
         result_.candidates.push_back(v);
       }
     }
@@ -250,7 +299,7 @@ class CutBuilder {
       result_.curvature_spread = count > spread_candidates_floor && static_cast<double>(count) > *options_.max_candidate_share * interior;
       if (result_.curvature_spread) return;
     }
-    DistanceMap map(graph_, options_.map);
+    DistanceMap map = outside_forbidden(options_.map);
     const auto start = std::chrono::steady_clock::now();
     map.reset(cut_vertices_);
     result_.map_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -260,7 +309,7 @@ class CutBuilder {
     while (!heap.empty()) {
       const auto [weight, v] = heap.top();
       heap.pop();
-      if (map.is_seed(v)) continue;  // an earlier path already passes through it
+      if (map.is_seed(v) || !std::isfinite(weight)) continue;  // an earlier path passes through it, or only the forbidden region reaches it
       if (weight != map[v]) {       // lowered by an earlier path: re-queue at its current weight
         heap.emplace(map[v], v);
         continue;
@@ -289,16 +338,11 @@ class CutBuilder {
       if (!lone_edge || has_boundary[component] || cuts_in_component[component] != 1) continue;
       seam.vertices.resize(2);  // a given a-b-a is the edge a-b
       const std::uint32_t far_end = seam.vertices[1];
-      const auto neighbours = graph_.neighbours(far_end);
-      const auto edges = graph_.neighbour_edges(far_end);
-      std::size_t shortest = neighbours.size();
-      for (std::size_t i = 0; i < neighbours.size(); ++i) {
-        if (neighbours[i] == seam.vertices[0]) continue;
-        if (shortest == neighbours.size() || graph_.edge_length[edges[i]] < graph_.edge_length[edges[shortest]]) shortest = i;
-      }
-      seam.vertices.push_back(neighbours[shortest]);
-      result_.seam_edge[edges[shortest]] = true;
-      add_to_cut(neighbours[shortest]);
+      std::uint32_t next = closest_neighbour(far_end, true, seam.vertices[0]);
+      if (next == UINT32_MAX) next = closest_neighbour(far_end, false, seam.vertices[0]);
+      seam.vertices.push_back(next);
+      result_.seam_edge[graph_.edge_between(far_end, next)] = true;
+      add_to_cut(next);
     }
   }
 
@@ -316,22 +360,33 @@ class CutBuilder {
   // spanning tree of the dual edges that neither cross the cut nor lie in T, weighted by the length of
   // the loop each edge closes; each edge left over closes one of the 2g shortest loops that, cut open,
   // leave a disk.
+  //
+  // With a forbidden region, T is the shortest-path tree outside it, and a vertex it leaves out (in the
+  // region, or reached only through it) hangs on the shortest-path tree through it; a loop through the
+  // region counts as infinitely long, so that T* takes its dual edge first and the loops cut keep out of
+  // the region where the topology lets them.
   void cut_handles() {
     const bool any_handle = std::any_of(graph_.component_genus.begin(), graph_.component_genus.end(),
                                         [](std::int64_t genus) { return genus > 0; });
     if (!any_handle) return;
-    DistanceMap map(graph_, DistanceMapMethod::exact);
+    DistanceMap map = outside_forbidden(DistanceMapMethod::exact);
     map.reset(cut_vertices_);
+    std::optional<DistanceMap> through;  // the tree's map for what `map` leaves out
+    if (!result_.forbidden.empty()) {
+      through.emplace(graph_, DistanceMapMethod::exact);
+      through->reset(cut_vertices_);
+    }
     const std::size_t vertex_count = graph_.vertex_count();
     std::vector<std::uint32_t> parent(vertex_count, UINT32_MAX);
     std::vector<bool> tree_edge(graph_.edge_count(), false);
     for (std::uint32_t v = 0; v < vertex_count; ++v) {
-      if (map.is_seed(v)) continue;
+      const DistanceMap& by = std::isfinite(map[v]) || !through ? map : *through;
+      if (by.is_seed(v)) continue;
       const auto neighbours = graph_.neighbours(v);
       const auto edges = graph_.neighbour_edges(v);
       std::size_t best = 0;
       for (std::size_t i = 1; i < neighbours.size(); ++i) {
-        if (map[neighbours[i]] + graph_.edge_length[edges[i]] < map[neighbours[best]] + graph_.edge_length[edges[best]]) best = i;
+        if (by[neighbours[i]] + graph_.edge_length[edges[i]] < by[neighbours[best]] + graph_.edge_length[edges[best]]) best = i;
       }
       parent[v] = neighbours[best];
       tree_edge[edges[best]] = true;
@@ -394,14 +449,13 @@ void add_descended_seam(const MeshGraph& graph, CutGraph& cut, SeamPath path, Se
 
 bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
                           DistanceMapMethod method) {
-  DistanceMap map(graph, method);
-  map.reset(cut_vertices(graph, cut));
+  const DistanceMap map = map_outside_forbidden(graph, cut, method, cut_vertices(graph, cut));
   // The paper's step 3 starts from the vertex of smallest map value; from a large folded region that
   // cut only nicks its near edge and the fold stays; from the farthest vertex the cut runs through the
   // fold (docs/decisions.md, "flip cuts from the farthest vertex").
   std::uint32_t start = UINT32_MAX;
   for (std::uint32_t v : vertices) {
-    if (map.is_seed(v)) continue;
+    if (map.is_seed(v) || !std::isfinite(map[v])) continue;
     if (start == UINT32_MAX || map[v] > map[start] || (map[v] == map[start] && v < start)) start = v;
   }
   if (start == UINT32_MAX) return false;
@@ -410,8 +464,15 @@ bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<cons
 }
 
 CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options,
-                        std::span<const PlacedSeam> given) {
-  return CutBuilder(graph, kappa, options, given).run();
+                        std::span<const PlacedSeam> given, std::vector<bool> forbidden) {
+  return CutBuilder(graph, kappa, options, given, std::move(forbidden)).run();
+}
+
+DistanceMap map_outside_forbidden(const MeshGraph& graph, const CutGraph& cut, DistanceMapMethod method,
+                                  std::span<const std::uint32_t> seeds) {
+  DistanceMap map(graph, method, cut.forbidden);
+  map.reset(seeds);
+  return map;
 }
 
 }  // namespace flatcut

@@ -69,6 +69,11 @@ struct CutGraph {
   bool curvature_spread = false;          // too many candidates to cut (CutOptions::max_candidate_share)
   std::size_t descent_fallbacks = 0;      // paths the exact shortest path had to finish
   double map_ms = 0.0;                    // computing the candidates' first boundary distance map
+  // Per vertex: no cut flatcut chooses passes through it (the `forbidden` parameter,
+  // forbidden_region.h); empty: none. Curvature, strain, flip and overlap cuts keep out of it or are
+  // not made; a cut that makes a disk (closed seed, loop join, handle) goes round it where it can.
+  std::vector<bool> forbidden;
+  std::size_t forbidden_crossings = 0;  // cuts that make disks and could not go round it
 };
 
 // kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.
@@ -76,9 +81,14 @@ struct CutGraph {
 // `user` or `file`; the cuts that make disks
 // then treat them as part of the cut (a closed piece with a given seam gets no seed cut, and a given
 // seam apart from the boundary is joined to it as a boundary loop is). Their edges on the boundary are
-// outline already and not marked.
+// outline already and not marked. `forbidden`: per vertex, or empty (CutGraph::forbidden); the given
+// seams may pass through it.
 CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options = {},
-                        std::span<const PlacedSeam> given = {});
+                        std::span<const PlacedSeam> given = {}, std::vector<bool> forbidden = {});
+
+// A distance map from `seeds` that keeps out of the cut's forbidden region.
+DistanceMap map_outside_forbidden(const MeshGraph& graph, const CutGraph& cut, DistanceMapMethod method,
+                                  std::span<const std::uint32_t> seeds);
 
 // The vertices on the cut: on the mesh's boundary or on a seam of `cut`, by id. The seeds of the
 // distance map that later cuts descend to.
@@ -91,7 +101,8 @@ void add_descended_seam(const MeshGraph& graph, CutGraph& cut, SeamPath path, Se
 
 // Section 4.4's extra cut: of `vertices` (those of a region of flipped triangles), the one farthest
 // from the cut by the map from the boundary and all seams so far, cut to the cut by PathGeneration;
-// reason `flip`. Returns false, adding nothing, when every one of them already lies on the cut.
+// reason `flip`. Returns false, adding nothing, when every one of them already lies on the cut, or in
+// the forbidden region, or reaches the cut only through it.
 bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<const std::uint32_t> vertices,
                           DistanceMapMethod method);
 

@@ -28,8 +28,12 @@ std::optional<DistanceMapMethod> parse_distance_map_method(std::string_view name
   return std::nullopt;
 }
 
-DistanceMap::DistanceMap(const MeshGraph& graph, DistanceMapMethod method)
-    : graph_(graph), method_(method), weight_(graph.vertex_count(), infinity), seed_(graph.vertex_count(), false) {
+DistanceMap::DistanceMap(const MeshGraph& graph, DistanceMapMethod method, std::vector<bool> blocked)
+    : graph_(graph),
+      method_(method),
+      weight_(graph.vertex_count(), infinity),
+      seed_(graph.vertex_count(), false),
+      blocked_(std::move(blocked)) {
   shortest_edge_ = graph.edge_length.empty() ? 1.0 : *std::min_element(graph.edge_length.begin(), graph.edge_length.end());
 }
 
@@ -38,6 +42,7 @@ void DistanceMap::reset(std::span<const std::uint32_t> seeds) {
   std::fill(seed_.begin(), seed_.end(), false);
   seed_list_.clear();
   for (std::uint32_t s : seeds) {
+    if (is_blocked(s)) continue;
     if (!seed_[s]) seed_list_.push_back(s);
     seed_[s] = true;
     weight_[s] = 0.0;
@@ -52,7 +57,7 @@ void DistanceMap::reset(std::span<const std::uint32_t> seeds) {
 void DistanceMap::add_seeds(std::span<const std::uint32_t> seeds) {
   std::vector<std::uint32_t> fresh;
   for (std::uint32_t s : seeds) {
-    if (seed_[s]) continue;
+    if (seed_[s] || is_blocked(s)) continue;
     seed_[s] = true;
     seed_list_.push_back(s);
     fresh.push_back(s);
@@ -78,6 +83,7 @@ void DistanceMap::compute_basic() {
       const auto edges = graph_.neighbour_edges(k);
       for (std::size_t i = 0; i < neighbours.size(); ++i) {
         const std::uint32_t j = neighbours[i];
+        if (is_blocked(j)) continue;
         const double through_k = weight_[k] + graph_.edge_length[edges[i]];
         if (through_k < weight_[j]) weight_[j] = through_k;
         if (!passed[j]) {
@@ -173,6 +179,7 @@ void DistanceMap::compute_adaptive() {
       const auto edges = graph_.neighbour_edges(k);
       for (std::size_t i = 0; i < neighbours.size(); ++i) {
         const std::uint32_t j = neighbours[i];
+        if (is_blocked(j)) continue;
         if (passed[j]) {
           weight_[j] = std::min(weight_[j], weight_[k] + graph_.edge_length[edges[i]]);
           continue;
@@ -220,6 +227,7 @@ void DistanceMap::lower_from(std::span<const std::uint32_t> sources) {
     const auto edges = graph_.neighbour_edges(k);
     for (std::size_t i = 0; i < neighbours.size(); ++i) {
       const std::uint32_t j = neighbours[i];
+      if (is_blocked(j)) continue;
       const double through_k = weight + graph_.edge_length[edges[i]];
       if (through_k < weight_[j]) {
         weight_[j] = through_k;

@@ -28,9 +28,13 @@ std::optional<DistanceMapMethod> parse_distance_map_method(std::string_view name
 // A distance map that can take more seeds: a new cut only lowers distances, so add_seeds() re-examines
 // only the vertices it lowers (adaptive, exact) and gives what a full computation from all seeds gives.
 // The basic map's rounds depend on the whole seed set, so for it add_seeds() recomputes in full.
+//
+// Vertices marked in `blocked` (per vertex; empty: none) are neither seeds nor passed through: they keep
+// +infinity, and so does every vertex that only they join to a seed. A path that descends the map
+// (seam_path.h) therefore goes round them: the forbidden regions of cut_graph.h.
 class DistanceMap {
  public:
-  DistanceMap(const MeshGraph& graph, DistanceMapMethod method);
+  DistanceMap(const MeshGraph& graph, DistanceMapMethod method, std::vector<bool> blocked = {});
 
   // Computes the map from scratch. Vertices no seed can reach (another piece) get +infinity.
   void reset(std::span<const std::uint32_t> seeds);
@@ -42,6 +46,7 @@ class DistanceMap {
   bool is_seed(std::uint32_t v) const { return seed_[v]; }
   const std::vector<bool>& seed_flags() const { return seed_; }
   DistanceMapMethod method() const { return method_; }
+  bool is_blocked(std::uint32_t v) const { return !blocked_.empty() && blocked_[v]; }
   // Vertices whose value the last reset() or add_seeds() examined (its work, for tests and benchmarks).
   std::size_t vertices_touched() const { return touched_; }
 
@@ -55,6 +60,7 @@ class DistanceMap {
   double shortest_edge_ = 0.0;
   std::vector<double> weight_;
   std::vector<bool> seed_;
+  std::vector<bool> blocked_;
   std::vector<std::uint32_t> seed_list_;
   std::size_t touched_ = 0;
 };

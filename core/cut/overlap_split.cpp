@@ -227,8 +227,9 @@ class PieceSplitter {
     std::vector<std::uint32_t> from(mesh.n_vertices(), UINT32_MAX);
     using Entry = std::pair<double, std::uint32_t>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    const auto forbidden = [&](std::uint32_t v) { return !cut_.forbidden.empty() && cut_.forbidden[opened_.source_vertex[v]]; };
     for (std::uint32_t v = 0; v < mesh.n_vertices(); ++v) {
-      if (stretch[v] == 0) dist[v] = 0.0, queue.push({0.0, v});
+      if (stretch[v] == 0 && !forbidden(v)) dist[v] = 0.0, queue.push({0.0, v});
     }
     std::uint32_t reached = UINT32_MAX;
     while (!queue.empty()) {
@@ -247,7 +248,7 @@ class PieceSplitter {
         const auto f = static_cast<std::size_t>(h.face().idx()), g = static_cast<std::size_t>(h.opp().face().idx());
         if ((in_s[f] && in_s[g]) || (in_t[f] && in_t[g])) continue;  // it would part s or t itself
         const auto w = static_cast<std::uint32_t>(h.to().idx());
-        if (stretch[w] == 0) continue;
+        if (stretch[w] == 0 || forbidden(w)) continue;
         const double through = d + length(v, w);
         if (through < dist[w]) dist[w] = through, from[w] = v, queue.push({through, w});
       }

@@ -24,7 +24,8 @@ namespace flatcut {
 // uncut edges that lies in one sheet of the pattern (faces that overlap each other are told apart by
 // colouring the overlap pairs). A pair is left as it is when its layers cannot both reach the rim
 // apart, meet the rim alternately, or a part would keep too few faces (32, and a hundredth of the
-// piece's) or less 3D area than min_part_area.
+// piece's) or less 3D area than min_part_area, or when every cut between them passes the cut's
+// forbidden region.
 std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const Vec2> uv, CutGraph& cut,
                              std::size_t budget, double min_part_area = 0.0);
 

@@ -1,6 +1,7 @@
 #include "core/cut/seam_path.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -10,9 +11,10 @@ namespace flatcut {
 namespace {
 
 // Exact shortest path along edges from `start` to the nearest seed: Dijkstra from the start, stopped at
-// the first seed it settles. Returns the vertices after `start` up to and including that seed.
-std::vector<std::uint32_t> shortest_path_to_seeds(const MeshGraph& graph, const std::vector<bool>& is_seed,
-                                                  std::uint32_t start) {
+// the first seed it settles, through vertices of finite weight only (the others reach no seed, or are
+// blocked). Returns the vertices after `start` up to and including that seed.
+std::vector<std::uint32_t> shortest_path_to_seeds(const MeshGraph& graph, std::span<const double> weights,
+                                                  const std::vector<bool>& is_seed, std::uint32_t start) {
   using Entry = std::pair<double, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
   std::unordered_map<std::uint32_t, std::pair<double, std::uint32_t>> best;  // vertex -> (distance, previous)
@@ -31,6 +33,7 @@ std::vector<std::uint32_t> shortest_path_to_seeds(const MeshGraph& graph, const 
     const auto neighbours = graph.neighbours(v);
     const auto edges = graph.neighbour_edges(v);
     for (std::size_t i = 0; i < neighbours.size(); ++i) {
+      if (!std::isfinite(weights[neighbours[i]])) continue;
       const double through_v = distance + graph.edge_length[edges[i]];
       auto [it, inserted] = best.try_emplace(neighbours[i], through_v, v);
       if (inserted || through_v < it->second.first) {
@@ -64,7 +67,7 @@ SeamPath descend_to_seeds(const MeshGraph& graph, std::span<const double> weight
     }
     if (next == at) {
       // A plateau or local minimum of an approximate map: no neighbour is lower.
-      const auto rest = shortest_path_to_seeds(graph, is_seed, at);
+      const auto rest = shortest_path_to_seeds(graph, weights, is_seed, at);
       path.vertices.insert(path.vertices.end(), rest.begin(), rest.end());
       path.used_exact_fallback = true;
       return path;

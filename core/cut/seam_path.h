@@ -20,7 +20,8 @@ struct SeamPath {
 };
 
 // weights: per vertex, the map's values; is_seed: per vertex, whether it is a seed (weight 0).
-// Precondition: `start` can reach a seed (same piece). A start that is a seed gives [start].
+// Precondition: `start` has a finite weight (it reaches a seed). The path keeps to vertices of finite
+// weight, so it passes no vertex the map was blocked at. A start that is a seed gives [start].
 SeamPath descend_to_seeds(const MeshGraph& graph, std::span<const double> weights, const std::vector<bool>& is_seed,
                           std::uint32_t start);
 

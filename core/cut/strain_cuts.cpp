@@ -10,8 +10,7 @@ namespace flatcut {
 std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const double> strain,
                             const std::vector<bool>& cut_piece, CutGraph& cut, const StrainCutOptions& options) {
   const std::size_t n = graph.vertex_count();
-  DistanceMap to_cut(graph, options.map);
-  to_cut.reset(cut_vertices(graph, cut));
+  DistanceMap to_cut = map_outside_forbidden(graph, cut, options.map, cut_vertices(graph, cut));
   // Per vertex, the largest strain of its faces in the pieces to cut, and the piece (a vertex off the
   // cut has all its faces in one piece).
   std::vector<double> vertex_strain(n, 0.0);
@@ -29,7 +28,10 @@ std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, st
   }
   std::vector<std::uint32_t> sources;
   for (std::uint32_t v = 0; v < n; ++v) {
-    if (!to_cut.is_seed(v) && vertex_piece[v] != UINT32_MAX && vertex_strain[v] > options.bound) sources.push_back(v);
+    // A source in the forbidden region, or beyond it from the cut, is no source: its piece is reported.
+    if (!to_cut.is_seed(v) && std::isfinite(to_cut[v]) && vertex_piece[v] != UINT32_MAX && vertex_strain[v] > options.bound) {
+      sources.push_back(v);
+    }
   }
   std::sort(sources.begin(), sources.end(), [&](std::uint32_t a, std::uint32_t b) {
     return to_cut[a] != to_cut[b] ? to_cut[a] > to_cut[b] : a < b;

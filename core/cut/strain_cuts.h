@@ -5,7 +5,7 @@
 // near the rim would only nick it); each is cut to the cut by PathGeneration (steepest descent by
 // eq. 1 on the boundary distance map, updated incrementally after each cut), and a source closer than
 // `spacing` to a cut made earlier in the same round is skipped: that cut relieves it, or the next
-// flattening shows it did not.
+// flattening shows it did not. No source lies in the cut's forbidden region, and no cut passes it.
 #pragma once
 
 #include <cstddef>

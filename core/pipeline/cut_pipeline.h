@@ -4,6 +4,7 @@
 
 #include "core/cut/cut_graph.h"
 #include "core/cut/file_seams.h"
+#include "core/cut/forbidden_region.h"
 #include "core/cut/gaussian_curvature.h"
 #include "core/cut/open_along_seams.h"
 #include "core/mesh/intake.h"
@@ -17,6 +18,7 @@ struct CutJobOptions {
   CutOptions cut;
   std::vector<GivenSeam> given_seams;  // the user's seams (given_seams.h), cut first; none by default
   SeamsFrom seams_from = SeamsFrom::none;  // the file's panel boundaries cut too (file_seams.h)
+  ForbiddenRegion forbidden;  // where no cut flatcut chooses may pass (forbidden_region.h); none by default
 };
 
 struct StageTimings {  // milliseconds of wall time
@@ -44,5 +46,10 @@ CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options =
 // Throws Error(invalid_parameter) as place_given_seams() and file_seams() do.
 std::vector<PlacedSeam> place_seams(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph,
                                     const CutJobOptions& options);
+
+// The forbidden region's vertices on the intake's mesh (per vertex; empty when there is no region).
+// Throws Error(invalid_parameter) as forbidden_vertices() does.
+std::vector<bool> place_forbidden(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph,
+                                  const CutJobOptions& options);
 
 }  // namespace flatcut

@@ -281,6 +281,18 @@ void report_pieces(const FlattenJobOptions& options, const std::vector<int>& fac
     int& rounds = result.piece_reports[opened.piece[f]].rounds;
     rounds = std::max(rounds, face_rounds[f]);
   }
+  // Per piece, its vertices in the forbidden region, which no strain cut could pass.
+  std::vector<std::size_t> forbidden_in_piece(pieces.size(), 0);
+  if (!result.cut.cut.forbidden.empty()) {
+    std::vector<bool> counted(opened.source_vertex.size(), false);
+    for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+      for (std::uint32_t v : opened.faces[f]) {
+        if (counted[v] || !result.cut.cut.forbidden[opened.source_vertex[v]]) continue;
+        counted[v] = true;
+        ++forbidden_in_piece[opened.piece[f]];
+      }
+    }
+  }
   std::size_t not_converged = 0;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     PieceReport& report = result.piece_reports[p];
@@ -294,6 +306,10 @@ void report_pieces(const FlattenJobOptions& options, const std::vector<int>& fac
       } else if (options.strategy != CutStrategy::strain) {
         report.status = PieceStatus::bound_not_met;
         report.why = std::string("strategy ") + to_string(options.strategy) + " does not cut for strain";
+      } else if (forbidden_in_piece[p] > 0) {
+        report.status = PieceStatus::bound_not_met;
+        report.why = "forbidden region: no cut may pass " + std::to_string(forbidden_in_piece[p]) + " of its vertices" +
+                     (stop.why.empty() ? std::string() : "; " + stop.why);
       } else if (stop.why.empty()) {
         // The rounds met the bound; the final relaxation or an overlap split moved the piece past it.
         report.status = PieceStatus::bound_not_met;
