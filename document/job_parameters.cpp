@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 31> table{{
+const std::array<Parameter, 32> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -81,6 +81,25 @@ const std::array<Parameter, 31> table{{
      .choices = seams_from_choices,
      .read = [](const JobSettings& s) -> json { return to_string(s.options.cut.seams_from); },
      .write = [](JobSettings& s, const json& v) { s.options.cut.seams_from = *parse_seams_from(v.get<std::string>()); }},
+    {.name = "forbidden",
+     .type = ParameterType::string,
+     .scope = ParameterScope::cut,
+     .help = "Regions no cut of flatcut's own may pass through (curvature, strain, flip, overlap; the cuts "
+             "that make disks go round them where the topology lets them, and the result counts those that "
+             "cannot in seams.forbidden_crossings): items separated by ;, each faces:IDS or vertices:IDS (input "
+             "ids from 0, IDS separated by commas, a range as 0-99) or ball:x,y,z,r (the surface within r of "
+             "the point). faces:0-99,120;ball:0,0,10,2.5 keeps faces 0 to 99 and 120 and the surface near "
+             "(0, 0, 10) whole. A piece over the strain bound that holds some of it says so (bound-not-met: "
+             "forbidden region). Your own seams may cross it. Unset: none.",
+     .max_length = 1u << 20,
+     .form = "items separated by ;, each faces:IDS, vertices:IDS (ids or ranges a-b, separated by commas) or ball:x,y,z,r",
+     .has_form = [](std::string_view text) { return parse_forbidden_region(text).has_value(); },
+     .read = [](const JobSettings& s) -> json { return s.forbidden ? json(*s.forbidden) : json(nullptr); },
+     .write =
+         [](JobSettings& s, const json& v) {
+           s.forbidden = v.get<std::string>();
+           s.options.cut.forbidden = *parse_forbidden_region(*s.forbidden);
+         }},
     {.name = "epsilon_ratio",
      .type = ParameterType::number,
      .scope = ParameterScope::cut,
@@ -439,6 +458,63 @@ std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text) {
     at = end + 1;
   }
   return seams;
+}
+
+std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text) {
+  ForbiddenRegion region;
+  const auto number = [](std::string_view part, auto& value) {
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    return error == std::errc() && end == part.data() + part.size() && !part.empty();
+  };
+  // Splits `list` at commas and hands each part to `take`; false if any part is refused.
+  const auto each_part = [](std::string_view list, auto take) {
+    for (std::size_t at = 0; at <= list.size();) {
+      const std::size_t end = std::min(list.find(',', at), list.size());
+      if (!take(list.substr(at, end - at))) return false;
+      at = end + 1;
+    }
+    return true;
+  };
+  const auto id_range = [&](std::string_view part, std::vector<IdRange>& into) {
+    IdRange range;
+    const std::size_t dash = part.find('-');
+    if (dash == std::string_view::npos) {
+      if (!number(part, range.first)) return false;
+      range.last = range.first;
+    } else if (!number(part.substr(0, dash), range.first) || !number(part.substr(dash + 1), range.last) || range.last < range.first) {
+      return false;
+    }
+    into.push_back(range);
+    return true;
+  };
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    const std::string_view item = text.substr(at, end - at);
+    const std::size_t colon = item.find(':');
+    if (colon == std::string_view::npos) return std::nullopt;
+    const std::string_view kind = item.substr(0, colon), list = item.substr(colon + 1);
+    if (kind == "faces") {
+      if (!each_part(list, [&](std::string_view part) { return id_range(part, region.faces); })) return std::nullopt;
+    } else if (kind == "vertices") {
+      if (!each_part(list, [&](std::string_view part) { return id_range(part, region.vertices); })) return std::nullopt;
+    } else if (kind == "ball") {
+      std::vector<double> values;
+      if (!each_part(list, [&](std::string_view part) {
+            double value = 0.0;
+            if (!number(part, value) || !std::isfinite(value)) return false;
+            values.push_back(value);
+            return true;
+          })) {
+        return std::nullopt;
+      }
+      if (values.size() != 4 || !(values[3] > 0.0)) return std::nullopt;
+      region.balls.push_back({{values[0], values[1], values[2]}, values[3]});
+    } else {
+      return std::nullopt;
+    }
+    at = end + 1;
+  }
+  return region;
 }
 
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,

@@ -28,6 +28,7 @@ struct JobSettings {
   std::optional<double> hem_allowance;   // of the surface's own boundary, in `units`; unset: seam_allowance()
   std::optional<std::string> seam_allowances;  // "SEAM:WIDTH,...": seams with an allowance of their own
   std::optional<std::string> seams;  // the given seams as written; parsed into options.cut.given_seams
+  std::optional<std::string> forbidden;  // the forbidden region as written; parsed into options.cut.forbidden
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
   Paper paper = Paper::a4;               // the PDF's
   double print_scale = 1.0;
@@ -47,6 +48,10 @@ std::optional<std::map<std::size_t, double>> parse_seam_allowances(std::string_v
 // "0,5,9;1:2:3,4:5:6" as its paths: ;-separated, each two or more ,-separated points, a point a vertex
 // id or x:y:z (finite numbers); nullopt for text not of that form.
 std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text);
+// "faces:0-99,120;vertices:5;ball:0,0,10,2.5" as its region: ;-separated items, each faces: or
+// vertices: with ,-separated ids or inclusive ranges a-b (a <= b), or ball: with x, y, z and a radius
+// over 0 (finite numbers); nullopt for text not of that form.
+std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text);
 // The pattern files' view of a job's pattern, with the settings' units, allowances and notch spacing.
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                          std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,

@@ -71,8 +71,12 @@ nlohmann::json cut_document(const CutJobResult& result, const document::JobSetti
     }
     paths.push_back(path);
   }
-  nlohmann::json seams = {{"edges", edges}, {"paths", paths}, {"length", length},
-                          {"descent_fallbacks", result.cut.descent_fallbacks}};
+  nlohmann::json seams = {{"edges", edges},
+                          {"paths", paths},
+                          {"length", length},
+                          {"descent_fallbacks", result.cut.descent_fallbacks},
+                          {"forbidden_vertices", std::count(result.cut.forbidden.begin(), result.cut.forbidden.end(), true)},
+                          {"forbidden_crossings", result.cut.forbidden_crossings}};
 
   nlohmann::json source_vertex = nlohmann::json::array();
   for (std::uint32_t v : result.opened.source_vertex) source_vertex.push_back(source[v]);

@@ -21,6 +21,7 @@ export interface Params {
   max_flip_cuts?: number;
   seams?: string;
   seams_from?: "none" | "uv" | "groups";
+  forbidden?: string;
   epsilon_ratio?: number;
   epsilon?: number;
   map?: "adaptive" | "basic" | "exact";
@@ -77,6 +78,8 @@ export interface ResultDocument {
     edges: [number, number][];
     paths: { vertex: number; vertices: number[]; reason: string; kappa: number }[];
     descent_fallbacks: number;
+    forbidden_vertices: number;
+    forbidden_crossings: number;
   };
   pattern: {
     units: string;

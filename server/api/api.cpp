@@ -119,14 +119,16 @@ HttpResponse file_response(const std::string& kind, std::string bytes) {
 }
 
 // Checks the mesh as the job will (repairs and defects), so that a bad mesh is answered now, not later.
-// The mesh and the given seams as the job will take them, so that a mesh or a seam it would refuse is
-// a 422 now rather than a failed job.
+// The mesh, the given seams and the forbidden region as the job will take them, so that one it would
+// refuse is a 422 now rather than a failed job.
 void validate(const ParsedJob& job) {
   try {
     const IntakeResult intake = build_mesh(job.soup, job.settings.options.cut.intake);
     const CutJobOptions& cut = job.settings.options.cut;
-    if (!cut.given_seams.empty() || cut.seams_from != SeamsFrom::none) {
-      (void)place_seams(job.soup, intake.mesh, build_mesh_graph(intake.mesh), cut);
+    if (!cut.given_seams.empty() || cut.seams_from != SeamsFrom::none || !cut.forbidden.empty()) {
+      const MeshGraph graph = build_mesh_graph(intake.mesh);
+      (void)place_seams(job.soup, intake.mesh, graph, cut);
+      (void)place_forbidden(job.soup, intake.mesh, graph, cut);
     }
   } catch (const Error& error) {
     throw api_error(error);

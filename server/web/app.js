@@ -60,6 +60,7 @@ function parameters() {
   if (Number($("nest-width").value) > 0) params.nest_width = $("nest-width").value;
   if ($("seams-from").value !== "none") params.seams_from = $("seams-from").value;
   if ($("seams").value.trim()) params.seams = $("seams").value.trim();
+  if ($("forbidden").value.trim()) params.forbidden = $("forbidden").value.trim();
   if (!$("auto-cuts").checked) params.auto_cuts = false;
   return params;
 }

@@ -86,6 +86,40 @@ TEST(JobParameters, GivenSeamsArePathsOfIdsOrPoints) {
   }
 }
 
+// The forbidden region: ;-separated items, faces: and vertices: with ids or ranges, ball: with a centre
+// and a radius over 0; anything else is refused naming the parameter.
+TEST(JobParameters, ForbiddenRegionsAreFacesVerticesOrBalls) {
+  const auto region = parse_forbidden_region("faces:0-99,120;vertices:5;ball:0,-1.5,1e1,2.5;faces:7");
+  ASSERT_TRUE(region);
+  ASSERT_EQ(region->faces.size(), 3u);
+  EXPECT_EQ(region->faces[0].first, 0u);
+  EXPECT_EQ(region->faces[0].last, 99u);
+  EXPECT_EQ(region->faces[1].first, 120u);
+  EXPECT_EQ(region->faces[1].last, 120u);
+  EXPECT_EQ(region->faces[2].first, 7u);
+  ASSERT_EQ(region->vertices.size(), 1u);
+  EXPECT_EQ(region->vertices[0].last, 5u);
+  ASSERT_EQ(region->balls.size(), 1u);
+  EXPECT_EQ(region->balls[0].centre, (Vec3{0.0, -1.5, 10.0}));
+  EXPECT_EQ(region->balls[0].radius, 2.5);
+  for (const char* bad : {"", "faces", "faces:", "faces:1,", "faces:-1", "faces:5-2", "faces:1-", "faces:x", "edges:1", "faces:1;",
+                          ";faces:1", "ball:0,0,0", "ball:0,0,0,0", "ball:0,0,0,-1", "ball:0,0,nan,1", "ball:0,0,0,1,2",
+                          "vertices:1 2", "faces:1;;vertices:2"}) {
+    EXPECT_FALSE(parse_forbidden_region(bad).has_value()) << bad;
+  }
+  JobSettings settings;
+  apply_parameter(settings, *find_parameter("forbidden"), "vertices:4-6");
+  EXPECT_EQ(flatten_options(settings).cut.forbidden.vertices.size(), 1u);
+  EXPECT_EQ(find_parameter("forbidden")->read(settings), "vertices:4-6");
+  try {
+    apply_parameter(settings, *find_parameter("forbidden"), "faces:3-1");
+    FAIL() << "a backward range was taken";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(error.parameter(), "forbidden");
+    EXPECT_EQ(error.code(), ErrorCode::invalid_parameter);
+  }
+}
+
 // Seams with allowances of their own: SEAM:WIDTH pairs, each seam once; anything else is refused
 // naming the parameter and the form.
 TEST(JobParameters, SeamAllowancesAreSeamWidthPairs) {

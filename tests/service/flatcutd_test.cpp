@@ -553,6 +553,34 @@ TEST(Flatcutd, GivenSeamsAreCutAndAWrongOneIsRefusedAtSubmission) {
   EXPECT_EQ(malformed.json()["parameter"], "seams") << malformed.body;
 }
 
+// Issue 24: forbidden regions. The patch's middle column forbidden under a strain bound that calls for
+// cuts: none of them touches the column, and the result counts the region's vertices; an id the mesh
+// does not have is a 422 at submission naming it, a malformed region one naming the parameter.
+TEST(Flatcutd, AForbiddenRegionKeepsFlatcutsCutsOutAndAWrongOneIsRefused) {
+  const TemporaryFolder folder("forbidden");
+  ServerProcess server(folder, {"--workers", "1"});
+  nlohmann::json body = nlohmann::json::parse(patch_json());
+  body["params"] = {{"forbidden", "vertices:3,10,17,24,31,38,45"}, {"max_strain", 0.001}};
+  const std::string id = submit(server, body.dump());
+  ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
+  const nlohmann::json result = call(server, "GET", "/v1/jobs/" + id + "/result").json();
+  EXPECT_EQ(result["params"]["forbidden"], "vertices:3,10,17,24,31,38,45");
+  EXPECT_EQ(result["seams"]["forbidden_vertices"], 7);
+  EXPECT_EQ(result["seams"]["forbidden_crossings"], 0);
+  for (const auto& path : result["seams"]["paths"]) {
+    for (const auto& v : path["vertices"]) EXPECT_NE(v.get<int>() % 7, 3) << path.dump();
+  }
+  body["params"] = {{"forbidden", "faces:0-4900"}};
+  const Reply missing = call(server, "POST", "/v1/jobs", body.dump(), "application/json");
+  EXPECT_EQ(missing.status, 422) << missing.body;
+  EXPECT_NE(missing.json()["detail"].get<std::string>().find("forbidden: faces 0-4900: face 72 does not exist"), std::string::npos)
+      << missing.body;
+  body["params"] = {{"forbidden", "faces:9-1"}};
+  const Reply malformed = call(server, "POST", "/v1/jobs", body.dump(), "application/json");
+  EXPECT_EQ(malformed.status, 422);
+  EXPECT_EQ(malformed.json()["parameter"], "forbidden") << malformed.body;
+}
+
 // The production files a job's parameters ask for: the marker with nest_width (its length and
 // utilisation in the result, its SVG and DXF), the PDF on the job's paper; no marker without one.
 TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {
