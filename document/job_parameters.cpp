@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 32> table{{
+const std::array<Parameter, 33> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -203,6 +203,24 @@ const std::array<Parameter, 32> table{{
              "still reported against the strain bound.",
      .read = [](const JobSettings& s) -> json { return s.options.automatic_cuts; },
      .write = [](JobSettings& s, const json& v) { s.options.automatic_cuts = v.get<bool>(); }},
+    {.name = "grain",
+     .type = ParameterType::string,
+     .scope = ParameterScope::flatten,
+     .help = "The grain line: a 3D direction x,y,z for every piece, or FACE:x,y,z for the piece that holds "
+             "input face FACE, items separated by ; (0,1,0;120:1,0,0 gives the piece of face 120 its own). "
+             "Each piece is turned so that the direction, summed over its faces by area, runs along the "
+             "pattern's y axis: the drawn grain line and the marker's strip length, along the warp; each piece reports its "
+             "grain and how far the direction turns across it (spread_degrees). Unset: each piece by its "
+             "principal axis, its length.",
+     .max_length = 1u << 16,
+     .form = "items separated by ;, each x,y,z or FACE:x,y,z",
+     .has_form = [](std::string_view text) { return parse_grain(text).has_value(); },
+     .read = [](const JobSettings& s) -> json { return s.grain ? json(*s.grain) : json(nullptr); },
+     .write =
+         [](JobSettings& s, const json& v) {
+           s.grain = v.get<std::string>();
+           s.options.grain = *parse_grain(*s.grain);
+         }},
     {.name = "seam_stiffness",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,
@@ -458,6 +476,36 @@ std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text) {
     at = end + 1;
   }
   return seams;
+}
+
+std::optional<std::vector<GivenGrain>> parse_grain(std::string_view text) {
+  std::vector<GivenGrain> grain;
+  const auto number = [](std::string_view part, auto& value) {
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    return error == std::errc() && end == part.data() + part.size() && !part.empty();
+  };
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    std::string_view item = text.substr(at, end - at);
+    GivenGrain given;
+    if (const std::size_t colon = item.find(':'); colon != std::string_view::npos) {
+      std::uint64_t face = 0;
+      if (!number(item.substr(0, colon), face)) return std::nullopt;
+      given.face = face;
+      item = item.substr(colon + 1);
+    }
+    const std::size_t first = item.find(','), second = item.find(',', first + 1);
+    if (first == std::string_view::npos || second == std::string_view::npos || item.find(',', second + 1) != std::string_view::npos ||
+        !number(item.substr(0, first), given.direction[0]) || !number(item.substr(first + 1, second - first - 1), given.direction[1]) ||
+        !number(item.substr(second + 1), given.direction[2])) {
+      return std::nullopt;
+    }
+    const double length = std::sqrt(dot(given.direction, given.direction));
+    if (!std::isfinite(length) || !(length > 0.0)) return std::nullopt;
+    grain.push_back(given);
+    at = end + 1;
+  }
+  return grain;
 }
 
 std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text) {

@@ -29,6 +29,7 @@ struct JobSettings {
   std::optional<std::string> seam_allowances;  // "SEAM:WIDTH,...": seams with an allowance of their own
   std::optional<std::string> seams;  // the given seams as written; parsed into options.cut.given_seams
   std::optional<std::string> forbidden;  // the forbidden region as written; parsed into options.cut.forbidden
+  std::optional<std::string> grain;      // the grain directions as written; parsed into options.grain
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
   Paper paper = Paper::a4;               // the PDF's
   double print_scale = 1.0;
@@ -52,6 +53,9 @@ std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text);
 // vertices: with ,-separated ids or inclusive ranges a-b (a <= b), or ball: with x, y, z and a radius
 // over 0 (finite numbers); nullopt for text not of that form.
 std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text);
+// "0,1,0;120:1,0,0" as its grain directions: ;-separated items, each x,y,z (finite, not all 0),
+// optionally after an input face id and a colon; nullopt for text not of that form.
+std::optional<std::vector<GivenGrain>> parse_grain(std::string_view text);
 // The pattern files' view of a job's pattern, with the settings' units, allowances and notch spacing.
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                          std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,

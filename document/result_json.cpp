@@ -137,6 +137,14 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   for (std::size_t p = 0; p < result.flattening.pieces.size(); ++p) {
     const PieceFlattening& piece = result.flattening.pieces[p];
     const PieceReport& report = result.piece_reports[p];
+    nlohmann::json grain = {{"from", report.grain.given ? "given" : "principal-axis"}};
+    if (report.grain.given) {
+      const Vec3& d = report.grain.direction;
+      grain["direction"] = {d[0], d[1], d[2]};
+      if (report.grain.face) grain["face"] = *report.grain.face;
+      grain["spread_degrees"] = report.grain.spread_degrees;
+    }
+    if (report.grain.normal_to_piece) grain["why"] = "the grain direction is normal to the piece: laid by its principal axis";
     pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
                       {"iterations", piece.iterations}, {"converged", piece.converged},
                       {"status", to_string(piece.status)}, {"solver_failures", piece.solver_failures},
@@ -146,7 +154,8 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
                                   {"share_over_bound", report.strain.share_over_bound},
                                   {"status", to_string(report.status)},
                                   {"why", report.why},
-                                  {"rounds", report.rounds}}}});
+                                  {"rounds", report.rounds}}},
+                      {"grain", grain}});
   }
   out["flattening"] = {{"pieces", pieces},
                             {"flip_cuts", result.flip_cuts},

@@ -22,6 +22,7 @@ export interface Params {
   seams?: string;
   seams_from?: "none" | "uv" | "groups";
   forbidden?: string;
+  grain?: string;
   epsilon_ratio?: number;
   epsilon?: number;
   map?: "adaptive" | "basic" | "exact";

@@ -64,19 +64,19 @@ std::vector<PieceLabel> piece_labels(const PatternDrawing& drawing, const std::v
   return labels;
 }
 
-// The run of the horizontal through `at` between the nearest outline crossings either side of it,
-// a tenth shorter at each end; `at` alone where the outline does not enclose it.
+// The run of the vertical through `at` between the nearest outline crossings either side of it, a
+// tenth shorter at each end; `at` alone where the outline does not enclose it.
 std::array<Vec2, 2> grain_line(const Vec2& at, const std::vector<std::array<Vec2, 2>>& rim) {
-  double left = -DBL_MAX, right = DBL_MAX;
+  double below = -DBL_MAX, above = DBL_MAX;
   for (const auto& [a, b] : rim) {
-    if ((a[1] > at[1]) == (b[1] > at[1])) continue;  // half-open, so a corner on the line counts once
-    const double x = a[0] + (at[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-    if (x <= at[0]) left = std::max(left, x);
-    if (x >= at[0]) right = std::min(right, x);
+    if ((a[0] > at[0]) == (b[0] > at[0])) continue;  // half-open, so a corner on the line counts once
+    const double y = a[1] + (at[0] - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
+    if (y <= at[1]) below = std::max(below, y);
+    if (y >= at[1]) above = std::min(above, y);
   }
-  if (left == -DBL_MAX || right == DBL_MAX) return {at, at};
-  const double trim = 0.1 * (right - left);
-  return {Vec2{left + trim, at[1]}, Vec2{right - trim, at[1]}};
+  if (below == -DBL_MAX || above == DBL_MAX) return {at, at};
+  const double trim = 0.1 * (above - below);
+  return {Vec2{at[0], below + trim}, Vec2{at[0], above - trim}};
 }
 
 // A piece's outline in its own frame: centred on its area's centroid, its principal axes along x and

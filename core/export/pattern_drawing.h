@@ -78,8 +78,8 @@ struct PatternDrawing {
   // and outline length to half a per cent, and the outlines within 1 % of the piece's size of each
   // other once one is mirrored and both are laid on their principal axes. Its label says so.
   std::vector<std::optional<std::size_t>> mirror_of;
-  // Per piece its grain line: the pattern's x axis, the longest run of the horizontal through the
-  // label that stays inside the piece, shortened by a tenth at each end.
+  // Per piece its grain line: the pattern's y axis (pattern_layout.h), the run of the vertical
+  // through the label that stays inside the piece, shortened by a tenth at each end.
   std::vector<std::array<Vec2, 2>> grain_lines;
   Vec2 low{0.0, 0.0}, high{0.0, 0.0};  // the box of every sew and cut line
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <utility>
@@ -356,6 +357,8 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   FlattenJobResult result;
   control.checkpoint("cut", 0.0);
   result.cut = run_cut_job(soup, cut_options);
+  LayoutOptions layout = options.layout;
+  layout.grain = place_grain(result.cut.intake.mesh, soup.polygon_count(), options.grain);
   const auto start = std::chrono::steady_clock::now();
   const MeshGraph& graph = result.cut.graph;
   const bool flip_cuts_wanted =
@@ -440,12 +443,40 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   // Every measurement above was of the final pattern but for its overlap share, which they leave out;
   // the pieces' layout moves each rigidly, which changes no metric.
   result.metrics.overlap_share = overlap_share_of(result.metrics, result.cut.opened, result.flattening.uv);
-  lay_out_pieces(result.cut.opened, result.flattening.uv, options.layout);
+  std::vector<PieceGrain> grains = lay_out_pieces(result.cut.opened, result.positions, result.flattening.uv, layout);
   report_pieces(options, face_rounds, strain_stop, result);
+  for (std::size_t p = 0; p < grains.size(); ++p) {
+    if (grains[p].face) grains[p].face = result.cut.intake.mesh.source_face[*grains[p].face];
+    result.piece_reports[p].grain = grains[p];
+  }
   result.flatten_timings.layout = lap(since);
   result.flatten_ms = std::chrono::duration<double, std::milli>(since - start).count();
   result.cut.timings.total += result.flatten_ms;
   return result;
+}
+
+std::vector<GrainDirection> place_grain(const SurfaceMesh& mesh, std::size_t input_faces, std::span<const GivenGrain> grain) {
+  std::vector<GrainDirection> placed;
+  for (std::size_t k = 0; k < grain.size(); ++k) {
+    const std::string where = "grain: item " + std::to_string(k) + ": ";
+    const Vec3& d = grain[k].direction;
+    if (!(norm(d) > 0.0) || !std::isfinite(norm(d))) throw Error(ErrorCode::invalid_parameter, where + "the direction has no length");
+    if (!grain[k].face) {
+      placed.push_back({std::nullopt, d});
+      continue;
+    }
+    const std::uint64_t face = *grain[k].face;
+    if (face >= input_faces) {
+      throw Error(ErrorCode::invalid_parameter, where + "face " + std::to_string(face) + " does not exist (the mesh has " +
+                                                    std::to_string(input_faces) + " faces)");
+    }
+    const auto kept = std::find(mesh.source_face.begin(), mesh.source_face.end(), face);
+    if (kept == mesh.source_face.end()) {
+      throw Error(ErrorCode::invalid_parameter, where + "face " + std::to_string(face) + " is one the intake dropped (degenerate or a duplicate)");
+    }
+    placed.push_back({static_cast<std::uint32_t>(kept - mesh.source_face.begin()), d});
+  }
+  return placed;
 }
 
 }  // namespace flatcut

@@ -30,6 +30,13 @@ enum class CutStrategy {
 const char* to_string(CutStrategy strategy);
 std::optional<CutStrategy> parse_cut_strategy(std::string_view name);
 
+// A grain direction in 3D for the piece that holds an input face, or, without one, for every piece no
+// face names.
+struct GivenGrain {
+  std::optional<std::uint64_t> face;
+  Vec3 direction{};
+};
+
 struct FlattenJobOptions {
   CutJobOptions cut;
   FlatteningOptions flattening;
@@ -58,6 +65,10 @@ struct FlattenJobOptions {
   // or overlap cut), so that the pieces are the ones the given seams (cut.given_seams) make; each piece
   // is still reported against the strain bound.
   bool automatic_cuts = true;
+  // Grain directions (the `grain` parameter) by input face ids: each piece turned so that its grain
+  // runs along x (pattern_layout.h); none: every piece by its principal axis. layout.grain is made
+  // from these.
+  std::vector<GivenGrain> grain;
   const JobControl* control = nullptr;  // progress and stopping; none by default
 };
 
@@ -83,6 +94,7 @@ struct PieceReport {
   PieceStatus status = PieceStatus::converged;
   std::string why;  // for bound_not_met and iteration_cap
   int rounds = 0;   // flattenings of the strain strategy it went through
+  PieceGrain grain;  // how the layout turned it (its face an input face id)
 };
 
 // Whether the pattern is fit to use: not when it is far from its surface (area distortion over 1), has
@@ -110,5 +122,10 @@ struct FlattenJobResult {
 
 // Throws what run_cut_job() throws for a refused mesh, and JobStopped when options.control asks.
 FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options = {});
+
+// The grain directions with their input faces as mesh faces (a polygon's first triangle). Throws
+// Error(invalid_parameter) naming the item for a face the input does not have or the intake dropped,
+// and for a direction of zero length.
+std::vector<GrainDirection> place_grain(const SurfaceMesh& mesh, std::size_t input_faces, std::span<const GivenGrain> grain);
 
 }  // namespace flatcut

@@ -119,8 +119,8 @@ HttpResponse file_response(const std::string& kind, std::string bytes) {
 }
 
 // Checks the mesh as the job will (repairs and defects), so that a bad mesh is answered now, not later.
-// The mesh, the given seams and the forbidden region as the job will take them, so that one it would
-// refuse is a 422 now rather than a failed job.
+// The mesh, the given seams, the forbidden region and the grain's faces as the job will take them, so
+// that one it would refuse is a 422 now rather than a failed job.
 void validate(const ParsedJob& job) {
   try {
     const IntakeResult intake = build_mesh(job.soup, job.settings.options.cut.intake);
@@ -130,6 +130,7 @@ void validate(const ParsedJob& job) {
       (void)place_seams(job.soup, intake.mesh, graph, cut);
       (void)place_forbidden(job.soup, intake.mesh, graph, cut);
     }
+    if (!job.settings.options.grain.empty()) (void)place_grain(intake.mesh, job.soup.polygon_count(), job.settings.options.grain);
   } catch (const Error& error) {
     throw api_error(error);
   }

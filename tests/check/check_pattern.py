@@ -472,7 +472,8 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
             gaps = np.abs(notch_points - a).max(axis=1)
             check(gaps.min() <= tolerance, f"pattern.dxf: a notch mark starts {gaps.min()} from every notch of the result")
             here = widths[gaps <= gaps.min() + tolerance]
-            check(any(abs(np.linalg.norm(b - a) - w / 2) <= tolerance for w in here),
+            # A length between two rounded points: each coordinate off by up to the tolerance.
+            check(any(abs(np.linalg.norm(b - a) - w / 2) <= 2 * math.sqrt(2) * tolerance for w in here),
                   f"pattern.dxf: a notch mark {np.linalg.norm(b - a)} long is not half its seam's allowance ({sorted(set(here))})")
     low, high = uv.min(axis=0), uv.max(axis=0)
     for _, loop in dxf_cuts:
@@ -655,7 +656,7 @@ def check_aama(path, result, loops, uv, areas, allowances, tolerance, cut_tolera
         check(len(grain) == 1, f"{name}: P{k + 1} has {len(grain)} grain lines")
         for line in grain:
             segment = LineString([(line.dxf.start.x / scale, line.dxf.start.y / scale), (line.dxf.end.x / scale, line.dxf.end.y / scale)])
-            check(abs(line.dxf.start.y - line.dxf.end.y) <= tolerance, f"{name}: the grain line of P{k + 1} is not along x")
+            check(abs(line.dxf.start.x - line.dxf.end.x) <= tolerance, f"{name}: the grain line of P{k + 1} is not along y")
             check(areas[k].buffer(tolerance).contains(segment), f"{name}: the grain line of P{k + 1} leaves the piece")
         texts = [t.dxf.text for t in block.query("TEXT[layer=='1']")]
         check(f"Piece Name: P{k + 1}" in texts and "Quantity: 1" in texts, f"{name}: P{k + 1}'s piece system text {texts}")

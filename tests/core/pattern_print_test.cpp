@@ -81,9 +81,10 @@ class PatternPrint : public ::testing::Test {
   std::filesystem::path directory;
 };
 
-// With a 10 mm allowance the rectangle's cut line is 520 x 320 mm. A4 landscape prints 277 x 190 mm
-// inside its 10 mm margins and tiles step 15 mm less (the shared strip): 2 columns (262 + 262 + 15 >=
-// 520) by 2 rows (175 + 175 + 15 >= 320); portrait would take 3 x 2. The cover makes 5 pages.
+// With a 10 mm allowance the rectangle's cut line is 320 x 520 mm (its long side, the principal axis,
+// is its grain, along y). A4 portrait prints 190 x 277 mm inside its 10 mm margins and tiles step 15 mm
+// less (the shared strip): 2 columns (175 + 175 + 15 >= 320) by 2 rows (262 + 262 + 15 >= 520);
+// landscape would take 2 x 3. The cover makes 5 pages.
 TEST_F(PatternPrint, TheRectangleTakesThePagesItsSizeImplies) {
   const FlattenJobResult result = rectangle();
   ASSERT_EQ(result.cut.opened.pieces.size(), 1u);
@@ -91,21 +92,21 @@ TEST_F(PatternPrint, TheRectangleTakesThePagesItsSizeImplies) {
                          result.metrics, "mm", 10.0, 100.0, "rectangle"};
   const PatternDrawing drawing(view);
   const PrintLayout layout = print_layout(drawing, {});
-  EXPECT_NEAR(layout.pattern_width, 520.0, 1e-6);
-  EXPECT_NEAR(layout.pattern_height, 320.0, 1e-6);
+  EXPECT_NEAR(layout.pattern_width, 320.0, 1e-6);
+  EXPECT_NEAR(layout.pattern_height, 520.0, 1e-6);
   EXPECT_EQ(layout.columns, 2);
   EXPECT_EQ(layout.rows, 2);
   const auto pdf = print(drawing, {});
   EXPECT_EQ(pages_of(pdf), 5);
-  EXPECT_NE(output_of("pdfinfo " + pdf.string()).find("841.89 x 595.276 pts (A4)"), std::string::npos);
-  // At half size, 260 x 160 mm, on Letter: landscape prints 259.4 x 195.9 mm, so 2 columns by 1 row.
+  EXPECT_NE(output_of("pdfinfo " + pdf.string()).find("595.276 x 841.89 pts (A4)"), std::string::npos);
+  // At half size, 160 x 260 mm, on Letter: portrait prints 195.9 x 259.4 mm, so 1 column by 2 rows.
   const PrintLayout half = print_layout(drawing, {.paper = Paper::letter, .scale = 0.5});
   EXPECT_EQ(half.columns * half.rows, 2);
   EXPECT_EQ(pages_of(print(drawing, {.paper = Paper::letter, .scale = 0.5})), 3);
   // On a plotter, one page.
   EXPECT_EQ(pages_of(print(drawing, {.paper = Paper::plotter})), 1);
-  // In cm the same numbers are ten times the length: 5,200 x 3,200 mm, 20 columns by 19 rows landscape
-  // (portrait: 30 by 13).
+  // In cm the same numbers are ten times the length: 3,200 x 5,200 mm, 19 columns by 20 rows portrait
+  // (landscape: 13 by 30).
   PatternView in_cm = view;
   in_cm.units = "cm";
   EXPECT_EQ(print_layout(PatternDrawing(in_cm), {}).pages(), 1 + 20 * 19);

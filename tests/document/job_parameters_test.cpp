@@ -120,6 +120,25 @@ TEST(JobParameters, ForbiddenRegionsAreFacesVerticesOrBalls) {
   }
 }
 
+// Grain directions: ;-separated x,y,z, each for all pieces or, after FACE:, for the piece of that face.
+TEST(JobParameters, GrainIsDirectionsForAllOrByFace) {
+  const auto grain = parse_grain("0,1,0;120:1,0,-2.5e-1");
+  ASSERT_TRUE(grain);
+  ASSERT_EQ(grain->size(), 2u);
+  EXPECT_FALSE((*grain)[0].face);
+  EXPECT_EQ((*grain)[0].direction, (Vec3{0.0, 1.0, 0.0}));
+  EXPECT_EQ((*grain)[1].face, 120u);
+  EXPECT_EQ((*grain)[1].direction, (Vec3{1.0, 0.0, -0.25}));
+  for (const char* bad : {"", "0,1", "0,1,0,1", "0,0,0", "a:0,1,0", "-1:0,1,0", "0,1,0;", ";0,1,0", "0,nan,0", "0,inf,0", "1:2:0,1,0",
+                          "0 1 0"}) {
+    EXPECT_FALSE(parse_grain(bad).has_value()) << bad;
+  }
+  JobSettings settings;
+  apply_parameter(settings, *find_parameter("grain"), "3:0,0,1");
+  EXPECT_EQ(flatten_options(settings).grain.size(), 1u);
+  EXPECT_EQ(find_parameter("grain")->read(settings), "3:0,0,1");
+}
+
 // Seams with allowances of their own: SEAM:WIDTH pairs, each seam once; anything else is refused
 // naming the parameter and the form.
 TEST(JobParameters, SeamAllowancesAreSeamWidthPairs) {

@@ -581,6 +581,33 @@ TEST(Flatcutd, AForbiddenRegionKeepsFlatcutsCutsOutAndAWrongOneIsRefused) {
   EXPECT_EQ(malformed.json()["parameter"], "forbidden") << malformed.body;
 }
 
+// Issue 24: the grain. Each piece reports the grain it was turned by, in JSON and protobuf; a face the
+// mesh does not have is a 422 at submission naming the item.
+TEST(Flatcutd, PiecesReportTheirGrainAndAWrongOneIsRefused) {
+  const TemporaryFolder folder("grain");
+  ServerProcess server(folder, {"--workers", "1"});
+  nlohmann::json body = nlohmann::json::parse(patch_json());
+  body["params"] = {{"grain", "1,1,0"}};
+  const std::string id = submit(server, body.dump());
+  ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
+  const nlohmann::json result = call(server, "GET", "/v1/jobs/" + id + "/result").json();
+  EXPECT_EQ(result["params"]["grain"], "1,1,0");
+  for (const auto& piece : result["flattening"]["pieces"]) {
+    EXPECT_EQ(piece["grain"]["from"], "given") << piece.dump();
+    EXPECT_EQ(piece["grain"]["direction"], nlohmann::json({1.0, 1.0, 0.0}));
+    EXPECT_LT(piece["grain"]["spread_degrees"].get<double>(), 30.0);
+  }
+  EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result?format=protobuf").status, 200);
+  body["params"] = {{"grain", "0,1,0;200:1,0,0"}};
+  const Reply missing = call(server, "POST", "/v1/jobs", body.dump(), "application/json");
+  EXPECT_EQ(missing.status, 422) << missing.body;
+  EXPECT_NE(missing.json()["detail"].get<std::string>().find("grain: item 1: face 200 does not exist"), std::string::npos) << missing.body;
+  body["params"] = {{"grain", "0,0,0"}};
+  const Reply zero = call(server, "POST", "/v1/jobs", body.dump(), "application/json");
+  EXPECT_EQ(zero.status, 422);
+  EXPECT_EQ(zero.json()["parameter"], "grain") << zero.body;
+}
+
 // The production files a job's parameters ask for: the marker with nest_width (its length and
 // utilisation in the result, its SVG and DXF), the PDF on the job's paper; no marker without one.
 TEST(Flatcutd, MarkerAndPrintFollowTheJobsParameters) {
