@@ -45,6 +45,20 @@ std::string flatten_help() {
          mesh_options_help() + parameter_flags_help(document::ParameterScope::flatten);
 }
 
+namespace {
+
+// The seams of the earlier result document in `path` (--seams-result). Throws Error(invalid_parameter)
+// for a file that cannot be read or is not a result document.
+EarlierSeams read_earlier_seams(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCode::invalid_parameter, "seams_result: cannot read " + path);
+  const nlohmann::json result = nlohmann::json::parse(in, nullptr, false);
+  if (result.is_discarded()) throw Error(ErrorCode::invalid_parameter, "seams_result: " + path + " is not JSON");
+  return document::earlier_seams(result);
+}
+
+}  // namespace
+
 int run_flatten(std::span<char*> args) {
   MeshArguments mesh;
   document::JobSettings settings;
@@ -74,6 +88,7 @@ int run_flatten(std::span<char*> args) {
   options.cut.intake.limits = mesh.limits;
 
   try {
+    if (settings.seams_result) options.cut.earlier = read_earlier_seams(*settings.seams_result);
     const TimedSoup input = read_mesh_timed(mesh);
     FlattenJobResult result = run_flatten_job(input.soup, document::flatten_options(settings));
     result.cut.timings.load += input.read_ms;

@@ -9,6 +9,7 @@ add_library(flatcut_core
   cut/forbidden_region.cpp
   cut/given_seams.cpp
   cut/distance_map.cpp
+  cut/earlier_seams.cpp
   cut/gaussian_curvature.cpp
   cut/open_along_seams.cpp
   cut/overlap_split.cpp

@@ -15,7 +15,7 @@ using json = nlohmann::json;
 constexpr std::array<std::string_view, 4> strategy_choices{"strain", "curvature", "flips", "auto"};
 constexpr std::array<std::string_view, 3> map_choices{"adaptive", "basic", "exact"};
 constexpr std::array<std::string_view, 4> weld_choices{"auto", "tolerance", "exact", "off"};
-constexpr std::array<std::string_view, 3> seams_from_choices{"none", "uv", "groups"};
+constexpr std::array<std::string_view, 4> seams_from_choices{"none", "uv", "groups", "result"};
 constexpr std::array<std::string_view, 4> paper_choices{"a4", "letter", "a0", "plotter"};
 constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,180,270"};
 
@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 33> table{{
+const std::array<Parameter, 34> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -77,10 +77,22 @@ const std::array<Parameter, 33> table{{
      .scope = ParameterScope::cut,
      .help = "Seams the file carries, cut as your own are (reason file): uv, the boundaries of an OBJ's "
              "texture charts (an edge whose faces give an end different vt); groups, the boundaries between "
-             "its o, g or usemtl names; none. With auto_cuts false the pieces are the file's panels.",
+             "its o, g or usemtl names; none. With auto_cuts false the pieces are the file's panels. result: "
+             "the seams of an earlier result (seams_result), cut again in a mesh of the same connectivity "
+             "whose vertices have moved, and nothing else, so that it comes out in the same pieces.",
      .choices = seams_from_choices,
      .read = [](const JobSettings& s) -> json { return to_string(s.options.cut.seams_from); },
      .write = [](JobSettings& s, const json& v) { s.options.cut.seams_from = *parse_seams_from(v.get<std::string>()); }},
+    {.name = "seams_result",
+     .type = ParameterType::string,
+     .scope = ParameterScope::cut,
+     .help = "With seams_from result: the earlier result whose seams are cut again. On the service the "
+             "earlier job's id (a job of the same API key that succeeded, whose result is still kept); for "
+             "the CLI the file of its result document (the JSON flatcut flatten -o wrote). A mesh whose "
+             "triangles are not the earlier ones is refused, naming the first that differs.",
+     .max_length = 4096,
+     .read = [](const JobSettings& s) -> json { return s.seams_result ? json(*s.seams_result) : json(nullptr); },
+     .write = [](JobSettings& s, const json& v) { s.seams_result = v.get<std::string>(); }},
     {.name = "forbidden",
      .type = ParameterType::string,
      .scope = ParameterScope::cut,
@@ -201,7 +213,8 @@ const std::array<Parameter, 33> table{{
      .help = "false: no cut of flatcut's own choosing (strain, curvature, flip or overlap) beyond the ones "
              "that make every piece a disk, so that the pieces are the ones your seams make; each piece is "
              "still reported against the strain bound.",
-     .read = [](const JobSettings& s) -> json { return s.options.automatic_cuts; },
+     // seams_from result turns them off (flatten_options()), and the echo says so.
+     .read = [](const JobSettings& s) -> json { return s.options.automatic_cuts && s.options.cut.seams_from != SeamsFrom::result; },
      .write = [](JobSettings& s, const json& v) { s.options.automatic_cuts = v.get<bool>(); }},
     {.name = "grain",
      .type = ParameterType::string,
@@ -601,7 +614,53 @@ FlattenJobOptions flatten_options(const JobSettings& settings) {
   double widest = std::max(seam_allowance(settings), settings.hem_allowance.value_or(0.0));
   for (const auto& [seam, width] : seam_allowance_overrides(settings)) widest = std::max(widest, width);
   options.layout.min_gap = 2 * SeamAllowance{}.miter_limit * widest;
+  // The earlier result's seams, and nothing else: its pieces again.
+  if (options.cut.seams_from == SeamsFrom::result) options.automatic_cuts = false;
   return options;
+}
+
+EarlierSeams earlier_seams(const json& result) {
+  const auto refuse = [](const std::string& what) {
+    throw Error(ErrorCode::invalid_parameter, "seams_result: the earlier result is not a flatcut result document: " + what);
+  };
+  const auto whole_numbers = [&](const json& values, const char* where) {
+    if (!values.is_array()) refuse(std::string(where) + " is not an array");
+    std::vector<std::uint64_t> numbers;
+    numbers.reserve(values.size());
+    for (const json& value : values) {
+      if (!value.is_number_unsigned()) refuse(std::string(where) + " holds something other than vertex ids");
+      numbers.push_back(value.get<std::uint64_t>());
+    }
+    return numbers;
+  };
+  if (!result.is_object() || !result.contains("seams") || !result.contains("pattern")) refuse("it has no seams and pattern");
+  EarlierSeams earlier;
+  const json& paths = result["seams"].value("paths", json());
+  if (!paths.is_array()) refuse("seams.paths is not an array");
+  for (const json& path : paths) {
+    if (!path.is_object() || !path.contains("vertices")) refuse("a seam path has no vertices");
+    GivenSeam seam;
+    for (std::uint64_t v : whole_numbers(path["vertices"], "a seam path's vertices")) seam.push_back({v, {}});
+    if (seam.size() < 2) refuse("a seam path has fewer than two vertices");
+    earlier.paths.push_back(std::move(seam));
+  }
+  const json& pattern = result["pattern"];
+  if (!pattern.is_object()) refuse("pattern is not an object");
+  const std::vector<std::uint64_t> source = whole_numbers(pattern.value("source_vertex", json()), "pattern.source_vertex");
+  const json& faces = pattern.value("faces", json());
+  if (!faces.is_array()) refuse("pattern.faces is not an array");
+  earlier.triangles.reserve(faces.size());
+  for (const json& face : faces) {
+    const std::vector<std::uint64_t> corners = whole_numbers(face, "a face of pattern.faces");
+    if (corners.size() != 3) refuse("a face of pattern.faces does not have three vertices");
+    std::array<std::uint64_t, 3> triangle{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (corners[i] >= source.size()) refuse("pattern.faces names a vertex pattern.source_vertex does not have");
+      triangle[i] = source[corners[i]];
+    }
+    earlier.triangles.push_back(triangle);
+  }
+  return earlier;
 }
 
 std::string flag_of(const Parameter& parameter) {

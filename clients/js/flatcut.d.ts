@@ -20,7 +20,8 @@ export interface Params {
   seam_stiffness?: number;
   max_flip_cuts?: number;
   seams?: string;
-  seams_from?: "none" | "uv" | "groups";
+  seams_from?: "none" | "uv" | "groups" | "result";
+  seams_result?: string;
   forbidden?: string;
   grain?: string;
   epsilon_ratio?: number;

@@ -35,19 +35,20 @@ const char* to_string(SeamsFrom from) {
     case SeamsFrom::none: return "none";
     case SeamsFrom::uv: return "uv";
     case SeamsFrom::groups: return "groups";
+    case SeamsFrom::result: return "result";
   }
   return "none";
 }
 
 std::optional<SeamsFrom> parse_seams_from(std::string_view name) {
-  for (SeamsFrom from : {SeamsFrom::none, SeamsFrom::uv, SeamsFrom::groups}) {
+  for (SeamsFrom from : {SeamsFrom::none, SeamsFrom::uv, SeamsFrom::groups, SeamsFrom::result}) {
     if (name == to_string(from)) return from;
   }
   return std::nullopt;
 }
 
 std::vector<PlacedSeam> file_seams(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph, SeamsFrom from) {
-  if (from == SeamsFrom::none) return {};
+  if (from == SeamsFrom::none || from == SeamsFrom::result) return {};
   if (from == SeamsFrom::uv && soup.corner_textures.empty()) {
     throw Error(ErrorCode::invalid_parameter, std::string("seams_from uv: the ") + to_string(soup.format) +
                                                   " file gives no texture coordinates (no face corner names a vt)");

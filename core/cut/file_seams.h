@@ -18,13 +18,15 @@ enum class SeamsFrom {
   none,    // the file's panels are not read
   uv,      // an edge whose two faces give an end different texture vertices is a chart's boundary
   groups,  // an edge between faces of different o, g or usemtl names
+  result,  // not the file's: an earlier result's seams (earlier_seams.h, CutJobOptions::earlier)
 };
 
 const char* to_string(SeamsFrom from);
 std::optional<SeamsFrom> parse_seams_from(std::string_view name);  // to_string's names
 
 // The interior mesh edges on the file's panel boundaries, chained into paths from junction to junction
-// (or end; a closed loop ends where it starts), each marked from_file. Empty for SeamsFrom::none.
+// (or end; a closed loop ends where it starts), each marked from_file. Empty for SeamsFrom::none and
+// SeamsFrom::result.
 // Throws Error(invalid_parameter) when the file has nothing to read them from: no corner that names a
 // `vt` (uv), no group statement (groups).
 std::vector<PlacedSeam> file_seams(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph, SeamsFrom from);

@@ -14,8 +14,17 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
 std::vector<PlacedSeam> place_seams(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph,
                                     const CutJobOptions& options) {
   std::vector<PlacedSeam> placed = place_given_seams(mesh, graph, options.given_seams, soup.vertex_count());
-  std::vector<PlacedSeam> from_file = file_seams(soup, mesh, graph, options.seams_from);
-  placed.insert(placed.end(), std::make_move_iterator(from_file.begin()), std::make_move_iterator(from_file.end()));
+  if (options.earlier && options.seams_from != SeamsFrom::result) {
+    throw Error(ErrorCode::invalid_parameter, "seams_result: it needs seams_from=result");
+  }
+  if (options.seams_from == SeamsFrom::result && !options.earlier) {
+    throw Error(ErrorCode::invalid_parameter, "seams_from: result needs the earlier result (seams_result: its job id on the "
+                                              "service, its result document's file for the CLI)");
+  }
+  std::vector<PlacedSeam> more = options.seams_from == SeamsFrom::result
+                                     ? place_earlier_seams(mesh, graph, *options.earlier, soup.vertex_count())
+                                     : file_seams(soup, mesh, graph, options.seams_from);
+  placed.insert(placed.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
   return placed;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/cut/cut_graph.h"
+#include "core/cut/earlier_seams.h"
 #include "core/cut/file_seams.h"
 #include "core/cut/forbidden_region.h"
 #include "core/cut/gaussian_curvature.h"
@@ -18,6 +19,8 @@ struct CutJobOptions {
   CutOptions cut;
   std::vector<GivenSeam> given_seams;  // the user's seams (given_seams.h), cut first; none by default
   SeamsFrom seams_from = SeamsFrom::none;  // the file's panel boundaries cut too (file_seams.h)
+  // With seams_from result: the earlier result's seams, cut after the user's (earlier_seams.h).
+  std::optional<EarlierSeams> earlier;
   ForbiddenRegion forbidden;  // where no cut flatcut chooses may pass (forbidden_region.h); none by default
 };
 
@@ -42,8 +45,9 @@ struct CutJobResult {
 // Throws what build_mesh() throws for a refused mesh.
 CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options = {});
 
-// The user's seams and the file's, placed on the intake's mesh (`graph` its graph), in that order.
-// Throws Error(invalid_parameter) as place_given_seams() and file_seams() do.
+// The user's seams and the file's or the earlier result's, placed on the intake's mesh (`graph` its
+// graph), in that order. Throws Error(invalid_parameter) as place_given_seams(), file_seams() and
+// place_earlier_seams() do, and for seams_from result without an earlier result or one without it.
 std::vector<PlacedSeam> place_seams(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph,
                                     const CutJobOptions& options);
 

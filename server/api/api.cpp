@@ -158,12 +158,21 @@ HttpResponse web_file_response(const HttpRequest& request) {
 
 }  // namespace
 
-jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control) {
+jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control,
+                         const EarlierResult& earlier) {
   ParsedJob job;
   try {
     job = parse_job_request(input, limits);
   } catch (const ApiError& error) {
     throw Error(error.code(), error.what());  // cannot happen for an accepted job; fail it plainly if it does
+  }
+  if (const auto& id = job.settings.seams_result) {
+    const std::optional<std::string> document = earlier ? earlier(*id) : std::nullopt;
+    if (!document) {
+      throw document::ParameterError(ErrorCode::invalid_parameter, "seams_result",
+                                     "seams_result: job " + *id + "'s result is no longer kept; submit the job again");
+    }
+    job.settings.options.cut.earlier = document::earlier_seams(nlohmann::json::parse(*document));
   }
   job.settings.options.control = &control;
   const FlattenJobResult result = run_flatten_job(job.soup, document::flatten_options(job.settings));
@@ -260,7 +269,7 @@ HttpResponse Api::route(const HttpRequest& request) {
   }
   if (path == "/v1/flatten") {
     only({"POST"});
-    return flatten_now(request);
+    return flatten_now(request, owner);
   }
   if (path.rfind("/v1/jobs/", 0) == 0) {
     const std::string rest = path.substr(9);
@@ -317,6 +326,25 @@ jobs::JobInput Api::job_input(const HttpRequest& request) const {
   return {media_type(*type), request.query, request.body};
 }
 
+void Api::take_earlier_result(ParsedJob& job, const std::string& owner) const {
+  const auto& id = job.settings.seams_result;
+  if (!id) return;
+  const auto refuse = [&](const std::string& why) {
+    throw ApiError(ErrorCode::invalid_parameter, "seams_result: " + why, {{"parameter", "seams_result"}});
+  };
+  if (job.settings.options.cut.seams_from != SeamsFrom::result) refuse("it needs seams_from=result");
+  const auto record = service_.find(*id);
+  if (!record || record->owner != owner) refuse("no job " + *id);
+  if (record->state != jobs::JobState::succeeded) refuse("job " + *id + " has not succeeded (it is " + to_string(record->state) + ")");
+  const std::optional<std::string> document = service_.result(*id, "json");
+  if (!document) refuse("job " + *id + "'s result is no longer kept");
+  try {
+    job.settings.options.cut.earlier = document::earlier_seams(nlohmann::json::parse(*document));
+  } catch (const Error& error) {
+    throw api_error(error);
+  }
+}
+
 HttpResponse Api::submit(const HttpRequest& request, const std::string& owner) {
   if (service_.draining()) throw ApiError(ErrorCode::shutting_down, "the service is shutting down; submit again later");
   std::string key;
@@ -328,7 +356,9 @@ HttpResponse Api::submit(const HttpRequest& request, const std::string& owner) {
     }
   }
   const jobs::JobInput input = job_input(request);
-  validate(parse_job_request(input, options_.limits));
+  ParsedJob parsed = parse_job_request(input, options_.limits);
+  take_earlier_result(parsed, owner);
+  validate(parsed);
   std::string query;
   for (const auto& [name, value] : input.query) query += name + "=" + value + "&";
   const std::string digest = sha256_hex(input.content_type + "\n" + query + "\n" + input.body);
@@ -357,11 +387,13 @@ HttpResponse Api::submit(const HttpRequest& request, const std::string& owner) {
   return response;
 }
 
-HttpResponse Api::flatten_now(const HttpRequest& request) {
+HttpResponse Api::flatten_now(const HttpRequest& request, const std::string& owner) {
   if (service_.draining()) throw ApiError(ErrorCode::shutting_down, "the service is shutting down");
   const std::string kind = wanted_kind(request, false);
   const jobs::JobInput input = job_input(request);
-  validate(parse_job_request(input, options_.limits));
+  ParsedJob parsed = parse_job_request(input, options_.limits);
+  take_earlier_result(parsed, owner);
+  validate(parsed);
   if (++sync_running_ > options_.sync_slots) {
     --sync_running_;
     HttpResponse response = problem_response(ErrorCode::busy, "all " + std::to_string(options_.sync_slots) +
@@ -377,7 +409,9 @@ HttpResponse Api::flatten_now(const HttpRequest& request) {
   JobControl control;
   control.stop_requested = [&deadline] { return std::chrono::steady_clock::now() > deadline; };
   try {
-    jobs::RunOutcome outcome = options_.run_now ? options_.run_now(input, control) : run_job(input, options_.limits, control);
+    jobs::RunOutcome outcome = options_.run_now ? options_.run_now(input, control)
+                                                : run_job(input, options_.limits, control,
+                                                          [this](const std::string& id) { return service_.result(id, "json"); });
     if (is_document_kind(kind)) return file_response(kind, std::move(outcome.files.at(kind)));
     auto file = render_pattern_file(kind, input, outcome.files.at("json"), options_.limits, "flatten");
     if (!file) throw missing_format("flatten", kind);

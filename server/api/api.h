@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <future>
 #include <map>
 #include <optional>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "core/io/read_limits.h"
+#include "server/api/job_request.h"
 #include "server/http/http_message.h"
 #include "server/jobs/job_service.h"
 #include "server/jobs/json_log.h"
@@ -29,9 +31,14 @@ struct ApiOptions {
   jobs::JobRunner run_now;                 // what POST /v1/flatten runs; empty: run_job with `limits`
 };
 
+// The result document of an earlier job, if the store still keeps it (seams_from result's seams_result).
+using EarlierResult = std::function<std::optional<std::string>(const std::string& job_id)>;
+
 // What a job runs: the request parsed again, cut, flattened, and its result document made (the pattern
-// files are made when first asked for). Also what POST /v1/flatten runs in place.
-jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control);
+// files are made when first asked for). Also what POST /v1/flatten runs in place. `earlier` finds the
+// earlier job's result a job with seams_result names (none: such a job fails, naming the parameter).
+jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, const JobControl& control,
+                         const EarlierResult& earlier = {});
 
 class Api {
  public:
@@ -45,7 +52,7 @@ class Api {
  private:
   http::HttpResponse route(const http::HttpRequest& request);
   http::HttpResponse submit(const http::HttpRequest& request, const std::string& owner);
-  http::HttpResponse flatten_now(const http::HttpRequest& request);
+  http::HttpResponse flatten_now(const http::HttpRequest& request, const std::string& owner);
   http::HttpResponse job_status(const std::string& id, const std::string& owner);
   http::HttpResponse job_result(const std::string& id, const http::HttpRequest& request, const std::string& owner);
   http::HttpResponse cancel(const std::string& id, const std::string& owner);
@@ -54,6 +61,9 @@ class Api {
   // an id that never existed.
   jobs::JobRecord owned_job(const std::string& id, const std::string& owner) const;
   jobs::JobInput job_input(const http::HttpRequest& request) const;
+  // A job with seams_result: the earlier job, which must be `owner`'s and have succeeded, gives its
+  // seams (a 422 naming the parameter otherwise), so that validate() checks the mesh against them.
+  void take_earlier_result(ParsedJob& job, const std::string& owner) const;
   // Checks the API key when the service has keys, and returns the caller's owner name: a digest of
   // the key, or empty without keys.
   std::string authorise(const http::HttpRequest& request) const;

@@ -179,13 +179,16 @@ int serve(const Config& config) {
   jobs::JsonLog log(std::cerr);
   jobs::FileJobStore store(config["--data-dir"]);
   const std::filesystem::path hold_file = config["--test-hold-file"];
-  // Queued jobs and POST /v1/flatten run the same.
-  const jobs::JobRunner runner = [limits, hold_file](const jobs::JobInput& input, const JobControl& control) {
+  // Queued jobs and POST /v1/flatten run the same. A job with seams_result reads the earlier job's
+  // result from the service, which starts running jobs only once it is made.
+  const jobs::JobService* service_of_runner = nullptr;
+  const jobs::JobRunner runner = [limits, hold_file, &service_of_runner](const jobs::JobInput& input, const JobControl& control) {
     if (!hold_file.empty()) hold_while_file_exists(hold_file, control);
-    return api::run_job(input, limits, control);
+    return api::run_job(input, limits, control, [&service_of_runner](const std::string& id) { return service_of_runner->result(id, "json"); });
   };
   api_options.run_now = runner;
   jobs::JobService service(store, runner, service_options, log);
+  service_of_runner = &service;
   service.start();
   api::Api api(service, api_options, log);
   http::BeastListener listener(

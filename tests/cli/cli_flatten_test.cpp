@@ -13,6 +13,7 @@
 #include <map>
 #include <unistd.h>
 #include <set>
+#include <sstream>
 
 #include "core/io/mesh_reader.h"
 
@@ -167,6 +168,45 @@ TEST(CliFlatten, CutsLowerTheHemispheresDistortion) {
   EXPECT_FALSE(cut["seams"]["paths"].empty());
   EXPECT_LT(cut["metrics"]["area_distortion"].get<double>(), 0.6 * uncut["metrics"]["area_distortion"].get<double>());
   EXPECT_LT(cut["metrics"]["edge_length_distortion"].get<double>(), 0.6 * uncut["metrics"]["edge_length_distortion"].get<double>());
+}
+
+// Re-flattening (--seams-from result --seams-result FILE): the hemisphere's result, read back, cuts the
+// same hemisphere raised to twice its height into the same pieces along the same seams; a result file
+// that is not one, exit 3.
+TEST(CliFlatten, AnEarlierResultsSeamsCutTheEditedMeshAgain) {
+  const auto folder = std::filesystem::temp_directory_path() / ("flatcut_cli_earlier_" + std::to_string(getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string earlier = (folder / "earlier.json").string(), raised = (folder / "raised.off").string();
+  const std::string command = std::string(FLATCUT_CLI) + " flatten " + hemisphere + " -o " + earlier + " 2>/dev/null";
+  ASSERT_EQ(WEXITSTATUS(std::system(command.c_str())), 0);
+  std::ifstream earlier_file(earlier);
+  const nlohmann::json first = nlohmann::json::parse(earlier_file);
+  // The OFF file with every z doubled.
+  {
+    std::ifstream in(hemisphere);
+    std::ofstream out(raised);
+    std::string line;
+    std::getline(in, line);
+    out << line << '\n';
+    std::getline(in, line);
+    out << line << '\n';
+    std::size_t vertices = std::stoul(line);
+    for (std::size_t v = 0; v < vertices && std::getline(in, line); ++v) {
+      double x, y, z;
+      std::istringstream(line) >> x >> y >> z;
+      out << x << ' ' << y << ' ' << 2 * z << '\n';
+    }
+    while (std::getline(in, line)) out << line << '\n';
+  }
+  const nlohmann::json again = flatten_document(raised, "--seams-from result --seams-result " + earlier);
+  EXPECT_EQ(again["seams"]["edges"], first["seams"]["edges"]);
+  EXPECT_EQ(again["pattern"]["piece"], first["pattern"]["piece"]);
+  EXPECT_EQ(again["params"]["seams_result"], earlier);
+  EXPECT_NE(again["metrics"]["area_distortion"], first["metrics"]["area_distortion"]);
+  const std::string not_a_result = std::string(FLATCUT_CLI) + " flatten " + hemisphere + " -o " + (folder / "x.json").string() +
+                                   " --seams-from result --seams-result " + hemisphere + " 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(not_a_result.c_str())), 3);
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace

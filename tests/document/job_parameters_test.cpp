@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "expect_error.h"
+
 namespace flatcut::document {
 namespace {
 
@@ -137,6 +139,25 @@ TEST(JobParameters, GrainIsDirectionsForAllOrByFace) {
   apply_parameter(settings, *find_parameter("grain"), "3:0,0,1");
   EXPECT_EQ(flatten_options(settings).grain.size(), 1u);
   EXPECT_EQ(find_parameter("grain")->read(settings), "3:0,0,1");
+}
+
+// An earlier result document's seams and triangles (seams_from result), and what is not one.
+TEST(JobParameters, AnEarlierResultGivesItsSeamsAndTriangles) {
+  const json result = json::parse(R"({"seams": {"paths": [{"vertices": [4, 5, 6], "reason": "strain"}]},
+                                      "pattern": {"faces": [[0, 1, 2], [2, 1, 3]], "source_vertex": [4, 5, 6, 5]}})");
+  const EarlierSeams earlier = earlier_seams(result);
+  ASSERT_EQ(earlier.paths.size(), 1u);
+  EXPECT_EQ(earlier.paths[0].size(), 3u);
+  EXPECT_EQ(earlier.paths[0][2].vertex, 6u);
+  EXPECT_EQ(earlier.triangles, (std::vector<std::array<std::uint64_t, 3>>{{4, 5, 6}, {6, 5, 5}}));
+  for (const char* bad : {R"([])", R"({"seams": {}})", R"({"seams": {"paths": 3}, "pattern": {}})",
+                          R"({"seams": {"paths": [{"vertices": [1]}]}, "pattern": {"faces": [], "source_vertex": []}})",
+                          R"({"seams": {"paths": []}, "pattern": {"faces": [[0, 1]], "source_vertex": [0, 1]}})",
+                          R"({"seams": {"paths": []}, "pattern": {"faces": [[0, 1, 9]], "source_vertex": [0, 1]}})",
+                          R"({"seams": {"paths": [{"vertices": [-1, 2]}]}, "pattern": {"faces": [], "source_vertex": []}})"}) {
+    testing::expect_error([&] { (void)earlier_seams(json::parse(bad)); }, "invalid-parameter",
+                          "seams_result: the earlier result is not a flatcut result document");
+  }
 }
 
 // Seams with allowances of their own: SEAM:WIDTH pairs, each seam once; anything else is refused

@@ -581,6 +581,47 @@ TEST(Flatcutd, AForbiddenRegionKeepsFlatcutsCutsOutAndAWrongOneIsRefused) {
   EXPECT_EQ(malformed.json()["parameter"], "forbidden") << malformed.body;
 }
 
+// Issue 24: re-flattening. A job given seams_from=result and an earlier job's id cuts an edited patch
+// (its heights changed, its triangles the same) along the earlier seams into the same pieces and
+// nothing else; an unknown job, one without seams_from=result, and a patch of other triangles are
+// 422s naming the parameter.
+TEST(Flatcutd, ReFlatteningAnEditedMeshKeepsTheEarlierJobsPieces) {
+  const TemporaryFolder folder("earlier");
+  ServerProcess server(folder, {"--workers", "1"});
+  nlohmann::json body = nlohmann::json::parse(patch_json());
+  body["params"] = {{"max_strain", 0.001}};
+  const std::string first = submit(server, body.dump());
+  ASSERT_EQ(wait_for(server, first)["state"], "succeeded");
+  const nlohmann::json earlier = call(server, "GET", "/v1/jobs/" + first + "/result").json();
+  ASSERT_GT(earlier["seams"]["paths"].size(), 0u);
+  nlohmann::json edited = nlohmann::json::parse(patch_json(0.6));
+  edited["params"] = {{"seams_from", "result"}, {"seams_result", first}};
+  const std::string again = submit(server, edited.dump());
+  ASSERT_EQ(wait_for(server, again)["state"], "succeeded");
+  const nlohmann::json result = call(server, "GET", "/v1/jobs/" + again + "/result").json();
+  EXPECT_EQ(result["seams"]["edges"], earlier["seams"]["edges"]);
+  EXPECT_EQ(result["pattern"]["piece"], earlier["pattern"]["piece"]);
+  EXPECT_EQ(result["params"]["auto_cuts"], false);
+  EXPECT_EQ(result["flattening"]["strain_cuts"], 0);
+  EXPECT_NE(result["pattern"]["vertices"], earlier["pattern"]["vertices"]);  // flattened anew
+
+  edited["params"] = {{"seams_from", "result"}, {"seams_result", "j-nothere"}};
+  Reply refused = call(server, "POST", "/v1/jobs", edited.dump(), "application/json");
+  EXPECT_EQ(refused.status, 422) << refused.body;
+  EXPECT_EQ(refused.json()["parameter"], "seams_result");
+  EXPECT_NE(refused.json()["detail"].get<std::string>().find("seams_result: no job j-nothere"), std::string::npos) << refused.body;
+  edited["params"] = {{"seams_result", first}};
+  refused = call(server, "POST", "/v1/jobs", edited.dump(), "application/json");
+  EXPECT_EQ(refused.status, 422);
+  EXPECT_NE(refused.json()["detail"].get<std::string>().find("it needs seams_from=result"), std::string::npos) << refused.body;
+  nlohmann::json other = nlohmann::json::parse(patch_json());
+  other["mesh"]["faces"][0] = {0, 8, 2};
+  other["params"] = {{"seams_from", "result"}, {"seams_result", first}};
+  refused = call(server, "POST", "/v1/jobs", other.dump(), "application/json");
+  EXPECT_EQ(refused.status, 422);
+  EXPECT_NE(refused.json()["detail"].get<std::string>().find("connectivity differs"), std::string::npos) << refused.body;
+}
+
 // Issue 24: the grain. Each piece reports the grain it was turned by, in JSON and protobuf; a face the
 // mesh does not have is a 422 at submission naming the item.
 TEST(Flatcutd, PiecesReportTheirGrainAndAWrongOneIsRefused) {
