@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 34> table{{
+const std::array<Parameter, 36> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -164,6 +164,29 @@ const std::array<Parameter, 34> table{{
      .exclusive_minimum = true,
      .read = [](const JobSettings& s) -> json { return s.options.max_strain; },
      .write = [](JobSettings& s, const json& v) { s.options.max_strain = v.get<double>(); }},
+    {.name = "max_strain_warp",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "A woven fabric's bound along its grain (the warp): with it or max_strain_weft the strain bound "
+             "is the fabric's, each face held to both (its stretch along the grain's fibre, and across it) "
+             "instead of max_strain in every direction, and each piece reports its warp and weft strain. "
+             "The grain is the grain parameter's, or each piece's principal axis. Unset, with "
+             "max_strain_weft set: max_strain.",
+     .minimum = 0.0,
+     .maximum = 1.0,
+     .exclusive_minimum = true,
+     .read = [](const JobSettings& s) -> json { return s.max_strain_warp ? json(*s.max_strain_warp) : json(nullptr); },
+     .write = [](JobSettings& s, const json& v) { s.max_strain_warp = v.get<double>(); }},
+    {.name = "max_strain_weft",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "A woven fabric's bound across its grain (the weft), as max_strain_warp is along it. Unset, with "
+             "max_strain_warp set: max_strain.",
+     .minimum = 0.0,
+     .maximum = 1.0,
+     .exclusive_minimum = true,
+     .read = [](const JobSettings& s) -> json { return s.max_strain_weft ? json(*s.max_strain_weft) : json(nullptr); },
+     .write = [](JobSettings& s, const json& v) { s.max_strain_weft = v.get<double>(); }},
     {.name = "strain_quantile",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,
@@ -616,6 +639,9 @@ FlattenJobOptions flatten_options(const JobSettings& settings) {
   options.layout.min_gap = 2 * SeamAllowance{}.miter_limit * widest;
   // The earlier result's seams, and nothing else: its pieces again.
   if (options.cut.seams_from == SeamsFrom::result) options.automatic_cuts = false;
+  if (settings.max_strain_warp || settings.max_strain_weft) {
+    options.fabric = FabricBound{settings.max_strain_warp.value_or(options.max_strain), settings.max_strain_weft.value_or(options.max_strain)};
+  }
   return options;
 }
 

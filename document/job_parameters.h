@@ -31,6 +31,8 @@ struct JobSettings {
   std::optional<std::string> forbidden;  // the forbidden region as written; parsed into options.cut.forbidden
   std::optional<std::string> grain;      // the grain directions as written; parsed into options.grain
   std::optional<std::string> seams_result;  // with seams_from result: the earlier result's job id or file
+  std::optional<double> max_strain_warp;  // a woven fabric's bounds (flatten_options() makes options.fabric)
+  std::optional<double> max_strain_weft;
   std::optional<double> notch_spacing;   // in `units`; unset: notch_spacing() below
   Paper paper = Paper::a4;               // the PDF's
   double print_scale = 1.0;
@@ -71,7 +73,8 @@ PrintOptions print_options(const JobSettings& settings);
 // units it cannot convert) and the turns.
 NestOptions nest_options(const JobSettings& settings);
 // The flatten job's options for these settings: their options, the layout leaving room between the
-// pieces for their cut lines, and with seams_from result no cut of flatcut's own.
+// pieces for their cut lines, with seams_from result no cut of flatcut's own, and with a fabric bound
+// its fabric (an unset one of the two max_strain).
 FlattenJobOptions flatten_options(const JobSettings& settings);
 // The seams and triangles of an earlier result document (seams_from result): its seams.paths, and its
 // pattern's faces by input vertex ids. Throws Error(invalid_parameter) naming what is missing or

@@ -145,6 +145,9 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
       grain["spread_degrees"] = report.grain.spread_degrees;
     }
     if (report.grain.normal_to_piece) grain["why"] = "the grain direction is normal to the piece: laid by its principal axis";
+    const auto fibre = [](const PieceStrain& strain) {
+      return nlohmann::json{{"at_quantile", strain.at_quantile}, {"largest", strain.largest}, {"share_over_bound", strain.share_over_bound}};
+    };
     pieces.push_back({{"initial_energy", piece.initial_energy}, {"final_energy", piece.final_energy},
                       {"iterations", piece.iterations}, {"converged", piece.converged},
                       {"status", to_string(piece.status)}, {"solver_failures", piece.solver_failures},
@@ -156,6 +159,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
                                   {"why", report.why},
                                   {"rounds", report.rounds}}},
                       {"grain", grain}});
+    if (report.fabric) pieces.back()["fabric"] = {{"warp", fibre(report.fabric->first)}, {"weft", fibre(report.fabric->second)}};
   }
   out["flattening"] = {{"pieces", pieces},
                             {"flip_cuts", result.flip_cuts},

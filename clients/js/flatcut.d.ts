@@ -13,6 +13,8 @@ export interface Params {
   strategy?: "strain" | "curvature" | "flips" | "auto";
   units?: string;
   max_strain?: number;
+  max_strain_warp?: number;
+  max_strain_weft?: number;
   strain_quantile?: number;
   max_cuts?: number;
   max_rounds?: number;

@@ -1,6 +1,7 @@
 #include "core/pattern/face_strain.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -28,6 +29,85 @@ std::vector<double> face_strain(const OpenedMesh& opened, std::span<const Vec3> 
     strain[f] = std::max(q + r - 1.0, 1.0 - (q - r));
   }
   return strain;
+}
+
+namespace {
+
+// Per piece, the unit direction of its principal axis in `uv` (the layout's default grain).
+std::vector<Vec2> principal_axes(const OpenedMesh& opened, std::span<const Vec2> uv) {
+  const std::size_t pieces = opened.pieces.size();
+  std::vector<std::array<double, 3>> sums(pieces, {0, 0, 0});  // vertices, sum of x, sum of y
+  std::vector<std::array<double, 3>> moments(pieces, {0, 0, 0});
+  std::vector<bool> seen(uv.size(), false);
+  std::vector<std::uint32_t> piece_of(uv.size(), 0);
+  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+    for (std::uint32_t v : opened.faces[f]) {
+      if (seen[v]) continue;
+      seen[v] = true;
+      piece_of[v] = opened.piece[f];
+      auto& sum = sums[opened.piece[f]];
+      sum[0] += 1, sum[1] += uv[v][0], sum[2] += uv[v][1];
+    }
+  }
+  for (std::size_t v = 0; v < uv.size(); ++v) {
+    if (!seen[v]) continue;
+    const auto& sum = sums[piece_of[v]];
+    const double x = uv[v][0] - sum[1] / sum[0], y = uv[v][1] - sum[2] / sum[0];
+    auto& m = moments[piece_of[v]];
+    m[0] += x * x, m[1] += x * y, m[2] += y * y;
+  }
+  std::vector<Vec2> axes(pieces);
+  for (std::size_t p = 0; p < pieces; ++p) {
+    const double angle = 0.5 * std::atan2(2 * moments[p][1], moments[p][0] - moments[p][2]);
+    axes[p] = {std::cos(angle), std::sin(angle)};
+  }
+  return axes;
+}
+
+}  // namespace
+
+FabricStrain fabric_strain(const OpenedMesh& opened, std::span<const Vec3> positions, std::span<const Vec2> uv,
+                           std::span<const std::optional<Vec3>> grains) {
+  const std::vector<double> isotropic = face_strain(opened, positions, uv);
+  const std::vector<Vec2> axes = principal_axes(opened, uv);
+  FabricStrain fabric{isotropic, isotropic};
+  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+    const auto& c = opened.faces[f];
+    // As face_strain(): the 3D triangle laid flat (x along edge 1), J its map to the face's 2D triangle.
+    const Vec3 e1 = minus(positions[c[1]], positions[c[0]]), e2 = minus(positions[c[2]], positions[c[0]]);
+    const double l1 = norm(e1);
+    const Vec3 n = cross(e1, e2);
+    const double doubled = norm(n);
+    if (!(l1 > 0) || !(doubled > 0)) continue;
+    const double px = dot(e1, e2) / l1, py = doubled / l1;
+    const Vec2 q1{uv[c[1]][0] - uv[c[0]][0], uv[c[1]][1] - uv[c[0]][1]};
+    const Vec2 q2{uv[c[2]][0] - uv[c[0]][0], uv[c[2]][1] - uv[c[0]][1]};
+    const double a = q1[0] / l1, c0 = q1[1] / l1;
+    const double b = (q2[0] - a * px) / py, d = (q2[1] - c0 * px) / py;
+    const double det = a * d - b * c0;
+    if (!(det > 0)) {
+      fabric.warp[f] = fabric.weft[f] = 2.0;
+      continue;
+    }
+    // The warp fibre in the flat frame: the grain's part in the face's plane, or the fibre J maps onto
+    // the piece's principal axis (J^-1 of it).
+    Vec2 fibre{0.0, 0.0};
+    if (const auto& grain = grains[opened.piece[f]]) {
+      const Vec3 x_axis{e1[0] / l1, e1[1] / l1, e1[2] / l1};
+      const Vec3 y_axis = cross(Vec3{n[0] / doubled, n[1] / doubled, n[2] / doubled}, x_axis);
+      const double length = norm(*grain);
+      fibre = {dot(*grain, x_axis) / length, dot(*grain, y_axis) / length};
+      if (std::hypot(fibre[0], fibre[1]) < 1e-6) continue;  // the grain stands normal to the face
+    } else {
+      const Vec2& g = axes[opened.piece[f]];
+      fibre = {(d * g[0] - b * g[1]) / det, (-c0 * g[0] + a * g[1]) / det};
+    }
+    const double length = std::hypot(fibre[0], fibre[1]);
+    const Vec2 warp{fibre[0] / length, fibre[1] / length}, weft{-warp[1], warp[0]};
+    fabric.warp[f] = std::abs(std::hypot(a * warp[0] + b * warp[1], c0 * warp[0] + d * warp[1]) - 1.0);
+    fabric.weft[f] = std::abs(std::hypot(a * weft[0] + b * weft[1], c0 * weft[0] + d * weft[1]) - 1.0);
+  }
+  return fabric;
 }
 
 std::vector<PieceStrain> piece_strain(const OpenedMesh& opened, std::span<const Vec3> positions,

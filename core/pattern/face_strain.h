@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -25,6 +26,17 @@ struct PieceStrain {
   double share_over_bound = 0.0;  // of the piece's 3D area, in faces whose strain exceeds the bound
   double area = 0.0;              // the piece's 3D area
 };
+
+// A woven fabric's strain along its grain (warp) and across it (weft), per face: the stretch s of the
+// face's map along the grain's fibre, strain |s - 1|, and the same for the fibre square to it in the
+// face. grains: per piece, the 3D direction of its grain (its part in each face's plane is the fibre),
+// or none for the piece's principal axis in `uv` (the fibre the map sends onto it). A face the grain
+// stands normal to, or of no area, gets its face_strain() for both; a flipped face gets 2.
+struct FabricStrain {
+  std::vector<double> warp, weft;
+};
+FabricStrain fabric_strain(const OpenedMesh& opened, std::span<const Vec3> positions, std::span<const Vec2> uv,
+                           std::span<const std::optional<Vec3>> grains);
 
 // strain: per face (face_strain()). quantile in (0, 1].
 std::vector<PieceStrain> piece_strain(const OpenedMesh& opened, std::span<const Vec3> positions,

@@ -100,6 +100,37 @@ std::vector<Vec2> carry_over(const OpenedMesh& from, const OpenedMesh& to, std::
   return carried;
 }
 
+// Per piece of `opened`, the 3D grain direction the layout will give it (options.layout.grain, placed),
+// or none: its principal axis.
+std::vector<std::optional<Vec3>> piece_grains(const FlattenJobOptions& options, const OpenedMesh& opened) {
+  std::vector<std::optional<Vec3>> grains(opened.pieces.size());
+  for (const GrainDirection& grain : options.layout.grain) {
+    if (grain.face && !grains[opened.piece[*grain.face]]) grains[opened.piece[*grain.face]] = grain.direction;
+  }
+  for (const GrainDirection& grain : options.layout.grain) {
+    if (grain.face) continue;
+    for (auto& piece : grains) {
+      if (!piece) piece = grain.direction;
+    }
+    break;
+  }
+  return grains;
+}
+
+// Per face, the strain the bound max_strain is held to: face_strain(), or with a fabric the larger of
+// its warp and weft strains, each over its own bound, in units of max_strain (so that max_strain is
+// met where both fabric bounds are).
+std::vector<double> bound_strain(const FlattenJobOptions& options, const OpenedMesh& opened, std::span<const Vec3> positions,
+                                 std::span<const Vec2> uv) {
+  if (!options.fabric) return face_strain(opened, positions, uv);
+  const FabricStrain fabric = fabric_strain(opened, positions, uv, piece_grains(options, opened));
+  std::vector<double> strain(opened.faces.size());
+  for (std::size_t f = 0; f < strain.size(); ++f) {
+    strain[f] = options.max_strain * std::max(fabric.warp[f] / options.fabric->max_warp, fabric.weft[f] / options.fabric->max_weft);
+  }
+  return strain;
+}
+
 // The least 3D area a split may leave a part with: for the strain strategy a hundredth of the
 // surface, so that no split leaves a crumb (the paper's strategies keep their own limit, in faces).
 double smallest_strain_piece(const MeshGraph& graph, const FlattenJobOptions& options) {
@@ -172,7 +203,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
   for (;;) {
     control.checkpoint("flatten", 0.05 + 0.8 * result.strain_rounds / std::max(1, options.max_strain_rounds));
     const OpenedMesh& opened = result.cut.opened;
-    const std::vector<double> strain = face_strain(opened, result.positions, result.flattening.uv);
+    const std::vector<double> strain = bound_strain(options, opened, result.positions, result.flattening.uv);
     const std::vector<PieceStrain> pieces =
         piece_strain(opened, result.positions, strain, options.strain_quantile, options.max_strain);
     std::vector<bool> to_cut(pieces.size(), false);
@@ -255,7 +286,7 @@ void relax_for_the_bound(const FlattenJobOptions& options, FlattenJobResult& res
   const Flattening rounds = result.flattening;
   relax_further(opened, result.positions, result.flattening, options.flattening, !options.injective_fallback);
   const auto strain_of = [&](const Flattening& flattening) {
-    return piece_strain(opened, result.positions, face_strain(opened, result.positions, flattening.uv),
+    return piece_strain(opened, result.positions, bound_strain(options, opened, result.positions, flattening.uv),
                         options.strain_quantile, options.max_strain);
   };
   const std::vector<PieceStrain> before = strain_of(rounds), after = strain_of(result.flattening);
@@ -274,10 +305,16 @@ void relax_for_the_bound(const FlattenJobOptions& options, FlattenJobResult& res
 void report_pieces(const FlattenJobOptions& options, const std::vector<int>& face_rounds, const StrainStop& stop,
                    FlattenJobResult& result) {
   const OpenedMesh& opened = result.cut.opened;
-  const std::vector<double> strain = face_strain(opened, result.positions, result.flattening.uv);
+  const std::vector<double> strain = bound_strain(options, opened, result.positions, result.flattening.uv);
   const std::vector<PieceStrain> pieces =
       piece_strain(opened, result.positions, strain, options.strain_quantile, options.max_strain);
   result.piece_reports.assign(pieces.size(), PieceReport{});
+  if (options.fabric) {
+    const FabricStrain fabric = fabric_strain(opened, result.positions, result.flattening.uv, piece_grains(options, opened));
+    const std::vector<PieceStrain> warp = piece_strain(opened, result.positions, fabric.warp, options.strain_quantile, options.fabric->max_warp);
+    const std::vector<PieceStrain> weft = piece_strain(opened, result.positions, fabric.weft, options.strain_quantile, options.fabric->max_weft);
+    for (std::size_t p = 0; p < pieces.size(); ++p) result.piece_reports[p].fabric = {warp[p], weft[p]};
+  }
   for (std::size_t f = 0; f < opened.faces.size() && f < face_rounds.size(); ++f) {
     int& rounds = result.piece_reports[opened.piece[f]].rounds;
     rounds = std::max(rounds, face_rounds[f]);
@@ -338,14 +375,17 @@ void report_pieces(const FlattenJobOptions& options, const std::vector<int>& fac
   }
   if (not_converged > 0) {
     verdict.problems.push_back(std::to_string(not_converged) + " of " + std::to_string(pieces.size()) +
-                               " pieces did not meet the strain bound " + figure(options.max_strain));
+                               (options.fabric ? " pieces did not meet the fabric's bounds (warp " + figure(options.fabric->max_warp) +
+                                                     ", weft " + figure(options.fabric->max_weft) + ")"
+                                               : " pieces did not meet the strain bound " + figure(options.max_strain)));
   }
   verdict.good = verdict.problems.empty();
 }
 
 }  // namespace
 
-FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& options) {
+FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOptions& given) {
+  FlattenJobOptions options = given;  // its layout's grain placed on the mesh once the cut has made it
   CutJobOptions cut_options = options.cut;
   cut_options.cut.curvature_cuts =
       options.automatic_cuts && (options.strategy == CutStrategy::curvature || options.strategy == CutStrategy::automatic);
@@ -357,8 +397,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   FlattenJobResult result;
   control.checkpoint("cut", 0.0);
   result.cut = run_cut_job(soup, cut_options);
-  LayoutOptions layout = options.layout;
-  layout.grain = place_grain(result.cut.intake.mesh, soup.polygon_count(), options.grain);
+  options.layout.grain = place_grain(result.cut.intake.mesh, soup.polygon_count(), options.grain);
   const auto start = std::chrono::steady_clock::now();
   const MeshGraph& graph = result.cut.graph;
   const bool flip_cuts_wanted =
@@ -443,7 +482,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   // Every measurement above was of the final pattern but for its overlap share, which they leave out;
   // the pieces' layout moves each rigidly, which changes no metric.
   result.metrics.overlap_share = overlap_share_of(result.metrics, result.cut.opened, result.flattening.uv);
-  std::vector<PieceGrain> grains = lay_out_pieces(result.cut.opened, result.positions, result.flattening.uv, layout);
+  std::vector<PieceGrain> grains = lay_out_pieces(result.cut.opened, result.positions, result.flattening.uv, options.layout);
   report_pieces(options, face_rounds, strain_stop, result);
   for (std::size_t p = 0; p < grains.size(); ++p) {
     if (grains[p].face) grains[p].face = result.cut.intake.mesh.source_face[*grains[p].face];

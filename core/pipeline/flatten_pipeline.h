@@ -37,6 +37,11 @@ struct GivenGrain {
   Vec3 direction{};
 };
 
+struct FabricBound {
+  double max_warp = 0.01;
+  double max_weft = 0.03;
+};
+
 struct FlattenJobOptions {
   CutJobOptions cut;
   FlatteningOptions flattening;
@@ -69,6 +74,10 @@ struct FlattenJobOptions {
   // runs along x (pattern_layout.h); none: every piece by its principal axis. layout.grain is made
   // from these.
   std::vector<GivenGrain> grain;
+  // A woven fabric's bounds along and across its grain (warp and weft strain, fabric_strain()), which
+  // then replace max_strain's isotropic bound: a face is over the bound where either is over its own.
+  // None: max_strain in every direction.
+  std::optional<FabricBound> fabric;
   const JobControl* control = nullptr;  // progress and stopping; none by default
 };
 
@@ -95,6 +104,8 @@ struct PieceReport {
   std::string why;  // for bound_not_met and iteration_cap
   int rounds = 0;   // flattenings of the strain strategy it went through
   PieceGrain grain;  // how the layout turned it (its face an input face id)
+  // With a fabric: its warp and weft strain (their share over the bound against max_warp, max_weft).
+  std::optional<std::pair<PieceStrain, PieceStrain>> fabric;
 };
 
 // Whether the pattern is fit to use: not when it is far from its surface (area distortion over 1), has

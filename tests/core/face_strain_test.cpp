@@ -49,6 +49,46 @@ TEST_F(FaceStrain, IsTheLargestStretchOrShrink) {
   for (double strain : strain_of([](const Vec3& p) { return Vec2{p[0] + 0.5 * p[1], p[1]}; })) EXPECT_NEAR(strain, s1 - 1, 1e-12);
 }
 
+// A woven fabric's strain: the grid stretched 2 % along x and 5 % along y, turned by 0.3 rad in the
+// pattern. With the grain along x the warp strain is 0.02 and the weft 0.05, along y the other way
+// round; a grain at 45 degrees sees both fibres stretched alike. Without a given grain the piece's
+// principal axis is the grain.
+TEST_F(FaceStrain, FabricStrainIsTheStretchAlongAndAcrossTheGrain) {
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  std::vector<Vec2> uv;
+  for (const Vec3& p : positions) uv.push_back({c * 1.02 * p[0] - s * 1.05 * p[1], s * 1.02 * p[0] + c * 1.05 * p[1]});
+  const auto fabric_with = [&](std::optional<Vec3> grain) {
+    const std::vector<std::optional<Vec3>> grains(job.opened.pieces.size(), grain);
+    return fabric_strain(job.opened, positions, uv, grains);
+  };
+  const FabricStrain along_x = fabric_with(Vec3{2.0, 0.0, 0.0});
+  for (std::size_t f = 0; f < job.opened.faces.size(); ++f) {
+    EXPECT_NEAR(along_x.warp[f], 0.02, 1e-12);
+    EXPECT_NEAR(along_x.weft[f], 0.05, 1e-12);
+  }
+  const FabricStrain along_y = fabric_with(Vec3{0.0, -1.0, 0.0});
+  for (std::size_t f = 0; f < job.opened.faces.size(); ++f) {
+    EXPECT_NEAR(along_y.warp[f], 0.05, 1e-12);
+    EXPECT_NEAR(along_y.weft[f], 0.02, 1e-12);
+  }
+  const FabricStrain diagonal = fabric_with(Vec3{1.0, 1.0, 0.0});
+  const double stretch = std::sqrt(0.5 * (1.02 * 1.02 + 1.05 * 1.05)) - 1.0;
+  for (std::size_t f = 0; f < job.opened.faces.size(); ++f) {
+    EXPECT_NEAR(diagonal.warp[f], stretch, 1e-12);
+    EXPECT_NEAR(diagonal.weft[f], stretch, 1e-12);
+  }
+  // The square grid has no principal axis of its own: stretched, its layout's longer side (y, 5 %)
+  // becomes it, and the fibre mapped onto it is the 3D y fibre.
+  const FabricStrain by_axis = fabric_with(std::nullopt);
+  for (std::size_t f = 0; f < job.opened.faces.size(); ++f) {
+    EXPECT_NEAR(by_axis.warp[f], 0.05, 1e-9);
+    EXPECT_NEAR(by_axis.weft[f], 0.02, 1e-9);
+  }
+  // A grain normal to the flat piece: the isotropic strain both ways.
+  const FabricStrain normal = fabric_with(Vec3{0.0, 0.0, 1.0});
+  for (std::size_t f = 0; f < job.opened.faces.size(); ++f) EXPECT_NEAR(normal.warp[f], 0.05, 1e-12);
+}
+
 TEST_F(FaceStrain, ExceedsOneForAMirroredFace) {
   for (double strain : strain_of([](const Vec3& p) { return Vec2{-p[0], p[1]}; })) EXPECT_NEAR(strain, 2.0, 1e-12);
 }

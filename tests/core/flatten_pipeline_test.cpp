@@ -286,6 +286,29 @@ TEST(StrainStrategy, CutsTheHemisphereOnlyAsTheBoundAsks) {
 }
 
 // A developable surface flattens within any bound with the cuts that make it a disk alone.
+// A woven fabric's bounds (issue 24): with the grain along y, 5 % along it and 20 % across, the
+// hemisphere meets them with fewer cuts than 5 % every way takes, its warp strain under 5 % on 99 % of
+// every piece's area while its weft goes past 5 % somewhere.
+TEST(StrainStrategy, AFabricsWarpBoundHoldsWhileItsWeftTakesMore) {
+  const PolygonSoup hemisphere = read_mesh_file(test_mesh("hemisphere.off"));
+  const FlattenJobResult isotropic = run_flatten_job(hemisphere, {});
+  FlattenJobOptions options;
+  options.fabric = FabricBound{0.05, 0.2};
+  options.grain = {{std::nullopt, {0.0, 1.0, 0.0}}};
+  const FlattenJobResult woven = run_flatten_job(hemisphere, options);
+  EXPECT_LT(woven.strain_cuts, isotropic.strain_cuts);
+  double widest_weft = 0.0;
+  for (const PieceReport& piece : woven.piece_reports) {
+    ASSERT_TRUE(piece.fabric);
+    EXPECT_EQ(piece.status, PieceStatus::converged) << piece.why;
+    EXPECT_LE(piece.fabric->first.at_quantile, 0.05);
+    EXPECT_LE(piece.fabric->second.at_quantile, 0.2);
+    widest_weft = std::max(widest_weft, piece.fabric->second.largest);
+  }
+  EXPECT_GT(widest_weft, 0.05);
+  EXPECT_EQ(woven.metrics.flipped_triangles, 0u);
+}
+
 TEST(StrainStrategy, LeavesADevelopableSurfaceUncut) {
   const FlattenJobResult result = run_flatten_job(testing::open_cylinder(8, 24, 0.5, 1.0).polygon_soup());
   EXPECT_EQ(result.strain_cuts, 0u);

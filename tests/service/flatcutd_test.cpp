@@ -622,13 +622,14 @@ TEST(Flatcutd, ReFlatteningAnEditedMeshKeepsTheEarlierJobsPieces) {
   EXPECT_NE(refused.json()["detail"].get<std::string>().find("connectivity differs"), std::string::npos) << refused.body;
 }
 
-// Issue 24: the grain. Each piece reports the grain it was turned by, in JSON and protobuf; a face the
-// mesh does not have is a 422 at submission naming the item.
+// Issue 24: the grain and the fabric. Each piece reports the grain it was turned by and its warp and
+// weft strain, in JSON and protobuf; a face the mesh does not have is a 422 at submission naming the
+// item.
 TEST(Flatcutd, PiecesReportTheirGrainAndAWrongOneIsRefused) {
   const TemporaryFolder folder("grain");
   ServerProcess server(folder, {"--workers", "1"});
   nlohmann::json body = nlohmann::json::parse(patch_json());
-  body["params"] = {{"grain", "1,1,0"}};
+  body["params"] = {{"grain", "1,1,0"}, {"max_strain_warp", 0.02}, {"max_strain_weft", 0.1}};
   const std::string id = submit(server, body.dump());
   ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
   const nlohmann::json result = call(server, "GET", "/v1/jobs/" + id + "/result").json();
@@ -637,7 +638,10 @@ TEST(Flatcutd, PiecesReportTheirGrainAndAWrongOneIsRefused) {
     EXPECT_EQ(piece["grain"]["from"], "given") << piece.dump();
     EXPECT_EQ(piece["grain"]["direction"], nlohmann::json({1.0, 1.0, 0.0}));
     EXPECT_LT(piece["grain"]["spread_degrees"].get<double>(), 30.0);
+    EXPECT_TRUE(piece["fabric"]["warp"]["at_quantile"].is_number()) << piece.dump();
+    EXPECT_TRUE(piece["fabric"]["weft"]["largest"].is_number()) << piece.dump();
   }
+  EXPECT_EQ(result["params"]["max_strain_warp"], 0.02);
   EXPECT_EQ(call(server, "GET", "/v1/jobs/" + id + "/result?format=protobuf").status, 200);
   body["params"] = {{"grain", "0,1,0;200:1,0,0"}};
   const Reply missing = call(server, "POST", "/v1/jobs", body.dump(), "application/json");
