@@ -1,6 +1,13 @@
 #include "cli/job_arguments.h"
 
+#include <cctype>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <string>
 #include <string_view>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/option_values.h"
 
@@ -50,6 +57,28 @@ void append_wrapped(std::string& out, std::string_view text, std::size_t column)
 
 }  // namespace
 
+namespace {
+
+// A free-text value given as @FILE, or as a FILE.json, is that file's text; a JSON array of paths in
+// it is the seams' array form (document::given_seams_text()). Anything else is the value itself.
+std::string value_from_file(const std::string& flag, const std::string& value) {
+  const bool at = value.rfind('@', 0) == 0;
+  const bool json_file = value.size() > 5 && value.compare(value.size() - 5, 5, ".json") == 0;
+  if (!at && !json_file) return value;
+  const std::string path = at ? value.substr(1) : value;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(flag + ": cannot read " + path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  if (text.empty() || text.front() != '[') return text;
+  const nlohmann::json paths = nlohmann::json::parse(text, nullptr, false);
+  const std::optional<std::string> seams = paths.is_discarded() ? std::nullopt : document::given_seams_text(paths);
+  if (!seams) throw UsageError(flag + ": " + path + " is not a JSON array of paths, each of vertex ids or [x, y, z] points");
+  return *seams;
+}
+
+}  // namespace
+
 bool parse_parameter_flag(std::span<char*> args, std::size_t& i, document::ParameterScope scope,
                           document::JobSettings& settings) {
   const std::string_view arg = args[i];
@@ -63,7 +92,8 @@ bool parse_parameter_flag(std::span<char*> args, std::size_t& i, document::Param
     }
     if (arg != flag) continue;
     const std::string allowed = document::allowed_values(parameter);
-    const std::string_view text = option_value(args, i, allowed.c_str());
+    std::string text(option_value(args, i, allowed.c_str()));
+    if (parameter.type == ParameterType::string && parameter.choices.empty()) text = value_from_file(flag, text);
     try {
       document::apply_parameter(settings, parameter, document::parse_parameter_text(parameter, text));
     } catch (const document::ParameterError&) {

@@ -514,6 +514,31 @@ std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text) {
   return seams;
 }
 
+std::optional<std::string> given_seams_text(const json& paths) {
+  if (!paths.is_array() || paths.empty()) return std::nullopt;
+  std::string text;
+  for (const json& path : paths) {
+    if (!path.is_array()) return std::nullopt;
+    if (!text.empty()) text += ';';
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      const json& point = path[k];
+      if (k > 0) text += ',';
+      if (point.is_number_unsigned()) {
+        text += std::to_string(point.get<std::uint64_t>());
+      } else if (point.is_array() && point.size() == 3 && std::all_of(point.begin(), point.end(), [](const json& c) { return c.is_number(); })) {
+        for (std::size_t i = 0; i < 3; ++i) {
+          char number[32];
+          text.append(number, std::to_chars(number, number + sizeof number, point[i].get<double>()).ptr);
+          if (i < 2) text += ':';
+        }
+      } else {
+        return std::nullopt;
+      }
+    }
+  }
+  return text;
+}
+
 std::optional<std::vector<GivenGrain>> parse_grain(std::string_view text) {
   std::vector<GivenGrain> grain;
   const auto number = [](std::string_view part, auto& value) {

@@ -52,6 +52,9 @@ std::optional<std::map<std::size_t, double>> parse_seam_allowances(std::string_v
 // "0,5,9;1:2:3,4:5:6" as its paths: ;-separated, each two or more ,-separated points, a point a vertex
 // id or x:y:z (finite numbers); nullopt for text not of that form.
 std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text);
+// The seams as a JSON array of paths, each an array of vertex ids or [x, y, z] points, in the text form
+// parse_given_seams() reads; nullopt for JSON not of that shape.
+std::optional<std::string> given_seams_text(const nlohmann::json& paths);
 // "faces:0-99,120;vertices:5;ball:0,0,10,2.5" as its region: ;-separated items, each faces: or
 // vertices: with ,-separated ids or inclusive ranges a-b (a <= b), or ball: with x, y, z and a radius
 // over 0 (finite numbers); nullopt for text not of that form.

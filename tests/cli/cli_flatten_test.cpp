@@ -170,6 +170,23 @@ TEST(CliFlatten, CutsLowerTheHemispheresDistortion) {
   EXPECT_LT(cut["metrics"]["edge_length_distortion"].get<double>(), 0.6 * uncut["metrics"]["edge_length_distortion"].get<double>());
 }
 
+// Seams from a file: a JSON array of paths (ids and [x, y, z] points) reads as the text form does; an
+// unreadable file or other JSON is a usage error (exit 2).
+TEST(CliFlatten, SeamsAreReadFromAJsonFile) {
+  const auto seams = std::filesystem::temp_directory_path() / ("flatcut_cli_seams_" + std::to_string(getpid()) + ".json");
+  std::ofstream(seams) << "[[0, 5, 9], [[0.0, 0.0, 1.0], 12]]\n";
+  const nlohmann::json from_file = flatten_document(hemisphere, "--no-auto-cuts --seams " + seams.string());
+  const nlohmann::json from_text = flatten_document(hemisphere, "--no-auto-cuts --seams '0,5,9;0:0:1,12'");
+  EXPECT_EQ(from_file["params"]["seams"], "0,5,9;0:0:1,12");
+  EXPECT_EQ(from_file["seams"], from_text["seams"]);
+  std::ofstream(seams) << "{\"paths\": 1}\n";
+  const std::string other = std::string(FLATCUT_CLI) + " flatten " + hemisphere + " -o /dev/null --seams " + seams.string() + " 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(other.c_str())), 2);
+  std::filesystem::remove(seams);
+  const std::string missing = std::string(FLATCUT_CLI) + " flatten " + hemisphere + " -o /dev/null --seams @/nonexistent 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(missing.c_str())), 2);
+}
+
 // Re-flattening (--seams-from result --seams-result FILE): the hemisphere's result, read back, cuts the
 // same hemisphere raised to twice its height into the same pieces along the same seams; a result file
 // that is not one, exit 3.

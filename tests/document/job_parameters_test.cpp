@@ -141,6 +141,14 @@ TEST(JobParameters, GrainIsDirectionsForAllOrByFace) {
   EXPECT_EQ(find_parameter("grain")->read(settings), "3:0,0,1");
 }
 
+// The seams' JSON array form as their text form, and what is not one.
+TEST(JobParameters, GivenSeamsJsonArraysReadAsTheirText) {
+  EXPECT_EQ(given_seams_text(json::parse("[[0, 5, 9], [[1.5, -2, 30], 7]]")), "0,5,9;1.5:-2:30,7");
+  for (const char* bad : {"[]", "{}", "[1, 2]", "[[0, -1]]", "[[[1, 2]]]", "[[\"a\"]]", "[[[1, 2, \"z\"]]]"}) {
+    EXPECT_EQ(given_seams_text(json::parse(bad)), std::nullopt) << bad;
+  }
+}
+
 // An earlier result document's seams and triangles (seams_from result), and what is not one.
 TEST(JobParameters, AnEarlierResultGivesItsSeamsAndTriangles) {
   const json result = json::parse(R"({"seams": {"paths": [{"vertices": [4, 5, 6], "reason": "strain"}]},
