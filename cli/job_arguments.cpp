@@ -59,8 +59,9 @@ void append_wrapped(std::string& out, std::string_view text, std::size_t column)
 
 namespace {
 
-// A free-text value given as @FILE, or as a FILE.json, is that file's text; a JSON array of paths in
-// it is the seams' array form (document::given_seams_text()). Anything else is the value itself.
+// A value of a parameter with a form of its own (seams, forbidden, grain, seam_allowances) given as
+// @FILE, or as a FILE.json, is that file's text; a JSON array of paths in it is the seams' array form
+// (document::given_seams_text()). Anything else is the value itself.
 std::string value_from_file(const std::string& flag, const std::string& value) {
   const bool at = value.rfind('@', 0) == 0;
   const bool json_file = value.size() > 5 && value.compare(value.size() - 5, 5, ".json") == 0;
@@ -93,7 +94,7 @@ bool parse_parameter_flag(std::span<char*> args, std::size_t& i, document::Param
     if (arg != flag) continue;
     const std::string allowed = document::allowed_values(parameter);
     std::string text(option_value(args, i, allowed.c_str()));
-    if (parameter.type == ParameterType::string && parameter.choices.empty()) text = value_from_file(flag, text);
+    if (parameter.has_form) text = value_from_file(flag, text);  // seams, forbidden, grain, seam_allowances
     try {
       document::apply_parameter(settings, parameter, document::parse_parameter_text(parameter, text));
     } catch (const document::ParameterError&) {

@@ -4,24 +4,44 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 namespace flatcut {
+
+namespace {
+
+// Face f's map from its 3D triangle laid flat (corner 0 at the origin, corner 1 on the x axis, corner 2
+// above it) to its 2D triangle: J = [a b; c d], with the flat frame's axes in 3D. None for a face of
+// no 3D area.
+struct FlatMap {
+  double a, b, c, d;
+  Vec3 x_axis, y_axis;
+};
+
+std::optional<FlatMap> flat_map(const std::array<std::uint32_t, 3>& corners, std::span<const Vec3> positions, std::span<const Vec2> uv) {
+  const Vec3 e1 = minus(positions[corners[1]], positions[corners[0]]), e2 = minus(positions[corners[2]], positions[corners[0]]);
+  const double l1 = norm(e1);
+  const Vec3 n = cross(e1, e2);
+  const double doubled = norm(n);
+  if (!(l1 > 0) || !(doubled > 0)) return std::nullopt;
+  const double px = dot(e1, e2) / l1, py = doubled / l1;  // corner 2; corner 1 is (l1, 0)
+  const Vec2 q1{uv[corners[1]][0] - uv[corners[0]][0], uv[corners[1]][1] - uv[corners[0]][1]};
+  const Vec2 q2{uv[corners[2]][0] - uv[corners[0]][0], uv[corners[2]][1] - uv[corners[0]][1]};
+  // J = [q1 q2] [p1 p2]^-1 with p1 = (l1, 0), p2 = (px, py).
+  const double a = q1[0] / l1, c = q1[1] / l1;
+  const Vec3 x_axis{e1[0] / l1, e1[1] / l1, e1[2] / l1};
+  return FlatMap{a, (q2[0] - a * px) / py, c, (q2[1] - c * px) / py, x_axis,
+                 cross(Vec3{n[0] / doubled, n[1] / doubled, n[2] / doubled}, x_axis)};
+}
+
+}  // namespace
 
 std::vector<double> face_strain(const OpenedMesh& opened, std::span<const Vec3> positions, std::span<const Vec2> uv) {
   std::vector<double> strain(opened.faces.size(), 0.0);
   for (std::size_t f = 0; f < opened.faces.size(); ++f) {
-    const auto& c = opened.faces[f];
-    // The 3D triangle laid flat: corner 0 at the origin, corner 1 on the x axis.
-    const Vec3 e1 = minus(positions[c[1]], positions[c[0]]), e2 = minus(positions[c[2]], positions[c[0]]);
-    const double l1 = norm(e1);
-    const double doubled = norm(cross(e1, e2));
-    if (!(l1 > 0) || !(doubled > 0)) continue;
-    const double px = dot(e1, e2) / l1, py = doubled / l1;  // corner 2; corner 1 is (l1, 0)
-    const Vec2 q1{uv[c[1]][0] - uv[c[0]][0], uv[c[1]][1] - uv[c[0]][1]};
-    const Vec2 q2{uv[c[2]][0] - uv[c[0]][0], uv[c[2]][1] - uv[c[0]][1]};
-    // J = [q1 q2] [p1 p2]^-1 with p1 = (l1, 0), p2 = (px, py).
-    const double a = q1[0] / l1, c0 = q1[1] / l1;
-    const double b = (q2[0] - a * px) / py, d = (q2[1] - c0 * px) / py;
+    const std::optional<FlatMap> map = flat_map(opened.faces[f], positions, uv);
+    if (!map) continue;
+    const double a = map->a, b = map->b, c0 = map->c, d = map->d;
     // The singular values of [a b; c d] as Q + R and Q - R, without the cancellation of the
     // characteristic polynomial's roots; Q - R takes the determinant's sign (Q^2 - R^2 = ad - bc).
     const double q = 0.5 * std::sqrt((a + d) * (a + d) + (c0 - b) * (c0 - b));
@@ -72,18 +92,9 @@ FabricStrain fabric_strain(const OpenedMesh& opened, std::span<const Vec3> posit
   const std::vector<Vec2> axes = principal_axes(opened, uv);
   FabricStrain fabric{isotropic, isotropic};
   for (std::size_t f = 0; f < opened.faces.size(); ++f) {
-    const auto& c = opened.faces[f];
-    // As face_strain(): the 3D triangle laid flat (x along edge 1), J its map to the face's 2D triangle.
-    const Vec3 e1 = minus(positions[c[1]], positions[c[0]]), e2 = minus(positions[c[2]], positions[c[0]]);
-    const double l1 = norm(e1);
-    const Vec3 n = cross(e1, e2);
-    const double doubled = norm(n);
-    if (!(l1 > 0) || !(doubled > 0)) continue;
-    const double px = dot(e1, e2) / l1, py = doubled / l1;
-    const Vec2 q1{uv[c[1]][0] - uv[c[0]][0], uv[c[1]][1] - uv[c[0]][1]};
-    const Vec2 q2{uv[c[2]][0] - uv[c[0]][0], uv[c[2]][1] - uv[c[0]][1]};
-    const double a = q1[0] / l1, c0 = q1[1] / l1;
-    const double b = (q2[0] - a * px) / py, d = (q2[1] - c0 * px) / py;
+    const std::optional<FlatMap> map = flat_map(opened.faces[f], positions, uv);
+    if (!map) continue;
+    const auto [a, b, c0, d, x_axis, y_axis] = *map;
     const double det = a * d - b * c0;
     if (!(det > 0)) {
       fabric.warp[f] = fabric.weft[f] = 2.0;
@@ -93,8 +104,6 @@ FabricStrain fabric_strain(const OpenedMesh& opened, std::span<const Vec3> posit
     // the piece's principal axis (J^-1 of it).
     Vec2 fibre{0.0, 0.0};
     if (const auto& grain = grains[opened.piece[f]]) {
-      const Vec3 x_axis{e1[0] / l1, e1[1] / l1, e1[2] / l1};
-      const Vec3 y_axis = cross(Vec3{n[0] / doubled, n[1] / doubled, n[2] / doubled}, x_axis);
       const double length = norm(*grain);
       fibre = {dot(*grain, x_axis) / length, dot(*grain, y_axis) / length};
       if (std::hypot(fibre[0], fibre[1]) < 1e-6) continue;  // the grain stands normal to the face
