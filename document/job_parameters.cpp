@@ -477,12 +477,20 @@ std::optional<std::map<std::size_t, double>> parse_seam_allowances(std::string_v
   return widths;
 }
 
+namespace {
+
+// Whether `part` is, whole, a number of value's type (from_chars: no sign for unsigned, no spaces),
+// read into `value`. The seams', forbidden region's and grain's text forms are read with it.
+template <typename Number>
+bool read_number(std::string_view part, Number& value) {
+  const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+  return error == std::errc() && end == part.data() + part.size() && !part.empty();
+}
+
+}  // namespace
+
 std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text) {
   std::vector<GivenSeam> seams;
-  const auto number = [](std::string_view part, auto& value) {
-    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
-    return error == std::errc() && end == part.data() + part.size() && !part.empty();
-  };
   for (std::size_t at = 0; at <= text.size();) {
     const std::size_t end = std::min(text.find(';', at), text.size());
     const std::string_view path = text.substr(at, end - at);
@@ -493,13 +501,13 @@ std::optional<std::vector<GivenSeam>> parse_given_seams(std::string_view text) {
       GivenSeamPoint given;
       if (point.find(':') == std::string_view::npos) {
         std::uint64_t vertex = 0;
-        if (!number(point, vertex)) return std::nullopt;
+        if (!read_number(point, vertex)) return std::nullopt;
         given.vertex = vertex;
       } else {
         const std::size_t first = point.find(':'), second = point.find(':', first + 1);
         if (second == std::string_view::npos || point.find(':', second + 1) != std::string_view::npos ||
-            !number(point.substr(0, first), given.point[0]) || !number(point.substr(first + 1, second - first - 1), given.point[1]) ||
-            !number(point.substr(second + 1), given.point[2]) || !std::isfinite(given.point[0]) ||
+            !read_number(point.substr(0, first), given.point[0]) || !read_number(point.substr(first + 1, second - first - 1), given.point[1]) ||
+            !read_number(point.substr(second + 1), given.point[2]) || !std::isfinite(given.point[0]) ||
             !std::isfinite(given.point[1]) || !std::isfinite(given.point[2])) {
           return std::nullopt;
         }
@@ -541,24 +549,20 @@ std::optional<std::string> given_seams_text(const json& paths) {
 
 std::optional<std::vector<GivenGrain>> parse_grain(std::string_view text) {
   std::vector<GivenGrain> grain;
-  const auto number = [](std::string_view part, auto& value) {
-    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
-    return error == std::errc() && end == part.data() + part.size() && !part.empty();
-  };
   for (std::size_t at = 0; at <= text.size();) {
     const std::size_t end = std::min(text.find(';', at), text.size());
     std::string_view item = text.substr(at, end - at);
     GivenGrain given;
     if (const std::size_t colon = item.find(':'); colon != std::string_view::npos) {
       std::uint64_t face = 0;
-      if (!number(item.substr(0, colon), face)) return std::nullopt;
+      if (!read_number(item.substr(0, colon), face)) return std::nullopt;
       given.face = face;
       item = item.substr(colon + 1);
     }
     const std::size_t first = item.find(','), second = item.find(',', first + 1);
     if (first == std::string_view::npos || second == std::string_view::npos || item.find(',', second + 1) != std::string_view::npos ||
-        !number(item.substr(0, first), given.direction[0]) || !number(item.substr(first + 1, second - first - 1), given.direction[1]) ||
-        !number(item.substr(second + 1), given.direction[2])) {
+        !read_number(item.substr(0, first), given.direction[0]) || !read_number(item.substr(first + 1, second - first - 1), given.direction[1]) ||
+        !read_number(item.substr(second + 1), given.direction[2])) {
       return std::nullopt;
     }
     const double length = std::sqrt(dot(given.direction, given.direction));
@@ -571,10 +575,6 @@ std::optional<std::vector<GivenGrain>> parse_grain(std::string_view text) {
 
 std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text) {
   ForbiddenRegion region;
-  const auto number = [](std::string_view part, auto& value) {
-    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
-    return error == std::errc() && end == part.data() + part.size() && !part.empty();
-  };
   // Splits `list` at commas and hands each part to `take`; false if any part is refused.
   const auto each_part = [](std::string_view list, auto take) {
     for (std::size_t at = 0; at <= list.size();) {
@@ -588,9 +588,9 @@ std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text) {
     IdRange range;
     const std::size_t dash = part.find('-');
     if (dash == std::string_view::npos) {
-      if (!number(part, range.first)) return false;
+      if (!read_number(part, range.first)) return false;
       range.last = range.first;
-    } else if (!number(part.substr(0, dash), range.first) || !number(part.substr(dash + 1), range.last) || range.last < range.first) {
+    } else if (!read_number(part.substr(0, dash), range.first) || !read_number(part.substr(dash + 1), range.last) || range.last < range.first) {
       return false;
     }
     into.push_back(range);
@@ -610,7 +610,7 @@ std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text) {
       std::vector<double> values;
       if (!each_part(list, [&](std::string_view part) {
             double value = 0.0;
-            if (!number(part, value) || !std::isfinite(value)) return false;
+            if (!read_number(part, value) || !std::isfinite(value)) return false;
             values.push_back(value);
             return true;
           })) {

@@ -130,7 +130,7 @@ class CutBuilder {
     for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
       const std::uint32_t c = graph_.vertex_component[v];
       if (on_cut_[v]) has_boundary[c] = true;
-      const bool allowed = !forbidden(v) && closest_neighbour(v, true) != UINT32_MAX;
+      const bool allowed = result_.forbidden.empty() || (!forbidden(v) && closest_neighbour(v, true) != UINT32_MAX);
       if (apex[c] == UINT32_MAX || (allowed && !apex_allowed[c]) || (allowed == apex_allowed[c] && kappa_[v] > kappa_[apex[c]])) {
         apex[c] = v;
         apex_allowed[c] = allowed;

@@ -25,6 +25,20 @@ std::pair<Vec2, double> image_in_face(const std::array<Vec3, 3>& p, const std::a
 
 }  // namespace
 
+std::vector<std::optional<GrainDirection>> piece_grain_directions(const OpenedMesh& opened, std::span<const GrainDirection> grain) {
+  std::vector<std::optional<GrainDirection>> directions(opened.pieces.size());
+  for (const GrainDirection& given : grain) {
+    if (given.face && !directions[opened.piece[*given.face]]) directions[opened.piece[*given.face]] = given;
+  }
+  const auto everywhere = std::find_if(grain.begin(), grain.end(), [](const GrainDirection& g) { return !g.face; });
+  if (everywhere != grain.end()) {
+    for (auto& direction : directions) {
+      if (!direction) direction = *everywhere;
+    }
+  }
+  return directions;
+}
+
 std::vector<PieceGrain> lay_out_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, std::vector<Vec2>& uv,
                                        const LayoutOptions& options) {
   const std::size_t piece_count = opened.pieces.size();
@@ -40,19 +54,9 @@ std::vector<PieceGrain> lay_out_pieces(const OpenedMesh& opened, std::span<const
     }
   }
   std::vector<PieceGrain> grains(piece_count);
-  {
-    std::vector<bool> named(piece_count, false);
-    for (const GrainDirection& grain : options.grain) {
-      if (!grain.face) continue;
-      const std::uint32_t piece = opened.piece[*grain.face];
-      if (named[piece]) continue;
-      named[piece] = true;
-      grains[piece] = {true, grain.face, grain.direction, 0.0, false};
-    }
-    const auto everywhere = std::find_if(options.grain.begin(), options.grain.end(), [](const GrainDirection& g) { return !g.face; });
-    for (std::size_t p = 0; p < piece_count; ++p) {
-      if (!named[p] && everywhere != options.grain.end()) grains[p] = {true, std::nullopt, everywhere->direction, 0.0, false};
-    }
+  const std::vector<std::optional<GrainDirection>> directions = piece_grain_directions(opened, options.grain);
+  for (std::size_t p = 0; p < piece_count; ++p) {
+    if (directions[p]) grains[p] = {true, directions[p]->face, directions[p]->direction, 0.0, false};
   }
   std::vector<std::array<double, 4>> boxes(piece_count);  // min x, min y, max x, max y after turning
   double largest = 0.0;

@@ -42,6 +42,10 @@ struct PieceGrain {
   bool normal_to_piece = false;
 };
 
+// Per piece of `opened`, the grain direction that applies to it: the first that names a face of it, or
+// else the first for every piece; none: its principal axis.
+std::vector<std::optional<GrainDirection>> piece_grain_directions(const OpenedMesh& opened, std::span<const GrainDirection> grain);
+
 // uv: per opened vertex; moved rigidly per piece (rotations and translations only). positions: 3D per
 // opened vertex (used for given grain directions). Returns each piece's grain.
 std::vector<PieceGrain> lay_out_pieces(const OpenedMesh& opened, std::span<const Vec3> positions, std::vector<Vec2>& uv,

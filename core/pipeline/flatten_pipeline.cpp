@@ -100,19 +100,11 @@ std::vector<Vec2> carry_over(const OpenedMesh& from, const OpenedMesh& to, std::
   return carried;
 }
 
-// Per piece of `opened`, the 3D grain direction the layout will give it (options.layout.grain, placed),
-// or none: its principal axis.
+// Per piece of `opened`, the 3D grain direction the layout will give it, or none: its principal axis.
 std::vector<std::optional<Vec3>> piece_grains(const FlattenJobOptions& options, const OpenedMesh& opened) {
-  std::vector<std::optional<Vec3>> grains(opened.pieces.size());
-  for (const GrainDirection& grain : options.layout.grain) {
-    if (grain.face && !grains[opened.piece[*grain.face]]) grains[opened.piece[*grain.face]] = grain.direction;
-  }
-  for (const GrainDirection& grain : options.layout.grain) {
-    if (grain.face) continue;
-    for (auto& piece : grains) {
-      if (!piece) piece = grain.direction;
-    }
-    break;
+  std::vector<std::optional<Vec3>> grains;
+  for (const auto& direction : piece_grain_directions(opened, options.layout.grain)) {
+    grains.push_back(direction ? std::optional(direction->direction) : std::nullopt);
   }
   return grains;
 }
