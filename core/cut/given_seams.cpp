@@ -6,10 +6,10 @@
 #include <limits>
 #include <queue>
 #include <string>
-#include <unordered_map>
 
 #include "core/errors.h"
 #include "core/mesh/vector_math.h"
+#include "core/mesh/vertex_grid.h"
 
 namespace flatcut {
 namespace {
@@ -70,53 +70,6 @@ std::optional<std::vector<std::uint32_t>> shortest_path(const MeshGraph& graph, 
   return path;
 }
 
-// The mesh's vertices in cubes as wide as its longest edge: a point's nearest vertex, if it is no
-// farther than that, is in the point's cube or one of the 26 around it.
-class VertexGrid {
- public:
-  VertexGrid(const MeshGraph& graph, double cell) : graph_(graph), cell_(cell > 0.0 ? cell : 1.0) {
-    for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) cells_[key(cube_of(graph.positions[v]))].push_back(v);
-  }
-
-  // The nearest vertex within one cell width of `point`, if any.
-  std::optional<std::uint32_t> nearest(const Vec3& point) const {
-    const auto [x, y, z] = cube_of(point);
-    std::optional<std::uint32_t> best;
-    double best_distance = cell_ * cell_;
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto found = cells_.find(key({x + dx, y + dy, z + dz}));
-          if (found == cells_.end()) continue;
-          for (std::uint32_t v : found->second) {
-            const double d = squared_distance(graph_.positions[v], point);
-            if (d <= best_distance && (!best || d < best_distance || v < *best)) {
-              best = v;
-              best_distance = d;
-            }
-          }
-        }
-      }
-    }
-    return best;
-  }
-
- private:
-  std::array<std::int64_t, 3> cube_of(const Vec3& p) const {
-    return {static_cast<std::int64_t>(std::floor(p[0] / cell_)), static_cast<std::int64_t>(std::floor(p[1] / cell_)),
-            static_cast<std::int64_t>(std::floor(p[2] / cell_))};
-  }
-  static std::uint64_t key(const std::array<std::int64_t, 3>& c) {
-    // 21 bits a coordinate: cubes far apart may share a key, which only costs a longer list.
-    const auto bits = [](std::int64_t x) { return static_cast<std::uint64_t>(x) & 0x1fffff; };
-    return bits(c[0]) << 42 | bits(c[1]) << 21 | bits(c[2]);
-  }
-
-  const MeshGraph& graph_;
-  double cell_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
-};
-
 }  // namespace
 
 std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGraph& graph, std::span<const GivenSeam> seams,
@@ -156,7 +109,7 @@ std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGra
       if (!std::isfinite(c)) throw Error(ErrorCode::invalid_parameter, where(path, point) + "a coordinate is not finite");
     }
     if (!grid) grid.emplace(graph, longest_edge);
-    const std::optional<std::uint32_t> nearest = grid->nearest(given.point);
+    const std::optional<std::uint32_t> nearest = grid->nearest(given.point, grid->cell());
     if (!nearest) {
       throw Error(ErrorCode::invalid_parameter, where(path, point) + "the point is not on the mesh: no vertex is within the longest edge (" +
                                                     std::to_string(longest_edge) + ") of it");
