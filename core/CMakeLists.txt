@@ -5,6 +5,7 @@
 # (the cut and flatten jobs end to end).
 add_library(flatcut_core
   cut/cut_graph.cpp
+  cut/mirror_symmetry.cpp
   cut/file_seams.cpp
   cut/forbidden_region.cpp
   cut/given_seams.cpp

@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 36> table{{
+const std::array<Parameter, 37> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -111,6 +111,25 @@ const std::array<Parameter, 36> table{{
          [](JobSettings& s, const json& v) {
            s.forbidden = v.get<std::string>();
            s.options.cut.forbidden = *parse_forbidden_region(*s.forbidden);
+         }},
+    {.name = "symmetry",
+     .type = ParameterType::string,
+     .scope = ParameterScope::cut,
+     .help = "A plane the mesh is its own mirror image across, as nx,ny,nz (through the origin) or "
+             "nx,ny,nz,offset (the points x with n . x = offset, n taken at unit length): 1,0,0 for a body "
+             "symmetric left to right in x. The mirror image of every seam is a seam too (yours, the file's "
+             "and flatcut's own), mirrored pieces come out congruent, each reporting its mirror image "
+             "(pieces[].mirror), and a piece across the plane comes out symmetric itself. The mesh must be "
+             "symmetric vertex for vertex (each vertex's reflection within a hundredth of its shortest edge of "
+             "another); one that is not is refused, naming a vertex that has no image. Unset: none.",
+     .max_length = 256,
+     .form = "nx,ny,nz or nx,ny,nz,offset",
+     .has_form = [](std::string_view text) { return parse_symmetry_plane(text).has_value(); },
+     .read = [](const JobSettings& s) -> json { return s.symmetry ? json(*s.symmetry) : json(nullptr); },
+     .write =
+         [](JobSettings& s, const json& v) {
+           s.symmetry = v.get<std::string>();
+           s.options.cut.symmetry = *parse_symmetry_plane(*s.symmetry);
          }},
     {.name = "epsilon_ratio",
      .type = ParameterType::number,
@@ -571,6 +590,22 @@ std::optional<std::vector<GivenGrain>> parse_grain(std::string_view text) {
     at = end + 1;
   }
   return grain;
+}
+
+std::optional<SymmetryPlane> parse_symmetry_plane(std::string_view text) {
+  std::array<double, 4> numbers{0.0, 0.0, 0.0, 0.0};
+  std::size_t count = 0;
+  for (std::size_t at = 0; at <= text.size(); ++count) {
+    const std::size_t end = std::min(text.find(',', at), text.size());
+    if (count == numbers.size() || !read_number(text.substr(at, end - at), numbers[count]) || !std::isfinite(numbers[count])) {
+      return std::nullopt;
+    }
+    at = end + 1;
+  }
+  const Vec3 normal{numbers[0], numbers[1], numbers[2]};
+  const double length = std::sqrt(dot(normal, normal));
+  if (count < 3 || !std::isfinite(length) || !(length > 0.0)) return std::nullopt;
+  return SymmetryPlane{normal, numbers[3]};
 }
 
 std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text) {

@@ -30,6 +30,7 @@ struct JobSettings {
   std::optional<std::string> seams;  // the given seams as written; parsed into options.cut.given_seams
   std::optional<std::string> forbidden;  // the forbidden region as written; parsed into options.cut.forbidden
   std::optional<std::string> grain;      // the grain directions as written; parsed into options.grain
+  std::optional<std::string> symmetry;   // the mirror plane as written; parsed into options.cut.symmetry
   std::optional<std::string> seams_result;  // with seams_from result: the earlier result's job id or file
   std::optional<double> max_strain_warp;  // a woven fabric's bounds (flatten_options() makes options.fabric)
   std::optional<double> max_strain_weft;
@@ -62,6 +63,9 @@ std::optional<ForbiddenRegion> parse_forbidden_region(std::string_view text);
 // "0,1,0;120:1,0,0" as its grain directions: ;-separated items, each x,y,z (finite, not all 0),
 // optionally after an input face id and a colon; nullopt for text not of that form.
 std::optional<std::vector<GivenGrain>> parse_grain(std::string_view text);
+// "1,0,0" or "1,0,0,2.5" as the plane normal . x = offset (offset 0 when left out): finite numbers,
+// the normal not all 0; nullopt for text not of that form.
+std::optional<SymmetryPlane> parse_symmetry_plane(std::string_view text);
 // The pattern files' view of a job's pattern, with the settings' units, allowances and notch spacing.
 PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,
                          std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,

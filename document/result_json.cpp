@@ -76,7 +76,8 @@ nlohmann::json cut_document(const CutJobResult& result, const document::JobSetti
                           {"length", length},
                           {"descent_fallbacks", result.cut.descent_fallbacks},
                           {"forbidden_vertices", std::count(result.cut.forbidden.begin(), result.cut.forbidden.end(), true)},
-                          {"forbidden_crossings", result.cut.forbidden_crossings}};
+                          {"forbidden_crossings", result.cut.forbidden_crossings},
+                          {"mirror_images", result.cut.mirror_images}};
 
   nlohmann::json source_vertex = nlohmann::json::array();
   for (std::uint32_t v : result.opened.source_vertex) source_vertex.push_back(source[v]);
@@ -160,6 +161,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
                                   {"rounds", report.rounds}}},
                       {"grain", grain}});
     if (report.fabric) pieces.back()["fabric"] = {{"warp", fibre(report.fabric->first)}, {"weft", fibre(report.fabric->second)}};
+    if (report.mirror) pieces.back()["mirror"] = {{"piece", *report.mirror}, {"deviation", report.mirror_deviation}};
   }
   out["flattening"] = {{"pieces", pieces},
                             {"flip_cuts", result.flip_cuts},

@@ -26,6 +26,7 @@ export interface Params {
   seams_result?: string;
   forbidden?: string;
   grain?: string;
+  symmetry?: string;
   epsilon_ratio?: number;
   epsilon?: number;
   map?: "adaptive" | "basic" | "exact";
@@ -84,6 +85,8 @@ export interface ResultDocument {
     descent_fallbacks: number;
     forbidden_vertices: number;
     forbidden_crossings: number;
+    /** With symmetry: seams cut as the mirror images of others. */
+    mirror_images: number;
   };
   pattern: {
     units: string;

@@ -8,6 +8,7 @@
 #include <queue>
 #include <stdexcept>
 
+#include "core/cut/mirror_symmetry.h"
 #include "core/cut/seam_path.h"
 #include "core/mesh/union_find.h"
 
@@ -52,13 +53,19 @@ constexpr std::size_t spread_candidates_floor = 32;
 class CutBuilder {
  public:
   CutBuilder(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options, std::span<const PlacedSeam> given,
-             std::vector<bool> forbidden)
-      : graph_(graph), kappa_(kappa), options_(options), given_(given) {
+             std::vector<bool> forbidden, const MeshMirror* mirror)
+      : graph_(graph), kappa_(kappa), options_(options), given_(given), mirror_(mirror) {
     result_.seam_edge.assign(graph.edge_count(), false);
     result_.forbidden = std::move(forbidden);
     on_cut_.assign(graph.vertex_count(), false);
     for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
       if (graph.boundary_vertex[v]) add_to_cut(v);
+    }
+    if (mirror_ != nullptr) {
+      component_image_.assign(graph.component_count(), UINT32_MAX);
+      for (std::uint32_t v = 0; v < graph.vertex_count(); ++v) {
+        component_image_[graph.vertex_component[v]] = graph.vertex_component[mirror_->vertex[v]];
+      }
     }
   }
 
@@ -73,12 +80,90 @@ class CutBuilder {
     }
     extend_lone_seed_edges();
     cut_handles();
+    if (mirror_ != nullptr) make_symmetric();
     count_forbidden_crossings();
     return std::move(result_);
   }
 
  private:
   bool forbidden(std::uint32_t v) const { return !result_.forbidden.empty() && result_.forbidden[v]; }
+
+  // With a mirror: whether the cuts of component c are made there, not as the images of its mirror
+  // component's (the lower-numbered of two makes them; a component that is its own image, itself).
+  bool component_leads(std::size_t c) const { return mirror_ == nullptr || component_image_[c] >= c; }
+
+  // With a mirror: whether a cut chosen from `v` is made, not left to its image's: in a leading
+  // component, and in one that is its own image on the plane or on the normal's side.
+  bool leads(std::uint32_t v) const {
+    if (mirror_ == nullptr) return true;
+    const std::uint32_t c = graph_.vertex_component[v];
+    if (component_image_[c] != c) return component_image_[c] > c;
+    return mirror_->vertex[v] == v || mirror_->signed_distance(graph_.positions[v]) > 0.0;
+  }
+
+  // The images of the seams from `first` on, added; their vertices join the cut. Returns how many.
+  std::size_t add_images(std::size_t first) {
+    const std::size_t before = result_.seams.size();
+    const std::size_t added = add_mirror_images(graph_, *mirror_, result_, first);
+    for (std::size_t s = before; s < result_.seams.size(); ++s) {
+      for (std::uint32_t v : result_.seams[s].vertices) add_to_cut(v);
+    }
+    return added;
+  }
+
+  // The cut made its own mirror image: the images of all seams added, then the parts of the cut they
+  // leave apart in a component joined (an image of a closed piece's seed in another component, say)
+  // and any handle left open cut, until the images add nothing. An image runs from the cut to the
+  // cut, so it splits a disk into disks; the passes end when the joins and handles are their own
+  // images.
+  void make_symmetric() {
+    constexpr int passes = 8;
+    for (int pass = 0; pass < passes && add_images(0) > 0; ++pass) {
+      std::vector<std::vector<std::uint32_t>> parts;
+      std::vector<std::int64_t> part_of;
+      std::vector<std::uint32_t> part_component;
+      find_cut_parts(parts, part_of, part_component);
+      join_parts(parts, part_of, part_component);
+      cut_handles();
+    }
+  }
+
+  // The connected parts of the cut (boundary loops and seams joined where they touch), as
+  // join_parts() takes them.
+  void find_cut_parts(std::vector<std::vector<std::uint32_t>>& parts, std::vector<std::int64_t>& part_of,
+                      std::vector<std::uint32_t>& part_component) const {
+    UnionFind joined(static_cast<std::uint32_t>(graph_.vertex_count()));
+    for (std::uint32_t e = 0; e < graph_.edge_count(); ++e) {
+      if (result_.seam_edge[e] || graph_.boundary_edge[e]) joined.unite(graph_.edges[e][0], graph_.edges[e][1]);
+    }
+    part_of.assign(graph_.vertex_count(), -1);
+    std::vector<std::int64_t> part_of_root(graph_.vertex_count(), -1);
+    for (std::uint32_t v : cut_vertices_) {
+      std::int64_t& part = part_of_root[joined.find(v)];
+      if (part < 0) {
+        part = static_cast<std::int64_t>(parts.size());
+        parts.emplace_back();
+        part_component.push_back(graph_.vertex_component[v]);
+      }
+      parts[static_cast<std::size_t>(part)].push_back(v);
+      part_of[v] = part;
+    }
+  }
+
+  // The shortest edge of `v` to seed a closed piece with, to a neighbour not forbidden when
+  // `outside_forbidden`; with a mirror, only an edge that is its own image (so that the seed is), none
+  // if there is no such edge. UINT32_MAX if there is none.
+  std::uint32_t seed_partner(std::uint32_t v, bool outside_forbidden) const {
+    if (mirror_ == nullptr) return closest_neighbour(v, outside_forbidden);
+    const auto neighbours = graph_.neighbours(v);
+    const auto edges = graph_.neighbour_edges(v);
+    std::uint32_t best = UINT32_MAX;
+    for (std::size_t i = 0; i < neighbours.size(); ++i) {
+      if ((outside_forbidden && forbidden(neighbours[i])) || mirror_->edge[edges[i]] != edges[i]) continue;
+      if (best == UINT32_MAX || graph_.edge_length[edges[i]] < graph_.edge_length[edges[best]]) best = static_cast<std::uint32_t>(i);
+    }
+    return best == UINT32_MAX ? UINT32_MAX : neighbours[best];
+  }
 
   DistanceMap outside_forbidden(DistanceMapMethod method) const { return DistanceMap(graph_, method, result_.forbidden); }
 
@@ -130,16 +215,18 @@ class CutBuilder {
     for (std::uint32_t v = 0; v < graph_.vertex_count(); ++v) {
       const std::uint32_t c = graph_.vertex_component[v];
       if (on_cut_[v]) has_boundary[c] = true;
-      const bool allowed = result_.forbidden.empty() || (!forbidden(v) && closest_neighbour(v, true) != UINT32_MAX);
+      const bool allowed = !forbidden(v) && seed_partner(v, !result_.forbidden.empty()) != UINT32_MAX;
       if (apex[c] == UINT32_MAX || (allowed && !apex_allowed[c]) || (allowed == apex_allowed[c] && kappa_[v] > kappa_[apex[c]])) {
         apex[c] = v;
         apex_allowed[c] = allowed;
       }
     }
     for (std::size_t c = 0; c < components; ++c) {
-      if (has_boundary[c] || apex[c] == UINT32_MAX) continue;
+      if (has_boundary[c] || apex[c] == UINT32_MAX || !component_leads(c)) continue;
       const std::uint32_t v = apex[c];
-      add_seam({{v, closest_neighbour(v, apex_allowed[c])}, SeamReason::closed_seed, v, kappa_[v]});
+      std::uint32_t partner = seed_partner(v, apex_allowed[c] && !result_.forbidden.empty());
+      if (partner == UINT32_MAX) partner = closest_neighbour(v, apex_allowed[c]);
+      add_seam({{v, partner}, SeamReason::closed_seed, v, kappa_[v]});
     }
   }
 
@@ -156,8 +243,8 @@ class CutBuilder {
     return shortest == neighbours.size() ? UINT32_MAX : neighbours[shortest];
   }
 
-  // Section 4.4, several boundary loops: the map B' has only the loops joined so far as seeds; the
-  // vertex of another loop with the smallest weight starts the shortest cut to them.
+  // Section 4.4, several boundary loops: the loops, each with the given seams that touch it, joined
+  // by join_parts().
   void join_boundary_loops() {
     std::vector<std::int64_t> loop_of(graph_.vertex_count(), -1);
     std::vector<std::vector<std::uint32_t>> loops;
@@ -184,7 +271,17 @@ class CutBuilder {
       }
     }
     group_with_given_seams(loops, loop_of, loop_component);
+    join_parts(loops, loop_of, loop_component);
+  }
+
+  // Joins the parts of the cut (`loops`, `loop_of` each vertex's part or -1, `loop_component` each
+  // part's component) in each component: the map B' has only the parts joined so far as seeds; the
+  // vertex of another part with the smallest weight starts the shortest cut to them. With a mirror,
+  // a component that follows its image is left to the image's joins.
+  void join_parts(const std::vector<std::vector<std::uint32_t>>& loops, const std::vector<std::int64_t>& loop_of,
+                  const std::vector<std::uint32_t>& loop_component) {
     for (std::size_t c = 0; c < graph_.component_count(); ++c) {
+      if (!component_leads(c)) continue;
       std::vector<std::size_t> in_component;
       for (std::size_t l = 0; l < loops.size(); ++l) {
         if (loop_component[l] == c) in_component.push_back(l);
@@ -305,7 +402,9 @@ class CutBuilder {
     result_.map_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     using Entry = std::pair<double, std::uint32_t>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-    for (std::uint32_t v : result_.candidates) heap.emplace(map[v], v);
+    for (std::uint32_t v : result_.candidates) {
+      if (leads(v)) heap.emplace(map[v], v);  // with a mirror, the other side's are cut as images
+    }
     while (!heap.empty()) {
       const auto [weight, v] = heap.top();
       heap.pop();
@@ -318,6 +417,11 @@ class CutBuilder {
       result_.descent_fallbacks += path.used_exact_fallback ? 1 : 0;
       map.add_seeds(path.vertices);
       add_seam({std::move(path.vertices), SeamReason::curvature, v, kappa_[v]});
+      if (mirror_ != nullptr) {
+        const std::size_t image = result_.seams.size();
+        add_images(image - 1);
+        for (std::size_t k = image; k < result_.seams.size(); ++k) map.add_seeds(result_.seams[k].vertices);
+      }
     }
   }
 
@@ -420,6 +524,8 @@ class CutBuilder {
   std::span<const double> kappa_;
   const CutOptions& options_;
   std::span<const PlacedSeam> given_;
+  const MeshMirror* mirror_;
+  std::vector<std::uint32_t> component_image_;  // with a mirror: per component, its mirror image's
   CutGraph result_;
   std::vector<bool> on_cut_;                 // boundary and seam vertices
   std::vector<std::uint32_t> cut_vertices_;  // the same, as a list
@@ -464,8 +570,8 @@ bool add_cut_from_farthest(const MeshGraph& graph, CutGraph& cut, std::span<cons
 }
 
 CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options,
-                        std::span<const PlacedSeam> given, std::vector<bool> forbidden) {
-  return CutBuilder(graph, kappa, options, given, std::move(forbidden)).run();
+                        std::span<const PlacedSeam> given, std::vector<bool> forbidden, const MeshMirror* mirror) {
+  return CutBuilder(graph, kappa, options, given, std::move(forbidden), mirror).run();
 }
 
 DistanceMap map_outside_forbidden(const MeshGraph& graph, const CutGraph& cut, DistanceMapMethod method,

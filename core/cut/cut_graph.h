@@ -74,7 +74,12 @@ struct CutGraph {
   // not made; a cut that makes a disk (closed seed, loop join, handle) goes round it where it can.
   std::vector<bool> forbidden;
   std::size_t forbidden_crossings = 0;  // cuts that make disks and could not go round it
+  // With a mirror plane (mirror_symmetry.h): seams added as the mirror images of others, so that the
+  // cut is its own mirror image.
+  std::size_t mirror_images = 0;
 };
+
+struct MeshMirror;  // mirror_symmetry.h
 
 // kappa: per vertex of `graph` (gaussian_curvature()). Deterministic: ties go to the lowest vertex id.
 // `given`: the user's seams (place_given_seams()) and the file's (file_seams()), cut first, reason
@@ -82,9 +87,13 @@ struct CutGraph {
 // then treat them as part of the cut (a closed piece with a given seam gets no seed cut, and a given
 // seam apart from the boundary is joined to it as a boundary loop is). Their edges on the boundary are
 // outline already and not marked. `forbidden`: per vertex, or empty (CutGraph::forbidden); the given
-// seams may pass through it.
+// seams may pass through it. `mirror`: the mesh's mirror symmetry (mirror_symmetry.h), or none; with
+// one, the cut is its own mirror image: every seam's image is cut too, curvature cuts start on one
+// side of the plane, a closed piece is seeded on the plane where it can be, and the parts of the cut
+// the images leave apart are joined as loops are.
 CutGraph find_cut_graph(const MeshGraph& graph, std::span<const double> kappa, const CutOptions& options = {},
-                        std::span<const PlacedSeam> given = {}, std::vector<bool> forbidden = {});
+                        std::span<const PlacedSeam> given = {}, std::vector<bool> forbidden = {},
+                        const MeshMirror* mirror = nullptr);
 
 // A distance map from `seeds` that keeps out of the cut's forbidden region.
 DistanceMap map_outside_forbidden(const MeshGraph& graph, const CutGraph& cut, DistanceMapMethod method,

@@ -272,7 +272,7 @@ class PieceSplitter {
 }  // namespace
 
 std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const Vec2> uv, CutGraph& cut,
-                             std::size_t budget, double min_part_area) {
+                             std::size_t budget, double min_part_area, const std::vector<bool>& split_piece) {
   const auto pairs = overlapping_face_pairs(opened, uv);
   PieceSplitter splitter(graph, opened, cut, pairs, min_part_area);
   // One candidate per pair of overlapping layers (its first pair of faces), the largest of each piece
@@ -300,7 +300,7 @@ std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, s
     if (count == budget) break;
     // One split per piece and layout (the opened mesh describes the pieces before this call's cuts);
     // its other overlaps wait for the halves' own layouts.
-    if (split[c.piece] || attempts[c.piece]++ == max_attempts_per_piece) continue;
+    if ((!split_piece.empty() && !split_piece[c.piece]) || split[c.piece] || attempts[c.piece]++ == max_attempts_per_piece) continue;
     if (splitter.split_between(c.f, c.g)) split[c.piece] = true, ++count;
   }
   return count;

@@ -25,8 +25,8 @@ namespace flatcut {
 // colouring the overlap pairs). A pair is left as it is when its layers cannot both reach the rim
 // apart, meet the rim alternately, or a part would keep too few faces (32, and a hundredth of the
 // piece's) or less 3D area than min_part_area, or when every cut between them passes the cut's
-// forbidden region.
+// forbidden region. split_piece: per piece, whether it may be split; empty: every one.
 std::size_t add_overlap_cuts(const MeshGraph& graph, const OpenedMesh& opened, std::span<const Vec2> uv, CutGraph& cut,
-                             std::size_t budget, double min_part_area = 0.0);
+                             std::size_t budget, double min_part_area = 0.0, const std::vector<bool>& split_piece = {});
 
 }  // namespace flatcut

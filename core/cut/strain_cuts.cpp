@@ -29,7 +29,8 @@ std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, st
   std::vector<std::uint32_t> sources;
   for (std::uint32_t v = 0; v < n; ++v) {
     // A source in the forbidden region, or beyond it from the cut, is no source: its piece is reported.
-    if (!to_cut.is_seed(v) && std::isfinite(to_cut[v]) && vertex_piece[v] != UINT32_MAX && vertex_strain[v] > options.bound) {
+    if (!to_cut.is_seed(v) && std::isfinite(to_cut[v]) && vertex_piece[v] != UINT32_MAX && vertex_strain[v] > options.bound &&
+        (options.sources.empty() || options.sources[v])) {
       sources.push_back(v);
     }
   }

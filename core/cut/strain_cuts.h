@@ -24,6 +24,9 @@ struct StrainCutOptions {
   // (along mesh edges) from the round's other cuts.
   double spacing = 0.25;
   DistanceMapMethod map = DistanceMapMethod::adaptive;
+  // Per mesh vertex, whether it may be a source (with a mirror, the vertices whose cuts the pair
+  // makes: leading_vertices()); empty: every vertex.
+  std::vector<bool> sources;
 };
 
 // strain: per face of `opened` (face k is mesh face k); cut_piece: per piece of `opened`, whether

@@ -34,12 +34,18 @@ std::vector<bool> place_forbidden(const PolygonSoup& soup, const SurfaceMesh& me
   return forbidden_vertices(mesh, graph, options.forbidden, soup.vertex_count(), soup.polygon_count());
 }
 
+std::optional<MeshMirror> place_symmetry(const SurfaceMesh& mesh, const MeshGraph& graph, const CutJobOptions& options) {
+  if (!options.symmetry) return std::nullopt;
+  return mirror_mesh(mesh, graph, *options.symmetry);
+}
+
 CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  CutJobResult result{build_mesh(soup, options.intake), {}, {}, {}, {}, {}, {}};
+  CutJobResult result{build_mesh(soup, options.intake), {}, {}, {}, {}, {}, {}, {}};
   result.graph = build_mesh_graph(result.intake.mesh);
   result.given = place_seams(soup, result.intake.mesh, result.graph, options);
   std::vector<bool> forbidden = place_forbidden(soup, result.intake.mesh, result.graph, options);
+  result.mirror = place_symmetry(result.intake.mesh, result.graph, options);
   result.timings.load = milliseconds_since(start);
 
   auto stage = std::chrono::steady_clock::now();
@@ -47,7 +53,8 @@ CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options) 
   result.timings.curvature = milliseconds_since(stage);
 
   stage = std::chrono::steady_clock::now();
-  result.cut = find_cut_graph(result.graph, result.kappa, options.cut, result.given, std::move(forbidden));
+  result.cut = find_cut_graph(result.graph, result.kappa, options.cut, result.given, std::move(forbidden),
+                              result.mirror ? &*result.mirror : nullptr);
   result.timings.map = result.cut.map_ms;
   result.opened = open_along_seams(result.graph, result.cut.seam_edge);
   result.timings.cut = milliseconds_since(stage);

@@ -7,6 +7,7 @@
 #include "core/cut/file_seams.h"
 #include "core/cut/forbidden_region.h"
 #include "core/cut/gaussian_curvature.h"
+#include "core/cut/mirror_symmetry.h"
 #include "core/cut/open_along_seams.h"
 #include "core/mesh/intake.h"
 #include "core/mesh/mesh_graph.h"
@@ -22,6 +23,9 @@ struct CutJobOptions {
   // With seams_from result: the earlier result's seams, cut after the user's (earlier_seams.h).
   std::optional<EarlierSeams> earlier;
   ForbiddenRegion forbidden;  // where no cut flatcut chooses may pass (forbidden_region.h); none by default
+  // A plane the mesh is its own mirror image across: the cut is made its own image too
+  // (mirror_symmetry.h); none by default.
+  std::optional<SymmetryPlane> symmetry;
 };
 
 struct StageTimings {  // milliseconds of wall time
@@ -39,6 +43,7 @@ struct CutJobResult {
   std::vector<PlacedSeam> given;  // the given seams as placed on the mesh, in their order, then the file's
   CutGraph cut;
   OpenedMesh opened;
+  std::optional<MeshMirror> mirror;  // with options.symmetry: the mesh paired with its mirror image
   StageTimings timings;
 };
 
@@ -55,5 +60,9 @@ std::vector<PlacedSeam> place_seams(const PolygonSoup& soup, const SurfaceMesh& 
 // Throws Error(invalid_parameter) as forbidden_vertices() does.
 std::vector<bool> place_forbidden(const PolygonSoup& soup, const SurfaceMesh& mesh, const MeshGraph& graph,
                                   const CutJobOptions& options);
+
+// With options.symmetry, the mesh's mirror pairing (mirror_mesh()), which throws Error(invalid_parameter)
+// for a mesh that is not its own mirror image; none without.
+std::optional<MeshMirror> place_symmetry(const SurfaceMesh& mesh, const MeshGraph& graph, const CutJobOptions& options);
 
 }  // namespace flatcut

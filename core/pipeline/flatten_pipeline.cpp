@@ -46,8 +46,9 @@ namespace {
 // Groups the flipped faces into regions joined across uncut edges and cuts from the largest ones (those
 // at least an eighth of the largest, at most `budget`); returns the number of cuts made. The small
 // regions wait for the next flattening: most of them are strain that the big cuts release.
+// With a mirror, only the leading pieces' regions are cut (`leading`, per piece; empty: every one).
 std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, const std::vector<bool>& flipped, CutGraph& cut,
-                          const FlattenJobOptions& options, std::size_t budget) {
+                          const FlattenJobOptions& options, std::size_t budget, const std::vector<bool>& leading) {
   const TriMesh& mesh = opened.topology;
   std::vector<std::int64_t> region(flipped.size(), -1);
   std::vector<std::vector<std::uint32_t>> regions;
@@ -75,6 +76,7 @@ std::size_t add_flip_cuts(const MeshGraph& graph, const OpenedMesh& opened, cons
   std::size_t added = 0;
   for (const auto& faces : regions) {
     if (added == budget || faces.size() * 8 < regions[0].size()) break;
+    if (!leading.empty() && !leading[opened.piece[faces[0]]]) continue;
     std::vector<std::uint32_t> vertices;
     for (std::uint32_t f : faces) vertices.insert(vertices.end(), graph.faces[f].begin(), graph.faces[f].end());
     if (add_cut_from_farthest(graph, cut, vertices, options.cut.cut.map)) ++added;
@@ -88,6 +90,29 @@ std::vector<Vec3> opened_positions(const MeshGraph& graph, const OpenedMesh& ope
   positions.reserve(opened.source_vertex.size());
   for (std::uint32_t v : opened.source_vertex) positions.push_back(graph.positions[v]);
   return positions;
+}
+
+// With a mirror, per piece of the pattern whether its cuts are chosen (PieceMirrors::leads()), the
+// others' being their images; empty without.
+std::vector<bool> leading_pieces(const FlattenJobResult& result) {
+  if (!result.cut.mirror) return {};
+  const PieceMirrors mirrors = mirror_pieces(*result.cut.mirror, result.cut.opened);
+  std::vector<bool> leading(mirrors.piece.size());
+  for (std::uint32_t p = 0; p < leading.size(); ++p) leading[p] = mirrors.leads(p);
+  return leading;
+}
+
+// With a mirror, the images of the seams from `first` on added (add_mirror_images()); nothing without.
+void add_images(const MeshGraph& graph, FlattenJobResult& result, std::size_t first) {
+  if (result.cut.mirror) add_mirror_images(graph, *result.cut.mirror, result.cut.cut, first);
+}
+
+// With a mirror, the pattern made symmetric (make_layout_symmetric()); returns per piece how far it
+// stays from that, empty without a mirror.
+std::vector<double> make_symmetric(FlattenJobResult& result) {
+  if (!result.cut.mirror) return {};
+  return make_layout_symmetric(result.cut.opened, mirror_pieces(*result.cut.mirror, result.cut.opened), result.positions,
+                               result.flattening);
 }
 
 // Carries a layout over to the mesh opened further: face k is face k in both openings, so a new
@@ -141,8 +166,9 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
     const CutGraph before = result.cut.cut;
     const std::size_t added = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
                                                static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts,
-                                               smallest_strain_piece(graph, options));
+                                               smallest_strain_piece(graph, options), leading_pieces(result));
     if (added == 0) break;
+    add_images(graph, result, before.seams.size());
     OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
     const bool all_disks = std::all_of(further.pieces.begin(), further.pieces.end(),
                                        [](const ComponentInfo& p) { return p.euler_characteristic == 1 && p.boundary_loops == 1; });
@@ -169,6 +195,7 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
     relax_further(further, result.positions, next, options.flattening);
     result.cut.opened = std::move(further);
     result.flattening = std::move(next);
+    make_symmetric(result);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
     result.overlap_cuts += added;
   }
@@ -189,6 +216,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
                           FlattenJobResult& result, std::vector<int>& face_rounds) {
   result.positions = opened_positions(graph, result.cut.opened);
   result.flattening = map_pieces_rigidly(result.cut.opened, result.positions, options.rigid_iterations, options.rigid_tolerance);
+  make_symmetric(result);
   face_rounds.assign(graph.face_count(), 1);
   result.strain_rounds = 1;
   double over_before = std::numeric_limits<double>::infinity();  // 3D area over the bound after the previous round
@@ -217,6 +245,9 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
       return {true, "the " + std::to_string(options.max_strain_rounds) + " rounds of strain cuts ran out"};
     }
     over_before = over;
+    // With a mirror the leading pieces are cut, and the cuts' images cut the others.
+    const std::vector<bool> leading = leading_pieces(result);
+    for (std::size_t p = 0; p < leading.size(); ++p) to_cut[p] = to_cut[p] && leading[p];
     // A piece whose layout overlaps itself is split first (overlap_split.h): each half, no longer held
     // by the other, relaxes on from its part of the layout.
     const std::size_t seams_before = result.cut.cut.seams.size();
@@ -225,9 +256,11 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
         count_outline_crossings(opened, result.flattening.uv) > 0) {
       split = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
                                static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts,
-                               smallest_strain_piece(graph, options));
+                               smallest_strain_piece(graph, options), leading);
       result.overlap_cuts += split;
+      add_images(graph, result, seams_before);
     }
+    const std::size_t seams_after_split = result.cut.cut.seams.size();
     // Each new cut runs inside one piece (it stops at the first vertex on the cut, or, splitting, on
     // its rim).
     const auto piece_of_seam = [&](std::size_t k) {
@@ -244,11 +277,15 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
     cut_options.bound = options.max_strain;
     cut_options.budget = static_cast<std::size_t>(options.max_cuts) - result.strain_cuts;
     cut_options.map = options.cut.cut.map;
+    if (result.cut.mirror) {
+      cut_options.sources = leading_vertices(graph, *result.cut.mirror, opened, mirror_pieces(*result.cut.mirror, opened));
+    }
     const std::size_t added = add_strain_cuts(graph, opened, strain, to_cut, result.cut.cut, cut_options);
+    add_images(graph, result, seams_after_split);
     if (added + split == 0) return {false, "no vertex off the cut is over the bound: the strain lies along the cut"};
     if (split > 0) over_before = std::numeric_limits<double>::infinity();
     result.strain_cuts += added;
-    for (std::size_t k = seams_before + split; k < result.cut.cut.seams.size(); ++k) piece_cut[piece_of_seam(k)] = true;
+    for (std::size_t k = seams_after_split; k < result.cut.cut.seams.size(); ++k) piece_cut[piece_of_seam(k)] = true;
     OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
     const std::vector<Vec2> carried = carry_over(opened, further, result.flattening.uv);
     // A piece no cut touched is one piece of the mesh opened further, as it was: it keeps its layout.
@@ -265,6 +302,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
     result.positions = opened_positions(graph, result.cut.opened);
     result.flattening = map_pieces_rigidly(result.cut.opened, result.positions, options.rigid_iterations,
                                            options.rigid_tolerance, carried, settled);
+    make_symmetric(result);
     ++result.strain_rounds;
   }
 }
@@ -423,6 +461,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     const OpenedMesh& opened = result.cut.opened;
     result.positions = opened_positions(graph, opened);
     result.flattening = flatten_pieces(opened, result.positions, round_options, carried_over, settled, further_iterations);
+    make_symmetric(result);
     result.metrics = measure_pattern(graph, result.cut.cut, opened, result.positions, result.flattening.uv, false);
     if (!flip_cuts_wanted || result.metrics.flipped_triangles == 0 ||
         result.flip_cuts >= static_cast<std::size_t>(options.max_flip_cuts)) {
@@ -430,9 +469,11 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     }
     // A cut per large region of flipped triangles (the paper cuts one per flattening; several save
     // flattenings when a surface folds in several places).
+    const std::size_t seams_before = result.cut.cut.seams.size();
     const std::size_t added = add_flip_cuts(graph, opened, result.metrics.face_flipped, result.cut.cut, options,
-                                            static_cast<std::size_t>(options.max_flip_cuts) - result.flip_cuts);
+                                            static_cast<std::size_t>(options.max_flip_cuts) - result.flip_cuts, leading_pieces(result));
     if (added == 0) break;
+    add_images(graph, result, seams_before);
     result.flip_cuts += added;
     OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
     carried_over = carry_over(opened, further, result.flattening.uv);
@@ -471,6 +512,12 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   }
   result.flatten_timings.overlap_splits = lap(since);
   control.checkpoint("layout", 0.98);
+  // The relaxations after the rounds moved each piece on its own: the pairs are laid out as each
+  // other's images again, and measured so.
+  const std::vector<double> asymmetry = make_symmetric(result);
+  if (result.cut.mirror) {
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
+  }
   // Every measurement above was of the final pattern but for its overlap share, which they leave out;
   // the pieces' layout moves each rigidly, which changes no metric.
   result.metrics.overlap_share = overlap_share_of(result.metrics, result.cut.opened, result.flattening.uv);
@@ -479,6 +526,13 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   for (std::size_t p = 0; p < grains.size(); ++p) {
     if (grains[p].face) grains[p].face = result.cut.intake.mesh.source_face[*grains[p].face];
     result.piece_reports[p].grain = grains[p];
+  }
+  if (result.cut.mirror) {
+    const PieceMirrors mirrors = mirror_pieces(*result.cut.mirror, result.cut.opened);
+    for (std::size_t p = 0; p < grains.size(); ++p) {
+      result.piece_reports[p].mirror = mirrors.piece[p];
+      result.piece_reports[p].mirror_deviation = std::max(asymmetry[p], asymmetry[mirrors.piece[p]]);
+    }
   }
   result.flatten_timings.layout = lap(since);
   result.flatten_ms = std::chrono::duration<double, std::milli>(since - start).count();

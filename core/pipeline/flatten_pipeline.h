@@ -106,6 +106,11 @@ struct PieceReport {
   PieceGrain grain;  // how the layout turned it (its face an input face id)
   // With a fabric: its warp and weft strain (their share over the bound against max_warp, max_weft).
   std::optional<std::pair<PieceStrain, PieceStrain>> fabric;
+  // With a symmetry plane: its mirror image (itself for a piece across the plane), and how far the
+  // pair's layouts stay from each other's reflections, over the piece's 3D diameter: 0 but where
+  // making a piece across the plane symmetric would have turned a triangle over.
+  std::optional<std::uint32_t> mirror;
+  double mirror_deviation = 0.0;
 };
 
 // Whether the pattern is fit to use: not when it is far from its surface (area distortion over 1), has

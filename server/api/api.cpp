@@ -119,16 +119,17 @@ HttpResponse file_response(const std::string& kind, std::string bytes) {
 }
 
 // Checks the mesh as the job will (repairs and defects), so that a bad mesh is answered now, not later.
-// The mesh, the given seams, the forbidden region and the grain's faces as the job will take them, so
-// that one it would refuse is a 422 now rather than a failed job.
+// The mesh, the given seams, the forbidden region, the mirror plane and the grain's faces as the job
+// will take them, so that one it would refuse is a 422 now rather than a failed job.
 void validate(const ParsedJob& job) {
   try {
     const IntakeResult intake = build_mesh(job.soup, job.settings.options.cut.intake);
     const CutJobOptions& cut = job.settings.options.cut;
-    if (!cut.given_seams.empty() || cut.seams_from != SeamsFrom::none || !cut.forbidden.empty()) {
+    if (!cut.given_seams.empty() || cut.seams_from != SeamsFrom::none || !cut.forbidden.empty() || cut.symmetry) {
       const MeshGraph graph = build_mesh_graph(intake.mesh);
       (void)place_seams(job.soup, intake.mesh, graph, cut);
       (void)place_forbidden(job.soup, intake.mesh, graph, cut);
+      (void)place_symmetry(intake.mesh, graph, cut);
     }
     if (!job.settings.options.grain.empty()) (void)place_grain(intake.mesh, job.soup.polygon_count(), job.settings.options.grain);
   } catch (const Error& error) {

@@ -61,6 +61,7 @@ function parameters() {
   if ($("seams-from").value !== "none") params.seams_from = $("seams-from").value;
   if ($("seams").value.trim()) params.seams = $("seams").value.trim();
   if ($("forbidden").value.trim()) params.forbidden = $("forbidden").value.trim();
+  if ($("symmetry").value.trim()) params.symmetry = $("symmetry").value.trim();
   if (!$("auto-cuts").checked) params.auto_cuts = false;
   return params;
 }

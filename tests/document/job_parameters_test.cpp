@@ -122,6 +122,25 @@ TEST(JobParameters, ForbiddenRegionsAreFacesVerticesOrBalls) {
   }
 }
 
+// The mirror plane: nx,ny,nz through the origin, or nx,ny,nz,offset.
+TEST(JobParameters, SymmetryIsANormalAndAnOffset) {
+  const auto through_origin = parse_symmetry_plane("1,0,0");
+  ASSERT_TRUE(through_origin);
+  EXPECT_EQ(through_origin->normal, (Vec3{1.0, 0.0, 0.0}));
+  EXPECT_EQ(through_origin->offset, 0.0);
+  const auto offset = parse_symmetry_plane("0,2,0,-1.5e1");
+  ASSERT_TRUE(offset);
+  EXPECT_EQ(offset->normal, (Vec3{0.0, 2.0, 0.0}));
+  EXPECT_EQ(offset->offset, -15.0);
+  for (const char* bad : {"", "1,0", "1,0,0,0,0", "0,0,0", "0,0,0,1", "1,0,nan", "1,0,0,inf", "1,0,0,", ",1,0,0", "1 0 0", "x,0,0"}) {
+    EXPECT_FALSE(parse_symmetry_plane(bad).has_value()) << bad;
+  }
+  JobSettings settings;
+  apply_parameter(settings, *find_parameter("symmetry"), "0,0,1,2");
+  ASSERT_TRUE(flatten_options(settings).cut.symmetry);
+  EXPECT_EQ(flatten_options(settings).cut.symmetry->offset, 2.0);
+}
+
 // Grain directions: ;-separated x,y,z, each for all pieces or, after FACE:, for the piece of that face.
 TEST(JobParameters, GrainIsDirectionsForAllOrByFace) {
   const auto grain = parse_grain("0,1,0;120:1,0,-2.5e-1");

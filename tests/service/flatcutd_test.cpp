@@ -581,6 +581,57 @@ TEST(Flatcutd, AForbiddenRegionKeepsFlatcutsCutsOutAndAWrongOneIsRefused) {
   EXPECT_EQ(malformed.json()["parameter"], "forbidden") << malformed.body;
 }
 
+// Issue 24: symmetry. A patch that is its own mirror image across x = 3 (heights and diagonals
+// mirrored), under a strain bound that calls for cuts: every seam edge's image is a seam edge, and
+// every piece names its image; the ordinary patch, which is not symmetric, is a 422 at submission
+// naming a vertex, and a plane not of the form one naming the parameter.
+TEST(Flatcutd, ASymmetryPlaneMirrorsTheSeamsAndAnAsymmetricMeshIsRefused) {
+  const TemporaryFolder folder("symmetry");
+  ServerProcess server(folder, {"--workers", "1"});
+  const int n = 6;
+  nlohmann::json vertices = nlohmann::json::array(), faces = nlohmann::json::array();
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) vertices.push_back({i, j, 0.8 * std::cos((i - 3) * 0.6) * std::cos(j * 0.5)});
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j;
+      if (i < n / 2) {
+        faces.push_back({a, a + n + 1, a + n + 2});
+        faces.push_back({a, a + n + 2, a + 1});
+      } else {
+        faces.push_back({a, a + n + 1, a + 1});
+        faces.push_back({a + 1, a + n + 1, a + n + 2});
+      }
+    }
+  }
+  nlohmann::json body = {{"mesh", {{"vertices", vertices}, {"faces", faces}}}, {"params", {{"symmetry", "1,0,0,3"}, {"max_strain", 0.001}}}};
+  const std::string id = submit(server, body.dump());
+  ASSERT_EQ(wait_for(server, id)["state"], "succeeded");
+  const nlohmann::json result = call(server, "GET", "/v1/jobs/" + id + "/result").json();
+  EXPECT_EQ(result["params"]["symmetry"], "1,0,0,3");
+  const auto image = [&](int v) { return (n - v / (n + 1)) * (n + 1) + v % (n + 1); };
+  std::set<std::pair<int, int>> edges;
+  for (const auto& edge : result["seams"]["edges"]) edges.insert(std::minmax(edge[0].get<int>(), edge[1].get<int>()));
+  EXPECT_FALSE(edges.empty());
+  for (const auto& [a, b] : edges) EXPECT_TRUE(edges.count(std::minmax(image(a), image(b)))) << a << "-" << b;
+  for (const auto& piece : result["flattening"]["pieces"]) {
+    ASSERT_TRUE(piece.contains("mirror")) << piece.dump();
+    EXPECT_EQ(piece["mirror"]["deviation"], 0.0);
+  }
+  nlohmann::json asymmetric = nlohmann::json::parse(patch_json());
+  asymmetric["params"] = {{"symmetry", "1,0,0,3"}};
+  const Reply refused = call(server, "POST", "/v1/jobs", asymmetric.dump(), "application/json");
+  EXPECT_EQ(refused.status, 422) << refused.body;
+  EXPECT_NE(refused.json()["detail"].get<std::string>().find("symmetry: the mesh is not its own mirror image across the plane: input vertex"),
+            std::string::npos)
+      << refused.body;
+  asymmetric["params"] = {{"symmetry", "1,0"}};
+  const Reply malformed = call(server, "POST", "/v1/jobs", asymmetric.dump(), "application/json");
+  EXPECT_EQ(malformed.status, 422);
+  EXPECT_EQ(malformed.json()["parameter"], "symmetry") << malformed.body;
+}
+
 // Issue 24: re-flattening. A job given seams_from=result and an earlier job's id cuts an edited patch
 // (its heights changed, its triangles the same) along the earlier seams into the same pieces and
 // nothing else; an unknown job, one without seams_from=result, and a patch of other triangles are

@@ -265,31 +265,63 @@ inline Soup symmetric_cube() {
   return soup;
 }
 
-// The unit sphere as rings x sectors latitude-longitude cells (a pole vertex at each end), its positions
-// rounded to multiples of `step` as a scanner's fixed-point output is: near the poles neighbouring
-// vertices fall onto one position and rows of faces get zero area (needles where two corners meet,
-// caps where a corner lands on the opposite edge). step 0 keeps the exact positions.
-inline Soup quantised_sphere(int rings, int sectors, double step) {
+// A closed surface of rings x sectors latitude-longitude cells (a pole vertex at each end), vertex
+// point(theta, phi) at polar angle theta and longitude phi. Each cell is split along the same diagonal,
+// or with mirrored_diagonals along alternating ones, so that with sectors a multiple of 4 the image
+// of each across the plane x = 0 (phi -> pi - phi) is a diagonal too.
+inline Soup latitude_longitude(int rings, int sectors, const std::function<Vec3(double, double)>& point, bool mirrored_diagonals) {
   Soup soup;
-  auto rounded = [&](double x) { return step > 0 ? std::round(x / step) * step : x; };
-  auto add = [&](double theta, double phi) {
-    return soup.add({rounded(std::sin(theta) * std::cos(phi)), rounded(std::sin(theta) * std::sin(phi)), rounded(std::cos(theta))});
-  };
-  const std::int64_t north = add(0, 0);
+  const std::int64_t north = soup.add(point(0, 0));
   for (int i = 1; i < rings; ++i) {
-    for (int j = 0; j < sectors; ++j) add(M_PI * i / rings, 2 * M_PI * j / sectors);
+    for (int j = 0; j < sectors; ++j) soup.add(point(M_PI * i / rings, 2 * M_PI * j / sectors));
   }
-  const std::int64_t south = add(M_PI, 0);
+  const std::int64_t south = soup.add(point(M_PI, 0));
   auto id = [&](int i, int j) { return static_cast<std::int64_t>(1 + (i - 1) * sectors + j % sectors); };
   for (int j = 0; j < sectors; ++j) soup.faces.push_back({north, id(1, j), id(1, j + 1)});
   for (int i = 1; i + 1 < rings; ++i) {
     for (int j = 0; j < sectors; ++j) {
-      soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      if (!mirrored_diagonals || j % 2 == 0) {
+        soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        soup.faces.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
+        soup.faces.push_back({id(i, j + 1), id(i + 1, j), id(i + 1, j + 1)});
+      }
     }
   }
   for (int j = 0; j < sectors; ++j) soup.faces.push_back({id(rings - 1, j), south, id(rings - 1, j + 1)});
   return soup;
+}
+
+// The unit sphere as rings x sectors latitude-longitude cells, its positions rounded to multiples of
+// `step` as a scanner's fixed-point output is: near the poles neighbouring vertices fall onto one
+// position and rows of faces get zero area (needles where two corners meet, caps where a corner lands
+// on the opposite edge). step 0 keeps the exact positions.
+inline Soup quantised_sphere(int rings, int sectors, double step) {
+  auto rounded = [&](double x) { return step > 0 ? std::round(x / step) * step : x; };
+  return latitude_longitude(
+      rings, sectors,
+      [&](double theta, double phi) {
+        return Vec3{rounded(std::sin(theta) * std::cos(phi)), rounded(std::sin(theta) * std::sin(phi)), rounded(std::cos(theta))};
+      },
+      false);
+}
+
+// A closed body that is its own mirror image across the plane x = 0, vertex for vertex, and curved
+// unevenly: an ellipsoid (semi-axes 1.2, 2, 1) of rings x sectors latitude-longitude cells (sectors a
+// multiple of 4), raised by a pair of bumps mirrored across the plane and one bump on it.
+inline Soup mirrored_body(int rings, int sectors) {
+  const auto bump = [](const Vec3& p, const Vec3& centre, double height, double width) {
+    return height * std::exp(-squared_distance(p, centre) / width);
+  };
+  return latitude_longitude(
+      rings, sectors,
+      [&](double theta, double phi) {
+        const Vec3 p{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+        const double r = 1.0 + bump({std::abs(p[0]), p[1], p[2]}, {0.6, 0.5, 0.3}, 0.5, 0.05) + bump(p, {0.0, -0.8, 0.3}, 0.4, 0.08);
+        return Vec3{1.2 * r * p[0], 2.0 * r * p[1], r * p[2]};
+      },
+      true);
 }
 
 // The unit sphere as an icosahedron whose faces are split in 4 `levels` times, the new vertices pushed
