@@ -96,6 +96,7 @@ struct Location {
   std::optional<std::uint64_t> byte_offset{};  // 0-based offset into the file
   std::optional<std::uint64_t> face{};         // the user's 0-based face number
   std::optional<std::uint64_t> vertex{};       // the user's 0-based vertex number
+  std::string parameter{};                     // invalid_parameter: the job parameter whose value is wrong
 };
 
 // The message is for people and names what is wrong and where.

@@ -72,6 +72,7 @@ nlohmann::json error_json(const Error& error) {
   if (where.byte_offset) out["byte_offset"] = *where.byte_offset;
   if (where.face) out["face"] = *where.face;
   if (where.vertex) out["vertex"] = *where.vertex;
+  if (!where.parameter.empty()) out["parameter"] = where.parameter;
   if (const auto* invalid = dynamic_cast<const InvalidMeshError*>(&error)) {
     nlohmann::json defects = nlohmann::json::array();
     for (const Defect& d : invalid->defects()) defects.push_back(to_json(d));

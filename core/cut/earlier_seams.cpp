@@ -37,13 +37,13 @@ std::vector<PlacedSeam> place_earlier_seams(const SurfaceMesh& mesh, const MeshG
   if (now.size() != before.size()) {
     throw Error(ErrorCode::invalid_parameter, "seams_result: the mesh's connectivity differs from the earlier result's: it has " +
                                                   std::to_string(now.size()) + " triangles where the earlier result has " +
-                                                  std::to_string(before.size()));
+                                                  std::to_string(before.size()), {.parameter = "seams_result"});
   }
   for (std::size_t k = 0; k < now.size(); ++k) {
     if (now[k].first == before[k]) continue;
     throw Error(ErrorCode::invalid_parameter, "seams_result: the mesh's connectivity differs from the earlier result's: its triangle " +
                                                   text(now[k].first) + " (of input face " + std::to_string(mesh.source_face[now[k].second]) +
-                                                  ") is not in the earlier result, which has " + text(before[k]) + " in its place");
+                                                  ") is not in the earlier result, which has " + text(before[k]) + " in its place", {.parameter = "seams_result"});
   }
   return place_given_seams(mesh, graph, earlier.paths, input_vertices);
 }

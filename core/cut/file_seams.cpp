@@ -51,11 +51,11 @@ std::vector<PlacedSeam> file_seams(const PolygonSoup& soup, const SurfaceMesh& m
   if (from == SeamsFrom::none || from == SeamsFrom::result) return {};
   if (from == SeamsFrom::uv && soup.corner_textures.empty()) {
     throw Error(ErrorCode::invalid_parameter, std::string("seams_from uv: the ") + to_string(soup.format) +
-                                                  " file gives no texture coordinates (no face corner names a vt)");
+                                                  " file gives no texture coordinates (no face corner names a vt)", {.parameter = "seams_from"});
   }
   if (from == SeamsFrom::groups && soup.polygon_groups.empty()) {
     throw Error(ErrorCode::invalid_parameter, std::string("seams_from groups: the ") + to_string(soup.format) +
-                                                  " file has no o, g or usemtl statement");
+                                                  " file has no o, g or usemtl statement", {.parameter = "seams_from"});
   }
   if (from == SeamsFrom::uv) {
     for (std::size_t p = 0; p < soup.polygon_count(); ++p) {
@@ -64,7 +64,7 @@ std::vector<PlacedSeam> file_seams(const PolygonSoup& soup, const SurfaceMesh& m
         throw Error(ErrorCode::invalid_parameter, "seams_from uv: face " + std::to_string(p) +
                                                       (soup.polygon_lines.empty() ? "" : " (line " + std::to_string(soup.polygon_lines[p]) + ")") +
                                                       " names texture vertex " + std::to_string(soup.corner_textures[c] + 1) +
-                                                      ", but the file has " + std::to_string(soup.texture_count) + " vt");
+                                                      ", but the file has " + std::to_string(soup.texture_count) + " vt", {.parameter = "seams_from"});
       }
     }
   }

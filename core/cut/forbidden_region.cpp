@@ -18,7 +18,7 @@ void check_range(const IdRange& range, std::size_t count, const char* what, cons
   const std::uint64_t missing = std::max<std::uint64_t>(range.first, count);
   throw Error(ErrorCode::invalid_parameter, std::string("forbidden: ") + whats + " " + range_text(range) + ": " + what + " " +
                                                 std::to_string(missing) + " does not exist (the mesh has " + std::to_string(count) + " " +
-                                                whats + (count == 0 ? "" : ", 0 to " + std::to_string(count - 1)) + ")");
+                                                whats + (count == 0 ? "" : ", 0 to " + std::to_string(count - 1)) + ")", {.parameter = "forbidden"});
 }
 
 bool in_any(std::span<const IdRange> ranges, std::uint64_t id) {
@@ -59,7 +59,7 @@ std::vector<bool> forbidden_vertices(const SurfaceMesh& mesh, const MeshGraph& g
     if (!holds_any) {
       throw Error(ErrorCode::invalid_parameter, "forbidden: ball " + std::to_string(b) + ": no vertex of the mesh is within its radius " +
                                                     std::to_string(ball.radius) + " of its centre (" + std::to_string(ball.centre[0]) +
-                                                    ", " + std::to_string(ball.centre[1]) + ", " + std::to_string(ball.centre[2]) + ")");
+                                                    ", " + std::to_string(ball.centre[1]) + ", " + std::to_string(ball.centre[2]) + ")", {.parameter = "forbidden"});
     }
   }
   return forbidden;

@@ -97,22 +97,22 @@ std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGra
       if (u >= input_vertices) {
         throw Error(ErrorCode::invalid_parameter, where(path, point) + "vertex " + std::to_string(u) + " does not exist (the mesh has " +
                                                       std::to_string(input_vertices) + " vertices, 0 to " +
-                                                      std::to_string(input_vertices - 1) + ")");
+                                                      std::to_string(input_vertices - 1) + ")", {.parameter = "seams"});
       }
       if (copy_offset[u] == copy_offset[u + 1]) {
         throw Error(ErrorCode::invalid_parameter, where(path, point) + "vertex " + std::to_string(u) +
-                                                      " is on no face the intake kept (unused, or welded into another vertex)");
+                                                      " is on no face the intake kept (unused, or welded into another vertex)", {.parameter = "seams"});
       }
       return {copies.begin() + copy_offset[u], copies.begin() + copy_offset[u + 1]};
     }
     for (double c : given.point) {
-      if (!std::isfinite(c)) throw Error(ErrorCode::invalid_parameter, where(path, point) + "a coordinate is not finite");
+      if (!std::isfinite(c)) throw Error(ErrorCode::invalid_parameter, where(path, point) + "a coordinate is not finite", {.parameter = "seams"});
     }
     if (!grid) grid.emplace(graph, longest_edge);
     const std::optional<std::uint32_t> nearest = grid->nearest(given.point, grid->cell());
     if (!nearest) {
       throw Error(ErrorCode::invalid_parameter, where(path, point) + "the point is not on the mesh: no vertex is within the longest edge (" +
-                                                    std::to_string(longest_edge) + ") of it");
+                                                    std::to_string(longest_edge) + ") of it", {.parameter = "seams"});
     }
     return {*nearest};
   };
@@ -122,7 +122,7 @@ std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGra
   std::vector<PlacedSeam> placed;
   for (std::size_t k = 0; k < seams.size(); ++k) {
     const GivenSeam& seam = seams[k];
-    if (seam.size() < 2) throw Error(ErrorCode::invalid_parameter, where(k, 0) + "a seam needs two points at least");
+    if (seam.size() < 2) throw Error(ErrorCode::invalid_parameter, where(k, 0) + "a seam needs two points at least", {.parameter = "seams"});
     PlacedSeam path;
     // The first point's copy: the one with a neighbour among the second point's copies, else the first.
     const std::vector<std::uint32_t> first = candidates_of(k, 0, seam[0]);
@@ -148,17 +148,17 @@ std::vector<PlacedSeam> place_given_seams(const SurfaceMesh& mesh, const MeshGra
       if (!found) {
         throw Error(ErrorCode::invalid_parameter, where(k, i) + "joining the seams' points that are not neighbours took more "
                                                   "searching than " + std::to_string(gap_search_budget_per_vertex) +
-                                                  " times the mesh's vertices: give the seams by more, closer points");
+                                                  " times the mesh's vertices: give the seams by more, closer points", {.parameter = "seams"});
       }
       const std::vector<std::uint32_t>& joined = *found;
       if (joined.empty()) {
-        throw Error(ErrorCode::invalid_parameter, where(k, i) + "the point is on another piece of the mesh than the point before it");
+        throw Error(ErrorCode::invalid_parameter, where(k, i) + "the point is on another piece of the mesh than the point before it", {.parameter = "seams"});
       }
       path.vertices.insert(path.vertices.end(), joined.begin() + 1, joined.end());
       at = joined.back();
       ++path.joined_gaps;
     }
-    if (path.vertices.size() < 2) throw Error(ErrorCode::invalid_parameter, where(k, 0) + "every point of the seam is the same vertex");
+    if (path.vertices.size() < 2) throw Error(ErrorCode::invalid_parameter, where(k, 0) + "every point of the seam is the same vertex", {.parameter = "seams"});
     placed.push_back(std::move(path));
   }
   return placed;

@@ -48,7 +48,7 @@ std::vector<Seam> image_runs(const MeshGraph& graph, const MeshMirror& mirror, c
 MeshMirror mirror_mesh(const SurfaceMesh& mesh, const MeshGraph& graph, const SymmetryPlane& plane) {
   const double length = norm(plane.normal);
   if (!(length > 0.0) || !std::isfinite(length) || !std::isfinite(plane.offset)) {
-    throw Error(ErrorCode::invalid_parameter, "symmetry: the plane's normal has no length");
+    throw Error(ErrorCode::invalid_parameter, "symmetry: the plane's normal has no length", {.parameter = "symmetry"});
   }
   MeshMirror mirror;
   mirror.normal = {plane.normal[0] / length, plane.normal[1] / length, plane.normal[2] / length};
@@ -89,7 +89,7 @@ MeshMirror mirror_mesh(const SurfaceMesh& mesh, const MeshGraph& graph, const Sy
                 "symmetry: the mesh is not its own mirror image across the plane: input vertex " +
                     std::to_string(mesh.source_vertex[first_unpaired]) + " at " + point_text(x) + ": no vertex lies at its reflection " +
                     point_text(reflection(x)) + " (within a hundredth of its shortest edge); " + std::to_string(unpaired) + " of " +
-                    std::to_string(n) + " vertices are like it");
+                    std::to_string(n) + " vertices are like it", {.parameter = "symmetry"});
   }
   std::vector<std::uint32_t> by_corners(graph.face_count());
   for (std::uint32_t f = 0; f < by_corners.size(); ++f) by_corners[f] = f;
@@ -114,7 +114,7 @@ MeshMirror mirror_mesh(const SurfaceMesh& mesh, const MeshGraph& graph, const Sy
                                                   std::to_string(mesh.source_face[first_unmatched]) +
                                                   "'s reflection is no face of the mesh (its corners' images are not one triangle), " +
                                                   std::to_string(unmatched) + " of " + std::to_string(graph.face_count()) +
-                                                  " faces are like it");
+                                                  " faces are like it", {.parameter = "symmetry"});
   }
   mirror.edge.resize(graph.edge_count());
   for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {

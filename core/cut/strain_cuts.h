@@ -26,7 +26,7 @@ struct StrainCutOptions {
   DistanceMapMethod map = DistanceMapMethod::adaptive;
   // Per mesh vertex, whether it may be a source (with a mirror, the vertices whose cuts the pair
   // makes: leading_vertices()); empty: every vertex.
-  std::vector<bool> sources;
+  std::vector<bool> sources{};
 };
 
 // strain: per face of `opened` (face k is mesh face k); cut_piece: per piece of `opened`, whether

@@ -15,11 +15,11 @@ std::vector<PlacedSeam> place_seams(const PolygonSoup& soup, const SurfaceMesh& 
                                     const CutJobOptions& options) {
   std::vector<PlacedSeam> placed = place_given_seams(mesh, graph, options.given_seams, soup.vertex_count());
   if (options.earlier && options.seams_from != SeamsFrom::result) {
-    throw Error(ErrorCode::invalid_parameter, "seams_result: it needs seams_from=result");
+    throw Error(ErrorCode::invalid_parameter, "seams_result: it needs seams_from=result", {.parameter = "seams_result"});
   }
   if (options.seams_from == SeamsFrom::result && !options.earlier) {
     throw Error(ErrorCode::invalid_parameter, "seams_from: result needs the earlier result (seams_result: its job id on the "
-                                              "service, its result document's file for the CLI)");
+                                              "service, its result document's file for the CLI)", {.parameter = "seams_from"});
   }
   std::vector<PlacedSeam> more = options.seams_from == SeamsFrom::result
                                      ? place_earlier_seams(mesh, graph, *options.earlier, soup.vertex_count())

@@ -545,7 +545,7 @@ std::vector<GrainDirection> place_grain(const SurfaceMesh& mesh, std::size_t inp
   for (std::size_t k = 0; k < grain.size(); ++k) {
     const std::string where = "grain: item " + std::to_string(k) + ": ";
     const Vec3& d = grain[k].direction;
-    if (!(norm(d) > 0.0) || !std::isfinite(norm(d))) throw Error(ErrorCode::invalid_parameter, where + "the direction has no length");
+    if (!(norm(d) > 0.0) || !std::isfinite(norm(d))) throw Error(ErrorCode::invalid_parameter, where + "the direction has no length", {.parameter = "grain"});
     if (!grain[k].face) {
       placed.push_back({std::nullopt, d});
       continue;
@@ -553,11 +553,11 @@ std::vector<GrainDirection> place_grain(const SurfaceMesh& mesh, std::size_t inp
     const std::uint64_t face = *grain[k].face;
     if (face >= input_faces) {
       throw Error(ErrorCode::invalid_parameter, where + "face " + std::to_string(face) + " does not exist (the mesh has " +
-                                                    std::to_string(input_faces) + " faces)");
+                                                    std::to_string(input_faces) + " faces)", {.parameter = "grain"});
     }
     const auto kept = std::find(mesh.source_face.begin(), mesh.source_face.end(), face);
     if (kept == mesh.source_face.end()) {
-      throw Error(ErrorCode::invalid_parameter, where + "face " + std::to_string(face) + " is one the intake dropped (degenerate or a duplicate)");
+      throw Error(ErrorCode::invalid_parameter, where + "face " + std::to_string(face) + " is one the intake dropped (degenerate or a duplicate)", {.parameter = "grain"});
     }
     placed.push_back({static_cast<std::uint32_t>(kept - mesh.source_face.begin()), d});
   }

@@ -573,6 +573,7 @@ TEST(Flatcutd, AForbiddenRegionKeepsFlatcutsCutsOutAndAWrongOneIsRefused) {
   body["params"] = {{"forbidden", "faces:0-4900"}};
   const Reply missing = call(server, "POST", "/v1/jobs", body.dump(), "application/json");
   EXPECT_EQ(missing.status, 422) << missing.body;
+  EXPECT_EQ(missing.json()["parameter"], "forbidden") << missing.body;
   EXPECT_NE(missing.json()["detail"].get<std::string>().find("forbidden: faces 0-4900: face 72 does not exist"), std::string::npos)
       << missing.body;
   body["params"] = {{"forbidden", "faces:9-1"}};
@@ -584,7 +585,7 @@ TEST(Flatcutd, AForbiddenRegionKeepsFlatcutsCutsOutAndAWrongOneIsRefused) {
 // Issue 24: symmetry. A patch that is its own mirror image across x = 3 (heights and diagonals
 // mirrored), under a strain bound that calls for cuts: every seam edge's image is a seam edge, and
 // every piece names its image; the ordinary patch, which is not symmetric, is a 422 at submission
-// naming a vertex, and a plane not of the form one naming the parameter.
+// naming a vertex and the parameter, and a plane not of the form one naming the parameter.
 TEST(Flatcutd, ASymmetryPlaneMirrorsTheSeamsAndAnAsymmetricMeshIsRefused) {
   const TemporaryFolder folder("symmetry");
   ServerProcess server(folder, {"--workers", "1"});
@@ -623,6 +624,7 @@ TEST(Flatcutd, ASymmetryPlaneMirrorsTheSeamsAndAnAsymmetricMeshIsRefused) {
   asymmetric["params"] = {{"symmetry", "1,0,0,3"}};
   const Reply refused = call(server, "POST", "/v1/jobs", asymmetric.dump(), "application/json");
   EXPECT_EQ(refused.status, 422) << refused.body;
+  EXPECT_EQ(refused.json()["parameter"], "symmetry") << refused.body;
   EXPECT_NE(refused.json()["detail"].get<std::string>().find("symmetry: the mesh is not its own mirror image across the plane: input vertex"),
             std::string::npos)
       << refused.body;
