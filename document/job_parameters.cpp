@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 37> table{{
+const std::array<Parameter, 38> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -276,6 +276,16 @@ const std::array<Parameter, 37> table{{
            s.grain = v.get<std::string>();
            s.options.grain = *parse_grain(*s.grain);
          }},
+    {.name = "equal_seam_sides",
+     .type = ParameterType::boolean,
+     .scope = ParameterScope::flatten,
+     .help = "Make the two sides of every seam equal in length, so that they can be sewn together: after "
+             "the relaxation each cut edge's two copies are pulled to their common length by stiff springs "
+             "(the t-shirt's seams then agree within 0.5 %). A piece where that would crush a triangle "
+             "keeps its sides as they were; metrics.seam_sides reports each seam's. false: each side as "
+             "the relaxation leaves it.",
+     .read = [](const JobSettings& s) -> json { return s.options.equal_seam_sides; },
+     .write = [](JobSettings& s, const json& v) { s.options.equal_seam_sides = v.get<bool>(); }},
     {.name = "seam_stiffness",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,

@@ -121,7 +121,8 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   const PatternMetrics& m = result.metrics;
   nlohmann::json seam_sides = nlohmann::json::array();
   for (const SeamSides& sides : m.seam_sides) {
-    seam_sides.push_back({{"left", sides.left}, {"right", sides.right}, {"difference", sides.difference}});
+    seam_sides.push_back({{"left", sides.left}, {"right", sides.right}, {"difference", sides.difference},
+                          {"largest_edge_difference", sides.largest_edge_difference}});
   }
   out["metrics"] = {{"area_distortion", m.area_distortion},
                          {"edge_length_distortion", m.edge_length_distortion},

@@ -19,6 +19,7 @@ export interface Params {
   max_cuts?: number;
   max_rounds?: number;
   auto_cuts?: boolean;
+  equal_seam_sides?: boolean;
   seam_stiffness?: number;
   max_flip_cuts?: number;
   seams?: string;

@@ -58,6 +58,19 @@ class PieceSolver {
     return relax_all(uv);
   }
 
+  // The piece's layout in `uv` relaxed by up to `iterations` steps with the outline springs of
+  // `outline`: steps that turn no triangle over if none is flipped.
+  PieceFlattening relax_to_outline(std::vector<Vec2>& uv, const OutlineSprings& outline, int iterations) {
+    layout_.take_layout(uv);
+    relaxation_.keep_orientation(!layout_.any_flipped(layout_.uv));
+    relaxation_.use_outline(&outline);
+    relaxation_.set_springs(relaxation_.springs_of(layout_.placed_order()), layout_.vertex_count());
+    PieceFlattening report;
+    relaxation_.relax(report, iterations);
+    layout_.put_layout(uv);
+    return report;
+  }
+
   // After flatten() or flatten_from(): a piece with no flipped triangle relaxed on by up to `iterations`
   // steps that keep orientation and shapes, reusing the factorised spring system.
   void relax_on(PieceFlattening& report, int iterations, std::vector<Vec2>& uv) {
@@ -165,6 +178,25 @@ void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Fl
     piece.converged = further->converged;
     piece.status = further->status;
     piece.solver_failures += further->solver_failures;
+  }
+}
+
+void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                      const FlatteningOptions& options, const OutlineSprings& outline, int iterations) {
+  const auto pieces = faces_by_piece(opened);
+  std::vector<bool> touched(pieces.size(), false);
+  for (std::uint32_t f = 0; f < opened.faces.size(); ++f) {
+    const auto& c = opened.faces[f];
+    for (std::size_t k = 0; k < 3 && !touched[opened.piece[f]]; ++k) touched[opened.piece[f]] = outline.count(outline_key(c[k], c[(k + 1) % 3])) > 0;
+  }
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    if (!touched[p]) continue;
+    const PieceFlattening further = PieceSolver(opened, positions, pieces[p], options).relax_to_outline(flattening.uv, outline, iterations);
+    PieceFlattening& piece = flattening.pieces[p];
+    piece.iterations += further.iterations;
+    piece.converged = further.converged;
+    piece.status = further.status;
+    piece.solver_failures += further.solver_failures;
   }
 }
 

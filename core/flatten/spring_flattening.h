@@ -10,8 +10,10 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <optional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "core/cut/open_along_seams.h"
@@ -46,6 +48,17 @@ struct FlatteningOptions {
   // do (docs/decisions.md, "preconditioned_unfold_iterations").
   int preconditioned_unfold_iterations = 10;
 };
+
+// Springs for edges of the pieces' outlines in place of their own: an opened edge (outline_key()) to
+// its spring's rest length and weight (times C), instead of its 3D length and outline_weight.
+struct OutlineSpring {
+  double rest = 0.0;
+  double weight = 1.0;
+};
+using OutlineSprings = std::unordered_map<std::uint64_t, OutlineSpring>;
+inline std::uint64_t outline_key(std::uint32_t a, std::uint32_t b) {
+  return static_cast<std::uint64_t>(std::min(a, b)) << 32 | std::max(a, b);
+}
 
 // Why a piece's last relaxation stopped.
 enum class RelaxationStatus {
@@ -112,5 +125,12 @@ void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Fl
 // flips behind.
 void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
                   const FlatteningOptions& options = {});
+
+// Relaxes each piece that has an edge in `outline` by up to `iterations` steps with those edges'
+// springs as `outline` gives them, by steps that turn no triangle over and crush none (in a piece
+// with flipped triangles, freely). Adds to each piece's iterations; a piece that converged stays so
+// only if these steps converge too.
+void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                      const FlatteningOptions& options, const OutlineSprings& outline, int iterations);
 
 }  // namespace flatcut

@@ -34,7 +34,12 @@ Springs SpringRelaxation::springs_of(const std::vector<std::uint32_t>& faces) co
       const Vec3 &p_from3 = layout_.position(from), &p_to3 = layout_.position(to);
       // An edge with no face across it is on the piece's outline, not only on the placed set's rim.
       const double weight = other.is_valid() ? 1.0 : options_.outline_weight;
-      springs.push_back({layout_.local(from), layout_.local(to), distance(p_from3, p_to3), weight});
+      const auto given = !other.is_valid() && outline_ != nullptr ? outline_->find(outline_key(from, to)) : OutlineSprings::const_iterator{};
+      if (!other.is_valid() && outline_ != nullptr && given != outline_->end()) {
+        springs.push_back({layout_.local(from), layout_.local(to), given->second.rest, given->second.weight});
+      } else {
+        springs.push_back({layout_.local(from), layout_.local(to), distance(p_from3, p_to3), weight});
+      }
       if (!shared || !options_.hinge_springs) continue;
       const auto c = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx());
       const auto d = static_cast<std::uint32_t>(mesh.to_vertex_handle(mesh.next_halfedge_handle(opposite)).idx());

@@ -34,6 +34,8 @@ class SpringRelaxation {
   // system is factorised when first needed.
   void set_springs(Springs springs, std::size_t system_size);
 
+  // Outline springs that springs_of() takes from `outline` (none: their own); it must outlive them.
+  void use_outline(const OutlineSprings* outline) { outline_ = outline; }
   // Refuse any step that turns a triangle over or crushes it (PieceLayout::keeps_shapes).
   void keep_orientation(bool keep) { keep_orientation_ = keep; }
   // The unfolding's factorised cotangent Laplacian (unknown v - 1 for vertex v) of a large piece:
@@ -56,6 +58,7 @@ class SpringRelaxation {
   PieceLayout& layout_;
   const FlatteningOptions& options_;
   bool keep_orientation_ = false;
+  const OutlineSprings* outline_ = nullptr;
   Springs springs_;                            // of the system being relaxed
   std::size_t system_size_ = 0;                // the first this many vertices, which springs_ join
   std::optional<PlanarSolver> spring_system_;  // their global step's factorised matrix, once needed

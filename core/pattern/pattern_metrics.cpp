@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "core/pattern/grid_pairs.h"
 #include "core/pattern/pattern_overlaps.h"
@@ -116,10 +117,21 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
 
   // Seam sides: an edge a -> b of a seam has a face on each side; the face that runs a -> b is on the
   // left. Its opened copies of a and b give that side's 2D length.
+  // An edge's faces are visited one after the other, so its two copies' lengths are paired as they
+  // come (an edge on the boundary has one).
   for (const Seam& seam : cut.seams) {
     SeamSides sides;
+    std::pair<std::uint32_t, std::uint32_t> edge{UINT32_MAX, UINT32_MAX};
+    double edge_left = -1.0, edge_right = -1.0;
     for_each_seam_face(graph, seam, [&](std::uint32_t f, std::size_t at_a, std::size_t at_b, bool on_left) {
-      (on_left ? sides.left : sides.right) += distance(uv[opened.faces[f][at_a]], uv[opened.faces[f][at_b]]);
+      const double length = distance(uv[opened.faces[f][at_a]], uv[opened.faces[f][at_b]]);
+      (on_left ? sides.left : sides.right) += length;
+      const std::pair<std::uint32_t, std::uint32_t> visited{graph.faces[f][at_a], graph.faces[f][at_b]};
+      if (visited != edge) edge = visited, edge_left = edge_right = -1.0;
+      (on_left ? edge_left : edge_right) = length;
+      if (edge_left >= 0.0 && edge_right >= 0.0) {
+        sides.largest_edge_difference = std::max(sides.largest_edge_difference, std::abs(edge_left - edge_right));
+      }
     });
     sides.difference = std::abs(sides.left - sides.right);
     metrics.seam_sides.push_back(sides);

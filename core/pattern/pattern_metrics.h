@@ -30,6 +30,7 @@ struct SeamSides {
   double left = 0.0;   // 2D length along the faces on the left of the seam's direction
   double right = 0.0;  // along the faces on its right (0 for a seam side on the boundary: none there)
   double difference = 0.0;  // |left - right|
+  double largest_edge_difference = 0.0;  // of its edges' two copies, the largest |left - right|
 };
 
 // For each edge a -> b of `seam`, in order, calls visit(face, corner_of_a, corner_of_b, on_left) for each

@@ -201,6 +201,87 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
   }
 }
 
+// Per piece, the least singular value of its faces' maps from 3D to the pattern: how far its most
+// crushed triangle is shrunk along its narrowest direction (1 / the L-infinity stretch).
+std::vector<double> piece_least_scale(const OpenedMesh& opened, std::span<const Vec3> positions, std::span<const Vec2> uv) {
+  std::vector<double> least(opened.pieces.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+    const auto& c = opened.faces[f];
+    const Vec3 e1 = minus(positions[c[1]], positions[c[0]]), e2 = minus(positions[c[2]], positions[c[0]]);
+    const double l1 = norm(e1), area2 = norm(cross(e1, e2));
+    if (!(l1 > 0.0) || !(area2 > 0.0)) continue;
+    // The face in a plane frame (x along e1): X = [l1, x2; 0, y2]; the pattern's edges U; J = U X^-1.
+    const double x2 = dot(e1, e2) / l1, y2 = area2 / l1;
+    const double u1x = uv[c[1]][0] - uv[c[0]][0], u1y = uv[c[1]][1] - uv[c[0]][1];
+    const double u2x = uv[c[2]][0] - uv[c[0]][0], u2y = uv[c[2]][1] - uv[c[0]][1];
+    const double j00 = u1x / l1, j10 = u1y / l1, j01 = (u2x - j00 * x2) / y2, j11 = (u2y - j10 * x2) / y2;
+    const double a = j00 * j00 + j10 * j10, b = j00 * j01 + j10 * j11, d = j01 * j01 + j11 * j11;
+    const double smaller = 0.5 * (a + d - std::sqrt((a - d) * (a - d) + 4.0 * b * b));
+    least[opened.piece[f]] = std::min(least[opened.piece[f]], std::sqrt(std::max(0.0, smaller)));
+  }
+  return least;
+}
+
+// The two sides of every seam made equal in length (issue 23): each cut edge's two copies get springs
+// of their common length, the mean of the two as laid out (so that the pattern, not the 3D length,
+// decides it), seam_sides_weight times as stiff as the others, and their pieces are relaxed by steps
+// that turn no triangle over; a second pass from the first's lengths, unless every edge's two copies
+// are within a thousandth of each other already. A piece whose largest face strain the passes raise
+// by more than `strain_allowance`, or whose most crushed triangle they shrink by more than that share
+// to under half its size along a direction, keeps its layout: there the sides are left apart rather
+// than a triangle crushed to join them.
+void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& options, FlattenJobResult& result) {
+  constexpr double strain_allowance = 0.05;
+  constexpr double crushed = 0.5;  // a triangle shrunk to half along a direction
+  const Flattening before = result.flattening;
+  const OpenedMesh& opened = result.cut.opened;
+  const auto corner = [&](std::uint32_t face, std::uint32_t vertex) {
+    const auto& c = opened.faces[face];
+    return *std::find_if(c.begin(), c.end(), [&](std::uint32_t v) { return opened.source_vertex[v] == vertex; });
+  };
+  std::vector<std::array<std::uint32_t, 4>> copies;  // per cut edge: its two sides' opened ends
+  for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
+    if (!result.cut.cut.seam_edge[e] || graph.boundary_edge[e]) continue;
+    const auto [f, g] = graph.edge_faces[e];
+    const auto [a, b] = graph.edges[e];
+    copies.push_back({corner(f, a), corner(f, b), corner(g, a), corner(g, b)});
+  }
+  if (copies.empty()) return;
+  constexpr int passes = 2;
+  constexpr double equal_enough = 1e-3;
+  std::vector<Vec2>& uv = result.flattening.uv;
+  for (int pass = 0; pass < passes; ++pass) {
+    OutlineSprings outline;
+    double worst = 0.0;
+    for (const auto& [a1, b1, a2, b2] : copies) {
+      const double first = distance(uv[a1], uv[b1]), second = distance(uv[a2], uv[b2]);
+      const double common = 0.5 * (first + second);
+      if (common > 0.0) worst = std::max(worst, std::abs(first - second) / common);
+      outline[outline_key(a1, b1)] = {common, options.seam_sides_weight};
+      outline[outline_key(a2, b2)] = {common, options.seam_sides_weight};
+    }
+    if (worst <= equal_enough) break;
+    relax_to_outline(opened, result.positions, result.flattening, options.flattening, outline, options.flattening.max_iterations);
+  }
+  const auto largest_strain = [&](const Flattening& flattening) {
+    return piece_strain(opened, result.positions, face_strain(opened, result.positions, flattening.uv), options.strain_quantile,
+                        options.max_strain);
+  };
+  const std::vector<PieceStrain> was = largest_strain(before), now = largest_strain(result.flattening);
+  const std::vector<double> was_crushed = piece_least_scale(opened, result.positions, before.uv),
+                            now_crushed = piece_least_scale(opened, result.positions, result.flattening.uv);
+  std::vector<bool> keep(was.size(), false);
+  for (std::size_t p = 0; p < was.size(); ++p) {
+    keep[p] = now[p].largest > was[p].largest + strain_allowance ||
+              (now_crushed[p] < (1.0 - strain_allowance) * was_crushed[p] && now_crushed[p] < crushed);
+    if (keep[p]) result.flattening.pieces[p] = before.pieces[p];
+  }
+  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+    if (!keep[opened.piece[f]]) continue;
+    for (std::uint32_t v : opened.faces[f]) uv[v] = before.uv[v];
+  }
+}
+
 // Why the strain strategy's rounds stopped before the bound held on every piece.
 struct StrainStop {
   bool rounds_ran_out = false;
@@ -509,6 +590,11 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   if (result.metrics.flipped_triangles == 0 && options.automatic_cuts) {
     control.checkpoint("split-overlaps", 0.94);
     split_overlapping_pieces(graph, options, result);
+  }
+  if (options.equal_seam_sides) {
+    control.checkpoint("seam-sides", 0.96);
+    equalise_seam_sides(graph, options, result);
+    result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
   }
   result.flatten_timings.overlap_splits = lap(since);
   control.checkpoint("layout", 0.98);

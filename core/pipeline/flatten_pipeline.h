@@ -66,6 +66,11 @@ struct FlattenJobOptions {
   bool injective_fallback = true;  // remove_flips() on the final pattern if flips remain
   // Pieces split where their pattern overlaps itself (overlap_split.h), at most; 0 keeps the overlaps.
   int max_overlap_cuts = 32;
+  // The two sides of every seam made equal (equalise_seam_sides in the pipeline): each cut edge's two
+  // copies relaxed towards their common length by springs seam_sides_weight times as stiff as the
+  // others. Off: each side as the springs leave it.
+  bool equal_seam_sides = true;
+  double seam_sides_weight = 100.0;
   // false: no cut of flatcut's own choosing beyond the ones that make disks (no curvature, strain, flip
   // or overlap cut), so that the pieces are the ones the given seams (cut.given_seams) make; each piece
   // is still reported against the strain bound.

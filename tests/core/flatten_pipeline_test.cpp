@@ -146,12 +146,32 @@ std::vector<double> seam_side_differences(const FlattenJobResult& result) {
   return differences;
 }
 
-// Stiff outline springs keep every outline edge near its 3D length, so each seam's two sides come out
-// nearly equal: on the t-shirt within 1 % (median 0.05 %), where springs of equal weight leave sides
-// up to 15 % apart.
+// Each seam's two sides come out equal (equal_seam_sides, the default): on the t-shirt within 1 %
+// (0.5 % measured, the median 0.05 %) and each edge's two copies within a hundredth of the longest,
+// for a tenth more area distortion; without, springs of equal weight leave sides up to 15 % apart.
+TEST(FlattenPipeline, EachSeamsSidesComeOutEqual) {
+  const PolygonSoup tshirt = read_mesh_file(test_mesh("tshirt.obj"));
+  FlattenJobOptions options;
+  const FlattenJobResult equalised = run_flatten_job(tshirt, options);
+  const std::vector<double> even = seam_side_differences(equalised);
+  ASSERT_FALSE(even.empty());
+  EXPECT_LT(even.back(), 0.01);
+  EXPECT_LT(even[even.size() / 2], 0.002);
+  for (const SeamSides& sides : equalised.metrics.seam_sides) EXPECT_LT(sides.largest_edge_difference, 0.01 * std::max(sides.left, sides.right));
+  EXPECT_EQ(equalised.metrics.flipped_triangles, 0u);
+  EXPECT_LT(equalised.metrics.area_distortion, 0.01);
+  options.equal_seam_sides = false;
+  const std::vector<double> alike = seam_side_differences(run_flatten_job(tshirt, options));
+  ASSERT_FALSE(alike.empty());
+  EXPECT_GT(alike.back(), 0.05);
+}
+
+// Stiff outline springs (seam_stiffness) keep every outline edge near its 3D length, so each seam's two
+// sides come out nearly equal too: on the t-shirt within 1 % (median 0.05 %), at more distortion.
 TEST(FlattenPipeline, StiffOutlineSpringsMakeEachSeamsSidesEqual) {
   const PolygonSoup tshirt = read_mesh_file(test_mesh("tshirt.obj"));
   FlattenJobOptions options;
+  options.equal_seam_sides = false;
   const std::vector<double> alike = seam_side_differences(run_flatten_job(tshirt, options));
   options.flattening.outline_weight = 100;
   const FlattenJobResult stiff = run_flatten_job(tshirt, options);

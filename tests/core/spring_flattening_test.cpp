@@ -72,6 +72,7 @@ TEST(SpringFlattening, EachPieceReportsWhyItsRelaxationStopped) {
   options.strategy = CutStrategy::curvature;
   options.flattening.max_iterations = 1;
   options.flattening.unfold_iterations = 0;
+  options.equal_seam_sides = false;  // whose steps would count on
   const FlattenJobResult capped = run_flatten_job(gaussian_bump().polygon_soup(), options);
   const PieceFlattening& piece = capped.flattening.pieces[0];
   EXPECT_FALSE(piece.converged);
