@@ -176,6 +176,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   out["timings_ms"]["flatten_rounds"] = parts.rounds;
   out["timings_ms"]["final_pass"] = parts.final_pass;
   out["timings_ms"]["overlap_splits"] = parts.overlap_splits;
+  out["timings_ms"]["seam_sides"] = parts.seam_sides;
   out["timings_ms"]["layout"] = parts.layout;
   out["timings_ms"]["total"] = result.cut.timings.total;
   return out;

@@ -591,12 +591,13 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     control.checkpoint("split-overlaps", 0.94);
     split_overlapping_pieces(graph, options, result);
   }
+  result.flatten_timings.overlap_splits = lap(since);
   if (options.equal_seam_sides) {
     control.checkpoint("seam-sides", 0.96);
     equalise_seam_sides(graph, options, result);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
   }
-  result.flatten_timings.overlap_splits = lap(since);
+  result.flatten_timings.seam_sides = lap(since);
   control.checkpoint("layout", 0.98);
   // The relaxations after the rounds moved each piece on its own: the pairs are laid out as each
   // other's images again, and measured so.

@@ -1,7 +1,7 @@
 // A flatten job end to end: the cut job, then the strategy's rounds of flattening and cutting (strain
 // cuts where the strain exceeds its bound, or the paper's flip cuts, section 4.4, while flipped
 // triangles remain), the final spring-mass relaxation (eq. 4), splits of pieces that overlap
-// themselves, layout and metrics.
+// themselves, each seam's two sides made equal, layout and metrics.
 #pragma once
 
 #include <optional>
@@ -91,6 +91,7 @@ struct FlattenTimings {
   double rounds = 0.0;          // the flattenings, one per round of strain or flip cuts, and the cuts between them
   double final_pass = 0.0;      // removing the flips the rounds left (or relaxing them on without it)
   double overlap_splits = 0.0;  // splitting pieces that overlap themselves and relaxing the halves apart
+  double seam_sides = 0.0;      // making each seam's two sides equal (equal_seam_sides)
   double layout = 0.0;          // the overlap share, and the pieces turned and laid side by side
 };
 

@@ -52,6 +52,7 @@ void BM_CutAndFlatten(benchmark::State& state) {
   state.counters["rounds_ms"] = parts.rounds;
   state.counters["final_pass_ms"] = parts.final_pass;
   state.counters["splits_ms"] = parts.overlap_splits;
+  state.counters["seam_sides_ms"] = parts.seam_sides;
   state.counters["layout_ms"] = parts.layout;
 }
 

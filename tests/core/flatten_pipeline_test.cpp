@@ -235,8 +235,9 @@ TEST(FlattenPipeline, ItsPartsAddUpToTheFlatteningsTime) {
   ASSERT_TRUE(result.injective_pass);
   ASSERT_GT(result.overlap_cuts, 0u);
   const FlattenTimings& parts = result.flatten_timings;
-  for (const double part : {parts.rounds, parts.final_pass, parts.overlap_splits, parts.layout}) EXPECT_GT(part, 0.0);
-  EXPECT_NEAR(parts.rounds + parts.final_pass + parts.overlap_splits + parts.layout, result.flatten_ms, 1e-9 * result.flatten_ms);
+  for (const double part : {parts.rounds, parts.final_pass, parts.overlap_splits, parts.seam_sides, parts.layout}) EXPECT_GT(part, 0.0);
+  EXPECT_NEAR(parts.rounds + parts.final_pass + parts.overlap_splits + parts.seam_sides + parts.layout, result.flatten_ms,
+              1e-9 * result.flatten_ms);
   EXPECT_GE(result.cut.timings.total, result.flatten_ms);
 }
 
