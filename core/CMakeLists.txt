@@ -52,6 +52,7 @@ add_library(flatcut_core
   numerics/anderson_acceleration.cpp
   numerics/nested_dissection.cpp
   numerics/planar_solver.cpp
+  pattern/darts.cpp
   pattern/face_strain.cpp
   pattern/pattern_layout.cpp
   pattern/pattern_metrics.cpp

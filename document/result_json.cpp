@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/pattern/darts.h"
 #include "core/pattern/seam_notches.h"
 #include "document/job_parameters.h"
 #include "document/report_json.h"
@@ -118,6 +119,13 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
     notches.push_back({{"left", side(seam.left)}, {"right", side(seam.right)}});
   }
   out["pattern"]["notches"] = std::move(notches);
+  nlohmann::json darts = nlohmann::json::array();
+  const auto& source = result.cut.intake.mesh.source_vertex;
+  for (const Dart& dart : find_darts(result.cut.graph, result.cut.cut, result.cut.opened, result.flattening.uv)) {
+    darts.push_back({{"seam", dart.seam}, {"apex", source[dart.apex]}, {"mouth", source[dart.mouth]}, {"left", dart.left},
+                     {"right", dart.right}, {"opening_degrees", dart.opening_degrees}, {"depth", dart.depth}});
+  }
+  out["pattern"]["darts"] = std::move(darts);
   const PatternMetrics& m = result.metrics;
   nlohmann::json seam_sides = nlohmann::json::array();
   for (const SeamSides& sides : m.seam_sides) {

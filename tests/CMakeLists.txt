@@ -25,7 +25,7 @@ foreach(name
     cut_graph_test given_seams_test forbidden_region_test mirror_symmetry_test earlier_seams_test file_seams_test open_along_seams_test cut_pipeline_test pattern_layout_test planar_solver_test anderson_acceleration_test
     nested_dissection_test spring_flattening_test symmetric_dirichlet_test foldover_untangling_test
     flatten_pipeline_test pattern_metrics_test grid_pairs_test huge_pages_test pattern_overlaps_test lbfgs_test
-    overlap_split_test pattern_files_test pattern_print_test marker_nesting_test face_strain_test conformal_map_test unfolding_test strain_cuts_test)
+    overlap_split_test darts_test pattern_files_test pattern_print_test marker_nesting_test face_strain_test conformal_map_test unfolding_test strain_cuts_test)
   flatcut_test(core ${name} LIBRARIES flatcut_core)
 endforeach()
 

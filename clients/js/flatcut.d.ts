@@ -99,6 +99,8 @@ export interface ResultDocument {
     source_face: number[];
     /** Per seam, the marks to match on each side, from the seam's start. */
     notches: { left: SideNotches; right: SideNotches }[];
+    /** The cuts that end inside a piece, which a sewer closes by sewing their legs together. */
+    darts: { seam: number; apex: number; mouth: number; left: number; right: number; opening_degrees: number; depth: number }[];
     /** With nest_width: the pieces nested on a strip of fabric that wide. */
     marker?: {
       nested: boolean;
