@@ -281,8 +281,8 @@ const std::array<Parameter, 38> table{{
      .scope = ParameterScope::flatten,
      .help = "Make the two sides of every seam equal in length, so that they can be sewn together: after "
              "the relaxation each cut edge's two copies are pulled to their common length by stiff springs "
-             "(the t-shirt's seams then agree within 0.5 %). A piece where that would crush a triangle "
-             "keeps its sides as they were; metrics.seam_sides reports each seam's. false: each side as "
+             "(nine in ten of the t-shirt's seams then agree within 0.3 %). A piece where that would crush a "
+             "triangle, or push it past the strain bound it met, keeps its sides as they were; metrics.seam_sides reports each seam's. false: each side as "
              "the relaxation leaves it.",
      .read = [](const JobSettings& s) -> json { return s.options.equal_seam_sides; },
      .write = [](JobSettings& s, const json& v) { s.options.equal_seam_sides = v.get<bool>(); }},

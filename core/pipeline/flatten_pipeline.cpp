@@ -226,10 +226,10 @@ std::vector<double> piece_least_scale(const OpenedMesh& opened, std::span<const 
 // of their common length, the mean of the two as laid out (so that the pattern, not the 3D length,
 // decides it), seam_sides_weight times as stiff as the others, and their pieces are relaxed by steps
 // that turn no triangle over; a second pass from the first's lengths, unless every edge's two copies
-// are within a thousandth of each other already. A piece whose largest face strain the passes raise
-// by more than `strain_allowance`, or whose most crushed triangle they shrink by more than that share
-// to under half its size along a direction, keeps its layout: there the sides are left apart rather
-// than a triangle crushed to join them.
+// are within a thousandth of each other already. A piece that the passes would move past the strain
+// bound it met, whose largest face strain they raise by more than `strain_allowance`, or whose most
+// crushed triangle they shrink by more than that share to under half its size along a direction,
+// keeps its layout: there the sides are left apart rather than the piece spoilt to join them.
 void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& options, FlattenJobResult& result) {
   constexpr double strain_allowance = 0.05;
   constexpr double crushed = 0.5;  // a triangle shrunk to half along a direction
@@ -264,15 +264,16 @@ void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& option
     relax_to_outline(opened, result.positions, result.flattening, options.flattening, outline, options.flattening.max_iterations);
   }
   const auto largest_strain = [&](const Flattening& flattening) {
-    return piece_strain(opened, result.positions, face_strain(opened, result.positions, flattening.uv), options.strain_quantile,
-                        options.max_strain);
+    return piece_strain(opened, result.positions, bound_strain(options, opened, result.positions, flattening.uv),
+                        options.strain_quantile, options.max_strain);
   };
   const std::vector<PieceStrain> was = largest_strain(before), now = largest_strain(result.flattening);
   const std::vector<double> was_crushed = piece_least_scale(opened, result.positions, before.uv),
                             now_crushed = piece_least_scale(opened, result.positions, result.flattening.uv);
   std::vector<bool> keep(was.size(), false);
   for (std::size_t p = 0; p < was.size(); ++p) {
-    keep[p] = now[p].largest > was[p].largest + strain_allowance ||
+    const bool met_bound = was[p].at_quantile <= options.max_strain && now[p].at_quantile > options.max_strain;
+    keep[p] = met_bound || now[p].largest > was[p].largest + strain_allowance ||
               (now_crushed[p] < (1.0 - strain_allowance) * was_crushed[p] && now_crushed[p] < crushed);
     if (keep[p]) result.flattening.pieces[p] = before.pieces[p];
   }

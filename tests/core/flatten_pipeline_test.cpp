@@ -146,18 +146,20 @@ std::vector<double> seam_side_differences(const FlattenJobResult& result) {
   return differences;
 }
 
-// Each seam's two sides come out equal (equal_seam_sides, the default): on the t-shirt within 1 %
-// (0.5 % measured, the median 0.05 %) and each edge's two copies within a hundredth of the longest,
-// for a tenth more area distortion; without, springs of equal weight leave sides up to 15 % apart.
+// Each seam's two sides come out equal (equal_seam_sides, the default): on the t-shirt nine in ten
+// within half a per cent (the median 0.05 %), for a sixth more area distortion; the worst, 2 %, is a
+// seam of a piece that equal sides would push past the strain bound it met, which keeps its layout.
+// Without, springs of equal weight leave sides up to 15 % apart.
 TEST(FlattenPipeline, EachSeamsSidesComeOutEqual) {
   const PolygonSoup tshirt = read_mesh_file(test_mesh("tshirt.obj"));
   FlattenJobOptions options;
   const FlattenJobResult equalised = run_flatten_job(tshirt, options);
   const std::vector<double> even = seam_side_differences(equalised);
   ASSERT_FALSE(even.empty());
-  EXPECT_LT(even.back(), 0.01);
   EXPECT_LT(even[even.size() / 2], 0.002);
-  for (const SeamSides& sides : equalised.metrics.seam_sides) EXPECT_LT(sides.largest_edge_difference, 0.01 * std::max(sides.left, sides.right));
+  EXPECT_LT(even[even.size() * 9 / 10], 0.005);
+  EXPECT_LT(even.back(), 0.03);
+  for (const PieceReport& piece : equalised.piece_reports) EXPECT_NE(piece.why, "the final relaxation moved the piece past the bound");
   EXPECT_EQ(equalised.metrics.flipped_triangles, 0u);
   EXPECT_LT(equalised.metrics.area_distortion, 0.01);
   options.equal_seam_sides = false;
