@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 38> table{{
+const std::array<Parameter, 39> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -224,6 +224,16 @@ const std::array<Parameter, 38> table{{
      .maximum = max_cut_budget,
      .read = [](const JobSettings& s) -> json { return s.options.max_cuts; },
      .write = [](JobSettings& s, const json& v) { s.options.max_cuts = v.get<int>(); }},
+    {.name = "min_dart_length",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "A strain cut shorter than this share of its piece's diameter (its 3D bounding box's diagonal) "
+             "is not made: a cut that ends inside a piece is a dart (pattern.darts), and one this short "
+             "is too short to sew (strategy strain).",
+     .minimum = 0.0,
+     .maximum = 1.0,
+     .read = [](const JobSettings& s) -> json { return s.options.min_dart_length; },
+     .write = [](JobSettings& s, const json& v) { s.options.min_dart_length = v.get<double>(); }},
     {.name = "max_rounds",
      .type = ParameterType::integer,
      .scope = ParameterScope::flatten,

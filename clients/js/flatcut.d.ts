@@ -17,6 +17,7 @@ export interface Params {
   max_strain_weft?: number;
   strain_quantile?: number;
   max_cuts?: number;
+  min_dart_length?: number;
   max_rounds?: number;
   auto_cuts?: boolean;
   equal_seam_sides?: boolean;

@@ -1,6 +1,7 @@
 #include "core/cut/strain_cuts.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/mesh/vector_math.h"
@@ -16,10 +17,17 @@ std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, st
   std::vector<double> vertex_strain(n, 0.0);
   std::vector<std::uint32_t> vertex_piece(n, UINT32_MAX);
   std::vector<double> piece_area(opened.pieces.size(), 0.0);
+  std::vector<std::array<Vec3, 2>> piece_box(opened.pieces.size(), {Vec3{INFINITY, INFINITY, INFINITY}, Vec3{-INFINITY, -INFINITY, -INFINITY}});
   for (std::uint32_t f = 0; f < graph.face_count(); ++f) {
     const std::uint32_t piece = opened.piece[f];
     const auto& c = graph.faces[f];
     piece_area[piece] += 0.5 * doubled_area(graph.positions[c[0]], graph.positions[c[1]], graph.positions[c[2]]);
+    for (std::uint32_t v : c) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        piece_box[piece][0][k] = std::min(piece_box[piece][0][k], graph.positions[v][k]);
+        piece_box[piece][1][k] = std::max(piece_box[piece][1][k], graph.positions[v][k]);
+      }
+    }
     if (!cut_piece[piece]) continue;
     for (std::uint32_t v : c) {
       vertex_strain[v] = std::max(vertex_strain[v], strain[f]);
@@ -45,6 +53,10 @@ std::size_t add_strain_cuts(const MeshGraph& graph, const OpenedMesh& opened, st
     if (to_cut.is_seed(source)) continue;  // an earlier cut of the round passed through it
     if (to_round_cuts[source] < options.spacing * std::sqrt(piece_area[vertex_piece[source]])) continue;
     SeamPath path = descend_to_seeds(graph, to_cut, source);
+    double length = 0.0;
+    for (std::size_t i = 0; i + 1 < path.vertices.size(); ++i) length += distance(graph.positions[path.vertices[i]], graph.positions[path.vertices[i + 1]]);
+    const auto& box = piece_box[vertex_piece[source]];
+    if (length < options.min_length * distance(box[0], box[1])) continue;  // a dart too short to sew
     to_cut.add_seeds(path.vertices);
     to_round_cuts.add_seeds(path.vertices);
     add_descended_seam(graph, cut, std::move(path), SeamReason::strain, source);

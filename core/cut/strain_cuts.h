@@ -24,6 +24,9 @@ struct StrainCutOptions {
   // (along mesh edges) from the round's other cuts.
   double spacing = 0.25;
   DistanceMapMethod map = DistanceMapMethod::adaptive;
+  // A cut shorter than this share of its piece's diameter (its 3D bounding box's diagonal) is not made:
+  // a dart too short to sew (the min_dart_length parameter).
+  double min_length = 0.02;
   // Per mesh vertex, whether it may be a source (with a mirror, the vertices whose cuts the pair
   // makes: leading_vertices()); empty: every vertex.
   std::vector<bool> sources{};

@@ -359,6 +359,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
     cut_options.bound = options.max_strain;
     cut_options.budget = static_cast<std::size_t>(options.max_cuts) - result.strain_cuts;
     cut_options.map = options.cut.cut.map;
+    cut_options.min_length = options.min_dart_length;
     if (result.cut.mirror) {
       cut_options.sources = leading_vertices(graph, *result.cut.mirror, opened, mirror_pieces(*result.cut.mirror, opened));
     }

@@ -55,6 +55,8 @@ struct FlattenJobOptions {
   double max_strain = 0.05;
   double strain_quantile = 0.99;
   int max_cuts = 64;           // strain cuts added at most
+  // A strain cut shorter than this share of its piece's diameter is not made: a dart too short to sew.
+  double min_dart_length = 0.02;
   int max_strain_rounds = 6;   // rounds of flattening and strain cuts at most
   int rigid_iterations = 30;   // as-rigid-as-possible steps of each round's flattening at most (rigid_map.h)
   double rigid_tolerance = 1e-3;  // ... which stops once a step lowers its energy by this share or less

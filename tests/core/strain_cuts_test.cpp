@@ -1,6 +1,6 @@
 // Strain cuts on a flat square with a strain field laid on by hand: sources only over the bound and
-// in the pieces asked for, farthest from the cut first, spread apart, within the budget, each a path
-// of mesh edges from its source to the boundary.
+// in the pieces asked for, farthest from the cut first, spread apart, within the budget, none too short
+// to sew, each a path of mesh edges from its source to the boundary.
 #include "core/cut/strain_cuts.h"
 
 #include <gtest/gtest.h>
@@ -75,6 +75,18 @@ TEST_F(StrainCuts, SpreadsTheRoundsCutsApartWithinTheBudget) {
   }
   CutGraph budgeted = job.cut;
   EXPECT_EQ(add_strain_cuts(job.graph, job.opened, strain, {true}, budgeted, {.bound = 0.05, .budget = 1}), 1u);
+}
+
+// A cut shorter than min_length of its piece's diameter (the unit square's: 1.41) is a dart too short
+// to sew: strained one grid step (0.05) from the rim, the cuts are 0.05 long, made at a share of 0.02
+// (0.028) and not at 0.1 (0.14).
+TEST_F(StrainCuts, MakesNoDartShorterThanTheLeastLength) {
+  const std::vector<double> strain = field([](double x, double) { return x < 0.06 ? 0.3 : 0.0; });
+  CutGraph cut = job.cut;
+  EXPECT_GT(add_strain_cuts(job.graph, job.opened, strain, {true}, cut, {.bound = 0.05, .budget = 8, .min_length = 0.02}), 0u);
+  CutGraph none = job.cut;
+  EXPECT_EQ(add_strain_cuts(job.graph, job.opened, strain, {true}, none, {.bound = 0.05, .budget = 8, .min_length = 0.1}), 0u);
+  EXPECT_EQ(none.seams.size(), job.cut.seams.size());
 }
 
 TEST_F(StrainCuts, LeavesAPieceUnderTheBoundOrNotAskedFor) {
