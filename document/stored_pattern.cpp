@@ -120,7 +120,7 @@ PatternView StoredPattern::view(const JobSettings& settings, const std::string& 
 
 StoredPattern stored_pattern(const PolygonSoup& soup, const JobSettings& settings, const nlohmann::json& result) {
   StoredPattern stored;
-  const IntakeResult intake = build_mesh(soup, settings.options.cut.intake);
+  const IntakeResult intake = build_mesh(soup, intake_options(settings.options.cut));
   stored.graph = build_mesh_graph(intake.mesh);
   const std::vector<std::uint32_t>& source = intake.mesh.source_vertex;
   try {

@@ -46,6 +46,10 @@ struct IntakeOptions {
   double zero_area_tolerance = 1e-14;
   // Caps on the cleaned mesh (after triangulation and splitting); a reader's caps bound the file.
   ReadLimits limits = {};
+  // At an edge of three or more faces, pair first the faces whose corners there name the same
+  // texture vertices (the file's own texture chart continues across the edge), so that each chart
+  // stays whole where it can (seams_from=uv). Off: by their dihedral angles alone.
+  bool pair_by_texture = false;
 };
 
 struct IntakeReport {

@@ -139,6 +139,8 @@ class Intake {
   void drop_degenerate_triangles();
 
   std::uint32_t opposite_corner(std::uint32_t h) const { return triangles_[h / 3][(h % 3 + 2) % 3]; }
+  // The texture vertex that triangle t's polygon names at its corner on (welded) vertex v, or -1.
+  std::int64_t corner_texture(std::uint32_t t, std::uint32_t v) const;
 
   // Two triangles on one edge with the same opposite vertex have the same vertex set.
   void drop_duplicate_triangles();

@@ -133,6 +133,14 @@ void Intake::drop_unsound_sheets(const std::vector<std::uint32_t>& split_edges) 
   }
 }
 
+std::int64_t Intake::corner_texture(std::uint32_t t, std::uint32_t v) const {
+  const std::size_t p = triangle_source_[t];
+  for (std::uint64_t c = soup_.polygon_offsets[p]; c < soup_.polygon_offsets[p + 1]; ++c) {
+    if (weld_[static_cast<std::size_t>(soup_.polygon_vertices[c])] == v) return soup_.corner_textures[c];
+  }
+  return -1;
+}
+
 // At an edge of three or more faces, the faces are paired into sheets. Two faces may stay joined when
 // they run over the edge in opposite directions (consistently oriented) and open at least a right
 // angle. Which pair is chosen must agree along a junction line (a pocket's two layers meeting the
@@ -153,7 +161,16 @@ void Intake::find_non_manifold_edges() {
     double flatness;  // 180 degrees less the opening, in radians
     std::uint32_t first, second;  // halfedges
     std::uint64_t patches;        // the two faces' patches, as one key
+    bool same_texture = false;    // with pair_by_texture: one texture chart continues across the edge
     std::uint32_t votes = 0;
+  };
+  const bool by_texture = options_.pair_by_texture && !soup_.corner_textures.empty();
+  // Whether halfedges h and g (running opposite ways over one edge) name the same texture vertices at
+  // both of its ends.
+  const auto same_texture = [&](std::uint32_t h, std::uint32_t g) {
+    const std::uint32_t from = halfedge_from(triangles_, h), to = halfedge_to(triangles_, h);
+    const std::int64_t at_from = corner_texture(h / 3, from), at_to = corner_texture(h / 3, to);
+    return at_from >= 0 && at_to >= 0 && at_from == corner_texture(g / 3, from) && at_to == corner_texture(g / 3, to);
   };
   std::vector<Pairing> pairings;  // per split edge, its candidate pairs: split_start[i] .. split_start[i+1]
   std::vector<std::uint32_t> split_start{0};
@@ -186,9 +203,11 @@ void Intake::find_non_manifold_edges() {
         const double lengths = norm(pages[i].direction) * norm(pages[j].direction);
         if (!(lengths > 0.0)) continue;
         const double opening = std::acos(std::clamp(dot(pages[i].direction, pages[j].direction) / lengths, -1.0, 1.0));
-        if (opening < M_PI / 2) continue;
+        // Faces that fold onto each other are no sheet, unless the file's own chart runs across them.
+        const bool one_chart = by_texture && same_texture(pages[i].halfedge, pages[j].halfedge);
+        if (opening < M_PI / 2 && !one_chart) continue;
         const std::uint64_t p = patches.find(pages[i].halfedge / 3), q = patches.find(pages[j].halfedge / 3);
-        pairings.push_back({M_PI - opening, pages[i].halfedge, pages[j].halfedge, std::min(p, q) << 32 | std::max(p, q)});
+        pairings.push_back({M_PI - opening, pages[i].halfedge, pages[j].halfedge, std::min(p, q) << 32 | std::max(p, q), one_chart});
       }
     }
     split_start.push_back(static_cast<std::uint32_t>(pairings.size()));
@@ -208,7 +227,9 @@ void Intake::find_non_manifold_edges() {
       take(pairing);
     }
   };
+  // With pair_by_texture a pair that one texture chart continues across comes first.
   auto flattest = [](const Pairing& a, const Pairing& b) {
+    if (a.same_texture != b.same_texture) return a.same_texture;
     return std::tie(a.flatness, a.first, a.second) < std::tie(b.flatness, b.first, b.second);
   };
   std::vector<std::pair<std::uint64_t, std::uint32_t>> votes;  // (patches, votes), sorted
@@ -231,7 +252,10 @@ void Intake::find_non_manifold_edges() {
   for (std::size_t edge = 0; edge < split_edges.size(); ++edge) {
     pair_greedily(
         edge,
-        [&](const Pairing& a, const Pairing& b) { return a.votes != b.votes ? a.votes > b.votes : flattest(a, b); },
+        [&](const Pairing& a, const Pairing& b) {
+          if (a.same_texture != b.same_texture) return a.same_texture;
+          return a.votes != b.votes ? a.votes > b.votes : flattest(a, b);
+        },
         [](const Pairing&) {});
   }
   drop_unsound_sheets(split_edges);

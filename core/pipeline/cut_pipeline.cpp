@@ -39,9 +39,15 @@ std::optional<MeshMirror> place_symmetry(const SurfaceMesh& mesh, const MeshGrap
   return mirror_mesh(mesh, graph, *options.symmetry);
 }
 
+IntakeOptions intake_options(const CutJobOptions& options) {
+  IntakeOptions intake = options.intake;
+  intake.pair_by_texture = intake.pair_by_texture || options.seams_from == SeamsFrom::uv;
+  return intake;
+}
+
 CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  CutJobResult result{build_mesh(soup, options.intake), {}, {}, {}, {}, {}, {}, {}};
+  CutJobResult result{build_mesh(soup, intake_options(options)), {}, {}, {}, {}, {}, {}, {}};
   result.graph = build_mesh_graph(result.intake.mesh);
   result.given = place_seams(soup, result.intake.mesh, result.graph, options);
   std::vector<bool> forbidden = place_forbidden(soup, result.intake.mesh, result.graph, options);

@@ -47,6 +47,10 @@ struct CutJobResult {
   StageTimings timings;
 };
 
+// The intake's options for a cut job: options.intake, pairing the sheets at an edge of three or more
+// faces by their texture charts with seams_from uv.
+IntakeOptions intake_options(const CutJobOptions& options);
+
 // Throws what build_mesh() throws for a refused mesh.
 CutJobResult run_cut_job(const PolygonSoup& soup, const CutJobOptions& options = {});
 

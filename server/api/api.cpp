@@ -123,7 +123,7 @@ HttpResponse file_response(const std::string& kind, std::string bytes) {
 // will take them, so that one it would refuse is a 422 now rather than a failed job.
 void validate(const ParsedJob& job) {
   try {
-    const IntakeResult intake = build_mesh(job.soup, job.settings.options.cut.intake);
+    const IntakeResult intake = build_mesh(job.soup, intake_options(job.settings.options.cut));
     const CutJobOptions& cut = job.settings.options.cut;
     if (!cut.given_seams.empty() || cut.seams_from != SeamsFrom::none || !cut.forbidden.empty() || cut.symmetry) {
       const MeshGraph graph = build_mesh_graph(intake.mesh);

@@ -133,5 +133,44 @@ TEST(FileSeams, TheTShirtsPiecesAreItsOwnPatternsCharts) {
   EXPECT_EQ(result.metrics.flipped_triangles, 0u);
 }
 
+// The longsleeve's 19 charts with its 102 edges of three or more faces: with seams_from uv the faces
+// there are paired along the file's own charts first (IntakeOptions::pair_by_texture), so each chart
+// stays whole but for 4 tabs, single triangles glued to another chart by two edges and to their own
+// by a third that two other faces share, which no manifold pairing keeps on (they were 39 pieces
+// paired by angles alone). Every piece lies within one chart, and no cut of flatcut's own is made.
+TEST(FileSeams, TheLongsleevesChartsStayWholeButForItsGluedTabs) {
+  const PolygonSoup soup = read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "longsleeve.obj");
+  FlattenJobOptions options;
+  options.cut.seams_from = SeamsFrom::uv;
+  options.automatic_cuts = false;
+  const FlattenJobResult result = run_flatten_job(soup, options);
+  const std::vector<std::uint32_t> chart = chart_of_polygon(soup);
+  std::map<std::uint32_t, std::uint32_t> chart_of_piece;
+  std::map<std::uint32_t, std::size_t> faces_of_piece;
+  for (std::size_t f = 0; f < result.cut.opened.faces.size(); ++f) {
+    const std::uint32_t c = chart[result.cut.intake.mesh.source_face[f]];
+    const auto [at, added] = chart_of_piece.emplace(result.cut.opened.piece[f], c);
+    EXPECT_EQ(at->second, c) << "piece " << result.cut.opened.piece[f] << " holds two charts";
+    ++faces_of_piece[result.cut.opened.piece[f]];
+  }
+  std::map<std::uint32_t, std::vector<std::size_t>> pieces_of_chart;  // their face counts
+  for (const auto& [piece, c] : chart_of_piece) pieces_of_chart[c].push_back(faces_of_piece[piece]);
+  EXPECT_EQ(pieces_of_chart.size(), 19u);
+  EXPECT_EQ(result.cut.opened.pieces.size(), 23u);
+  std::size_t tabs = 0;
+  for (auto& [c, faces] : pieces_of_chart) {
+    std::sort(faces.begin(), faces.end());
+    for (std::size_t k = 0; k + 1 < faces.size(); ++k) {  // all but its largest piece
+      EXPECT_EQ(faces[k], 1u) << "chart " << c;
+      ++tabs;
+    }
+  }
+  EXPECT_EQ(tabs, 4u);
+  EXPECT_EQ(count_seams(result.cut.cut, SeamReason::strain) + count_seams(result.cut.cut, SeamReason::overlap), 0u);
+  EXPECT_EQ(result.metrics.flipped_triangles, 0u);
+  // Without seams_from the sheets are paired by their angles, as before.
+  EXPECT_EQ(run_cut_job(soup).intake.mesh.components.size(), 11u);
+}
+
 }  // namespace
 }  // namespace flatcut
