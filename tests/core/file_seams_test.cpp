@@ -110,15 +110,20 @@ std::vector<std::uint32_t> chart_of_polygon(const PolygonSoup& soup) {
   return chart;
 }
 
+// The mesh flattened along its file's own charts only: seams_from uv, no cut of flatcut's own.
+FlattenJobResult flatten_along_charts(const PolygonSoup& soup) {
+  FlattenJobOptions options;
+  options.cut.seams_from = SeamsFrom::uv;
+  options.automatic_cuts = false;
+  return run_flatten_job(soup, options);
+}
+
 // Issue 24's bar: with seams_from uv and no cut of flatcut's own, the t-shirt's pieces are the charts
 // of the file's sewing pattern, each the same faces, and flattened with less area distortion than the
 // file's own pattern has (0.063, measured after one uniform scale of its vt).
 TEST(FileSeams, TheTShirtsPiecesAreItsOwnPatternsCharts) {
   const PolygonSoup soup = read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "tshirt.obj");
-  FlattenJobOptions options;
-  options.cut.seams_from = SeamsFrom::uv;
-  options.automatic_cuts = false;
-  const FlattenJobResult result = run_flatten_job(soup, options);
+  const FlattenJobResult result = flatten_along_charts(soup);
   const std::vector<std::uint32_t> chart = chart_of_polygon(soup);
   std::map<std::uint32_t, std::uint32_t> piece_of_chart;
   for (std::size_t f = 0; f < result.cut.opened.faces.size(); ++f) {
@@ -140,10 +145,7 @@ TEST(FileSeams, TheTShirtsPiecesAreItsOwnPatternsCharts) {
 // paired by angles alone). Every piece lies within one chart, and no cut of flatcut's own is made.
 TEST(FileSeams, TheLongsleevesChartsStayWholeButForItsGluedTabs) {
   const PolygonSoup soup = read_mesh_file(std::filesystem::path(FLATCUT_TEST_DATA) / "longsleeve.obj");
-  FlattenJobOptions options;
-  options.cut.seams_from = SeamsFrom::uv;
-  options.automatic_cuts = false;
-  const FlattenJobResult result = run_flatten_job(soup, options);
+  const FlattenJobResult result = flatten_along_charts(soup);
   const std::vector<std::uint32_t> chart = chart_of_polygon(soup);
   std::map<std::uint32_t, std::uint32_t> chart_of_piece;
   std::map<std::uint32_t, std::size_t> faces_of_piece;
