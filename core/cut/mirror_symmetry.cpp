@@ -155,12 +155,7 @@ PieceMirrors mirror_pieces(const MeshMirror& mirror, const OpenedMesh& opened) {
   for (std::uint32_t f = 0; f < opened.faces.size(); ++f) {
     const std::uint32_t g = mirror.face[f];
     pair(mirrors.piece, opened.piece[f], opened.piece[g]);
-    for (std::uint32_t v : opened.faces[f]) {
-      const std::uint32_t image_source = mirror.vertex[opened.source_vertex[v]];
-      const auto corner = std::find_if(opened.faces[g].begin(), opened.faces[g].end(),
-                                       [&](std::uint32_t w) { return opened.source_vertex[w] == image_source; });
-      pair(mirrors.vertex, v, *corner);
-    }
+    for (std::uint32_t v : opened.faces[f]) pair(mirrors.vertex, v, opened_copy(opened, g, mirror.vertex[opened.source_vertex[v]]));
   }
   return mirrors;
 }

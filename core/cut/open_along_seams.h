@@ -23,4 +23,13 @@ struct OpenedMesh {
 // seam_edge: per edge of `graph`, whether it is cut. Boundary edges are open already.
 OpenedMesh open_along_seams(const MeshGraph& graph, const std::vector<bool>& seam_edge);
 
+// Face f's opened copy of mesh vertex v, which must be one of its corners.
+inline std::uint32_t opened_copy(const OpenedMesh& opened, std::uint32_t f, std::uint32_t v) {
+  const auto& corners = opened.faces[f];
+  for (std::uint32_t c : corners) {
+    if (opened.source_vertex[c] == v) return c;
+  }
+  return corners[0];  // not a corner: the caller's bug
+}
+
 }  // namespace flatcut

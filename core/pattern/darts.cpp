@@ -15,11 +15,7 @@ std::vector<Dart> find_darts(const MeshGraph& graph, const CutGraph& cut, const 
     ++cut_degree[graph.edges[e][0]];
     ++cut_degree[graph.edges[e][1]];
   }
-  // The opened copy of mesh vertex v in face f.
-  const auto copy_in = [&](std::uint32_t f, std::uint32_t v) {
-    const auto& corners = opened.faces[f];
-    return *std::find_if(corners.begin(), corners.end(), [&](std::uint32_t c) { return opened.source_vertex[c] == v; });
-  };
+  const auto copy_in = [&](std::uint32_t f, std::uint32_t v) { return opened_copy(opened, f, v); };
   // The face of edge e that runs a -> b (left of it), and the other.
   const auto faces_of = [&](std::uint32_t e, std::uint32_t a, std::uint32_t b) {
     auto [f, g] = graph.edge_faces[e];

@@ -157,6 +157,17 @@ double smallest_strain_piece(const MeshGraph& graph, const FlattenJobOptions& op
   return 0.01 * area;
 }
 
+// The pieces marked in `keep` given back their layouts and reports in `before`.
+void keep_layouts(const OpenedMesh& opened, const Flattening& before, const std::vector<bool>& keep, Flattening& flattening) {
+  for (std::size_t p = 0; p < keep.size(); ++p) {
+    if (keep[p]) flattening.pieces[p] = before.pieces[p];
+  }
+  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
+    if (!keep[opened.piece[f]]) continue;
+    for (std::uint32_t v : opened.faces[f]) flattening.uv[v] = before.uv[v];
+  }
+}
+
 // Splits the pieces of a pattern with no flipped triangle that overlap themselves, then relaxes the
 // halves apart by steps that turn no triangle over, until no piece overlaps itself (no outline edges
 // cross: a flip-free disk whose outline is simple lies flat) or max_overlap_cuts are made.
@@ -235,10 +246,7 @@ void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& option
   constexpr double crushed = 0.5;  // a triangle shrunk to half along a direction
   const Flattening before = result.flattening;
   const OpenedMesh& opened = result.cut.opened;
-  const auto corner = [&](std::uint32_t face, std::uint32_t vertex) {
-    const auto& c = opened.faces[face];
-    return *std::find_if(c.begin(), c.end(), [&](std::uint32_t v) { return opened.source_vertex[v] == vertex; });
-  };
+  const auto corner = [&](std::uint32_t face, std::uint32_t vertex) { return opened_copy(opened, face, vertex); };
   std::vector<std::array<std::uint32_t, 4>> copies;  // per cut edge: its two sides' opened ends
   for (std::uint32_t e = 0; e < graph.edge_count(); ++e) {
     if (!result.cut.cut.seam_edge[e] || graph.boundary_edge[e]) continue;
@@ -275,12 +283,8 @@ void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& option
     const bool met_bound = was[p].at_quantile <= options.max_strain && now[p].at_quantile > options.max_strain;
     keep[p] = met_bound || now[p].largest > was[p].largest + strain_allowance ||
               (now_crushed[p] < (1.0 - strain_allowance) * was_crushed[p] && now_crushed[p] < crushed);
-    if (keep[p]) result.flattening.pieces[p] = before.pieces[p];
   }
-  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
-    if (!keep[opened.piece[f]]) continue;
-    for (std::uint32_t v : opened.faces[f]) uv[v] = before.uv[v];
-  }
+  keep_layouts(opened, before, keep, result.flattening);
 }
 
 // Why the strain strategy's rounds stopped before the bound held on every piece.
@@ -406,12 +410,8 @@ void relax_for_the_bound(const FlattenJobOptions& options, FlattenJobResult& res
   std::vector<bool> keep_rounds(before.size(), false);
   for (std::size_t p = 0; p < before.size(); ++p) {
     keep_rounds[p] = before[p].at_quantile <= options.max_strain && after[p].at_quantile > options.max_strain;
-    if (keep_rounds[p]) result.flattening.pieces[p] = rounds.pieces[p];
   }
-  for (std::size_t f = 0; f < opened.faces.size(); ++f) {
-    if (!keep_rounds[opened.piece[f]]) continue;
-    for (std::uint32_t v : opened.faces[f]) result.flattening.uv[v] = rounds.uv[v];
-  }
+  keep_layouts(opened, rounds, keep_rounds, result.flattening);
 }
 
 // Every piece of the final pattern against the strain bound, and the verdict on the whole pattern.
