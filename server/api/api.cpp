@@ -186,7 +186,7 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
   return outcome;
 }
 
-Api::Api(jobs::JobService& service, ApiOptions options, jobs::JsonLog& log) : service_(service), options_(std::move(options)), log_(log) {}
+Api::Api(jobs::JobQueue& service, ApiOptions options, jobs::JsonLog& log) : service_(service), options_(std::move(options)), log_(log) {}
 
 HttpResponse Api::handle(const HttpRequest& request) {
   const auto start = std::chrono::steady_clock::now();
@@ -195,6 +195,9 @@ HttpResponse Api::handle(const HttpRequest& request) {
     response = route(request);
   } catch (const ApiError& error) {
     response = problem_response(error);
+  } catch (const jobs::StoreUnwritable& unavailable) {  // a store that cannot be reached (Redis down): 503, retry later
+    log_.write({{"event", "store-error"}, {"detail", unavailable.what()}, {"where", unavailable.where()}});
+    response = problem_response(ErrorCode::store_unwritable, unavailable.what());
   } catch (const std::exception& error) {
     response = problem_response(ErrorCode::internal_error, error.what());
   }
@@ -241,7 +244,7 @@ HttpResponse Api::route(const HttpRequest& request) {
   if (path == "/readyz") {
     only({"GET"});
     if (service_.draining()) return problem_response(ErrorCode::shutting_down, "the service is shutting down");
-    if (!service_.store_writable()) return problem_response(ErrorCode::store_unwritable, "the job store cannot write (disk full?)");
+    if (!service_.store_writable()) return problem_response(ErrorCode::store_unwritable, "the job store cannot take jobs now (a full disk, or a store it cannot reach)");
     return json_response(200, {{"status", "ready"}});
   }
   if (path == "/metrics") {
@@ -363,7 +366,7 @@ HttpResponse Api::submit(const HttpRequest& request, const std::string& owner) {
   std::string query;
   for (const auto& [name, value] : input.query) query += name + "=" + value + "&";
   const std::string digest = sha256_hex(input.content_type + "\n" + query + "\n" + input.body);
-  jobs::JobService::Submission submission;
+  jobs::JobQueue::Submission submission;
   try {
     submission = service_.submit(input, owner, key, digest);
   } catch (const jobs::SubmitRefused& refused) {
@@ -569,8 +572,17 @@ HttpResponse Api::list(const HttpRequest& request, const std::string& owner) {
 std::string Api::metrics_text() const {
   const jobs::ServiceMetrics m = service_.metrics();
   std::ostringstream out;
-  out << "# HELP flatcut_jobs Jobs the service keeps, by state.\n# TYPE flatcut_jobs gauge\n";
+  out << (m.shared ? "# HELP flatcut_jobs Jobs of the shared queue, by state: waiting for a worker of any replica, or taken by one.\n"
+                   : "# HELP flatcut_jobs Jobs the service keeps, by state.\n")
+      << "# TYPE flatcut_jobs gauge\n";
   for (const auto& [state, count] : m.jobs_by_state) out << "flatcut_jobs{state=\"" << state << "\"} " << count << "\n";
+  if (m.shared) {
+    out << "# HELP flatcut_jobs_finished_total Jobs this replica brought to a final state, by state.\n"
+           "# TYPE flatcut_jobs_finished_total counter\n";
+    for (const auto& [state, count] : m.finished_here) out << "flatcut_jobs_finished_total{state=\"" << state << "\"} " << count << "\n";
+    out << "# HELP flatcut_jobs_claimed_total Jobs this replica took over from a replica that stopped heartbeating.\n"
+           "# TYPE flatcut_jobs_claimed_total counter\nflatcut_jobs_claimed_total " << m.claimed_here << "\n";
+  }
   out << "# HELP flatcut_queue_depth Jobs waiting for a worker.\n# TYPE flatcut_queue_depth gauge\nflatcut_queue_depth " << m.queue_depth << "\n";
   out << "# HELP flatcut_workers_busy Workers running a job.\n# TYPE flatcut_workers_busy gauge\nflatcut_workers_busy " << m.running << "\n";
   out << "# HELP flatcut_store_damage Damaged stretches of the job store skipped at start (a crash's torn tail not counted).\n"

@@ -1,5 +1,5 @@
 // The HTTP/JSON API, version 1, as a plain function from request to response: routing, API keys,
-// CORS, content negotiation and problem+json errors. It runs no job itself (JobService does) except
+// CORS, content negotiation and problem+json errors. It runs no job itself (the JobQueue does) except
 // the bounded synchronous POST /v1/flatten, and knows nothing of the HTTP library.
 #pragma once
 
@@ -16,7 +16,7 @@
 #include "core/io/read_limits.h"
 #include "server/api/job_request.h"
 #include "server/http/http_message.h"
-#include "server/jobs/job_service.h"
+#include "server/jobs/job_queue.h"
 #include "server/jobs/json_log.h"
 
 namespace flatcut::api {
@@ -42,7 +42,7 @@ jobs::RunOutcome run_job(const jobs::JobInput& input, const ReadLimits& limits, 
 
 class Api {
  public:
-  Api(jobs::JobService& service, ApiOptions options, jobs::JsonLog& log);
+  Api(jobs::JobQueue& service, ApiOptions options, jobs::JsonLog& log);
 
   // Never throws; every failure is a problem+json response. Logs one line per request.
   http::HttpResponse handle(const http::HttpRequest& request);
@@ -76,7 +76,7 @@ class Api {
   // The rendering itself, logged as a `render` event with its time.
   std::optional<std::string> render_and_keep(const std::string& id, const std::string& kind);
 
-  jobs::JobService& service_;
+  jobs::JobQueue& service_;
   ApiOptions options_;
   jobs::JsonLog& log_;
   std::atomic<int> sync_running_{0};

@@ -16,6 +16,7 @@
 #include "server/api/problem.h"
 #include "server/http/beast_listener.h"
 #include "server/jobs/file_job_store.h"
+#include "server/jobs/job_service.h"
 
 namespace {
 

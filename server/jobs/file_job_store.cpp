@@ -131,43 +131,6 @@ std::string read_file(const std::filesystem::path& path) {
   return bytes;
 }
 
-nlohmann::json record_json(const JobRecord& r) {
-  nlohmann::json out = {{"id", r.id},
-                        {"state", to_string(r.state)},
-                        {"progress", r.progress},
-                        {"stage", r.stage},
-                        {"created_at_ms", r.created_at_ms},
-                        {"started_at_ms", r.started_at_ms},
-                        {"finished_at_ms", r.finished_at_ms},
-                        {"owner", r.owner},
-                        {"idempotency_key", r.idempotency_key},
-                        {"body_digest", r.body_digest},
-                        {"attempts", r.attempts}};
-  if (r.error) out["error"] = {{"code", to_string(r.error->code)}, {"detail", r.error->detail}};
-  return out;
-}
-
-JobRecord record_from(const nlohmann::json& in) {
-  JobRecord r;
-  r.id = in.at("id").get<std::string>();
-  r.state = parse_job_state(in.at("state").get<std::string>()).value();
-  r.progress = in.at("progress").get<double>();
-  r.stage = in.at("stage").get<std::string>();
-  r.created_at_ms = in.at("created_at_ms").get<std::int64_t>();
-  r.started_at_ms = in.at("started_at_ms").get<std::int64_t>();
-  r.finished_at_ms = in.at("finished_at_ms").get<std::int64_t>();
-  r.owner = in.value("owner", std::string());  // stores written before owners had none
-  r.idempotency_key = in.at("idempotency_key").get<std::string>();
-  r.body_digest = in.at("body_digest").get<std::string>();
-  r.attempts = in.at("attempts").get<int>();
-  if (in.contains("error")) {
-    // A code a later release dropped from the catalog reads as internal-error; the detail keeps its words.
-    const std::optional<ErrorCode> code = parse_error_code(in["error"].at("code").get<std::string>());
-    r.error = JobError{code.value_or(ErrorCode::internal_error), in["error"].at("detail").get<std::string>()};
-  }
-  return r;
-}
-
 // Why a whole entry still cannot be used (empty if it can): a record that is not a job's record, an
 // input without its metadata line. Their checksums hold, so only a bug or another program wrote them.
 std::string why_unusable(const WholeEntry& entry, std::string_view payload) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "core/errors.h"
 
 namespace flatcut::jobs {
@@ -48,5 +50,19 @@ struct JobRecord {
   std::string body_digest;           // of the request, to tell a retry from another request
   int attempts = 0;                  // times started; above 1 after a restart re-ran it
 };
+
+// A new job's id: its creation time and 64 random bits (ids sort by age; one says nothing of the next).
+std::string new_job_id(std::int64_t created_at_ms);
+// The record of a job accepted now: queued, with a new id.
+JobRecord new_job_record(const std::string& owner, const std::string& idempotency_key, const std::string& body_digest);
+
+// The error of a job the service stopped during (a crash, a kill, a restart) on each of its attempts,
+// the most it runs one: a job that crashes the service must not loop for good.
+JobError stopped_during_every_attempt(int attempts);
+
+// A record as the stores keep it, and back; record_from throws nlohmann::json's exceptions (and
+// std::bad_optional_access for an unknown state) on a record that is not one.
+nlohmann::json record_json(const JobRecord& record);
+JobRecord record_from(const nlohmann::json& stored);
 
 }  // namespace flatcut::jobs

@@ -1,7 +1,6 @@
 #include "server/jobs/job_service.h"
 
 #include <pthread.h>
-#include <sys/random.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -10,7 +9,6 @@
 #include <stdexcept>
 
 #include "core/platform/heap_policy.h"
-#include "server/jobs/hex.h"
 
 namespace flatcut::jobs {
 
@@ -20,20 +18,6 @@ namespace {
 std::string idempotency_slot(const std::string& owner, const std::string& key) { return owner + '\n' + key; }
 
 }  // namespace
-
-// Ids are 12 hex digits of the creation time in milliseconds, '-', 16 hex digits from the kernel's
-// random source: they sort by age, and one id says nothing of the next (a seeded generator would).
-std::string JobService::new_id(std::int64_t created_at_ms) {
-  std::uint64_t random = 0;
-  if (::getrandom(&random, sizeof random, 0) != static_cast<ssize_t>(sizeof random)) {
-    throw std::runtime_error("the kernel gave no random bytes for a job id");
-  }
-  std::string id;
-  append_hex(id, static_cast<std::uint64_t>(created_at_ms), 12);
-  id += '-';
-  append_hex(id, random, 16);
-  return id;
-}
 
 JobService::JobService(JobStore& store, JobRunner runner, ServiceOptions options, JsonLog& log)
     : store_(store), runner_(std::move(runner)), options_(options), log_(log) {}
@@ -79,8 +63,7 @@ void JobService::start() {
         record.state = JobState::failed;
         record.stage = "failed";
         record.finished_at_ms = unix_ms();
-        record.error = JobError{ErrorCode::internal_error, "the service stopped during each of the job's " + std::to_string(record.attempts) +
-                                                               " attempts (a crash or a restart), the most it runs a job"};
+        record.error = stopped_during_every_attempt(record.attempts);
         update_if_possible(record);
         log_transition(record);
       } else if (record.state == JobState::running) {
@@ -121,12 +104,7 @@ JobService::Submission JobService::submit(const JobInput& input, const std::stri
   if (queue_.size() + accepting_ >= options_.queue_max) {
     throw SubmitRefused(Refusal::queue_full, "the queue holds " + std::to_string(queue_.size() + accepting_) + " jobs, its limit");
   }
-  JobRecord record;
-  record.created_at_ms = unix_ms();
-  record.id = new_id(record.created_at_ms);
-  record.owner = owner;
-  record.idempotency_key = idempotency_key;
-  record.body_digest = body_digest;
+  const JobRecord record = new_job_record(owner, idempotency_key, body_digest);
   ++accepting_;
   if (!idempotency_key.empty()) accepting_keys_.insert(slot);
   lock.unlock();
