@@ -16,6 +16,7 @@ packages=(
   libboost-dev libssl-dev   # the HTTP service (Boost.Beast)
   libcpprest-dev            # the HTTP client of the service's C++ tests
   zlib1g-dev                # CRC-32 of the job store's entries
+  libhiredis-dev redis-server # the job queue replicas share on Redis, and the real Redis its tests start
   nlohmann-json3-dev        # JSON documents at the edges (CLI, server)
   libprotobuf-dev protobuf-compiler
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -4,6 +4,7 @@ find_package(Boost 1.74 REQUIRED)  # Beast and Asio, header-only: the HTTP layer
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC-32 of the job store's entries
+find_package(Hiredis REQUIRED)  # the job queue on Redis that replicas share
 
 # The protobuf schema (proto/flatcut.proto), compiled.
 protobuf_generate_cpp(FLATCUT_PROTO_SOURCES FLATCUT_PROTO_HEADERS ${PROJECT_SOURCE_DIR}/proto/flatcut.proto)
@@ -61,11 +62,13 @@ add_library(flatcut_service
   jobs/job.cpp
   jobs/job_service.cpp
   jobs/json_log.cpp
+  jobs/redis_client.cpp
+  jobs/redis_job_queue.cpp
   web/web_files.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_web_files.cpp)
 target_link_libraries(flatcut_service
   PUBLIC flatcut_core flatcut_document flatcut_protobuf_codec nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE Boost::headers OpenSSL::Crypto ZLIB::ZLIB flatcut_warnings)
+  PRIVATE Boost::headers OpenSSL::Crypto ZLIB::ZLIB Hiredis::Hiredis flatcut_warnings)
 
 add_executable(flatcutd daemon/main.cpp)
 target_link_libraries(flatcutd PRIVATE flatcut_service flatcut_warnings)

@@ -116,6 +116,11 @@ find_package(OpenSSL REQUIRED)
 flatcut_test(service flatcutd_test LIBRARIES flatcut_service cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(flatcutd_test PRIVATE FLATCUT_DAEMON="$<TARGET_FILE:flatcutd>")
 add_dependencies(flatcutd_test flatcutd)
+# The job queue replicas share, on a real redis-server that each test starts.
+find_program(FLATCUT_REDIS_SERVER NAMES redis-server PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+flatcut_test(service redis_replicas_test LIBRARIES flatcut_service cpprestsdk::cpprest OpenSSL::SSL OpenSSL::Crypto)
+target_compile_definitions(redis_replicas_test PRIVATE FLATCUT_DAEMON="$<TARGET_FILE:flatcutd>" FLATCUT_REDIS_SERVER="${FLATCUT_REDIS_SERVER}")
+add_dependencies(redis_replicas_test flatcutd)
 flatcut_test(service http_limits_test)
 target_compile_definitions(http_limits_test PRIVATE FLATCUT_DAEMON="$<TARGET_FILE:flatcutd>")
 add_dependencies(http_limits_test flatcutd)
@@ -123,6 +128,7 @@ if(FLATCUT_SANITIZE)
   # cpprestsdk's stream classes are instantiated both in its library (no RTTI merged with ours) and in
   # this test, so UBSan's vptr check reports every call on them as a type mismatch.
   target_compile_options(flatcutd_test PRIVATE -fno-sanitize=vptr)
+  target_compile_options(redis_replicas_test PRIVATE -fno-sanitize=vptr)
 endif()
 
 # The clients and the curl scripts against a real flatcutd on loopback, and the deployment files.

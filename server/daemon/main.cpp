@@ -17,6 +17,7 @@
 #include "server/http/beast_listener.h"
 #include "server/jobs/file_job_store.h"
 #include "server/jobs/job_service.h"
+#include "server/jobs/redis_job_queue.h"
 
 namespace {
 
@@ -44,7 +45,12 @@ const Setting settings[] = {
     {"--job-timeout-s", "FLATCUT_JOB_TIMEOUT_S", "600", "a running job fails with deadline-exceeded after this"},
     {"--result-ttl-s", "FLATCUT_RESULT_TTL_S", "86400", "finished jobs and their results are kept this long (410 after)"},
     {"--max-attempts", "FLATCUT_MAX_ATTEMPTS", "3", "a job the service stopped during this many times fails instead of running again"},
-    {"--data-dir", "FLATCUT_DATA_DIR", "flatcut-data", "folder holding jobs and results (created if missing)"},
+    {"--store", "FLATCUT_STORE", "", "where jobs live: empty for --data-dir, or redis://[:PASSWORD@]HOST[:PORT][/DB], a Redis every replica shares"},
+    {"--data-dir", "FLATCUT_DATA_DIR", "flatcut-data", "folder holding jobs and results (created if missing), without --store"},
+    {"--results-dir", "FLATCUT_RESULTS_DIR", "", "with a Redis store: a folder every replica mounts for results over --large-result-kb (empty: all in Redis)"},
+    {"--large-result-kb", "FLATCUT_LARGE_RESULT_KB", "8192", "with --results-dir: results larger than this, in KiB, are kept there"},
+    {"--claim-idle-s", "FLATCUT_CLAIM_IDLE_S", "30", "with a Redis store: a running job whose replica has not heartbeated for this long is run by another"},
+    {"--replica-name", "FLATCUT_REPLICA_NAME", "", "with a Redis store: this replica's name in the queue's consumer group (empty: host, pid, random)"},
     {"--api-keys", "FLATCUT_API_KEYS", "", "comma-separated keys; when set, /v1/ needs Authorization: Bearer KEY"},
     {"--list-jobs", "FLATCUT_LIST_JOBS", "0", "1: GET /v1/jobs lists the jobs when there are no API keys (with keys, each key lists its own)"},
     {"--cors-origins", "FLATCUT_CORS_ORIGINS", "", "comma-separated origins browsers may call from, or *"},
@@ -178,31 +184,49 @@ int serve(const Config& config) {
                                                             connections_the_file_limit_allows());
 
   jobs::JsonLog log(std::cerr);
-  jobs::FileJobStore store(config["--data-dir"]);
   const std::filesystem::path hold_file = config["--test-hold-file"];
   // Queued jobs and POST /v1/flatten run the same. A job with seams_result reads the earlier job's
-  // result from the service, which starts running jobs only once it is made.
-  const jobs::JobService* service_of_runner = nullptr;
-  const jobs::JobRunner runner = [limits, hold_file, &service_of_runner](const jobs::JobInput& input, const JobControl& control) {
+  // result from the queue, which starts running jobs only once it is made.
+  const jobs::JobQueue* queue_of_runner = nullptr;
+  const jobs::JobRunner runner = [limits, hold_file, &queue_of_runner](const jobs::JobInput& input, const JobControl& control) {
     if (!hold_file.empty()) hold_while_file_exists(hold_file, control);
-    return api::run_job(input, limits, control, [&service_of_runner](const std::string& id) { return service_of_runner->result(id, "json"); });
+    return api::run_job(input, limits, control, [&queue_of_runner](const std::string& id) { return queue_of_runner->result(id, "json"); });
   };
   api_options.run_now = runner;
-  jobs::JobService service(store, runner, service_options, log);
-  service_of_runner = &service;
-  service.start();
+  std::unique_ptr<jobs::FileJobStore> file_store;
+  std::unique_ptr<jobs::JobQueue> queue;
+  const std::string& store_url = config["--store"];
+  if (store_url.empty()) {
+    file_store = std::make_unique<jobs::FileJobStore>(config["--data-dir"]);
+    auto service = std::make_unique<jobs::JobService>(*file_store, runner, service_options, log);
+    queue_of_runner = service.get();
+    service->start();
+    queue = std::move(service);
+  } else {
+    jobs::RedisQueueOptions redis_options;
+    redis_options.claim_idle = std::chrono::seconds(number(config, "--claim-idle-s", 1, 86400));
+    redis_options.results_dir = config["--results-dir"];
+    redis_options.large_result_bytes = number(config, "--large-result-kb", 1, 4u << 20) << 10;
+    redis_options.consumer = config["--replica-name"];
+    auto redis_queue = std::make_unique<jobs::RedisJobQueue>(jobs::parse_redis_url(store_url), runner, service_options, redis_options, log);
+    queue_of_runner = redis_queue.get();
+    redis_queue->start();
+    queue = std::move(redis_queue);
+  }
+  jobs::JobQueue& service = *queue;
   api::Api api(service, api_options, log);
   http::BeastListener listener(
       config["--addr"], static_cast<int>(port), listener_threads, listener_limits,
       [&api](const http::HttpRequest& request) { return api.handle(request); },
       [](ErrorCode code, const std::string& detail) { return api::problem_response(code, detail); });
   log.write({{"event", "listening"}, {"address", config["--addr"]}, {"port", listener.port()}, {"workers", service_options.workers},
-             {"max_connections", listener_limits.max_connections}, {"data_dir", config["--data-dir"]}});
+             {"max_connections", listener_limits.max_connections},
+             {"store", store_url.empty() ? "file:" + config["--data-dir"] : "redis://" + jobs::parse_redis_url(store_url).text()}});
 
   int received = 0;
   sigwait(&signals, &received);
   log.write({{"event", "draining"}, {"signal", received == SIGTERM ? "SIGTERM" : "SIGINT"}, {"grace_s", grace.count()}});
-  // New submissions get 503 from here; running jobs get the grace period; the queue stays on disk.
+  // New submissions get 503 from here; running jobs get the grace period; the queue stays in the store.
   service.drain(grace);
   listener.close(std::chrono::seconds(5));
   log.write({{"event", "stopped"}, {"still_queued", service.metrics().queue_depth}});
