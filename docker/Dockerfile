@@ -15,10 +15,10 @@ FROM debian:12-slim AS runtime
 RUN apt-get update \
  && apt-get install -y --no-install-recommends libopenmesh1 libprotobuf32 libssl3 zlib1g \
       libcholmod3 libamd2 libcamd2 libccolamd2 libcolamd2 libsuitesparseconfig5 libmetis5 libopenblas0-pthread \
-      libgfortran5 libgomp1 libquadmath0 libpolyclipping22 libdxflib3 libcairo2 fonts-dejavu-core libnlopt0 curl \
+      libgfortran5 libgomp1 libquadmath0 libpolyclipping22 libdxflib3 libcairo2 fonts-dejavu-core libnlopt0 libhiredis0.14 curl \
  && rm -rf /var/lib/apt/lists/*
 RUN useradd --system --uid 10001 --home-dir /var/lib/flatcut flatcut \
- && mkdir -p /var/lib/flatcut/data && chown -R flatcut:flatcut /var/lib/flatcut
+ && mkdir -p /var/lib/flatcut/data /var/lib/flatcut/results && chown -R flatcut:flatcut /var/lib/flatcut
 COPY --from=build /src/build/bin/flatcutd /src/build/bin/flatcut /usr/local/bin/
 USER flatcut
 WORKDIR /var/lib/flatcut

@@ -2,7 +2,8 @@
 """docker/: no Docker engine runs here, so the deployment files are checked against what they must agree
 with. The compose file (parsed with Debian's python3-yaml): the service, its port, volume, health check,
 restart policy, and every FLATCUT_* variable one that `flatcutd --help` documents; the proxy in front
-with docker/nginx.conf. The Dockerfile: its build stage runs only the install script and README's build
+with docker/nginx.conf; the replicas' compose file (three flatcutd on Redis with its AOF, the same
+proxy) against the single one. The Dockerfile: its build stage runs only the install script and README's build
 commands (which CI runs too), and its runtime stage installs every Debian package whose libraries
 flatcutd links (ldd + dpkg -S), itself or as a dependency of one it names, runs as a non-root user,
 and checks /healthz.
@@ -143,6 +144,47 @@ class ComposeFileTest(unittest.TestCase):
         self.assertEqual(len(user), 1)
         self.assertNotIn(user[0], ("root", "0"))
         self.assertEqual(dockerfile_env()["FLATCUT_ADDR"], "0.0.0.0")
+
+
+class ReplicasComposeFileTest(unittest.TestCase):
+    """docker/docker-compose.replicas.yml: three replicas on one Redis with its AOF, behind the same proxy."""
+
+    def setUp(self):
+        self.compose = yaml.safe_load(read("docker", "docker-compose.replicas.yml"))
+        self.single = yaml.safe_load(read("docker", "docker-compose.yml"))
+        self.service = self.compose["services"]["flatcutd"]
+        self.redis = self.compose["services"]["redis"]
+        self.variables = documented_variables()
+
+    def test_redis_keeps_every_write_in_its_aof_on_a_volume(self):
+        command = self.redis["command"]
+        self.assertEqual(command[0], "redis-server")
+        self.assertEqual(command[command.index("--appendonly") + 1], "yes")
+        self.assertIn(command[command.index("--appendfsync") + 1], ("always", "everysec"))
+        self.assertEqual(dict(v.split(":", 1) for v in self.redis["volumes"]), {"redis-data": "/data"})
+        self.assertIn("redis-data", self.compose["volumes"])
+        self.assertEqual(self.service["depends_on"]["redis"]["condition"], "service_healthy")
+
+    def test_three_replicas_share_the_store_and_the_results_volume(self):
+        self.assertEqual(self.service["deploy"]["replicas"], 3)
+        self.assertNotIn("container_name", self.service, "a fixed name would allow one replica only")
+        environment = self.service["environment"]
+        for name in environment:
+            self.assertIn(name, self.variables, f"{name} is not a variable flatcutd --help documents")
+        self.assertEqual(environment["FLATCUT_STORE"], "redis://redis:6379/0")
+        mounts = dict(volume.split(":", 1) for volume in self.service["volumes"])
+        self.assertEqual(mounts, {"flatcut-results": environment["FLATCUT_RESULTS_DIR"]})
+        self.assertNotIn("ports", self.service, "flatcutd is reached only through the proxy")
+        self.assertGreater(int(self.service["stop_grace_period"].rstrip("s")), int(environment["FLATCUT_SHUTDOWN_GRACE_S"]))
+        # Everything else as the single replica's: the same image, probe and limits.
+        single = self.single["services"]["flatcutd"]
+        for key in ("build", "image", "expose", "healthcheck", "restart"):
+            self.assertEqual(self.service[key], single[key], key)
+        for name, value in single["environment"].items():
+            self.assertEqual(environment.get(name), value, name)
+
+    def test_the_same_proxy_fronts_them(self):
+        self.assertEqual(self.compose["services"]["proxy"], self.single["services"]["proxy"])
 
 
 def depends_of(packages):
