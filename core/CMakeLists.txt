@@ -73,6 +73,14 @@ find_package(Polyclipping REQUIRED)
 find_package(Dxflib REQUIRED)
 # The tiled PDF (export/pattern_print.cpp).
 find_package(Cairo REQUIRED)
+# The free space around a piece triangulated (flatten/scaffold.cpp): CGAL's constrained Delaunay
+# triangulation, header-only, apart: CGAL compiles with -frounding-math, which must not change the rest's
+# arithmetic.
+find_package(CGAL 5.5 REQUIRED)
+add_library(flatcut_scaffold STATIC flatten/scaffold.cpp)
+set_target_properties(flatcut_scaffold PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(flatcut_scaffold PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flatcut_scaffold PRIVATE CGAL::CGAL flatcut_warnings)
 # The marker's nesting (export/marker_nesting.cpp), apart: libnest2d 5.0 does not compile as C++20.
 find_package(Nest2D REQUIRED)
 add_library(flatcut_nesting STATIC export/marker_nesting.cpp)
@@ -80,4 +88,4 @@ set_target_properties(flatcut_nesting PROPERTIES CXX_STANDARD 17 CXX_STANDARD_RE
 target_include_directories(flatcut_nesting PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flatcut_nesting PRIVATE Nest2D::Nest2D flatcut_warnings)
 target_link_libraries(flatcut_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen CHOLMOD::CHOLMOD Polyclipping::Polyclipping Dxflib::Dxflib
-                      Cairo::Cairo flatcut_nesting flatcut_warnings)
+                      Cairo::Cairo flatcut_scaffold flatcut_nesting flatcut_warnings)

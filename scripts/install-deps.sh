@@ -13,6 +13,7 @@ packages=(
   libdxflib-dev             # dxflib: the DXF files
   libcairo2-dev fonts-dejavu-core  # cairo and its font: the tiled PDF
   libnest2d-dev libnlopt-cxx-dev   # libnest2d and the optimiser (nlopt.hpp) it needs: the marker's nesting
+  libcgal-dev               # CGAL's constrained Delaunay triangulation: the scaffold that keeps outlines apart
   libboost-dev libssl-dev   # the HTTP service (Boost.Beast)
   libcpprest-dev            # the HTTP client of the service's C++ tests
   zlib1g-dev                # CRC-32 of the job store's entries

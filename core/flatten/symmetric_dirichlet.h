@@ -32,6 +32,7 @@ struct SymmetricDirichletReport {
   int iterations = 0;
   bool converged = false;
   bool solver_failed = false;  // a step's system could not be factorised: uv is the last good layout
+  bool outline_crossed = false;  // bijective: the start's outline crosses itself, so uv is left as it was
 };
 
 // faces: corner indices into uv; rest: each face's corners in its own plane (counter-clockwise, the
@@ -39,5 +40,16 @@ struct SymmetricDirichletReport {
 SymmetricDirichletReport minimise_symmetric_dirichlet(std::span<const std::array<std::uint32_t, 3>> faces,
                                                       std::span<const std::array<Vec2, 3>> rest, std::vector<Vec2>& uv,
                                                       const SymmetricDirichletOptions& options = {});
+
+// The same relaxation that also keeps the piece's outline from crossing itself (Jiang, Schaefer and
+// Zorin 2017): a step of the piece alone is kept where the outline stays simple; else the step minimises
+// the energy over the piece and a scaffold (scaffold.h), the free space around it triangulated anew from
+// the current layout, and its line search keeps the scaffold's triangles from flipping too. outline: the
+// piece's boundary loop (ids into uv). From a layout whose outline is simple (Tutte's embedding, say)
+// the result's outline is simple: the piece lies flat without overlapping itself.
+SymmetricDirichletReport minimise_symmetric_dirichlet_bijective(std::span<const std::array<std::uint32_t, 3>> faces,
+                                                                std::span<const std::array<Vec2, 3>> rest,
+                                                                std::span<const std::uint32_t> outline, std::vector<Vec2>& uv,
+                                                                const SymmetricDirichletOptions& options = {});
 
 }  // namespace flatcut

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "planar_fan.h"
 #include "planar_grid.h"
 
 namespace flatcut {
@@ -58,6 +59,37 @@ TEST(SymmetricDirichlet, AFlippedStartIsRefusedUnchanged) {
   EXPECT_EQ(report.iterations, 0);
   EXPECT_TRUE(std::isinf(report.initial_energy));
   EXPECT_EQ(uv, before);
+}
+
+// A piece with one and a half turns of angle at a rim vertex: without the scaffold the relaxation
+// lays it over itself, as its rest shapes ask; with it the outline stays simple, no triangle flips, and
+// the energy still falls from the start's.
+TEST(SymmetricDirichlet, TheScaffoldKeepsAnOutlineFromCrossingItself) {
+  const testing::PlanarFan fan(4, 36, 3 * 3.14159265358979, 1.6 * 3.14159265358979);
+  ASSERT_EQ(testing::crossings_of(fan.start, fan.outline), 0);
+  SymmetricDirichletOptions options;
+  options.max_iterations = 200;
+  std::vector<Vec2> free_uv = fan.start;
+  const SymmetricDirichletReport free_report = minimise_symmetric_dirichlet(fan.faces, fan.rest, free_uv, options);
+  EXPECT_GT(testing::crossings_of(free_uv, fan.outline), 0);
+
+  std::vector<Vec2> uv = fan.start;
+  const SymmetricDirichletReport report = minimise_symmetric_dirichlet_bijective(fan.faces, fan.rest, fan.outline, uv, options);
+  EXPECT_FALSE(report.outline_crossed);
+  EXPECT_EQ(testing::crossings_of(uv, fan.outline), 0);
+  for (const auto& f : fan.faces) EXPECT_GT(doubled_signed_area(uv[f[0]], uv[f[1]], uv[f[2]]), 0.0);
+  EXPECT_LT(report.final_energy, 0.9 * report.initial_energy);
+  EXPECT_GT(report.final_energy, free_report.final_energy);  // the overlap it may not make had cost less
+  EXPECT_GT(report.iterations, 1);
+}
+
+TEST(SymmetricDirichlet, ABijectiveRelaxationRefusesAStartThatOverlapsItself) {
+  const testing::PlanarFan fan(2, 24, 3 * 3.14159265358979, 3 * 3.14159265358979);
+  std::vector<Vec2> uv = fan.developed;
+  const SymmetricDirichletReport report = minimise_symmetric_dirichlet_bijective(fan.faces, fan.rest, fan.outline, uv);
+  EXPECT_TRUE(report.outline_crossed);
+  EXPECT_EQ(report.iterations, 0);
+  EXPECT_EQ(uv, fan.developed);
 }
 
 }  // namespace
