@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 39> table{{
+const std::array<Parameter, 40> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -296,6 +296,16 @@ const std::array<Parameter, 39> table{{
              "the relaxation leaves it.",
      .read = [](const JobSettings& s) -> json { return s.options.equal_seam_sides; },
      .write = [](JobSettings& s, const json& v) { s.options.equal_seam_sides = v.get<bool>(); }},
+    {.name = "overlap_free",
+     .type = ParameterType::boolean,
+     .scope = ParameterScope::flatten,
+     .help = "Lay out anew every piece whose outline crosses itself, so that none does and each can be cut "
+             "from one sheet: the piece starts from Tutte's embedding and is relaxed with a scaffold, the "
+             "free space around it triangulated, whose triangles may not flip (Jiang et al. 2017). The cow "
+             "then has no crossing in 6 pieces at area distortion 0.061 (0.056 with 39 crossings in 8 "
+             "pieces), at some 10-25 times the job's time. false: such pieces are split where they overlap.",
+     .read = [](const JobSettings& s) -> json { return s.options.overlap_free; },
+     .write = [](JobSettings& s, const json& v) { s.options.overlap_free = v.get<bool>(); }},
     {.name = "seam_stiffness",
      .type = ParameterType::number,
      .scope = ParameterScope::flatten,

@@ -7,8 +7,9 @@ table between the markers <!-- quality-table --> and <!-- /quality-table --> of 
 commit and the machine; or, with --check, fails if the table there no longer matches what the build
 gives (the numbers within the drift the rounds show between CPUs, the times not compared).
 
-usage: quality_table.py FLATCUT --update FILE [--strategy NAME] [--meshes DIR] [--repeat N]
-       quality_table.py FLATCUT --check FILE [--strategy NAME] [--meshes DIR] [--max-faces N]
+usage: quality_table.py FLATCUT --update FILE [--strategy NAME | --overlap-free] [--meshes DIR] [--repeat N] [--skip MESH]...
+       quality_table.py FLATCUT --check FILE [--strategy NAME | --overlap-free] [--meshes DIR] [--max-faces N]
+(--overlap-free: the default strategy with overlap_free, between <!-- quality-table overlap-free --> and its end.)
 """
 import argparse
 import json
@@ -47,14 +48,20 @@ def seconds(ms):
     return "< 0.01 s" if ms < 10 else f"{significant(ms / 1000, 2)} s"
 
 
-def run(flatcut, mesh, repeat, strategy):
+def flags_of(variant):
+    """flatcut's flags for a table's variant: a strategy's name, "overlap-free", or "" (the defaults)."""
+    if variant == "overlap-free":
+        return ["--overlap-free"]
+    return ["--strategy", variant] if variant else []
+
+
+def run(flatcut, mesh, repeat, variant):
     """The result document of the flatten job, and its median total time over `repeat` runs."""
     times, result = [], None
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "result.json"
         for _ in range(repeat):
-            strategy_flag = ["--strategy", strategy] if strategy else []
-            subprocess.run([flatcut, "flatten", str(mesh), "-o", str(out)] + strategy_flag, check=True, capture_output=True,
+            subprocess.run([flatcut, "flatten", str(mesh), "-o", str(out)] + flags_of(variant), check=True, capture_output=True,
                            env=dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1"))
             result = json.loads(out.read_text())
             times.append(result["timings_ms"]["total"])
@@ -139,7 +146,13 @@ def main():
     parser.add_argument("--repeat", type=int, default=3, help="runs per mesh for the median time (--update)")
     parser.add_argument("--max-faces", type=int, default=0, help="--check: skip the documented rows above this")
     parser.add_argument("--strategy", default="", help="the strategy's own table (default: the default strategy's)")
+    parser.add_argument("--overlap-free", action="store_true", help="the default strategy with overlap_free: its own table")
+    parser.add_argument("--skip", action="append", default=[], help="--update: leave this mesh out (a file name)")
     args = parser.parse_args()
+    if args.overlap_free:
+        if args.strategy:
+            parser.error("--overlap-free has a table of the default strategy only")
+        args.strategy = "overlap-free"
     if bool(args.update) == bool(args.check):
         parser.error("give one of --update FILE and --check FILE")
     meshes = sorted((p for p in args.meshes.iterdir() if p.suffix.lower() in MESH_SUFFIXES),
@@ -147,12 +160,14 @@ def main():
     if args.update:
         rows = []
         for mesh in meshes:
+            if mesh.name in args.skip:
+                continue
             result, ms = run(args.flatcut, mesh, args.repeat, args.strategy)
             rows.append(row(mesh, result, ms))
             print(" | ".join(rows[-1]), file=sys.stderr)
         rows.sort(key=lambda r: int(r[1].replace(",", "")))  # by triangle count
         note = (f"Made by `scripts/quality_table.py` on {date.today().isoformat()} at commit {commit()} on {machine()}: "
-                f"{f'strategy `{args.strategy}`' if args.strategy else 'the default strategy'}, one thread, "
+                f"{'the default strategy with `overlap_free`' if args.strategy == 'overlap-free' else f'strategy `{args.strategy}`' if args.strategy else 'the default strategy'}, one thread, "
                 f"the median time of {args.repeat} runs.")
         text = args.update.read_text()
         begin, end_marker = markers(args.strategy)

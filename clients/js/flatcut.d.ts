@@ -21,6 +21,7 @@ export interface Params {
   max_rounds?: number;
   auto_cuts?: boolean;
   equal_seam_sides?: boolean;
+  overlap_free?: boolean;
   seam_stiffness?: number;
   max_flip_cuts?: number;
   seams?: string;

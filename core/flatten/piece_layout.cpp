@@ -1,5 +1,7 @@
 #include "core/flatten/piece_layout.h"
 
+#include "core/flatten/scaffold.h"
+
 #include <algorithm>
 #include <cmath>
 #include <queue>
@@ -80,7 +82,15 @@ bool PieceLayout::keeps_shapes(const std::vector<Vec2>& trial) const {
     const double area = signed_area(trial, faces_[f]);
     if (area <= 0.0 || area < std::min(signed_area(uv, faces_[f]), min_area_ratio * rest_area_[f])) return false;
   }
-  return true;
+  return simple_outline_.empty() || outline_is_simple(trial, simple_outline_);
+}
+
+void PieceLayout::keep_outline_simple() { simple_outline_ = local_boundary_loop(); }
+
+std::vector<std::uint32_t> PieceLayout::local_boundary_loop() const {
+  std::vector<std::uint32_t> loop = boundary_loop();
+  for (std::uint32_t& v : loop) v = local_[v];
+  return loop;
 }
 
 bool PieceLayout::step_keeping_shapes(std::vector<Vec2>& trial) const {
@@ -138,6 +148,20 @@ void PieceLayout::order_placement() {
       placement_.push_back({static_cast<std::uint32_t>(neighbour.idx()), h.opp()});
     }
   }
+}
+
+std::vector<std::uint32_t> PieceLayout::boundary_loop() const {
+  const TriMesh& mesh = opened_.topology;
+  OpenMesh::SmartHalfedgeHandle start;
+  for (std::uint32_t f : piece_faces_) {
+    for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
+      if (h.opp().is_boundary()) start = h.opp();
+    }
+  }
+  std::vector<std::uint32_t> loop;
+  if (!start.is_valid()) return loop;
+  for (auto h = start; loop.empty() || h != start; h = h.next()) loop.push_back(static_cast<std::uint32_t>(h.from().idx()));
+  return loop;
 }
 
 }  // namespace flatcut::flattening

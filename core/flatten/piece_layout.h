@@ -64,6 +64,8 @@ class PieceLayout {
   // The layout, per local vertex, and the faces in local ids with their 3D areas.
   std::vector<Vec2> uv;
   const std::vector<std::array<std::uint32_t, 3>>& faces() const { return faces_; }
+  // The boundary loop in local ids.
+  std::vector<std::uint32_t> local_boundary_loop() const;
   const std::vector<double>& rest_areas() const { return rest_area_; }
 
   // Which opened faces are placed, in the order they were: the springs cover just those.
@@ -78,6 +80,8 @@ class PieceLayout {
 
   // Each face's 3D triangle laid flat, counter-clockwise, corners in the face's order.
   std::vector<std::array<Vec2, 3>> rest_triangles() const;
+  // The piece's boundary loop (a disk has one), as opened vertex ids in the order it runs.
+  std::vector<std::uint32_t> boundary_loop() const;
 
   double signed_area(const std::vector<Vec2>& layout, const std::array<std::uint32_t, 3>& face) const {
     return 0.5 * doubled_signed_area(layout[face[0]], layout[face[1]], layout[face[2]]);
@@ -86,6 +90,8 @@ class PieceLayout {
   // Whether going from the current layout (no flipped triangle) to `trial` keeps every triangle's 2D
   // area above min_area_ratio of its 3D area, or, for one already below, from shrinking further.
   bool keeps_shapes(const std::vector<Vec2>& trial) const;
+  // From now on keeps_shapes() also refuses a layout whose outline crosses or touches itself.
+  void keep_outline_simple();
   // Shortens the step from the current layout to `trial` until it keeps every triangle's shape; false
   // if even a millionth of it would not.
   bool step_keeping_shapes(std::vector<Vec2>& trial) const;
@@ -108,6 +114,7 @@ class PieceLayout {
   std::vector<double> rest_area_;                    // per local face, its 3D area
   std::vector<bool> in_placed_;                      // per opened face
   std::vector<std::uint32_t> placed_order_;          // faces of the piece in the order they were placed
+  std::vector<std::uint32_t> simple_outline_;        // keep_outline_simple()'s loop, local ids; empty: not asked
 };
 
 }  // namespace flatcut::flattening

@@ -102,6 +102,38 @@ class PieceSolver {
     return relax_all(uv);
   }
 
+  // The piece laid out anew so that its outline does not cross itself: Tutte's embedding in a circle
+  // (no overlap), then up to `iterations` steps of the symmetric Dirichlet energy with the scaffold
+  // around the piece (minimise_symmetric_dirichlet_bijective), which keep it so, and last the springs
+  // by steps that turn no triangle over and keep the outline simple. nullopt, uv unchanged, where no
+  // embedding could be made.
+  std::optional<PieceFlattening> lay_out_without_overlap(std::vector<Vec2>& uv, int iterations) {
+    layout_.take_layout(uv);
+    const std::vector<std::array<Vec2, 3>> rest = layout_.rest_triangles();
+    relaxation_.set_springs(relaxation_.springs_of(layout_.placed_order()), layout_.vertex_count());
+    PieceFlattening report;
+    report.initial_energy = relaxation_.energy(layout_.uv);
+    if (!embed_in_circle(layout_)) return std::nullopt;
+    const std::vector<std::uint32_t> outline = layout_.local_boundary_loop();
+    SymmetricDirichletOptions slim;
+    slim.max_iterations = iterations;
+    slim.relative_tolerance = 1e-8;
+    const SymmetricDirichletReport relaxed = minimise_symmetric_dirichlet_bijective(layout_.faces(), rest, outline, layout_.uv, slim);
+    if (relaxed.outline_crossed) return std::nullopt;
+    // Then the springs, by steps that turn no triangle over and keep the outline simple.
+    layout_.keep_outline_simple();
+    relaxation_.keep_orientation(true);
+    PieceFlattening springs;
+    relaxation_.relax(springs, options_.max_iterations);
+    report.final_energy = springs.final_energy;
+    report.iterations = relaxed.iterations + springs.iterations;
+    report.converged = springs.converged;
+    report.status = relaxed.solver_failed ? RelaxationStatus::solver_failed : springs.status;
+    report.solver_failures = (relaxed.solver_failed ? 1 : 0) + springs.solver_failures;
+    layout_.put_layout(uv);
+    return report;
+  }
+
  private:
   // A piece of options_.preconditioned_from vertices or more keeps its unfolding's factor, rounded, as
   // the spring relaxation's preconditioner, and takes fewer unfolding steps.
@@ -206,6 +238,20 @@ void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Fla
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     if (auto report = PieceSolver(opened, positions, pieces[p], options).remove_flips(flattening.uv)) flattening.pieces[p] = *report;
   }
+}
+
+std::vector<bool> lay_out_without_overlap(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                                          const FlatteningOptions& options, const std::vector<bool>& pieces, int iterations) {
+  const auto faces = faces_by_piece(opened);
+  std::vector<bool> laid_out(faces.size(), false);
+  for (std::size_t p = 0; p < faces.size(); ++p) {
+    if (!pieces[p]) continue;
+    if (auto report = PieceSolver(opened, positions, faces[p], options).lay_out_without_overlap(flattening.uv, iterations)) {
+      flattening.pieces[p] = *report;
+      laid_out[p] = true;
+    }
+  }
+  return laid_out;
 }
 
 }  // namespace flatcut

@@ -46,9 +46,10 @@ class SpringRelaxation {
   // steps in all of `report` (its iterations count on), the energy never rising; sets its energies,
   // whether it converged, and its status.
   void relax(PieceFlattening& report, int max_iterations);
+  // E of a layout of the piece, with the springs set.
+  double energy(const std::vector<Vec2>& uv) const;
 
  private:
-  double energy(const std::vector<Vec2>& uv) const;
   double energy_and_gradient(const std::vector<Vec2>& uv, std::vector<Vec2>& gradient) const;
   void factorise_springs();
   bool stops(double before, double after, double negligible) const;

@@ -50,15 +50,7 @@ std::optional<std::vector<Vec2>> averaged(const PieceLayout& layout, std::vector
 }  // namespace
 
 bool embed_in_circle(PieceLayout& layout) {
-  const TriMesh& mesh = layout.opened().topology;
-  OpenMesh::SmartHalfedgeHandle start;
-  for (std::uint32_t f : layout.piece_faces()) {
-    for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
-      if (h.opp().is_boundary()) start = h.opp();
-    }
-  }
-  std::vector<std::uint32_t> loop;
-  for (auto h = start; loop.empty() || h != start; h = h.next()) loop.push_back(static_cast<std::uint32_t>(h.from().idx()));
+  const std::vector<std::uint32_t> loop = layout.boundary_loop();
   std::vector<double> arc(loop.size() + 1, 0.0);
   for (std::size_t i = 0; i < loop.size(); ++i) {
     arc[i + 1] = arc[i] + distance(layout.position(loop[i]), layout.position(loop[(i + 1) % loop.size()]));

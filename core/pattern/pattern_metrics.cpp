@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <utility>
 
 #include "core/pattern/grid_pairs.h"
@@ -23,7 +24,7 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
 }  // namespace
 
 // The candidates from a grid of cells the size of the mean outline edge.
-std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Vec2> uv) {
+std::vector<std::size_t> outline_crossings_by_piece(const OpenedMesh& opened, std::span<const Vec2> uv) {
   struct Edge {
     std::uint32_t a, b, piece;
   };
@@ -40,14 +41,19 @@ std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Ve
     boxes.push_back({std::min(p[0], q[0]), std::min(p[1], q[1]), std::max(p[0], q[0]), std::max(p[1], q[1])});
     length_sum += distance(p, q);
   }
-  if (edges.size() < 2 || !(length_sum > 0)) return 0;
-  std::size_t crossings = 0;
+  std::vector<std::size_t> crossings(opened.pieces.size(), 0);
+  if (edges.size() < 2 || !(length_sum > 0)) return crossings;
   for_each_pair_sharing_a_cell(boxes, length_sum / static_cast<double>(edges.size()), [&](std::uint32_t i, std::uint32_t j) {
     const Edge &e = edges[i], &g = edges[j];
     if (e.piece != g.piece || e.a == g.a || e.a == g.b || e.b == g.a || e.b == g.b) return;
-    if (segments_cross(uv[e.a], uv[e.b], uv[g.a], uv[g.b])) ++crossings;
+    if (segments_cross(uv[e.a], uv[e.b], uv[g.a], uv[g.b])) ++crossings[e.piece];
   });
   return crossings;
+}
+
+std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Vec2> uv) {
+  const std::vector<std::size_t> by_piece = outline_crossings_by_piece(opened, uv);
+  return std::accumulate(by_piece.begin(), by_piece.end(), std::size_t{0});
 }
 
 PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, const OpenedMesh& opened,

@@ -73,6 +73,8 @@ PatternMetrics measure_pattern(const MeshGraph& graph, const CutGraph& cut, cons
 
 // The metric outline_crossings alone: the pairs of outline edges of one piece that cross in `uv`.
 std::size_t count_outline_crossings(const OpenedMesh& opened, std::span<const Vec2> uv);
+// The same per piece.
+std::vector<std::size_t> outline_crossings_by_piece(const OpenedMesh& opened, std::span<const Vec2> uv);
 
 // The metric overlap_share of `uv`, given its other metrics: 0 without a search where no triangle is
 // flipped and no outline crosses itself, since then as many of a piece's triangles lie over a point

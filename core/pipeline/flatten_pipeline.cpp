@@ -168,6 +168,19 @@ void keep_layouts(const OpenedMesh& opened, const Flattening& before, const std:
   }
 }
 
+// The pieces of a pattern with no flipped triangle that overlap themselves (their outline crosses
+// itself) laid out anew without overlap (lay_out_without_overlap()), issue 23's first item.
+void lay_out_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& options, FlattenJobResult& result) {
+  const std::vector<std::size_t> crossings = outline_crossings_by_piece(result.cut.opened, result.flattening.uv);
+  std::vector<bool> overlapping(crossings.size());
+  for (std::size_t p = 0; p < crossings.size(); ++p) overlapping[p] = crossings[p] > 0;
+  if (std::none_of(overlapping.begin(), overlapping.end(), [](bool b) { return b; })) return;
+  lay_out_without_overlap(result.cut.opened, result.positions, result.flattening, options.flattening, overlapping,
+                          options.overlap_free_iterations);
+  make_symmetric(result);
+  result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
+}
+
 // Splits the pieces of a pattern with no flipped triangle that overlap themselves, then relaxes the
 // halves apart by steps that turn no triangle over, until no piece overlaps itself (no outline edges
 // cross: a flip-free disk whose outline is simple lies flat) or max_overlap_cuts are made.
@@ -240,7 +253,8 @@ std::vector<double> piece_least_scale(const OpenedMesh& opened, std::span<const 
 // are within a thousandth of each other already. A piece that the passes would move past the strain
 // bound it met, whose largest face strain they raise by more than `strain_allowance`, or whose most
 // crushed triangle they shrink by more than that share to under half its size along a direction,
-// keeps its layout: there the sides are left apart rather than the piece spoilt to join them.
+// keeps its layout: there the sides are left apart rather than the piece spoilt to join them; so does
+// a piece whose outline they make cross itself more often.
 void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& options, FlattenJobResult& result) {
   constexpr double strain_allowance = 0.05;
   constexpr double crushed = 0.5;  // a triangle shrunk to half along a direction
@@ -278,11 +292,14 @@ void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& option
   const std::vector<PieceStrain> was = largest_strain(before), now = largest_strain(result.flattening);
   const std::vector<double> was_crushed = piece_least_scale(opened, result.positions, before.uv),
                             now_crushed = piece_least_scale(opened, result.positions, result.flattening.uv);
+  const std::vector<std::size_t> was_crossing = outline_crossings_by_piece(opened, before.uv),
+                                 now_crossing = outline_crossings_by_piece(opened, result.flattening.uv);
   std::vector<bool> keep(was.size(), false);
   for (std::size_t p = 0; p < was.size(); ++p) {
     const bool met_bound = was[p].at_quantile <= options.max_strain && now[p].at_quantile > options.max_strain;
     keep[p] = met_bound || now[p].largest > was[p].largest + strain_allowance ||
-              (now_crushed[p] < (1.0 - strain_allowance) * was_crushed[p] && now_crushed[p] < crushed);
+              (now_crushed[p] < (1.0 - strain_allowance) * was_crushed[p] && now_crushed[p] < crushed) ||
+              now_crossing[p] > was_crossing[p];
   }
   keep_layouts(opened, before, keep, result.flattening);
 }
@@ -589,6 +606,10 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     result.injective_pass = true;
   }
   result.flatten_timings.final_pass = lap(since);
+  if (result.metrics.flipped_triangles == 0 && options.overlap_free) {
+    control.checkpoint("overlap-free", 0.93);
+    lay_out_overlapping_pieces(graph, options, result);
+  }
   if (result.metrics.flipped_triangles == 0 && options.automatic_cuts) {
     control.checkpoint("split-overlaps", 0.94);
     split_overlapping_pieces(graph, options, result);

@@ -66,6 +66,12 @@ struct FlattenJobOptions {
   // has to show where triangles flip (docs/decisions.md, "round_iterations").
   int round_iterations = 25;
   bool injective_fallback = true;  // remove_flips() on the final pattern if flips remain
+  // Pieces whose pattern overlaps itself laid out anew without overlap after the final pass
+  // (lay_out_without_overlap in spring_flattening.h: Tutte's embedding relaxed with a scaffold around
+  // the piece, up to overlap_free_iterations steps), so that no outline crosses itself; off, such
+  // pieces are split (max_overlap_cuts). Some 10-25 times the job's time (docs/benchmarks.md).
+  bool overlap_free = false;
+  int overlap_free_iterations = 200;
   // Pieces split where their pattern overlaps itself (overlap_split.h), at most; 0 keeps the overlaps.
   int max_overlap_cuts = 32;
   // The two sides of every seam made equal (equalise_seam_sides in the pipeline): each cut edge's two

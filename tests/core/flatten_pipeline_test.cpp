@@ -136,6 +136,26 @@ TEST(FlattenPipeline, SplitsTheCowWhereItsPatternOverlapsItself) {
   EXPECT_LE(split.metrics.area_distortion, one_piece.metrics.area_distortion * 1.05);
 }
 
+// overlap_free (issue 23): the t-shirt's pieces whose outlines cross themselves by default are laid out
+// anew with the scaffold, and none crosses itself; for a little more distortion than the overlapping
+// layouts had, and in fewer pieces (the split pass finds nothing to split).
+TEST(FlattenPipeline, OverlapFreePiecesLieFlatWithoutCrossingThemselves) {
+  const PolygonSoup tshirt = read_mesh_file(test_mesh("tshirt.obj"));
+  const FlattenJobResult overlapping = run_flatten_job(tshirt);
+  FlattenJobOptions options;
+  options.overlap_free = true;
+  const FlattenJobResult overlap_free = run_flatten_job(tshirt, options);
+  ASSERT_GT(overlapping.metrics.outline_crossings, 0u);
+  EXPECT_EQ(overlap_free.metrics.outline_crossings, 0u);
+  EXPECT_EQ(overlap_free.metrics.overlap_share, 0.0);
+  EXPECT_EQ(overlap_free.metrics.flipped_triangles, 0u);
+  EXPECT_LE(overlap_free.cut.opened.pieces.size(), overlapping.cut.opened.pieces.size());
+  EXPECT_LT(overlap_free.metrics.area_distortion, 2 * overlapping.metrics.area_distortion);
+  EXPECT_LT(overlap_free.metrics.area_distortion, 0.015);
+  // Pieces that crossed themselves were laid out anew: no piece is left with a crossing to split.
+  EXPECT_LE(overlap_free.overlap_cuts, overlapping.overlap_cuts);
+}
+
 // The relative difference of each seam's two sides (seams on the surface's boundary left out), sorted.
 std::vector<double> seam_side_differences(const FlattenJobResult& result) {
   std::vector<double> differences;
