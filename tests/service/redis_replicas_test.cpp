@@ -222,7 +222,13 @@ TEST(RedisReplicas, CancelThroughAReplicaThatDoesNotRunTheJob) {
   const Reply stopping = call(other, "DELETE", "/v1/jobs/" + running);
   EXPECT_EQ(stopping.status, 202) << stopping.body;
   EXPECT_EQ(wait_for(other, running, std::chrono::seconds(20))["state"], "cancelled");
-  EXPECT_EQ(metric(*replicas[runner], "flatcut_workers_busy"), 0);
+  // Its worker is free again (it lets go of the job just after writing the final state).
+  double runner_busy = 1;
+  for (int i = 0; i < 250 && runner_busy != 0; ++i) {
+    runner_busy = metric(*replicas[runner], "flatcut_workers_busy");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(runner_busy, 0);
 
   // Every worker held, a fourth job waits in the queue, and is cancelled at once through any replica.
   std::vector<std::string> busy;
