@@ -1,10 +1,10 @@
 #include "core/flatten/piece_layout.h"
 
-#include "core/flatten/scaffold.h"
-
 #include <algorithm>
 #include <cmath>
 #include <queue>
+
+#include "core/flatten/scaffold.h"
 
 namespace flatcut::flattening {
 

@@ -240,18 +240,15 @@ void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Fla
   }
 }
 
-std::vector<bool> lay_out_without_overlap(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
-                                          const FlatteningOptions& options, const std::vector<bool>& pieces, int iterations) {
+void lay_out_without_overlap(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                             const FlatteningOptions& options, const std::vector<bool>& pieces, int iterations) {
   const auto faces = faces_by_piece(opened);
-  std::vector<bool> laid_out(faces.size(), false);
   for (std::size_t p = 0; p < faces.size(); ++p) {
     if (!pieces[p]) continue;
     if (auto report = PieceSolver(opened, positions, faces[p], options).lay_out_without_overlap(flattening.uv, iterations)) {
       flattening.pieces[p] = *report;
-      laid_out[p] = true;
     }
   }
-  return laid_out;
 }
 
 }  // namespace flatcut

@@ -128,11 +128,11 @@ void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Fla
 
 // Lays out anew each piece marked in `pieces` so that its outline does not cross itself: from Tutte's
 // embedding, up to `iterations` steps of the symmetric Dirichlet energy on the piece and a scaffold of
-// the free space around it (Jiang et al. 2017), which no step lets flip, so the outline stays simple.
-// Returns the pieces laid out (a piece whose embedding failed keeps its layout). Issue 23's pass for
-// pieces that overlap themselves.
-std::vector<bool> lay_out_without_overlap(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
-                                          const FlatteningOptions& options, const std::vector<bool>& pieces, int iterations);
+// the free space around it (Jiang et al. 2017), which no step lets flip, so the outline stays simple;
+// then the springs, by steps that keep it so. A piece whose embedding fails keeps its layout. Issue
+// 23's pass for pieces that overlap themselves.
+void lay_out_without_overlap(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
+                             const FlatteningOptions& options, const std::vector<bool>& pieces, int iterations);
 
 // Relaxes each piece that has an edge in `outline` by up to `iterations` steps with those edges'
 // springs as `outline` gives them, by steps that turn no triangle over and crush none (in a piece
