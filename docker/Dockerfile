@@ -10,12 +10,13 @@ COPY . .
 RUN cmake --preset release && cmake --build --preset release
 
 FROM debian:12-slim AS runtime
-# The shared libraries of flatcutd and flatcut (the test checks this list against ldd), curl for the
-# health check.
+# The shared libraries of flatcutd and flatcut (the test checks this list against ldd; GMP and MPFR
+# are CGAL's, which a build without --as-needed links whole), curl for the health check.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends libopenmesh1 libprotobuf32 libssl3 zlib1g \
       libcholmod3 libamd2 libcamd2 libccolamd2 libcolamd2 libsuitesparseconfig5 libmetis5 libopenblas0-pthread \
-      libgfortran5 libgomp1 libquadmath0 libpolyclipping22 libdxflib3 libcairo2 fonts-dejavu-core libnlopt0 libhiredis0.14 curl \
+      libgfortran5 libgomp1 libquadmath0 libpolyclipping22 libdxflib3 libcairo2 fonts-dejavu-core libnlopt0 libhiredis0.14 \
+      libgmp10 libgmpxx4ldbl libmpfr6 curl \
  && rm -rf /var/lib/apt/lists/*
 RUN useradd --system --uid 10001 --home-dir /var/lib/flatcut flatcut \
  && mkdir -p /var/lib/flatcut/data /var/lib/flatcut/results && chown -R flatcut:flatcut /var/lib/flatcut
