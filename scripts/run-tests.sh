@@ -18,7 +18,7 @@ cmake --build --preset asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions="$PWD/tests/sanitizer/lsan.supp" ctest --preset asan -j2
 
-echo "== The command-line tool alone (no Boost, cpprestsdk, Protobuf, OpenSSL or zlib)"
+echo "== The command-line tool alone (no cpprestsdk, Protobuf, OpenSSL or zlib; Boost only as CGAL's headers)"
 cmake --preset cli
 cmake --build --preset cli
 ctest --preset cli
