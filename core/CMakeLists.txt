@@ -15,6 +15,7 @@ add_library(flatcut_core
   cut/open_along_seams.cpp
   cut/overlap_split.cpp
   cut/seam_path.cpp
+  cut/seam_smoothness.cpp
   cut/strain_cuts.cpp
   errors.cpp
   export/dxf_files.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/cut/seam_smoothness.h"
 #include "core/pattern/darts.h"
 #include "core/pattern/seam_notches.h"
 #include "document/job_parameters.h"
@@ -58,10 +59,12 @@ nlohmann::json cut_document(const CutJobResult& result, const document::JobSetti
   }
   nlohmann::json paths = nlohmann::json::array();
   std::size_t given = 0;  // the user's seams come first, in their order
-  for (const Seam& seam : result.cut.seams) {
+  const std::vector<double> smoothness = seam_smoothness(graph, result.cut);
+  for (std::size_t k = 0; k < result.cut.seams.size(); ++k) {
+    const Seam& seam = result.cut.seams[k];
     nlohmann::json vertices = nlohmann::json::array();
     for (std::uint32_t v : seam.vertices) vertices.push_back(source[v]);
-    nlohmann::json path = {{"vertices", vertices}, {"reason", to_string(seam.reason)}};
+    nlohmann::json path = {{"vertices", vertices}, {"reason", to_string(seam.reason)}, {"smoothness", smoothness[k]}};
     if (seam.reason == SeamReason::curvature || seam.reason == SeamReason::closed_seed) {
       path["vertex"] = source[seam.vertex];
       path["kappa"] = seam.kappa;
@@ -75,6 +78,7 @@ nlohmann::json cut_document(const CutJobResult& result, const document::JobSetti
   nlohmann::json seams = {{"edges", edges},
                           {"paths", paths},
                           {"length", length},
+                          {"smoothness", mean_smoothness(graph, result.cut, smoothness)},
                           {"descent_fallbacks", result.cut.descent_fallbacks},
                           {"forbidden_vertices", std::count(result.cut.forbidden.begin(), result.cut.forbidden.end(), true)},
                           {"forbidden_crossings", result.cut.forbidden_crossings},

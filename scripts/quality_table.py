@@ -24,7 +24,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 HEADER = ("| mesh | triangles | area distortion | edge-length distortion | flipped | L∞ stretch | outline crossings "
-          "| overlap share | seam length | pieces | strain cuts | flip cuts | overlap splits | injective pass "
+          "| overlap share | seam length | seam smoothness | pieces | strain cuts | flip cuts | overlap splits | injective pass "
           "| worst strain | pieces over bound | time |")
 COLUMNS = HEADER.strip("| ").split(" | ")
 
@@ -73,14 +73,15 @@ def row(mesh, result, ms):
     strains = [p["strain"] for p in f["pieces"]]
     return [mesh.name, f"{result['input']['faces']:,}", f"{m['area_distortion']:.3f}", f"{m['edge_length_distortion']:.3f}",
             str(m["flipped_triangles"]), significant(m["stretch_linf"]), str(m["outline_crossings"]),
-            f"{100 * m['overlap_share']:.2f} %", significant(result["seams"]["length"]), str(len(result["pattern"]["pieces"])),
+            f"{100 * m['overlap_share']:.2f} %", significant(result["seams"]["length"]),
+            f"{result['seams']['smoothness']:.3f}", str(len(result["pattern"]["pieces"])),
             str(f["strain_cuts"]), str(f["flip_cuts"]), str(f["overlap_cuts"]), "yes" if f["injective_pass"] else "no",
             f"{max(s['at_quantile'] for s in strains):.3f}", str(sum(s["status"] != "converged" for s in strains)),
             seconds(ms)]
 
 
 def table(rows, note):
-    lines = [note, "", HEADER, "|---|" + "---:|" * 12 + "---|---:|---:|---:|"]
+    lines = [note, "", HEADER, "|---|" + "---:|" * 13 + "---|---:|---:|---:|"]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
     return "\n".join(lines)
 

@@ -21,7 +21,7 @@ endfunction()
 # The core library alone: readers, intake, cutting, flattening, numerics, pattern files.
 foreach(name
     errors_test text_scanner_test obj_reader_test off_reader_test ply_reader_test stl_reader_test
-    mesh_reader_test written_by_openmesh_test seam_allowance_test seam_notches_test intake_test intake_weld_test intake_collapse_test real_meshes_test gaussian_curvature_test distance_map_test seam_path_test
+    mesh_reader_test written_by_openmesh_test seam_allowance_test seam_notches_test intake_test intake_weld_test intake_collapse_test real_meshes_test gaussian_curvature_test distance_map_test seam_path_test seam_smoothness_test
     cut_graph_test given_seams_test forbidden_region_test mirror_symmetry_test earlier_seams_test file_seams_test open_along_seams_test cut_pipeline_test pattern_layout_test planar_solver_test anderson_acceleration_test
     nested_dissection_test spring_flattening_test scaffold_test symmetric_dirichlet_test foldover_untangling_test
     flatten_pipeline_test pattern_metrics_test grid_pairs_test huge_pages_test pattern_overlaps_test lbfgs_test

@@ -84,7 +84,10 @@ export interface ResultDocument {
   seams: {
     length: number;
     edges: [number, number][];
-    paths: { vertex: number; vertices: number[]; reason: string; kappa: number }[];
+    /** smoothness: the path's 3D length over its length after 10 rounds of smoothing (1: smooth). */
+    paths: { vertex: number; vertices: number[]; reason: string; kappa: number; smoothness: number }[];
+    /** The paths' smoothness weighted by their 3D lengths. */
+    smoothness: number;
     descent_fallbacks: number;
     forbidden_vertices: number;
     forbidden_crossings: number;
