@@ -30,7 +30,7 @@ std::string flatten_help() {
          "options:\n"
          "  -o, --output FILE     where to write the result document ('-' for standard output; required)\n"
          "  --svg FILE            the pattern as SVG at true scale: outlines, seams in red\n"
-         "  --svg-strain          shade the SVG's faces by their largest edge strain\n"
+         "  --svg-strain          shade the SVG's faces by their largest edge strain, white at max_strain\n"
          "  --obj FILE            the pattern as OBJ: 3D positions, vt per opened vertex, a group per piece\n"
          "  --dxf FILE            the pattern as DXF R12: sew lines on layer OUTLINE, cut lines on CUT, seams\n"
          "                        on SEAM, notches on NOTCH, labels on ANNOTATION\n"

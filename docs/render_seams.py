@@ -2,7 +2,7 @@
 """Draws a mesh with its seams as an SVG picture (an orthographic view, faces shaded by their normal,
 seams in red), from the mesh file (OBJ) and flatcut's result document. Made README's docs/cow-seams.svg:
 
-    build/bin/flatcut flatten tests/data/cow.obj -o cow-result.json --svg docs/cow-pattern.svg
+    build/bin/flatcut flatten tests/data/cow.obj -o cow-result.json --units cm --svg docs/cow-pattern.svg --svg-strain
     python3 docs/render_seams.py tests/data/cow.obj cow-result.json docs/cow-seams.svg
 """
 import json

@@ -695,7 +695,7 @@ PatternView pattern_view(const JobSettings& settings, const MeshGraph& graph, co
                          std::span<const Vec3> positions, std::span<const Vec2> uv, const PatternMetrics& metrics,
                          const std::string& job) {
   return {graph,       cut, opened, positions, uv, metrics, settings.units, seam_allowance(settings), notch_spacing(settings),
-          job,         settings.hem_allowance, seam_allowance_overrides(settings)};
+          job,         settings.hem_allowance, seam_allowance_overrides(settings), settings.options.max_strain};
 }
 
 PatternView pattern_view(const JobSettings& settings, const FlattenJobResult& result, const std::string& job) {

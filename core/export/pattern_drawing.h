@@ -34,6 +34,8 @@ struct PatternView {
   // of single seams, by their index in cut.seams.
   std::optional<double> hem_allowance{};
   std::map<std::size_t, double> seam_allowances{};
+  // The strain bound the job held the pattern to (max_strain): the strain picture's scale is white at it.
+  double strain_bound = 0.05;
 };
 
 // A boundary edge of the opened mesh, as opened vertex ids, and whether it is a seam (not the

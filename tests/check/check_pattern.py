@@ -440,7 +440,7 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     seam_outline_maybe = [(a, b) for a, b in outline if frozenset((int(source[a]), int(source[b]))) in seam_edges & split]
 
     # SVG: true scale (width and height in the units), y flipped, a margin of 2 % of the larger extent
-    # around the pattern and its cut lines.
+    # around the pattern and its cut lines, and below them the legend (the seams' kinds, the strain scale).
     svg = ElementTree.parse(folder / "pattern.svg").getroot()
     ns = {"svg": "http://www.w3.org/2000/svg"}
     # The cut lines are read from the DXF first: the SVG's box takes them in.
@@ -486,11 +486,17 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
     cut_reach = max((np.abs(loop).max() for _, loop in dxf_cuts), default=0.0)
     svg_tolerance = tolerance + 4 * FILE_DIGITS_TOLERANCE * cut_reach
     size = [re.fullmatch(r"([-+0-9.eE]+)" + unit, svg.get(k)) for k in ("width", "height")]
-    check(all(size) and abs(float(size[0][1]) - width) <= svg_tolerance and abs(float(size[1][1]) - height) <= svg_tolerance,
+    check(all(size) and abs(float(size[0][1]) - width) <= svg_tolerance and float(size[1][1]) >= height - svg_tolerance,
           f"pattern.svg: size {svg.get('width')} x {svg.get('height')}, the pattern is {width:.9g} x {height:.9g} {units}")
     view_box = [float(w) for w in svg.get("viewBox").split()]
-    check(view_box[:2] == [0, 0] and np.allclose(view_box[2:], [width, height], rtol=0, atol=svg_tolerance),
+    check(view_box[:2] == [0, 0] and all(size) and np.allclose(view_box[2:], [float(size[0][1]), float(size[1][1])], rtol=0, atol=1e-9),
           f"pattern.svg: viewBox {svg.get('viewBox')}")
+    legend = svg.find("svg:g[@id='legend']", ns)
+    legend_ys = [float(e.get(k)) for e in (legend.iter() if legend is not None else []) for k in ("y", "y1", "y2") if e.get(k) is not None]
+    check(all(y >= height - svg_tolerance for y in legend_ys), f"pattern.svg: the legend reaches up to {min(legend_ys, default=0)}, into the pattern (height {height:.9g})")
+    legend_kinds = {line.get("data-reason") for line in (legend.findall("svg:line", ns) if legend is not None else [])}
+    seam_kinds = [group.get("data-reason") for group in svg.find("svg:g[@id='seams']", ns).findall("svg:g", ns)]
+    check(sorted(seam_kinds) == sorted(legend_kinds), f"pattern.svg: seams drawn as {sorted(seam_kinds)}, the legend names {sorted(legend_kinds)}")
 
     def to_pattern(x, y):
         return [float(x) + low[0] - margin, high[1] + margin - float(y)]
@@ -501,7 +507,7 @@ def check_files(folder, result, positions, uv, faces, piece, outline, source):
         check(path.get("d").startswith("M") and path.get("d").endswith("Z"), "pattern.svg: an outline is not one closed path")
         svg_loops.append((int(path.get("data-piece")), [to_pattern(x, y) for x, y in zip(numbers[0::2], numbers[1::2])]))
     svg_seams = [tuple(to_pattern(line.get("x1"), line.get("y1")) + to_pattern(line.get("x2"), line.get("y2")))
-                 for line in svg.find("svg:g[@id='seams']", ns).findall("svg:line", ns)]
+                 for line in svg.find("svg:g[@id='seams']", ns).iterfind(".//svg:line", ns)]
     # Seam lines compared as segments, whichever end a file writes first.
     check_outline_file("pattern.svg", svg_loops, loops, uv, sorted(canonical(s) for s in svg_seams),
                        [canonical_edge(uv, a, b) for a, b in seam_outline], svg_tolerance,

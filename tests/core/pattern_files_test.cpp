@@ -15,6 +15,7 @@
 
 #include "analytic_meshes.h"
 #include "core/io/obj_reader.h"
+#include "core/pattern/darts.h"
 #include "core/pipeline/flatten_pipeline.h"
 
 namespace flatcut {
@@ -67,7 +68,62 @@ TEST_F(PatternFiles, SvgRendersWithRsvgConvert) {
   std::ifstream text(svg);
   const std::string content((std::istreambuf_iterator<char>(text)), {});
   EXPECT_NE(content.find("mm\" height=\""), std::string::npos);  // true scale, in the mesh's units
-  EXPECT_NE(content.find("stroke=\"red\""), std::string::npos);
+}
+
+// Within `text`, the values of `attribute` on the elements between `from` and the next `to`, counted.
+std::map<std::string, std::size_t> attribute_values(const std::string& text, const std::string& from, const std::string& to,
+                                                    const std::string& element, const std::string& attribute) {
+  std::map<std::string, std::size_t> values;
+  const std::size_t begin = text.find(from), end = text.find(to, begin);
+  const std::string key = "<" + element + " " + attribute + "=\"";
+  for (std::size_t at = text.find(key, begin); at < end; at = text.find(key, at + 1)) {
+    const std::size_t start = at + key.size();
+    ++values[text.substr(start, text.find('"', start) - start)];
+  }
+  return values;
+}
+
+// The seams are drawn in groups by reason (darts apart, whichever cut made them), each named in the
+// legend below the pieces; the strain picture's scale is labelled in per cent at the bound.
+TEST_F(PatternFiles, SvgDrawsSeamsByReasonWithALegendAndAStrainScale) {
+  PatternView bounded = *view;
+  bounded.strain_bound = 0.04;
+  std::ostringstream out;
+  write_pattern_svg(out, PatternDrawing(bounded), true);
+  const std::string svg = out.str();
+  // Expected, from the cut and its darts: per kind, the seam edges drawn (two outline edges each).
+  const MeshGraph& graph = result.cut.graph;
+  std::map<std::uint32_t, std::string> kind;  // per seam edge
+  for (const Seam& seam : result.cut.cut.seams) {
+    for (std::size_t i = 0; i + 1 < seam.vertices.size(); ++i) kind[graph.edge_between(seam.vertices[i], seam.vertices[i + 1])] = to_string(seam.reason);
+  }
+  for (const Dart& dart : find_darts(graph, result.cut.cut, result.cut.opened, result.flattening.uv)) {
+    std::vector<std::uint32_t> run = result.cut.cut.seams[dart.seam].vertices;
+    if (run.front() != dart.apex) std::reverse(run.begin(), run.end());
+    for (std::size_t i = 0; i + 1 < run.size() && run[i] != dart.mouth; ++i) kind[graph.edge_between(run[i], run[i + 1])] = "dart";
+  }
+  std::map<std::string, std::size_t> expected;
+  for (const auto& [edge, name] : kind) {
+    if (!graph.boundary_edge[edge]) expected[name] += 2;
+  }
+  ASSERT_FALSE(expected.empty());
+  std::map<std::string, std::size_t> drawn;
+  for (std::size_t at = svg.find("<g data-reason=\""); at != std::string::npos; at = svg.find("<g data-reason=\"", at + 1)) {
+    const std::size_t start = at + 16;
+    const std::string name = svg.substr(start, svg.find('"', start) - start);
+    const std::size_t end = svg.find("</g>", at);
+    for (std::size_t line = svg.find("<line", at); line < end; line = svg.find("<line", line + 1)) ++drawn[name];
+  }
+  EXPECT_EQ(drawn, expected);
+  std::map<std::string, std::size_t> legend = attribute_values(svg, "<g id=\"legend\"", "</g>", "line", "data-reason");
+  for (auto& [name, count] : expected) count = 1;
+  EXPECT_EQ(legend, expected);
+  EXPECT_NE(svg.find(">4 % (bound)</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">8 % and over</text>"), std::string::npos);
+  // It still renders.
+  const auto svg_file = directory / "legend.svg", png = directory / "legend.png";
+  std::ofstream(svg_file) << svg;
+  EXPECT_EQ(run("rsvg-convert -w 200 " + svg_file.string() + " -o " + png.string()), 0);
 }
 
 // Units are the user's text: XML's special characters in them are escaped, so the SVG still renders.
