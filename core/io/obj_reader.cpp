@@ -44,10 +44,19 @@ void count_skipped(std::vector<SkippedStatement>& skipped, std::string_view keyw
   }
 }
 
+// The first '/' in a face corner at or after `from`, or npos: a loop, since a corner is a few
+// characters and memchr's call costs more than it saves there (every corner is searched twice).
+std::size_t slash_in(std::string_view corner, std::size_t from = 0) {
+  for (std::size_t i = from; i < corner.size(); ++i) {
+    if (corner[i] == '/') return i;
+  }
+  return std::string_view::npos;
+}
+
 // The vertex part of a face corner "v", "v/t", "v//n" or "v/t/n", resolved to a 0-based index.
 std::int64_t corner_vertex(const TextScanner& scanner, std::string_view corner,
                            std::size_t vertices_so_far) {
-  std::string_view vertex = corner.substr(0, corner.find('/'));
+  std::string_view vertex = corner.substr(0, slash_in(corner));
   std::int64_t index = scanner.parse_int(vertex, "a vertex index");
   if (index == 0) scanner.fail("vertex index 0 in face: OBJ indices start at 1");
   if (index > 0) return index - 1;
@@ -64,9 +73,9 @@ std::int64_t corner_vertex(const TextScanner& scanner, std::string_view corner,
 // "v//n". Not checked against the `vt` count: a reader takes a file whose corners name texture
 // vertices it lacks; file_seams() refuses it when it needs them.
 std::int64_t corner_texture(const TextScanner& scanner, std::string_view corner, std::size_t textures_so_far) {
-  const std::size_t slash = corner.find('/');
+  const std::size_t slash = slash_in(corner);
   if (slash == std::string_view::npos) return -1;
-  const std::string_view texture = corner.substr(slash + 1, corner.find('/', slash + 1) - slash - 1);
+  const std::string_view texture = corner.substr(slash + 1, slash_in(corner, slash + 1) - slash - 1);
   if (texture.empty()) return -1;
   const std::int64_t index = scanner.parse_int(texture, "a texture index");
   if (index == 0) scanner.fail("texture index 0 in face: OBJ indices start at 1");
@@ -82,7 +91,10 @@ std::int64_t corner_texture(const TextScanner& scanner, std::string_view corner,
 // The names of an `o`, `g` or `usemtl` statement, as written (a group statement may name several).
 std::string statement_names(TextScanner& scanner) {
   std::string names;
-  while (!scanner.at_line_end()) names += (names.empty() ? "" : " ") + std::string(scanner.next_token());
+  while (!scanner.at_line_end()) {
+    if (!names.empty()) names.push_back(' ');
+    names.append(scanner.next_token());
+  }
   return names;
 }
 
@@ -110,11 +122,6 @@ PolygonSoup read_obj(std::string_view text, const ReadLimits& limits) {
   group_ids.emplace("//", 0);
   while (scanner.next_line()) {
     std::string_view keyword = scanner.next_token();
-    if (keyword == "vt") ++textures;
-    if (keyword == "o" || keyword == "g" || keyword == "usemtl") {
-      (keyword == "o" ? object : keyword == "g" ? group : material) = statement_names(scanner);
-      group_changed();
-    }
     if (keyword == "v") {
       check_vertex_limit(soup.positions.size() + 1, limits, "the OBJ file");
       Vec3 position{};
@@ -147,6 +154,11 @@ PolygonSoup read_obj(std::string_view text, const ReadLimits& limits) {
       soup.polygon_lines.push_back(static_cast<std::uint32_t>(scanner.line_number()));
       soup.polygon_groups.push_back(current_group);
     } else {
+      if (keyword == "vt") ++textures;
+      if (keyword == "o" || keyword == "g" || keyword == "usemtl") {
+        (keyword == "o" ? object : keyword == "g" ? group : material) = statement_names(scanner);
+        group_changed();
+      }
       count_skipped(soup.skipped_statements, keyword, static_cast<std::uint32_t>(scanner.line_number()));
     }
   }

@@ -22,9 +22,22 @@ std::string printable(std::string_view token) {
 }
 
 TextScanner::TextScanner(std::string_view text, Options options)
-    : text_(text), options_(options), cursor_(text.data()), next_line_number_(options.first_line) {
+    : text_(text), options_(options), cursor_(text.data()), next_carriage_(text.data()), next_hash_(text.data()),
+      next_line_number_(options.first_line) {
   if (text_.starts_with("\xEF\xBB\xBF")) cursor_ += 3;
 }
+
+namespace {
+
+// The first `c` in [from, end), or end; `known` is a position found before (at or after `from`, or
+// before it when it is stale), so the text is searched only past it.
+const char* next_of(char c, const char* from, const char* end, const char* known) {
+  if (known >= from && (known == end || *known == c)) return known;
+  const void* found = std::memchr(from, c, static_cast<std::size_t>(end - from));
+  return found ? static_cast<const char*>(found) : end;
+}
+
+}  // namespace
 
 bool TextScanner::next_line() {
   const char* end = text_.data() + text_.size();
@@ -34,19 +47,18 @@ bool TextScanner::next_line() {
     const char* line_start = cursor_;
     const char* newline = static_cast<const char*>(
         std::memchr(cursor_, '\n', static_cast<std::size_t>(end - cursor_)));
-    const char* carriage = nullptr;
     // A lone CR (old Mac files) ends a line only where no LF follows anywhere in the line.
     const char* line_end = newline ? newline : end;
-    carriage = static_cast<const char*>(
-        std::memchr(cursor_, '\r', static_cast<std::size_t>(line_end - cursor_)));
-    if (carriage && carriage + 1 != line_end) line_end = carriage;
+    next_carriage_ = next_of('\r', cursor_, end, next_carriage_);
+    if (next_carriage_ < line_end && next_carriage_ + 1 != line_end) line_end = next_carriage_;
     cursor_ = (line_end < end) ? line_end + 1 : end;
     const std::uint64_t physical_line = next_line_number_++;
 
     std::string_view line(line_start, static_cast<std::size_t>(line_end - line_start));
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (options_.hash_comments) {
-      if (auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+      next_hash_ = next_of('#', line_start, end, next_hash_);
+      if (next_hash_ < line_start + line.size()) line = line.substr(0, static_cast<std::size_t>(next_hash_ - line_start));
     }
     if (!continued) line_number_ = physical_line;
     std::string_view trimmed = line;

@@ -50,6 +50,10 @@ class TextScanner {
   std::string_view text_;
   Options options_;
   const char* cursor_;              // start of the next physical line
+  // The first '\r' and '#' at or after the cursor (the text's end if none): each is searched for
+  // again only once the cursor passes it, so the text is scanned for them once, not line by line.
+  const char* next_carriage_;
+  const char* next_hash_;
   std::string_view line_;           // rest of the current logical line
   std::string joined_;              // storage for a line assembled from continuations
   std::uint64_t line_number_ = 0;   // of the current logical line
