@@ -85,7 +85,8 @@ struct PatternDrawing {
   std::vector<std::array<Vec2, 2>> grain_lines;
   Vec2 low{0.0, 0.0}, high{0.0, 0.0};  // the box of every sew and cut line
 
-  std::string piece_name(std::size_t piece) const { return "P" + std::to_string(piece + 1); }
+  // Appended rather than "P" + to_string(), which GCC 12 at -O3 warns of falsely (-Wrestrict).
+  std::string piece_name(std::size_t piece) const { return std::string("P").append(std::to_string(piece + 1)); }
   std::vector<Vec2> sew_loop(std::size_t loop) const;  // loops[loop]'s corners
 };
 
