@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 3> rotation_choices{"0", "0,180", "0,90,1
 constexpr double max_steps = 100000;
 constexpr double max_cut_budget = 1024;
 
-const std::array<Parameter, 40> table{{
+const std::array<Parameter, 41> table{{
     {.name = "strict",
      .type = ParameterType::boolean,
      .scope = ParameterScope::intake,
@@ -234,6 +234,16 @@ const std::array<Parameter, 40> table{{
      .maximum = 1.0,
      .read = [](const JobSettings& s) -> json { return s.options.min_dart_length; },
      .write = [](JobSettings& s, const json& v) { s.options.min_dart_length = v.get<double>(); }},
+    {.name = "min_piece_share",
+     .type = ParameterType::number,
+     .scope = ParameterScope::flatten,
+     .help = "No split of a piece whose pattern overlaps itself leaves a part with less than this share of "
+             "the surface's 3D area (0.01 is 1 %), so that no crumbs are made; such a piece keeps its "
+             "overlap instead. The pieces the mesh itself or your seams make are kept as they are.",
+     .minimum = 0.0,
+     .maximum = 0.5,
+     .read = [](const JobSettings& s) -> json { return s.options.min_piece_share; },
+     .write = [](JobSettings& s, const json& v) { s.options.min_piece_share = v.get<double>(); }},
     {.name = "max_rounds",
      .type = ParameterType::integer,
      .scope = ParameterScope::flatten,

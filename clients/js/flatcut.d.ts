@@ -18,6 +18,7 @@ export interface Params {
   strain_quantile?: number;
   max_cuts?: number;
   min_dart_length?: number;
+  min_piece_share?: number;
   max_rounds?: number;
   auto_cuts?: boolean;
   equal_seam_sides?: boolean;

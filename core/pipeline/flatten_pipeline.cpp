@@ -148,13 +148,11 @@ std::vector<double> bound_strain(const FlattenJobOptions& options, const OpenedM
   return strain;
 }
 
-// The least 3D area a split may leave a part with: for the strain strategy a hundredth of the
-// surface, so that no split leaves a crumb (the paper's strategies keep their own limit, in faces).
-double smallest_strain_piece(const MeshGraph& graph, const FlattenJobOptions& options) {
-  if (options.strategy != CutStrategy::strain) return 0.0;
+// The least 3D area a split may leave a part with: min_piece_share of the surface.
+double smallest_split_part(const MeshGraph& graph, const FlattenJobOptions& options) {
   double area = 0.0;
   for (const auto& c : graph.faces) area += 0.5 * doubled_area(graph.positions[c[0]], graph.positions[c[1]], graph.positions[c[2]]);
-  return 0.01 * area;
+  return options.min_piece_share * area;
 }
 
 // The pieces marked in `keep` given back their layouts and reports in `before`.
@@ -190,7 +188,7 @@ void split_overlapping_pieces(const MeshGraph& graph, const FlattenJobOptions& o
     const CutGraph before = result.cut.cut;
     const std::size_t added = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
                                                static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts,
-                                               smallest_strain_piece(graph, options), leading_pieces(result));
+                                               smallest_split_part(graph, options), leading_pieces(result));
     if (added == 0) break;
     add_images(graph, result, before.seams.size());
     OpenedMesh further = open_along_seams(graph, result.cut.cut.seam_edge);
@@ -359,7 +357,7 @@ StrainStop cut_for_strain(const MeshGraph& graph, const FlattenJobOptions& optio
         count_outline_crossings(opened, result.flattening.uv) > 0) {
       split = add_overlap_cuts(graph, opened, result.flattening.uv, result.cut.cut,
                                static_cast<std::size_t>(options.max_overlap_cuts) - result.overlap_cuts,
-                               smallest_strain_piece(graph, options), leading);
+                               smallest_split_part(graph, options), leading);
       result.overlap_cuts += split;
       add_images(graph, result, seams_before);
     }

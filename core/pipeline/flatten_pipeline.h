@@ -74,6 +74,9 @@ struct FlattenJobOptions {
   int overlap_free_iterations = 200;
   // Pieces split where their pattern overlaps itself (overlap_split.h), at most; 0 keeps the overlaps.
   int max_overlap_cuts = 32;
+  // No such split leaves a part with less than this share of the surface's 3D area, so that splits
+  // leave no crumbs (issue 23); the pieces the input or the given seams make are not its to judge.
+  double min_piece_share = 0.01;
   // The two sides of every seam made equal (equalise_seam_sides in the pipeline): each cut edge's two
   // copies relaxed towards their common length by springs seam_sides_weight times as stiff as the
   // others. Off: each side as the springs leave it.

@@ -136,6 +136,29 @@ TEST(FlattenPipeline, SplitsTheCowWhereItsPatternOverlapsItself) {
   EXPECT_LE(split.metrics.area_distortion, one_piece.metrics.area_distortion * 1.05);
 }
 
+// min_piece_share (issue 23): no split leaves a part under that share of the surface; with 0 the
+// paper's strategy splits the cow down to crumbs of a fraction of a per cent, which it otherwise keeps
+// overlapped.
+TEST(FlattenPipeline, SplitsLeaveNoPieceUnderTheLeastShare) {
+  const PolygonSoup cow = read_mesh_file(std::string(FLATCUT_TEST_DATA) + "/cow.obj");
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::automatic;
+  FlattenJobOptions crumbs = options;
+  crumbs.min_piece_share = 0.0;
+  const auto smallest_share = [](const FlattenJobResult& result) {
+    double total = 0.0, smallest = INFINITY;
+    for (const PieceReport& piece : result.piece_reports) total += piece.strain.area, smallest = std::min(smallest, piece.strain.area);
+    return smallest / total;
+  };
+  const FlattenJobResult kept = run_flatten_job(cow, options), split = run_flatten_job(cow, crumbs);
+  EXPECT_LT(smallest_share(split), 0.01);
+  EXPECT_GE(smallest_share(kept), 0.01);
+  EXPECT_LT(kept.overlap_cuts, split.overlap_cuts);
+  FlattenJobOptions half = options;
+  half.min_piece_share = 0.2;
+  EXPECT_GE(smallest_share(run_flatten_job(cow, half)), 0.2);
+}
+
 // overlap_free (issue 23): the t-shirt's pieces whose outlines cross themselves by default are laid out
 // anew with the scaffold, and none crosses itself; for a little more distortion than the overlapping
 // layouts had, and in fewer pieces (the split pass finds nothing to split).
