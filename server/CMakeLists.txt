@@ -60,6 +60,7 @@ add_library(flatcut_service
   http/http_message.cpp
   jobs/file_job_store.cpp
   jobs/job.cpp
+  jobs/job_attempt.cpp
   jobs/job_service.cpp
   jobs/json_log.cpp
   jobs/redis_client.cpp

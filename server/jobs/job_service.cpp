@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/platform/heap_policy.h"
+#include "server/jobs/job_attempt.h"
 
 namespace flatcut::jobs {
 
@@ -241,53 +242,39 @@ void JobService::run(const std::string& id) {
     return;
   }
   log_transition(record);
-  const auto deadline = std::chrono::steady_clock::now() + options_.job_timeout;
-  bool timed_out = false;
-  JobControl control;
-  control.on_progress = [this, &id](std::string_view stage, double fraction) {
+  AttemptEnd end = run_attempt(
+      runner_,
+      [this, &id] {
+        JobInput input = store_.input(id);
+        input.job_id = id;
+        return input;
+      },
+      [this, &id](std::string_view stage, double fraction) {
+        const std::lock_guard lock(mutex_);
+        JobRecord& r = jobs_.at(id).record;
+        r.stage = std::string(stage);
+        r.progress = fraction;
+      },
+      [this, &id] {
+        const std::lock_guard lock(mutex_);
+        return jobs_.at(id).cancel_requested || stopping_;
+      },
+      options_.job_timeout);
+  if (end.unreadable) {
+    wait_for_storage(id, *end.unreadable);
+    return;
+  }
+  if (end.stopped) {
     const std::lock_guard lock(mutex_);
-    JobRecord& r = jobs_.at(id).record;
-    r.stage = std::string(stage);
-    r.progress = fraction;
-  };
-  control.stop_requested = [this, &id, &deadline, &timed_out] {
-    if (std::chrono::steady_clock::now() > deadline) return timed_out = true;
+    // Stopped by a shutdown: it stays "running" in the store, and the next start runs it again.
+    if (stopping_ && !jobs_.at(id).cancel_requested) return;
+  }
+  if (end.outcome) {
     const std::lock_guard lock(mutex_);
-    return jobs_.at(id).cancel_requested || stopping_;
-  };
-  JobState state = JobState::failed;
-  std::optional<JobError> error;
-  std::optional<RunOutcome> outcome;
-  try {
-    JobInput input = store_.input(id);
-    input.job_id = id;
-    outcome = runner_(input, control);
-    const std::lock_guard lock(mutex_);
-    for (const auto& [stage, ms] : outcome->stage_ms) {
-      auto& [sum, count] = stage_seconds_[stage];
-      sum += ms / 1000.0;
-      ++count;
-    }
-    state = JobState::succeeded;
-  } catch (const JobStopped&) {
-    bool shutting_down = false;
-    {
-      const std::lock_guard lock(mutex_);
-      shutting_down = stopping_ && !jobs_.at(id).cancel_requested;
-    }
-    if (shutting_down) return;  // stays "running" in the store: the next start runs it again
-    if (timed_out) {
-      error = JobError{ErrorCode::deadline_exceeded, "the job ran past its limit of " + std::to_string(options_.job_timeout.count()) + " s"};
-    } else {
-      state = JobState::cancelled;
-    }
-  } catch (const Error& failure) {
-    error = JobError{failure.code(), failure.what()};
-  } catch (const std::exception& failure) {
-    error = JobError{ErrorCode::internal_error, failure.what()};
+    add_stage_times(stage_seconds_, *end.outcome);
   }
   try {
-    finish(id, state, std::move(error), outcome ? &outcome->files : nullptr);
+    finish(id, end.state, std::move(end.error), end.outcome ? &end.outcome->files : nullptr);
   } catch (const StoreUnwritable& failure) {
     wait_for_storage(id, failure);
   }

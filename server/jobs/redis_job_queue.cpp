@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/jobs/hex.h"
+#include "server/jobs/job_attempt.h"
 
 namespace flatcut::jobs {
 
@@ -427,71 +428,48 @@ void RedisJobQueue::run(RedisConnection& redis, const Taken& taken) {
   std::string token;
   if (!begin(redis, taken, token)) return;
   const std::string& id = taken.id;
-  const auto deadline = std::chrono::steady_clock::now() + options_.job_timeout;
-  bool timed_out = false;
-  JobControl control;
-  control.on_progress = [this, &id](std::string_view stage, double fraction) {
-    const std::lock_guard lock(mutex_);
-    Running& job = running_.at(id);
-    job.progressed = job.progressed || job.record.stage != stage || job.record.progress != fraction;
-    job.record.stage = std::string(stage);
-    job.record.progress = fraction;
-  };
-  control.stop_requested = [this, &id, &deadline, &timed_out] {
-    if (std::chrono::steady_clock::now() > deadline) return timed_out = true;
-    const std::lock_guard lock(mutex_);
-    const Running& job = running_.at(id);
-    return job.cancel_requested || job.lost || stopping_;
-  };
-  JobState state = JobState::failed;
-  std::optional<JobError> error;
-  std::optional<RunOutcome> outcome;
-  bool abandoned = false;  // stopping, or another replica has the job: nothing to write
-  try {
-    JobInput job_input = input(id);
-    job_input.job_id = id;
-    outcome = runner_(job_input, control);
-    state = JobState::succeeded;
-  } catch (const JobStopped&) {
-    const std::lock_guard lock(mutex_);
-    const Running& job = running_.at(id);
-    if (job.lost || (stopping_ && !job.cancel_requested)) {
-      abandoned = true;
-    } else if (timed_out) {
-      error = JobError{ErrorCode::deadline_exceeded, "the job ran past its limit of " + std::to_string(options_.job_timeout.count()) + " s"};
-    } else {
-      state = JobState::cancelled;
-    }
-  } catch (const StoreUnwritable&) {
-    abandoned = true;  // its input could not be read: the entry stays pending, and is taken over once Redis answers
-  } catch (const Error& failure) {
-    error = JobError{failure.code(), failure.what()};
-  } catch (const std::exception& failure) {
-    error = JobError{ErrorCode::internal_error, failure.what()};
-  }
+  AttemptEnd end = run_attempt(
+      runner_,
+      [this, &id] {
+        JobInput job_input = input(id);
+        job_input.job_id = id;
+        return job_input;
+      },
+      [this, &id](std::string_view stage, double fraction) {
+        const std::lock_guard lock(mutex_);
+        Running& job = running_.at(id);
+        job.progressed = job.progressed || job.record.stage != stage || job.record.progress != fraction;
+        job.record.stage = std::string(stage);
+        job.record.progress = fraction;
+      },
+      [this, &id] {
+        const std::lock_guard lock(mutex_);
+        const Running& job = running_.at(id);
+        return job.cancel_requested || job.lost || stopping_;
+      },
+      options_.job_timeout);
+  // Nothing to write when stopping, when another replica has the job, or when its input could not be
+  // read (the entry stays pending, and is taken over once Redis answers).
+  bool abandoned = end.unreadable.has_value();
   JobRecord record;
   {
     const std::lock_guard lock(mutex_);
-    record = running_.at(id).record;
-    if (outcome) {
-      for (const auto& [stage, ms] : outcome->stage_ms) {
-        auto& [sum, count] = stage_seconds_[stage];
-        sum += ms / 1000.0;
-        ++count;
-      }
-    }
+    const Running& job = running_.at(id);
+    if (end.stopped && (job.lost || (stopping_ && !job.cancel_requested))) abandoned = true;
+    record = job.record;
+    if (end.outcome) add_stage_times(stage_seconds_, *end.outcome);
   }
   if (abandoned && !record_lost(id)) hand_over(taken.entry);
   if (!abandoned) {
-    record.state = state;
-    record.stage = to_string(state);
-    if (state == JobState::succeeded) record.progress = 1.0;
+    record.state = end.state;
+    record.stage = to_string(end.state);
+    if (end.state == JobState::succeeded) record.progress = 1.0;
     record.finished_at_ms = unix_ms();
-    record.error = std::move(error);
+    record.error = std::move(end.error);
     // Redis down: try again each second, for as long as this attempt holds the job.
     for (;;) {
       try {
-        if (finish(id, token, taken.entry, record, outcome ? &outcome->files : nullptr)) log_transition(record);
+        if (finish(id, token, taken.entry, record, end.outcome ? &end.outcome->files : nullptr)) log_transition(record);
         break;
       } catch (const StoreUnwritable& failure) {
         reachable_.store(false);
