@@ -6,6 +6,7 @@
 #include "core/flatten/flip_removal.h"
 #include "core/flatten/piece_layout.h"
 #include "core/flatten/placement.h"
+#include "core/flatten/scaffold.h"
 #include "core/flatten/spring_relaxation.h"
 #include "core/flatten/symmetric_dirichlet.h"
 #include "core/flatten/tutte_embedding.h"
@@ -60,9 +61,11 @@ class PieceSolver {
 
   // The piece's layout in `uv` relaxed by up to `iterations` steps with the outline springs of
   // `outline`: steps that turn no triangle over if none is flipped.
-  PieceFlattening relax_to_outline(std::vector<Vec2>& uv, const OutlineSprings& outline, int iterations) {
+  PieceFlattening relax_to_outline(std::vector<Vec2>& uv, const OutlineSprings& outline, int iterations, bool keep_outline_simple) {
     layout_.take_layout(uv);
-    relaxation_.keep_orientation(!layout_.any_flipped(layout_.uv));
+    const bool flipped = layout_.any_flipped(layout_.uv);
+    if (keep_outline_simple && !flipped && outline_is_simple(layout_.uv, layout_.local_boundary_loop())) layout_.keep_outline_simple();
+    relaxation_.keep_orientation(!flipped);
     relaxation_.use_outline(&outline);
     relaxation_.set_springs(relaxation_.springs_of(layout_.placed_order()), layout_.vertex_count());
     PieceFlattening report;
@@ -214,7 +217,8 @@ void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Fl
 }
 
 void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
-                      const FlatteningOptions& options, const OutlineSprings& outline, int iterations) {
+                      const FlatteningOptions& options, const OutlineSprings& outline, int iterations,
+                      bool keep_outlines_simple) {
   const auto pieces = faces_by_piece(opened);
   std::vector<bool> touched(pieces.size(), false);
   for (std::uint32_t f = 0; f < opened.faces.size(); ++f) {
@@ -223,7 +227,8 @@ void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions,
   }
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     if (!touched[p]) continue;
-    const PieceFlattening further = PieceSolver(opened, positions, pieces[p], options).relax_to_outline(flattening.uv, outline, iterations);
+    const PieceFlattening further = PieceSolver(opened, positions, pieces[p], options)
+                                          .relax_to_outline(flattening.uv, outline, iterations, keep_outlines_simple);
     PieceFlattening& piece = flattening.pieces[p];
     piece.iterations += further.iterations;
     piece.converged = further.converged;

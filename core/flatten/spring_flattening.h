@@ -136,9 +136,11 @@ void lay_out_without_overlap(const OpenedMesh& opened, std::span<const Vec3> pos
 
 // Relaxes each piece that has an edge in `outline` by up to `iterations` steps with those edges'
 // springs as `outline` gives them, by steps that turn no triangle over and crush none (in a piece
-// with flipped triangles, freely). Adds to each piece's iterations; a piece that converged stays so
-// only if these steps converge too.
+// with flipped triangles, freely), and with keep_outlines_simple none that makes a piece's outline
+// cross itself where it does not yet. Adds to each piece's iterations; a piece that converged stays
+// so only if these steps converge too.
 void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
-                      const FlatteningOptions& options, const OutlineSprings& outline, int iterations);
+                      const FlatteningOptions& options, const OutlineSprings& outline, int iterations,
+                      bool keep_outlines_simple = false);
 
 }  // namespace flatcut

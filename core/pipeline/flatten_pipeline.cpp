@@ -281,7 +281,8 @@ void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& option
       outline[outline_key(a2, b2)] = {common, options.seam_sides_weight};
     }
     if (worst <= equal_enough) break;
-    relax_to_outline(opened, result.positions, result.flattening, options.flattening, outline, options.flattening.max_iterations);
+    relax_to_outline(opened, result.positions, result.flattening, options.flattening, outline, options.flattening.max_iterations,
+                     options.overlap_free);
   }
   const auto largest_strain = [&](const Flattening& flattening) {
     return piece_strain(opened, result.positions, bound_strain(options, opened, result.positions, flattening.uv),
