@@ -150,7 +150,6 @@ void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool st
   auto x = [&](const Vec2& q) { return number(q[0] - min_x + margin); };
   auto y = [&](const Vec2& q) { return number(max_y - q[1] + margin); };
   const double stroke = 0.002 * std::max(width, drawn_height);
-  const double strain_bound = pattern.strain_bound > 0.0 ? pattern.strain_bound : 0.05;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << number(width) << unit << "\" height=\"" << number(height) << unit
       << "\" viewBox=\"0 0 " << number(width) << ' ' << number(height) << "\">\n"
@@ -159,7 +158,7 @@ void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool st
     out << "<g id=\"strain\" stroke=\"none\">\n";
     for (std::size_t f = 0; f < pattern.opened.faces.size(); ++f) {
       const auto& c = pattern.opened.faces[f];
-      out << "<polygon fill=\"" << strain_colour(pattern.metrics.face_max_strain[f], strain_bound) << "\" points=\"" << x(pattern.uv[c[0]]) << ',' << y(pattern.uv[c[0]])
+      out << "<polygon fill=\"" << strain_colour(pattern.metrics.face_max_strain[f], pattern.strain_bound) << "\" points=\"" << x(pattern.uv[c[0]]) << ',' << y(pattern.uv[c[0]])
           << ' ' << x(pattern.uv[c[1]]) << ',' << y(pattern.uv[c[1]]) << ' ' << x(pattern.uv[c[2]]) << ',' << y(pattern.uv[c[2]]) << "\"/>\n";
     }
     out << "</g>\n";
@@ -234,11 +233,11 @@ void write_pattern_svg(std::ostream& out, const PatternDrawing& drawing, bool st
       out << "<text x=\"" << number(margin) << "\" y=\"" << number(scale_y + 0.8 * text) << "\">edge strain</text>\n";
       for (int i = 0; i < steps; ++i) {
         out << "<rect x=\"" << number(left + i * step_width) << "\" y=\"" << number(scale_y) << "\" width=\"" << number(step_width)
-            << "\" height=\"" << number(text) << "\" fill=\"" << strain_colour(2.0 * strain_bound * (i + 0.5) / steps, strain_bound)
+            << "\" height=\"" << number(text) << "\" fill=\"" << strain_colour(2.0 * pattern.strain_bound * (i + 0.5) / steps, pattern.strain_bound)
             << "\"/>\n";
       }
-      for (const auto& [at, label] : {std::pair{0.0, per_cent(0.0)}, std::pair{0.5, per_cent(strain_bound) + " (bound)"},
-                                      std::pair{1.0, per_cent(2.0 * strain_bound) + " and over"}}) {
+      for (const auto& [at, label] : {std::pair{0.0, per_cent(0.0)}, std::pair{0.5, per_cent(pattern.strain_bound) + " (bound)"},
+                                      std::pair{1.0, per_cent(2.0 * pattern.strain_bound) + " and over"}}) {
         out << "<text text-anchor=\"" << (at == 0.0 ? "start" : at == 1.0 ? "end" : "middle") << "\" x=\"" << number(left + at * steps * step_width)
             << "\" y=\"" << number(scale_y + 2.2 * text) << "\">" << label << "</text>\n";
       }
