@@ -135,6 +135,7 @@ nlohmann::json flatten_result_json(const FlattenJobResult& result, const documen
   for (const SeamSides& sides : m.seam_sides) {
     seam_sides.push_back({{"left", sides.left}, {"right", sides.right}, {"difference", sides.difference},
                           {"largest_edge_difference", sides.largest_edge_difference}});
+    if (!sides.why.empty()) seam_sides.back()["why"] = sides.why;
   }
   out["metrics"] = {{"area_distortion", m.area_distortion},
                          {"edge_length_distortion", m.edge_length_distortion},

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/cut/cut_graph.h"
@@ -31,6 +32,8 @@ struct SeamSides {
   double right = 0.0;  // along the faces on its right (0 for a seam side on the boundary: none there)
   double difference = 0.0;  // |left - right|
   double largest_edge_difference = 0.0;  // of its edges' two copies, the largest |left - right|
+  // The flatten job's: why the sides differ by over half a per cent of their length; empty otherwise.
+  std::string why{};
 };
 
 // For each edge a -> b of `seam`, in order, calls visit(face, corner_of_a, corner_of_b, on_left) for each

@@ -252,8 +252,9 @@ std::vector<double> piece_least_scale(const OpenedMesh& opened, std::span<const 
 // bound it met, whose largest face strain they raise by more than `strain_allowance`, or whose most
 // crushed triangle they shrink by more than that share to under half its size along a direction,
 // keeps its layout: there the sides are left apart rather than the piece spoilt to join them; so does
-// a piece whose outline they make cross itself more often.
-void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& options, FlattenJobResult& result) {
+// a piece whose outline they make cross itself more often. Returns per piece why it kept its layout
+// (empty where it did not).
+std::vector<std::string> equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& options, FlattenJobResult& result) {
   constexpr double strain_allowance = 0.05;
   constexpr double crushed = 0.5;  // a triangle shrunk to half along a direction
   const Flattening before = result.flattening;
@@ -266,7 +267,7 @@ void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& option
     const auto [a, b] = graph.edges[e];
     copies.push_back({corner(f, a), corner(f, b), corner(g, a), corner(g, b)});
   }
-  if (copies.empty()) return;
+  if (copies.empty()) return std::vector<std::string>(opened.pieces.size());
   constexpr int passes = 2;
   constexpr double equal_enough = 1e-3;
   std::vector<Vec2>& uv = result.flattening.uv;
@@ -294,13 +295,49 @@ void equalise_seam_sides(const MeshGraph& graph, const FlattenJobOptions& option
   const std::vector<std::size_t> was_crossing = outline_crossings_by_piece(opened, before.uv),
                                  now_crossing = outline_crossings_by_piece(opened, result.flattening.uv);
   std::vector<bool> keep(was.size(), false);
+  std::vector<std::string> why(was.size());
   for (std::size_t p = 0; p < was.size(); ++p) {
-    const bool met_bound = was[p].at_quantile <= options.max_strain && now[p].at_quantile > options.max_strain;
-    keep[p] = met_bound || now[p].largest > was[p].largest + strain_allowance ||
-              (now_crushed[p] < (1.0 - strain_allowance) * was_crushed[p] && now_crushed[p] < crushed) ||
-              now_crossing[p] > was_crossing[p];
+    if (was[p].at_quantile <= options.max_strain && now[p].at_quantile > options.max_strain) {
+      why[p] = "push it past the strain bound it met";
+    } else if (now[p].largest > was[p].largest + strain_allowance) {
+      why[p] = "raise its largest strain by over " + std::to_string(static_cast<int>(100 * strain_allowance)) + " %";
+    } else if (now_crushed[p] < (1.0 - strain_allowance) * was_crushed[p] && now_crushed[p] < crushed) {
+      why[p] = "crush a triangle to under half its size";
+    } else if (now_crossing[p] > was_crossing[p]) {
+      why[p] = "make its outline cross itself";
+    }
+    keep[p] = !why[p].empty();
   }
   keep_layouts(opened, before, keep, result.flattening);
+  return why;
+}
+
+// Why a seam's two sides differ by more than a sewer takes (half a per cent of their length), per
+// seam of the final pattern; empty for those within it and for seams along the surface's boundary.
+// kept_why: per piece, why the seam-sides pass kept its layout (equalise_seam_sides()).
+void explain_seam_sides(const MeshGraph& graph, const FlattenJobOptions& options, const std::vector<std::string>& kept_why,
+                        FlattenJobResult& result) {
+  constexpr double sewable = 0.005;
+  const OpenedMesh& opened = result.cut.opened;
+  for (std::size_t k = 0; k < result.metrics.seam_sides.size() && k < result.cut.cut.seams.size(); ++k) {
+    SeamSides& sides = result.metrics.seam_sides[k];
+    if (!(sides.right > 0.0) || sides.difference <= sewable * std::max(sides.left, sides.right)) continue;
+    if (!options.equal_seam_sides) {
+      sides.why = "equal_seam_sides is off";
+      continue;
+    }
+    for_each_seam_face(graph, result.cut.cut.seams[k], [&](std::uint32_t face, std::size_t, std::size_t, bool) {
+      const std::uint32_t piece = opened.piece[face];
+      if (sides.why.empty() && piece < kept_why.size() && !kept_why[piece].empty()) {
+        sides.why = "piece " + std::to_string(piece) + " (P" + std::to_string(piece + 1) +
+                    " in the drawings) keeps its layout: equal sides would " + kept_why[piece];
+      }
+    });
+    if (sides.why.empty()) {
+      sides.why = std::string("the stiff springs that join the sides left them apart") +
+                  (result.cut.mirror ? ", and its pieces were then laid out as each other's mirror images" : "");
+    }
+  }
 }
 
 // Why the strain strategy's rounds stopped before the bound held on every piece.
@@ -614,9 +651,10 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
     split_overlapping_pieces(graph, options, result);
   }
   result.flatten_timings.overlap_splits = lap(since);
+  std::vector<std::string> kept_why;
   if (options.equal_seam_sides) {
     control.checkpoint("seam-sides", 0.96);
-    equalise_seam_sides(graph, options, result);
+    kept_why = equalise_seam_sides(graph, options, result);
     result.metrics = measure_pattern(graph, result.cut.cut, result.cut.opened, result.positions, result.flattening.uv, false);
   }
   result.flatten_timings.seam_sides = lap(since);
@@ -632,6 +670,7 @@ FlattenJobResult run_flatten_job(const PolygonSoup& soup, const FlattenJobOption
   result.metrics.overlap_share = overlap_share_of(result.metrics, result.cut.opened, result.flattening.uv);
   std::vector<PieceGrain> grains = lay_out_pieces(result.cut.opened, result.positions, result.flattening.uv, options.layout);
   report_pieces(options, face_rounds, strain_stop, result);
+  explain_seam_sides(graph, options, kept_why, result);
   for (std::size_t p = 0; p < grains.size(); ++p) {
     if (grains[p].face) grains[p].face = result.cut.intake.mesh.source_face[*grains[p].face];
     result.piece_reports[p].grain = grains[p];

@@ -200,6 +200,10 @@ def check_seams(result, input_positions, source, faces, uv):
         close(reported["left"], left, f"seam_sides[{n}].left")
         close(reported["right"], right, f"seam_sides[{n}].right")
         close(reported["difference"], abs(left - right), f"seam_sides[{n}].difference")
+        # Sides further apart than a sewer takes (half a per cent) say why; sides within it do not.
+        apart = reported["right"] > 0 and reported["difference"] > 0.005 * max(reported["left"], reported["right"])
+        check(bool(reported.get("why")) == apart,
+              f"seam_sides[{n}]: sides {reported['left']:.6g} and {reported['right']:.6g}, why {reported.get('why')!r}")
         check_notches(result, n, path["vertices"], segments_of, left, right)
     check(path_edges == seam_edges, "the seam paths' edges are not seams.edges")
 

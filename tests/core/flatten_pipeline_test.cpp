@@ -206,9 +206,28 @@ TEST(FlattenPipeline, EachSeamsSidesComeOutEqual) {
   EXPECT_EQ(equalised.metrics.flipped_triangles, 0u);
   EXPECT_LT(equalised.metrics.area_distortion, 0.01);
   options.equal_seam_sides = false;
-  const std::vector<double> alike = seam_side_differences(run_flatten_job(tshirt, options));
+  const FlattenJobResult apart = run_flatten_job(tshirt, options);
+  const std::vector<double> alike = seam_side_differences(apart);
   ASSERT_FALSE(alike.empty());
   EXPECT_GT(alike.back(), 0.05);
+  for (const SeamSides& sides : apart.metrics.seam_sides) {
+    if (sides.right > 0.0 && sides.difference > 0.005 * std::max(sides.left, sides.right)) EXPECT_EQ(sides.why, "equal_seam_sides is off");
+  }
+}
+
+// A seam whose sides stay more than half a per cent apart says why (issue 23): on the cow, whose
+// pieces lie far past the bound, many keep their layouts, each named with its reason.
+TEST(FlattenPipeline, SeamsWhoseSidesStayApartSayWhy) {
+  const FlattenJobResult cow = run_flatten_job(read_mesh_file(test_mesh("cow.obj")));
+  std::size_t apart = 0, named_piece = 0;
+  for (const SeamSides& sides : cow.metrics.seam_sides) {
+    const bool sewable = !(sides.right > 0.0) || sides.difference <= 0.005 * std::max(sides.left, sides.right);
+    EXPECT_EQ(sides.why.empty(), sewable) << sides.left << " against " << sides.right << ": " << sides.why;
+    apart += sewable ? 0 : 1;
+    named_piece += sides.why.starts_with("piece ") && sides.why.find("keeps its layout: equal sides would") != std::string::npos;
+  }
+  EXPECT_GT(apart, 0u);
+  EXPECT_GT(named_piece, 0u);
 }
 
 // Stiff outline springs (seam_stiffness) keep every outline edge near its 3D length, so each seam's two
