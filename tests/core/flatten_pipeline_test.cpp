@@ -211,7 +211,9 @@ TEST(FlattenPipeline, EachSeamsSidesComeOutEqual) {
   ASSERT_FALSE(alike.empty());
   EXPECT_GT(alike.back(), 0.05);
   for (const SeamSides& sides : apart.metrics.seam_sides) {
-    if (sides.right > 0.0 && sides.difference > 0.005 * std::max(sides.left, sides.right)) EXPECT_EQ(sides.why, "equal_seam_sides is off");
+    if (sides.right > 0.0 && sides.difference > 0.005 * std::max(sides.left, sides.right)) {
+      EXPECT_EQ(sides.why, "equal_seam_sides is off");
+    }
   }
 }
 
