@@ -339,9 +339,7 @@ void Intake::drop_duplicate_triangles() {
 void Intake::drop_duplicate_patches() {
   const auto triangle_count = static_cast<std::uint32_t>(triangles_.size());
   const auto edge_count = static_cast<std::uint32_t>(edges_.ends.size());
-  bool any_shared_edge = false;
-  for (std::uint32_t e = 0; e < edge_count && !any_shared_edge; ++e) any_shared_edge = edges_.face_count(e) > 2;
-  if (!any_shared_edge) return;
+  if (!edges_.any_shared_edge()) return;
   UnionFind patches = face_patches();
   // A patch can only repeat another if its rim lies on edges of three or more faces.
   std::vector<bool> candidate(triangle_count, false);

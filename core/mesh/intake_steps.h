@@ -27,6 +27,13 @@ struct EdgeTable {
   std::vector<std::uint32_t> halfedges;
 
   std::uint32_t face_count(std::uint32_t e) const { return offsets[e + 1] - offsets[e]; }
+  // Whether some edge has three or more faces (a manifold mesh has none).
+  bool any_shared_edge() const {
+    for (std::uint32_t e = 0; e + 1 < offsets.size(); ++e) {
+      if (face_count(e) > 2) return true;
+    }
+    return false;
+  }
 };
 
 inline std::uint32_t halfedge_from(const std::vector<Triangle>& triangles, std::uint32_t h) {

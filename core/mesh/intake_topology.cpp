@@ -180,10 +180,7 @@ void Intake::find_non_manifold_edges() {
     Vec3 direction;  // from the edge towards the face's far corner, across the edge's axis
   };
   std::vector<Page> pages;
-  // A manifold mesh, as most are, has nothing more to do here.
-  bool any_shared = false;
-  for (std::uint32_t e = 0; e + 1 < edges_.offsets.size() && !any_shared; ++e) any_shared = edges_.face_count(e) > 2;
-  if (!any_shared) return;
+  if (!edges_.any_shared_edge()) return;  // a manifold mesh, as most are, has nothing more to do here
   UnionFind patches = face_patches();
   std::vector<std::uint32_t> split_edges;
   for (std::uint32_t e = 0; e + 1 < edges_.offsets.size(); ++e) {
