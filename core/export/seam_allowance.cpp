@@ -18,10 +18,14 @@ struct IntegerGrid {
   ClipperLib::IntPoint operator()(const Vec2& p) const { return {std::llround(p[0] * scale), std::llround(p[1] * scale)}; }
 };
 
-std::optional<IntegerGrid> grid_for(std::span<const std::vector<Vec2>> sew_loops, double widest, double miter_limit) {
+std::optional<IntegerGrid> grid_for(std::span<const std::vector<Vec2>> sew_loops, std::span<const Triangle> covered, double widest,
+                                    double miter_limit) {
   double largest = 0.0;
   for (const auto& loop : sew_loops) {
     for (const Vec2& p : loop) largest = std::max({largest, std::abs(p[0]), std::abs(p[1])});
+  }
+  for (const Triangle& t : covered) {
+    for (const Vec2& p : t) largest = std::max({largest, std::abs(p[0]), std::abs(p[1])});
   }
   const double reach = largest + widest * std::max(miter_limit, 1.0) * 2;
   if (!(reach > 0.0) || !std::isfinite(reach)) return std::nullopt;
@@ -29,12 +33,18 @@ std::optional<IntegerGrid> grid_for(std::span<const std::vector<Vec2>> sew_loops
 }
 
 // The area the sew loops enclose (non-zero winding: a hole runs against its piece, whichever way the
-// piece lies), which Clipper returns with outer loops positive, as its offsetting wants them.
-ClipperLib::Paths enclosed_area(std::span<const std::vector<Vec2>> sew_loops, const IntegerGrid& grid) {
+// piece lies) and the covered triangles, which Clipper returns with outer loops positive, as its
+// offsetting wants them.
+ClipperLib::Paths enclosed_area(std::span<const std::vector<Vec2>> sew_loops, std::span<const Triangle> covered, const IntegerGrid& grid) {
   ClipperLib::Paths paths;
   for (const auto& loop : sew_loops) {
     ClipperLib::Path& path = paths.emplace_back();
     for (const Vec2& p : loop) path.push_back(grid(p));
+  }
+  for (const Triangle& t : covered) {
+    ClipperLib::Path& path = paths.emplace_back();
+    for (const Vec2& p : t) path.push_back(grid(p));
+    if (!ClipperLib::Orientation(path)) ClipperLib::ReversePath(path);
   }
   ClipperLib::Clipper clipper;
   clipper.AddPaths(paths, ClipperLib::ptSubject, true);
@@ -57,10 +67,11 @@ std::vector<std::vector<Vec2>> loops_of(const ClipperLib::Paths& paths, const In
 
 }  // namespace
 
-std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, const SeamAllowance& allowance) {
-  const auto grid = grid_for(sew_loops, allowance.width, allowance.miter_limit);
+std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, const SeamAllowance& allowance,
+                                        std::span<const Triangle> covered) {
+  const auto grid = grid_for(sew_loops, covered, allowance.width, allowance.miter_limit);
   if (!grid) return {};
-  const ClipperLib::Paths area = enclosed_area(sew_loops, *grid);
+  const ClipperLib::Paths area = enclosed_area(sew_loops, covered, *grid);
   if (area.empty()) return {};
   ClipperLib::Paths offset = area;
   if (allowance.width > 0.0) {
@@ -72,15 +83,15 @@ std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_l
 }
 
 std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, std::span<const std::vector<double>> widths,
-                                        double miter_limit) {
+                                        double miter_limit, std::span<const Triangle> covered) {
   double widest = 0.0, narrowest = DBL_MAX;
   for (const auto& loop : widths) {
     for (double w : loop) widest = std::max(widest, w), narrowest = std::min(narrowest, w);
   }
-  if (widest == narrowest || widest == 0.0) return cut_line(sew_loops, {.width = widest, .miter_limit = miter_limit});
-  const auto grid = grid_for(sew_loops, widest, miter_limit);
+  if (widest == narrowest || widest == 0.0) return cut_line(sew_loops, {.width = widest, .miter_limit = miter_limit}, covered);
+  const auto grid = grid_for(sew_loops, covered, widest, miter_limit);
   if (!grid) return {};
-  const ClipperLib::Paths area = enclosed_area(sew_loops, *grid);
+  const ClipperLib::Paths area = enclosed_area(sew_loops, covered, *grid);
   if (area.empty()) return {};
   // Which way is out: the loops' signed areas summed are positive when the piece runs
   // counter-clockwise (its holes the other way), and then out is on each edge's right.
@@ -92,6 +103,14 @@ std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_l
   // The strip each edge's width covers outside it, and at every outward corner the piece between the
   // two strips, each added counter-clockwise so that the non-zero union fills them all.
   ClipperLib::Paths pieces = area;
+  if (!covered.empty() && narrowest > 0.0) {
+    // The covered triangles, off the sew loops, grown by the narrowest width.
+    ClipperLib::Paths grown;
+    ClipperLib::ClipperOffset offsetter(miter_limit);
+    offsetter.AddPaths(enclosed_area({}, covered, *grid), ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    offsetter.Execute(grown, narrowest * grid->scale);
+    pieces.insert(pieces.end(), grown.begin(), grown.end());
+  }
   const auto add = [&](std::initializer_list<Vec2> corners) {
     ClipperLib::Path& path = pieces.emplace_back();
     for (const Vec2& p : corners) path.push_back((*grid)(p));

@@ -91,6 +91,33 @@ TEST(SeamAllowance, AnOutlineOverItselfIsCutAroundWhatItCovers) {
   EXPECT_NEAR(signed_area(cut[0]), 1.7 * 1.2, 1e-7);
 }
 
+// Whether p lies inside the loop (crossings of a ray to the right).
+bool encloses(const Loop& loop, const Vec2& p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
+    const Vec2 &a = loop[i], &b = loop[j];
+    if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])) inside = !inside;
+  }
+  return inside;
+}
+
+// A fold's flipped triangles: where one lies over the piece the outline winds round it once each way,
+// so the area it encloses leaves it out; given as covered, the cut line runs round it too, either way
+// round, with every width.
+TEST(SeamAllowance, TheCutLineAlsoSurroundsTheCoveredTriangles) {
+  const std::vector<Loop> sew{square(0, 1)};
+  const std::vector<Triangle> flipped{{Vec2{1, 0}, Vec2{1, 1}, Vec2{2, 0.5}}};  // clockwise
+  EXPECT_FALSE(encloses(cut_line(sew, {.width = 0.1})[0], {1.5, 0.5}));
+  const std::vector<std::vector<double>> widths{{0.1, 0.3, 0.1, 0.1}};
+  for (const std::vector<Loop>& cut : {cut_line(sew, {.width = 0.1}, flipped), cut_line(sew, widths, 2.0, flipped)}) {
+    ASSERT_EQ(cut.size(), 1u);
+    EXPECT_TRUE(encloses(cut[0], {1.5, 0.5}));
+    EXPECT_TRUE(encloses(cut[0], {1.95, 0.5}));
+    EXPECT_TRUE(encloses(cut[0], {2.05, 0.5}));  // within the allowance of the triangle's point
+    EXPECT_FALSE(encloses(cut[0], {2.5, 0.5}));
+  }
+}
+
 // Each edge offset by its own width (a hem wider than the seams): a square whose right side has three
 // times the others' width is cut as the rectangle grown by 0.1 on three sides and 0.3 on that one,
 // its corners mitred to where the offset sides cross. Either way round.
