@@ -1,5 +1,6 @@
 #include "core/flatten/conformal_map.h"
 
+#include <array>
 #include <cmath>
 
 namespace flatcut::flattening {
@@ -35,7 +36,21 @@ bool conformal_map(PieceLayout& layout) {
   Entries entries;
   entries.reserve(36 * faces.size());
   std::vector<Vec2> rhs(2 * count, Vec2{0.0, 0.0});
+  // A u-v term between two vertices is the image's signed area along their edge, which the two faces
+  // of an inner edge cancel (the energy is Dirichlet's less the area, and the area a boundary
+  // integral); at a single vertex it is 0 in every face. Left out there, the matrix is the same to
+  // rounding but u and v couple only on the rim: half the entries, and a factor found 1.8-2.3 times
+  // faster (docs/decisions.md, "the conformal map's factor").
+  const auto& piece_faces = layout.piece_faces();
   for (std::size_t f = 0; f < faces.size(); ++f) {
+    std::array<bool, 3> rim_edge{};  // edge k, from corner k to k+1
+    const auto& corners = layout.opened().faces[piece_faces[f]];
+    for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(piece_faces[f])))) {
+      if (!h.opp().is_boundary()) continue;
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (corners[k] == static_cast<std::uint32_t>(h.from().idx())) rim_edge[k] = true;
+      }
+    }
     const auto& z = rest[f];
     const double doubled = std::abs(doubled_signed_area(z[0], z[1], z[2]));
     if (!(doubled > 0)) continue;
@@ -54,6 +69,10 @@ bool conformal_map(PieceLayout& layout) {
       if (unknown[row_vertex] == held) continue;
       const std::uint32_t row = 2 * unknown[row_vertex] + static_cast<std::uint32_t>(i % 2);
       for (std::size_t j = 0; j < 6; ++j) {
+        if (i % 2 != j % 2) {
+          const std::size_t p = i / 2, q = j / 2;
+          if (p == q || !rim_edge[q == (p + 1) % 3 ? p : q]) continue;
+        }
         const double value = re[i] * re[j] + im[i] * im[j];
         const std::uint32_t col_vertex = faces[f][j / 2];
         if (unknown[col_vertex] == held) {
@@ -64,7 +83,7 @@ bool conformal_map(PieceLayout& layout) {
       }
     }
   }
-  PlanarSolver solver(2 * count, entries);
+  PlanarSolver solver(2 * count, entries, PlanarSolver::Storage::exact, PlanarSolver::Unknowns::point_coordinates);
   if (!solver.ok()) return false;
   solver.solve_in_place(rhs);  // the second column is 0 and stays so
   for (std::uint32_t v = 0; v < n; ++v) {

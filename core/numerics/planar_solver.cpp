@@ -25,6 +25,12 @@ namespace {
 // set-up costs less on the sparse factors of small pieces (docs/decisions.md, "cholmod_from").
 constexpr std::size_t cholmod_from = 30000;
 
+// The same for Unknowns::point_coordinates, whose two coordinates couple only at some points: there
+// Eigen's minimum-degree order and factor beat CHOLMOD's on nested-dissection parts at every size
+// measured (docs/decisions.md, "the conformal map's factor"), up to 200,000 unknowns; above that
+// CHOLMOD, as for the other systems, until measured.
+constexpr std::size_t cholmod_for_coordinates_from = 400000;
+
 // CHOLMOD's allocations, its supernodal factor's the largest, with advise_huge_pages() on each
 // (malloc_in_huge_pages for its mallocs).
 void* cholmod_calloc(std::size_t count, std::size_t size) {
@@ -391,13 +397,14 @@ void solve_permuted(const PlanarSolver::Factor& factor, const Value* values, Vec
 
 }  // namespace
 
-PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries, Storage storage) {
+PlanarSolver::PlanarSolver(std::size_t n, std::span<const Entry> entries, Storage storage, Unknowns unknowns) {
   if (n == 0) {
     factor_ = std::make_shared<Factor>();
     return;
   }
   Eigen::SparseMatrix<double> matrix = lower_triangle(n, entries);
-  std::shared_ptr<Factor> factor = n < cholmod_from ? factorise_by_eigen(matrix) : factorise_by_cholmod(matrix);
+  const std::size_t by_cholmod_from = unknowns == Unknowns::point_coordinates ? cholmod_for_coordinates_from : cholmod_from;
+  std::shared_ptr<Factor> factor = n < by_cholmod_from ? factorise_by_eigen(matrix) : factorise_by_cholmod(matrix);
   if (factor && storage == Storage::rounded) round_to_float(*factor);
   factor_ = std::move(factor);
   permuted_.resize(factor_ ? n : 0);

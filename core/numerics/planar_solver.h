@@ -30,12 +30,18 @@ class PlanarSolver {
   // a solution taken as it comes.
   enum class Storage { exact, rounded };
 
+  // What the unknowns are, which chooses the factorisation (below). points: one per point (a vertex),
+  // as in a Laplacian. point_coordinates: unknowns 2i and 2i+1 are point i's two coordinates (a
+  // conformal map's u and v, which its matrix couples only at some points).
+  enum class Unknowns { points, point_coordinates };
+
   // entries: of an n x n symmetric matrix, both triangles given. Factorised in a fill-reducing order:
-  // by Eigen's simplicial LDL^T (approximate minimum degree) below 30,000 unknowns, by CHOLMOD from
-  // there on (in a nested-dissection order, nested_dissection.h; supernodal LL^T, its dense blocks
+  // by Eigen's simplicial LDL^T (approximate minimum degree) below 30,000 unknowns (400,000 for
+  // point_coordinates), by CHOLMOD from there on (in a nested-dissection order, nested_dissection.h; supernodal LL^T, its dense blocks
   // on BLAS, where the factor is dense enough to pay for them, else simplicial); ok() tells whether
   // that succeeded (CHOLMOD needs the matrix positive definite).
-  PlanarSolver(std::size_t n, std::span<const Entry> entries, Storage storage = Storage::exact);
+  PlanarSolver(std::size_t n, std::span<const Entry> entries, Storage storage = Storage::exact,
+               Unknowns unknowns = Unknowns::points);
 
   bool ok() const { return factor_ != nullptr; }
   std::size_t size() const { return permuted_.size(); }
