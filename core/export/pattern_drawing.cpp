@@ -201,10 +201,10 @@ PatternDrawing::PatternDrawing(const PatternView& pattern) : view(pattern) {
       widths[loop_piece[l]].emplace_back(edge_allowance.begin() + static_cast<std::ptrdiff_t>(e),
                                          edge_allowance.begin() + static_cast<std::ptrdiff_t>(e + loops[l].size()));
     }
-    std::vector<std::vector<Triangle>> flipped(piece_count);
+    std::vector<std::vector<std::array<Vec2, 3>>> flipped(piece_count);
     for (std::size_t f = 0; f < pattern.opened.faces.size(); ++f) {
       const auto& c = pattern.opened.faces[f];
-      const Triangle t{pattern.uv[c[0]], pattern.uv[c[1]], pattern.uv[c[2]]};
+      const std::array<Vec2, 3> t{pattern.uv[c[0]], pattern.uv[c[1]], pattern.uv[c[2]]};
       if (doubled_signed_area(t[0], t[1], t[2]) < 0) flipped[pattern.opened.piece[f]].push_back(t);
     }
     for (std::size_t piece = 0; piece < piece_count; ++piece) {

@@ -11,6 +11,8 @@ namespace flatcut {
 
 namespace {
 
+using Triangle = std::array<Vec2, 3>;
+
 // Clipper works on integers: the pattern spread over +-5e8, inside the range where its arithmetic
 // stays in 64 bits (loRange, 2^30), a resolution of 2e-9 of the pattern's size.
 struct IntegerGrid {

@@ -18,17 +18,15 @@ struct SeamAllowance {
   double miter_limit = 2.0;  // a corner's mitre reaches at most this many widths from the sew line
 };
 
-// A triangle of a piece's layout, its corners either way round.
-using Triangle = std::array<Vec2, 3>;
-
 // One piece's cut line from its sew loops (closed, the outer ones running one way and holes the other,
 // as a piece's boundary runs; either way round as a whole). The loops of the result are closed, outer
 // ones counter-clockwise and holes clockwise (y up). An outline that crosses itself is cut around the
-// area it covers. covered: triangles whose ground the piece covers besides (its flipped ones: where a
-// fold lies over the piece, the outline winds round it as many times one way as the other, and the
-// area it encloses leaves it out).
+// area it covers. covered: triangles (corners either way round) whose ground the piece covers besides
+// (its flipped ones: where a
+// fold lies over the piece, the outline winds round it as many times one way as the other, and
+// the area it encloses leaves it out).
 std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, const SeamAllowance& allowance,
-                                        std::span<const Triangle> covered = {});
+                                        std::span<const std::array<Vec2, 3>> covered = {});
 
 // The same with a width per edge: widths[l][i] for the edge from loop l's corner i to the next (a
 // hem wider than the seams, one seam with an allowance of its own). Each edge is offset by its own
@@ -36,6 +34,6 @@ std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_l
 // if that is within miter_limit of the larger width of the corner, and is bevelled across otherwise
 // (a step where the width changes along a straight run). Equal widths give the cut line above.
 std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, std::span<const std::vector<double>> widths,
-                                        double miter_limit = SeamAllowance{}.miter_limit, std::span<const Triangle> covered = {});
+                                        double miter_limit = SeamAllowance{}.miter_limit, std::span<const std::array<Vec2, 3>> covered = {});
 
 }  // namespace flatcut

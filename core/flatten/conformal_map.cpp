@@ -39,8 +39,8 @@ bool conformal_map(PieceLayout& layout) {
   // A u-v term between two vertices is the image's signed area along their edge, which the two faces
   // of an inner edge cancel (the energy is Dirichlet's less the area, and the area a boundary
   // integral); at a single vertex it is 0 in every face. Left out there, the matrix is the same to
-  // rounding but u and v couple only on the rim: half the entries, and a factor found 1.8-2.3 times
-  // faster (docs/decisions.md, "the conformal map's factor").
+  // rounding but u and v couple only on the rim: half the entries, and a sparser factor
+  // (docs/decisions.md, "the conformal map's factor").
   const auto& piece_faces = layout.piece_faces();
   for (std::size_t f = 0; f < faces.size(); ++f) {
     std::array<bool, 3> rim_edge{};  // edge k, from corner k to k+1

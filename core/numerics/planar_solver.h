@@ -37,9 +37,9 @@ class PlanarSolver {
 
   // entries: of an n x n symmetric matrix, both triangles given. Factorised in a fill-reducing order:
   // by Eigen's simplicial LDL^T (approximate minimum degree) below 30,000 unknowns (400,000 for
-  // point_coordinates), by CHOLMOD from there on (in a nested-dissection order, nested_dissection.h; supernodal LL^T, its dense blocks
-  // on BLAS, where the factor is dense enough to pay for them, else simplicial); ok() tells whether
-  // that succeeded (CHOLMOD needs the matrix positive definite).
+  // point_coordinates), by CHOLMOD from there on (in a nested-dissection order, nested_dissection.h;
+  // supernodal LL^T, its dense blocks on BLAS, where the factor is dense enough to pay for them, else
+  // simplicial); ok() tells whether that succeeded (CHOLMOD needs the matrix positive definite).
   PlanarSolver(std::size_t n, std::span<const Entry> entries, Storage storage = Storage::exact,
                Unknowns unknowns = Unknowns::points);
 

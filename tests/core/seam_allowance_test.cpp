@@ -106,7 +106,7 @@ bool encloses(const Loop& loop, const Vec2& p) {
 // round, with every width.
 TEST(SeamAllowance, TheCutLineAlsoSurroundsTheCoveredTriangles) {
   const std::vector<Loop> sew{square(0, 1)};
-  const std::vector<Triangle> flipped{{Vec2{1, 0}, Vec2{1, 1}, Vec2{2, 0.5}}};  // clockwise
+  const std::vector<std::array<Vec2, 3>> flipped{{Vec2{1, 0}, Vec2{1, 1}, Vec2{2, 0.5}}};  // clockwise
   EXPECT_FALSE(encloses(cut_line(sew, {.width = 0.1})[0], {1.5, 0.5}));
   const std::vector<std::vector<double>> widths{{0.1, 0.3, 0.1, 0.1}};
   for (const std::vector<Loop>& cut : {cut_line(sew, {.width = 0.1}, flipped), cut_line(sew, widths, 2.0, flipped)}) {
