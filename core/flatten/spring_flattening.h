@@ -39,7 +39,8 @@ struct FlatteningOptions {
   // the spring energy, which does not see orientation, would keep (0: the energy model alone).
   int unfold_iterations = 30;
   // Pieces of at least this many vertices are relaxed by L-BFGS preconditioned with the unfolding's
-  // factorised cotangent Laplacian instead of local-global steps, which need a factorisation of the
+  // factorised cotangent Laplacian (a piece relaxed on from a layout gets that Laplacian factorised,
+  // stiff outline springs added) instead of local-global steps, which need a factorisation of the
   // springs' own Laplacian: its hinge springs widen the stencil, which doubles the factor and the
   // solves (docs/decisions.md, "preconditioned_from").
   std::size_t preconditioned_from = 30000;

@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/flatten/unfolding.h"
 #include "core/numerics/anderson_acceleration.h"
 #include "core/numerics/lbfgs.h"
 
 namespace flatcut::flattening {
 namespace {
+
+// relax_preconditioned()'s initial inverse Hessian is this times the inverse of the preconditioner.
+constexpr double preconditioner_scale = 0.5;
 
 // The unknowns of a layout's first `vertices` vertices but the pinned first one, as one array (Vec2 is
 // two packed doubles).
@@ -119,7 +123,14 @@ void SpringRelaxation::relax(PieceFlattening& report, int max_iterations) {
     report.status = RelaxationStatus::converged;
     return;
   }
-  if (preconditioner_ && system_size_ == layout_.vertex_count()) {
+  const bool whole_piece = system_size_ == layout_.vertex_count();
+  if (!preconditioner_ && whole_piece && system_size_ >= options_.preconditioned_from) precondition_by_cotangent_laplacian();
+  if (preconditioner_ && !preconditioner_->ok()) {  // not positive definite: the layout kept as it is
+    ++report.solver_failures;
+    report.status = RelaxationStatus::solver_failed;
+    return;
+  }
+  if (preconditioner_ && whole_piece) {
     relax_preconditioned(report, max_iterations, negligible);
   } else {
     relax_local_global(report, max_iterations, negligible);
@@ -198,6 +209,17 @@ void SpringRelaxation::relax_local_global(PieceFlattening& report, int max_itera
   report.final_energy = current;
 }
 
+// A large piece that was not unfolded (relaxed further from a layout) gets the unfolding's cotangent
+// Laplacian all the same, and the springs' extra stiffness on top where they weigh more than one (the
+// outline springs): relax_preconditioned() takes the Laplacian for half the springs' Hessian.
+void SpringRelaxation::precondition_by_cotangent_laplacian() {
+  std::vector<EdgeWeight> extra;
+  for (const Spring& s : springs_) {
+    if (s.weight > 1.0) extra.push_back({s.a, s.b, preconditioner_scale * (s.weight - 1.0)});
+  }
+  preconditioner_.emplace(factorise_cotangent_laplacian(layout_, extra));
+}
+
 // relax() for a piece with a preconditioner: L-BFGS (numerics/lbfgs.h) over every vertex but the
 // pinned one, its initial inverse Hessian half the inverse of the unfolding's cotangent Laplacian M.
 // Both M and the springs' Laplacian are Laplacians of the piece's mesh, the springs' weighing about
@@ -208,7 +230,7 @@ void SpringRelaxation::relax_local_global(PieceFlattening& report, int max_itera
 void SpringRelaxation::relax_preconditioned(PieceFlattening& report, int max_iterations, double negligible) {
   const std::size_t n = layout_.vertex_count();
   std::vector<Vec2>& uv = layout_.uv;
-  constexpr double preconditioner_scale = 0.5, armijo = 1e-4;
+  constexpr double armijo = 1e-4;
   // The history holds steps and gradient changes of the unknowns, vertex 0 left out.
   LbfgsHistory history(2 * (n - 1), 5);
   std::vector<Vec2> gradient(n), trial_gradient(n), direction(n), trial(n);

@@ -39,7 +39,8 @@ class SpringRelaxation {
   // Refuse any step that turns a triangle over or crushes it (PieceLayout::keeps_shapes).
   void keep_orientation(bool keep) { keep_orientation_ = keep; }
   // The unfolding's factorised cotangent Laplacian (unknown v - 1 for vertex v) of a large piece:
-  // relax() of the whole piece then takes preconditioned L-BFGS steps.
+  // relax() of the whole piece then takes preconditioned L-BFGS steps. A whole piece of at least
+  // FlatteningOptions::preconditioned_from vertices without one gets one factorised by relax().
   void use_preconditioner(PlanarSolver factor) { preconditioner_.emplace(std::move(factor)); }
 
   // Minimises E over the layout's first system_size vertices (vertex 0 pinned) by up to max_iterations
@@ -52,6 +53,7 @@ class SpringRelaxation {
  private:
   double energy_and_gradient(const std::vector<Vec2>& uv, std::vector<Vec2>& gradient) const;
   void factorise_springs();
+  void precondition_by_cotangent_laplacian();
   bool stops(double before, double after, double negligible) const;
   void relax_local_global(PieceFlattening& report, int max_iterations, double negligible);
   void relax_preconditioned(PieceFlattening& report, int max_iterations, double negligible);

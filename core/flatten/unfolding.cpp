@@ -1,6 +1,7 @@
 #include "core/flatten/unfolding.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <span>
@@ -9,22 +10,19 @@
 
 namespace flatcut::flattening {
 
-Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated, double relative_tolerance) {
-  Unfolding result;
-  const auto& faces = layout.faces();
-  std::vector<Vec2>& uv = layout.uv;
-  // Vertex 0 is held (the energy does not see translations); vertex v > 0 is unknown v - 1.
-  const auto n = static_cast<std::uint32_t>(layout.vertex_count() - 1);
-  if (iterations <= 0 || n == 0) return result;
-  const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
-  // Each face's edges in its own plane, and their cotangent weights.
-  struct FlatFace {
-    std::array<Vec2, 3> edge;      // corner k - corner k+1 of the flat copy
-    std::array<double, 3> weight;  // of edge k, from the angle at corner k+2
-  };
-  HugePageVector<FlatFace> flat(faces.size());
+namespace {
+
+// A face's edges in its own plane (edge k: corner k - corner k+1 of the flat copy) and their
+// cotangent weights (edge k's from the angle at corner k+2).
+struct FlatFace {
+  std::array<Vec2, 3> edge;
+  std::array<double, 3> weight;
+};
+
+HugePageVector<FlatFace> flat_faces(const PieceLayout& layout) {
   const std::vector<std::array<Vec2, 3>> rest = layout.rest_triangles();
-  for (std::size_t f = 0; f < faces.size(); ++f) {
+  HugePageVector<FlatFace> flat(rest.size());
+  for (std::size_t f = 0; f < rest.size(); ++f) {
     for (std::size_t k = 0; k < 3; ++k) {
       const Vec2& a = rest[f][k];
       const Vec2& b = rest[f][(k + 1) % 3];
@@ -36,11 +34,38 @@ Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool acc
       flat[f].weight[k] = std::max(0.5 * (ux * vx + uy * vy) / std::max(cross, 1e-300), 1e-3);
     }
   }
+  return flat;
+}
+
+// The cotangent Laplacian over every vertex but the held vertex 0 (unknown v - 1 for vertex v), with
+// `extra` on top.
+Entries laplacian_entries(const PieceLayout& layout, const HugePageVector<FlatFace>& flat, std::span<const EdgeWeight> extra) {
+  const auto& faces = layout.faces();
+  const auto unknown = [](std::uint32_t v) { return v > 0 ? v - 1 : held; };
   Entries entries;
-  entries.reserve(12 * faces.size());  // grown instead, its copies were a sixth of a large job's page faults
+  entries.reserve(12 * faces.size() + 4 * extra.size());  // grown instead, its copies were a sixth of a large job's page faults
   for (std::size_t f = 0; f < faces.size(); ++f) {
     for (std::size_t k = 0; k < 3; ++k) add_edge(entries, unknown(faces[f][k]), unknown(faces[f][(k + 1) % 3]), flat[f].weight[k]);
   }
+  for (const EdgeWeight& e : extra) add_edge(entries, unknown(e.a), unknown(e.b), e.weight);
+  return entries;
+}
+
+}  // namespace
+
+PlanarSolver factorise_cotangent_laplacian(const PieceLayout& layout, std::span<const EdgeWeight> extra) {
+  return PlanarSolver(layout.vertex_count() - 1, laplacian_entries(layout, flat_faces(layout), extra), PlanarSolver::Storage::rounded);
+}
+
+Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated, double relative_tolerance) {
+  Unfolding result;
+  const auto& faces = layout.faces();
+  std::vector<Vec2>& uv = layout.uv;
+  // Vertex 0 is held (the energy does not see translations); vertex v > 0 is unknown v - 1.
+  const auto n = static_cast<std::uint32_t>(layout.vertex_count() - 1);
+  if (iterations <= 0 || n == 0) return result;
+  const HugePageVector<FlatFace> flat = flat_faces(layout);
+  const Entries entries = laplacian_entries(layout, flat, {});
   PlanarSolver solver(n, entries, keep_factor ? PlanarSolver::Storage::rounded : PlanarSolver::Storage::exact);
   if (!solver.ok()) {
     result.solver_failed = true;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 
 #include "core/flatten/piece_layout.h"
 
@@ -25,5 +26,16 @@ struct Unfolding {
 // run stops early once a step lowers the energy by no more than relative_tolerance of it.
 Unfolding unfold(PieceLayout& layout, int iterations, bool keep_factor, bool accelerated = false,
                  double relative_tolerance = 0.0);
+
+// An edge's weight added to a Laplacian (local vertex ids).
+struct EdgeWeight {
+  std::uint32_t a, b;
+  double weight;
+};
+
+// The Laplacian unfold() factorises (the piece's cotangent Laplacian, vertex 0 held, unknown v - 1 for
+// vertex v) with `extra` added, factorised and rounded as unfold() keeps it: the spring relaxation's
+// preconditioner for a piece that was not unfolded. Requires at least two vertices; check ok().
+PlanarSolver factorise_cotangent_laplacian(const PieceLayout& layout, std::span<const EdgeWeight> extra = {});
 
 }  // namespace flatcut::flattening

@@ -168,6 +168,70 @@ std::size_t flipped_triangles(const FlattenJobResult& job) {
   return measure_pattern(job.cut.graph, job.cut.cut, job.cut.opened, job.positions, job.flattening.uv).flipped_triangles;
 }
 
+// A large piece relaxed further from a layout, not unfolded first, gets the cotangent Laplacian
+// factorised for it as the preconditioner: with the threshold lowered, the bump's piece takes that path
+// and reaches the local-global steps' minimum.
+TEST(SpringFlattening, RelaxingALargePieceFurtherIsPreconditionedToTheSameMinimum) {
+  const testing::Soup bump = gaussian_bump();
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  options.flattening.max_iterations = 2;  // stopped well before convergence
+  const FlattenJobResult stopped = run_flatten_job(bump.polygon_soup(), options);
+  ASSERT_EQ(stopped.flattening.pieces.size(), 1u);
+  ASSERT_FALSE(stopped.flattening.pieces[0].converged);
+  options.flattening.max_iterations = 100;
+  FlattenJobResult local_global = stopped, preconditioned = stopped;
+  relax_further(local_global.cut.opened, local_global.positions, local_global.flattening, options.flattening);
+  options.flattening.preconditioned_from = 3;
+  relax_further(preconditioned.cut.opened, preconditioned.positions, preconditioned.flattening, options.flattening);
+  const PieceFlattening& piece = preconditioned.flattening.pieces[0];
+  const PieceFlattening& reference = local_global.flattening.pieces[0];
+  EXPECT_TRUE(piece.converged);
+  EXPECT_EQ(piece.solver_failures, 0);
+  EXPECT_NEAR(piece.final_energy, reference.final_energy, 1e-4 * reference.final_energy);
+  EXPECT_EQ(flipped_triangles(preconditioned), 0u);
+  EXPECT_NE(preconditioned.flattening.uv, local_global.flattening.uv);  // the other path was taken
+}
+
+// Outline springs a hundred times as stiff as the others, each 2 % longer than its edge is laid out:
+// the preconditioner carries their extra stiffness, so the preconditioned path pulls the outline to
+// its rest lengths as closely as the local-global steps do.
+TEST(SpringFlattening, StiffOutlineSpringsArePreconditionedToo) {
+  const testing::Soup bump = gaussian_bump();
+  FlattenJobOptions options;
+  options.strategy = CutStrategy::curvature;
+  const FlattenJobResult flattened = run_flatten_job(bump.polygon_soup(), options);
+  ASSERT_EQ(flattened.flattening.pieces.size(), 1u);
+  const TriMesh& mesh = flattened.cut.opened.topology;
+  OutlineSprings outline;
+  for (auto e : mesh.edges()) {
+    if (!e.is_boundary()) continue;
+    const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
+    outline[outline_key(a, b)] = {1.02 * distance(flattened.flattening.uv[a], flattened.flattening.uv[b]), 100.0};
+  }
+  // The outline edges' mean relative distance from their springs' rest lengths.
+  const auto off_rest = [&](const FlattenJobResult& job) {
+    double sum = 0.0;
+    for (const auto& [key, spring] : outline) {
+      const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
+      sum += std::abs(distance(job.flattening.uv[a], job.flattening.uv[b]) - spring.rest) / spring.rest;
+    }
+    return sum / static_cast<double>(outline.size());
+  };
+  FlattenJobResult local_global = flattened, preconditioned = flattened;
+  relax_to_outline(local_global.cut.opened, local_global.positions, local_global.flattening, options.flattening, outline, 100);
+  options.flattening.preconditioned_from = 3;
+  relax_to_outline(preconditioned.cut.opened, preconditioned.positions, preconditioned.flattening, options.flattening, outline, 100);
+  EXPECT_LT(off_rest(local_global), 0.5 * off_rest(flattened));
+  EXPECT_LT(off_rest(preconditioned), 1.05 * off_rest(local_global));
+  // Without the extra stiffness in the preconditioner its steps stalled short of the tolerance.
+  EXPECT_TRUE(local_global.flattening.pieces[0].converged);
+  EXPECT_TRUE(preconditioned.flattening.pieces[0].converged);
+  EXPECT_EQ(preconditioned.flattening.pieces[0].solver_failures, 0);
+  EXPECT_EQ(flipped_triangles(preconditioned), 0u);
+  EXPECT_NE(preconditioned.flattening.uv, local_global.flattening.uv);
+}
+
 TEST(SpringFlattening, RemovingFlipsUntanglesAFoldInPlace) {
   FlattenJobResult job = flatten(gaussian_bump(), CutStrategy::curvature);
   ASSERT_EQ(job.flattening.pieces.size(), 1u);
