@@ -61,15 +61,19 @@ class PieceSolver {
 
   // The piece's layout in `uv` relaxed by up to `iterations` steps with the outline springs of
   // `outline`: steps that turn no triangle over if none is flipped.
-  PieceFlattening relax_to_outline(std::vector<Vec2>& uv, const OutlineSprings& outline, int iterations, bool keep_outline_simple) {
+  // `factors`, if given: those of an earlier call with springs of the same weights, used and kept.
+  PieceFlattening relax_to_outline(std::vector<Vec2>& uv, const OutlineSprings& outline, int iterations, bool keep_outline_simple,
+                                   RelaxationFactors* factors) {
     layout_.take_layout(uv);
     const bool flipped = layout_.any_flipped(layout_.uv);
     if (keep_outline_simple && !flipped && outline_is_simple(layout_.uv, layout_.local_boundary_loop())) layout_.keep_outline_simple();
     relaxation_.keep_orientation(!flipped);
     relaxation_.use_outline(&outline);
     relaxation_.set_springs(relaxation_.springs_of(layout_.placed_order()), layout_.vertex_count());
+    if (factors != nullptr) relaxation_.reuse_factors(*factors);
     PieceFlattening report;
     relaxation_.relax(report, iterations);
+    if (factors != nullptr) *factors = relaxation_.factors();
     layout_.put_layout(uv);
     return report;
   }
@@ -218,8 +222,9 @@ void relax_further(const OpenedMesh& opened, std::span<const Vec3> positions, Fl
 
 void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
                       const FlatteningOptions& options, const OutlineSprings& outline, int iterations,
-                      bool keep_outlines_simple) {
+                      bool keep_outlines_simple, OutlineFactors* factors) {
   const auto pieces = faces_by_piece(opened);
+  if (factors != nullptr) factors->resize(pieces.size());
   std::vector<bool> touched(pieces.size(), false);
   for (std::uint32_t f = 0; f < opened.faces.size(); ++f) {
     const auto& c = opened.faces[f];
@@ -228,7 +233,8 @@ void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions,
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     if (!touched[p]) continue;
     const PieceFlattening further = PieceSolver(opened, positions, pieces[p], options)
-                                          .relax_to_outline(flattening.uv, outline, iterations, keep_outlines_simple);
+                                          .relax_to_outline(flattening.uv, outline, iterations, keep_outlines_simple,
+                                                            factors != nullptr ? &(*factors)[p] : nullptr);
     PieceFlattening& piece = flattening.pieces[p];
     piece.iterations += further.iterations;
     piece.converged = further.converged;

@@ -18,6 +18,7 @@
 
 #include "core/cut/open_along_seams.h"
 #include "core/mesh/vector_math.h"
+#include "core/numerics/planar_solver.h"
 
 namespace flatcut {
 
@@ -135,13 +136,23 @@ void remove_flips(const OpenedMesh& opened, std::span<const Vec3> positions, Fla
 void lay_out_without_overlap(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
                              const FlatteningOptions& options, const std::vector<bool>& pieces, int iterations);
 
+// The factorisations a piece's spring relaxation made: the springs' Laplacian (local-global steps) and
+// the preconditioner (L-BFGS). Both depend on the springs' weights alone, not on their rest lengths.
+struct RelaxationFactors {
+  std::optional<PlanarSolver> springs, preconditioner;
+};
+// Per piece, kept from one relax_to_outline() to the next over the same pieces whose outline springs
+// keep their weights (only their rest lengths change): the seam-sides passes.
+using OutlineFactors = std::vector<RelaxationFactors>;
+
 // Relaxes each piece that has an edge in `outline` by up to `iterations` steps with those edges'
 // springs as `outline` gives them, by steps that turn no triangle over and crush none (in a piece
 // with flipped triangles, freely), and with keep_outlines_simple none that makes a piece's outline
 // cross itself where it does not yet. Adds to each piece's iterations; a piece that converged stays
-// so only if these steps converge too.
+// so only if these steps converge too. With `factors`, each piece's system is factorised once across
+// the calls that share them (the same steps, bit for bit, as without).
 void relax_to_outline(const OpenedMesh& opened, std::span<const Vec3> positions, Flattening& flattening,
                       const FlatteningOptions& options, const OutlineSprings& outline, int iterations,
-                      bool keep_outlines_simple = false);
+                      bool keep_outlines_simple = false, OutlineFactors* factors = nullptr);
 
 }  // namespace flatcut

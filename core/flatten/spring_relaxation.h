@@ -43,6 +43,14 @@ class SpringRelaxation {
   // FlatteningOptions::preconditioned_from vertices without one gets one factorised by relax().
   void use_preconditioner(PlanarSolver factor) { preconditioner_.emplace(std::move(factor)); }
 
+  // The factorisations relax() made or was given; they serve again, through reuse_factors() after
+  // set_springs(), for springs of the same weights.
+  RelaxationFactors factors() const { return {spring_system_, preconditioner_}; }
+  void reuse_factors(const RelaxationFactors& factors) {
+    spring_system_ = factors.springs;
+    preconditioner_ = factors.preconditioner;
+  }
+
   // Minimises E over the layout's first system_size vertices (vertex 0 pinned) by up to max_iterations
   // steps in all of `report` (its iterations count on), the energy never rising; sets its energies,
   // whether it converged, and its status.

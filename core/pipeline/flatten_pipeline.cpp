@@ -271,6 +271,7 @@ std::vector<std::string> equalise_seam_sides(const MeshGraph& graph, const Flatt
   constexpr int passes = 2;
   constexpr double equal_enough = 1e-3;
   std::vector<Vec2>& uv = result.flattening.uv;
+  OutlineFactors factors;  // the passes' springs keep their weights: each piece factorised once
   for (int pass = 0; pass < passes; ++pass) {
     OutlineSprings outline;
     double worst = 0.0;
@@ -283,7 +284,7 @@ std::vector<std::string> equalise_seam_sides(const MeshGraph& graph, const Flatt
     }
     if (worst <= equal_enough) break;
     relax_to_outline(opened, result.positions, result.flattening, options.flattening, outline, options.flattening.max_iterations,
-                     options.overlap_free);
+                     options.overlap_free, &factors);
   }
   const auto largest_strain = [&](const Flattening& flattening) {
     return piece_strain(opened, result.positions, bound_strain(options, opened, result.positions, flattening.uv),

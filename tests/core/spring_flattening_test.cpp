@@ -232,6 +232,40 @@ TEST(SpringFlattening, StiffOutlineSpringsArePreconditionedToo) {
   EXPECT_NE(preconditioned.flattening.uv, local_global.flattening.uv);
 }
 
+// The seam-sides passes: a second relax_to_outline() with the outline's rest lengths changed but its
+// weights kept reuses the first's factorisations and takes the same steps, bit for bit, as one that
+// factorises afresh; on either path (local-global, and L-BFGS with the threshold lowered).
+TEST(SpringFlattening, OutlinePassesShareTheirFactorisations) {
+  const testing::Soup bump = gaussian_bump();
+  for (const std::size_t preconditioned_from : {std::size_t{30000}, std::size_t{3}}) {
+    FlattenJobOptions options;
+    options.strategy = CutStrategy::curvature;
+    options.flattening.preconditioned_from = preconditioned_from;
+    const FlattenJobResult flattened = run_flatten_job(bump.polygon_soup(), options);
+    const TriMesh& mesh = flattened.cut.opened.topology;
+    const auto outline_at = [&](double stretch) {
+      OutlineSprings outline;
+      for (auto e : mesh.edges()) {
+        if (!e.is_boundary()) continue;
+        const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
+        outline[outline_key(a, b)] = {stretch * distance(flattened.flattening.uv[a], flattened.flattening.uv[b]), 100.0};
+      }
+      return outline;
+    };
+    FlattenJobResult shared = flattened, fresh = flattened;
+    OutlineFactors factors;
+    relax_to_outline(shared.cut.opened, shared.positions, shared.flattening, options.flattening, outline_at(1.02), 100, false, &factors);
+    ASSERT_EQ(factors.size(), 1u);
+    EXPECT_TRUE(factors[0].springs.has_value() || factors[0].preconditioner.has_value());
+    relax_to_outline(shared.cut.opened, shared.positions, shared.flattening, options.flattening, outline_at(0.99), 100, false, &factors);
+    relax_to_outline(fresh.cut.opened, fresh.positions, fresh.flattening, options.flattening, outline_at(1.02), 100);
+    relax_to_outline(fresh.cut.opened, fresh.positions, fresh.flattening, options.flattening, outline_at(0.99), 100);
+    EXPECT_EQ(shared.flattening.uv, fresh.flattening.uv) << "preconditioned_from " << preconditioned_from;
+    EXPECT_EQ(shared.flattening.pieces[0].iterations, fresh.flattening.pieces[0].iterations);
+    EXPECT_NE(shared.flattening.uv, flattened.flattening.uv);
+  }
+}
+
 TEST(SpringFlattening, RemovingFlipsUntanglesAFoldInPlace) {
   FlattenJobResult job = flatten(gaussian_bump(), CutStrategy::curvature);
   ASSERT_EQ(job.flattening.pieces.size(), 1u);
