@@ -22,9 +22,8 @@ struct SeamAllowance {
 // as a piece's boundary runs; either way round as a whole). The loops of the result are closed, outer
 // ones counter-clockwise and holes clockwise (y up). An outline that crosses itself is cut around the
 // area it covers. covered: triangles (corners either way round) whose ground the piece covers besides
-// (its flipped ones: where a
-// fold lies over the piece, the outline winds round it as many times one way as the other, and
-// the area it encloses leaves it out).
+// (its flipped ones: where a fold lies over the piece, the outline winds round it as many times one
+// way as the other, and the area it encloses leaves it out).
 std::vector<std::vector<Vec2>> cut_line(std::span<const std::vector<Vec2>> sew_loops, const SeamAllowance& allowance,
                                         std::span<const std::array<Vec2, 3>> covered = {});
 

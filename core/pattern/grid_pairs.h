@@ -28,6 +28,12 @@ void for_each_pair_sharing_a_cell(std::span<const PlaneBox> boxes, double cell, 
   };
   if (boxes.size() < 2) return;
   const auto cell_of = [cell](double x) { return static_cast<std::int64_t>(std::floor(x / cell)); };
+  // Calls f(x, y) for each cell of c, by rows then columns.
+  const auto for_each_cell = [](const CellRange& c, auto&& f) {
+    for (std::int64_t x = c.x0; x <= c.x1; ++x) {
+      for (std::int64_t y = c.y0; y <= c.y1; ++y) f(x, y);
+    }
+  };
   std::vector<CellRange> covered(boxes.size());
   std::size_t memberships = 0;
   CellRange extent{std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max(),
@@ -49,22 +55,17 @@ void for_each_pair_sharing_a_cell(std::span<const PlaneBox> boxes, double cell, 
   std::vector<std::uint32_t> members(memberships);
   std::vector<Run> runs;
   const auto width = static_cast<std::uint64_t>(extent.x1 - extent.x0) + 1, height = static_cast<std::uint64_t>(extent.y1 - extent.y0) + 1;
+  // (Each side bounded first, so that their product cannot overflow.)
   if (width <= 4 * memberships && height <= 4 * memberships && width * height <= 4 * memberships) {
     const auto index = [&](std::int64_t x, std::int64_t y) {
       return static_cast<std::size_t>(static_cast<std::uint64_t>(x - extent.x0) * height + static_cast<std::uint64_t>(y - extent.y0));
     };
     std::vector<std::size_t> start(width * height + 1, 0);
-    for (const CellRange& c : covered) {
-      for (std::int64_t x = c.x0; x <= c.x1; ++x) {
-        for (std::int64_t y = c.y0; y <= c.y1; ++y) ++start[index(x, y) + 1];
-      }
-    }
+    for (const CellRange& c : covered) for_each_cell(c, [&](std::int64_t x, std::int64_t y) { ++start[index(x, y) + 1]; });
     for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
     std::vector<std::size_t> next(start.begin(), start.end() - 1);
     for (std::uint32_t i = 0; i < covered.size(); ++i) {
-      for (std::int64_t x = covered[i].x0; x <= covered[i].x1; ++x) {
-        for (std::int64_t y = covered[i].y0; y <= covered[i].y1; ++y) members[next[index(x, y)]++] = i;
-      }
+      for_each_cell(covered[i], [&](std::int64_t x, std::int64_t y) { members[next[index(x, y)]++] = i; });
     }
     for (std::size_t k = 0; k + 1 < start.size(); ++k) {
       if (start[k + 1] - start[k] < 2) continue;
@@ -74,9 +75,7 @@ void for_each_pair_sharing_a_cell(std::span<const PlaneBox> boxes, double cell, 
     std::vector<std::pair<std::array<std::int64_t, 2>, std::uint32_t>> keyed;
     keyed.reserve(memberships);
     for (std::uint32_t i = 0; i < covered.size(); ++i) {
-      for (std::int64_t x = covered[i].x0; x <= covered[i].x1; ++x) {
-        for (std::int64_t y = covered[i].y0; y <= covered[i].y1; ++y) keyed.push_back({{x, y}, i});
-      }
+      for_each_cell(covered[i], [&](std::int64_t x, std::int64_t y) { keyed.push_back({{x, y}, i}); });
     }
     std::sort(keyed.begin(), keyed.end());
     for (std::size_t begin = 0, end = 0; begin < keyed.size(); begin = end) {

@@ -193,6 +193,18 @@ TEST(SpringFlattening, RelaxingALargePieceFurtherIsPreconditionedToTheSameMinimu
   EXPECT_NE(preconditioned.flattening.uv, local_global.flattening.uv);  // the other path was taken
 }
 
+// Springs for every outline edge of `job`'s pattern, `stretch` times as long as the edge is laid out
+// and a hundred times as stiff as the others (the seam-sides pass's weight).
+OutlineSprings stiff_outline(const FlattenJobResult& job, double stretch) {
+  OutlineSprings outline;
+  for (auto e : job.cut.opened.topology.edges()) {
+    if (!e.is_boundary()) continue;
+    const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
+    outline[outline_key(a, b)] = {stretch * distance(job.flattening.uv[a], job.flattening.uv[b]), 100.0};
+  }
+  return outline;
+}
+
 // Outline springs a hundred times as stiff as the others, each 2 % longer than its edge is laid out:
 // the preconditioner carries their extra stiffness, so the preconditioned path pulls the outline to
 // its rest lengths as closely as the local-global steps do.
@@ -202,13 +214,7 @@ TEST(SpringFlattening, StiffOutlineSpringsArePreconditionedToo) {
   options.strategy = CutStrategy::curvature;
   const FlattenJobResult flattened = run_flatten_job(bump.polygon_soup(), options);
   ASSERT_EQ(flattened.flattening.pieces.size(), 1u);
-  const TriMesh& mesh = flattened.cut.opened.topology;
-  OutlineSprings outline;
-  for (auto e : mesh.edges()) {
-    if (!e.is_boundary()) continue;
-    const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
-    outline[outline_key(a, b)] = {1.02 * distance(flattened.flattening.uv[a], flattened.flattening.uv[b]), 100.0};
-  }
+  const OutlineSprings outline = stiff_outline(flattened, 1.02);
   // The outline edges' mean relative distance from their springs' rest lengths.
   const auto off_rest = [&](const FlattenJobResult& job) {
     double sum = 0.0;
@@ -242,24 +248,15 @@ TEST(SpringFlattening, OutlinePassesShareTheirFactorisations) {
     options.strategy = CutStrategy::curvature;
     options.flattening.preconditioned_from = preconditioned_from;
     const FlattenJobResult flattened = run_flatten_job(bump.polygon_soup(), options);
-    const TriMesh& mesh = flattened.cut.opened.topology;
-    const auto outline_at = [&](double stretch) {
-      OutlineSprings outline;
-      for (auto e : mesh.edges()) {
-        if (!e.is_boundary()) continue;
-        const auto a = static_cast<std::uint32_t>(e.v0().idx()), b = static_cast<std::uint32_t>(e.v1().idx());
-        outline[outline_key(a, b)] = {stretch * distance(flattened.flattening.uv[a], flattened.flattening.uv[b]), 100.0};
-      }
-      return outline;
-    };
+    const OutlineSprings longer = stiff_outline(flattened, 1.02), shorter = stiff_outline(flattened, 0.99);
     FlattenJobResult shared = flattened, fresh = flattened;
     OutlineFactors factors;
-    relax_to_outline(shared.cut.opened, shared.positions, shared.flattening, options.flattening, outline_at(1.02), 100, false, &factors);
+    relax_to_outline(shared.cut.opened, shared.positions, shared.flattening, options.flattening, longer, 100, false, &factors);
     ASSERT_EQ(factors.size(), 1u);
     EXPECT_TRUE(factors[0].springs.has_value() || factors[0].preconditioner.has_value());
-    relax_to_outline(shared.cut.opened, shared.positions, shared.flattening, options.flattening, outline_at(0.99), 100, false, &factors);
-    relax_to_outline(fresh.cut.opened, fresh.positions, fresh.flattening, options.flattening, outline_at(1.02), 100);
-    relax_to_outline(fresh.cut.opened, fresh.positions, fresh.flattening, options.flattening, outline_at(0.99), 100);
+    relax_to_outline(shared.cut.opened, shared.positions, shared.flattening, options.flattening, shorter, 100, false, &factors);
+    relax_to_outline(fresh.cut.opened, fresh.positions, fresh.flattening, options.flattening, longer, 100);
+    relax_to_outline(fresh.cut.opened, fresh.positions, fresh.flattening, options.flattening, shorter, 100);
     EXPECT_EQ(shared.flattening.uv, fresh.flattening.uv) << "preconditioned_from " << preconditioned_from;
     EXPECT_EQ(shared.flattening.pieces[0].iterations, fresh.flattening.pieces[0].iterations);
     EXPECT_NE(shared.flattening.uv, flattened.flattening.uv);
